@@ -3,6 +3,7 @@ add_library(cti_core
   geometry.cpp
   scenario.cpp
   scenario_io.cpp
+  yaml_fields.cpp
   exposure.cpp
   road_graph.cpp
   k_best_paths.cpp
@@ -15,4 +16,5 @@ add_library(cti::core ALIAS cti_core)
 target_include_directories(cti_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cti_core
   PUBLIC Eigen3::Eigen Boost::boost cti::solvers
-  PRIVATE CGAL::CGAL yaml-cpp fmt::fmt)
+  PUBLIC yaml-cpp
+  PRIVATE CGAL::CGAL fmt::fmt)

@@ -57,7 +57,15 @@ struct RoadGraphStats {
   size_t threats = 0;          // distinct sites given to the triangulation
   size_t voronoi_vertices = 0; // inside the field, after clipping (boundary points included)
   size_t voronoi_edges = 0;
+  size_t boundary_edges = 0;   // edges along the field border (RoadGraphOptions)
   double build_ms = 0.0;       // CGAL + clipping + edge costing
+};
+
+struct RoadGraphOptions {
+  // Join consecutive boundary vertices (and the four field corners) along the field border,
+  // so that the pieces of a clipped diagram are connected. Only when the clipped diagram
+  // reaches the border at all: with 0 or 1 threats the graph stays empty.
+  bool join_boundary = true;
 };
 
 class RoadGraph {
@@ -67,6 +75,8 @@ class RoadGraph {
   // threats (the diagram may then have no vertices at all).
   static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
                          const EdgeCostModel& cost);
+  static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
+                         const EdgeCostModel& cost, const RoadGraphOptions& options);
 
   // Adds a vehicle's start and target, joined to their m nearest graph vertices (edges that
   // cross a lethal radius are skipped while others exist) and to each other directly.

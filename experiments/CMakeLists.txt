@@ -1,12 +1,17 @@
 # The cti command line. CLI11 is confined to main.cpp.
-add_executable(cti
-  main.cpp
+add_library(cti_app STATIC
   commands.cpp
   json_output.cpp
+  output_files.cpp
   svg.cpp
 )
+target_include_directories(cti_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cti_app PUBLIC cti::formulations cti::core nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_compile_definitions(cti_app PRIVATE CTI_VERSION="${PROJECT_VERSION}" CTI_GIT_COMMIT="${CTI_GIT_COMMIT}")
+
+add_executable(cti main.cpp)
 target_compile_definitions(cti PRIVATE CTI_VERSION="${PROJECT_VERSION}" CTI_GIT_COMMIT="${CTI_GIT_COMMIT}")
-target_link_libraries(cti PRIVATE cti::formulations cti::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(cti PRIVATE cti_app CLI11::CLI11 fmt::fmt)
 
 if(CTI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

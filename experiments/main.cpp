@@ -1,1 +1,46 @@
-int main() { return 0; }
+// The cti command line. CLI11 is confined to this file; the commands live in commands.cpp.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "experiments/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cti;
+  CLI::App app{"cti: cooperative target intercept planning, simulation and comparison"};
+  app.set_version_flag("--version", std::string("cti ") + CTI_VERSION + " (" + CTI_GIT_COMMIT + ")");
+  app.require_subcommand(1);
+  CommandIo io{std::cout, std::cerr};
+  std::function<int()> action;
+
+  std::string validate_file;
+  auto* validate = app.add_subcommand("validate", "Check a scenario file; exit 0 if valid, 2 if not");
+  validate->add_option("SCENARIO", validate_file, "scenario YAML file")->required();
+  validate->callback([&] { action = [&] { return cmd_validate(validate_file, io); }; });
+
+  GraphArgs graph_args;
+  auto* graph = app.add_subcommand("graph", "Build the road graph of a scenario and write it as JSON");
+  graph->add_option("SCENARIO", graph_args.scenario, "scenario YAML file")->required();
+  graph->add_option("--json", graph_args.json_out, "write the graph to this JSON file");
+  graph->callback([&] { action = [&] { return cmd_graph(graph_args, io); }; });
+
+  PathsArgs paths_args;
+  int paths_k = 0;
+  auto* paths = app.add_subcommand("paths", "List the k best candidate paths of a vehicle");
+  paths->add_option("SCENARIO", paths_args.scenario, "scenario YAML file")->required();
+  paths->add_option("--vehicle", paths_args.vehicle, "vehicle id (default: every vehicle)");
+  auto* k_opt = paths->add_option("--k", paths_k, "number of paths (default: the scenario's planner.k)");
+  paths->add_option("--json", paths_args.json_out, "write the paths to this JSON file (needs --vehicle)");
+  paths->callback([&] {
+    if (k_opt->count() > 0) paths_args.k = paths_k;
+    action = [&] { return cmd_paths(paths_args, io); };
+  });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    // Usage errors are bad input; --help and --version are not errors.
+    return rc == 0 ? 0 : kExitBadInput;
+  }
+  return run_guarded(io, action);
+}

@@ -1,0 +1,42 @@
+#pragma once
+// The cti subcommands, free of any command-line parsing library so that they can be called
+// from tests and from the experiment runner. Each returns the process exit code.
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace cti {
+
+// Exit codes shared by every command.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;     // an internal error or a file that could not be written
+constexpr int kExitBadInput = 2;    // the user's input is wrong (file, key, value)
+constexpr int kExitNoPlan = 3;      // planning failed (no common TOT, solver failure)
+
+struct CommandIo {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+int cmd_validate(const std::string& scenario_file, CommandIo io);
+
+struct GraphArgs {
+  std::string scenario;
+  std::string json_out;
+};
+int cmd_graph(const GraphArgs& a, CommandIo io);
+
+struct PathsArgs {
+  std::string scenario;
+  std::string vehicle;  // empty: every vehicle
+  std::optional<int> k;
+  std::string json_out;
+};
+int cmd_paths(const PathsArgs& a, CommandIo io);
+
+// Runs `body` and turns the project's exceptions into messages and exit codes: InputError
+// -> kExitBadInput, PlanningError -> kExitNoPlan, anything else -> kExitFailure.
+int run_guarded(CommandIo io, const std::function<int()>& body);
+
+}  // namespace cti

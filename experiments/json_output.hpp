@@ -1,0 +1,20 @@
+#pragma once
+// JSON views of the planner's data structures, as the inspection commands write them.
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "core/candidate_paths.hpp"
+#include "core/road_graph.hpp"
+#include "core/scenario.hpp"
+
+namespace cti {
+
+nlohmann::json to_json(const Vec2& p);
+nlohmann::json points_to_json(const std::vector<Vec2>& pts);
+// {"vertices": [[x, y], ...], "edges": [{"u", "v", "length", "exposure", "weight"}...],
+//  "vehicles": [{"id", "start", "target"}...]}
+nlohmann::json graph_to_json(const RoadGraph& g, const Scenario& s);
+// {"vertices": [...], "waypoints": [...], "length", "exposure", "cost"}
+nlohmann::json path_to_json(const CandidatePath& p);
+
+}  // namespace cti
