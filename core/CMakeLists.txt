@@ -8,6 +8,9 @@ add_library(cti_core
   road_graph.cpp
   k_best_paths.cpp
   candidate_paths.cpp
+  coordination_function.cpp
+  team_tot.cpp
+  vehicle_plan.cpp
   fillet_corner.cpp
   trajectory.cpp
   trajectory_builder.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/graph/filtered_graph.hpp>
+#include <boost/property_map/function_property_map.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -13,7 +14,8 @@
 
 // Paths are vertex sequences: between two vertices only the cheapest of any parallel edges
 // counts, so two paths differing only in which parallel edge they take are the same path.
-// Edge weights must be finite and non-negative.
+// Edge weights must be finite and non-negative (checked on the edges the searches touch).
+// An unusable source or target gives no path.
 
 namespace cti {
 namespace {
@@ -27,16 +29,21 @@ void check_vertex(const RoadGraphBase& g, RoadVertexId v, const char* role) {
                                 std::to_string(boost::num_vertices(g)) + " vertices)");
 }
 
-void check_weights(const RoadGraphBase& g) {
-  for (auto [e, end] = boost::edges(g); e != end; ++e) {
-    const double w = g[*e].weight;
-    if (!(w >= 0.0) || !std::isfinite(w))
-      throw std::invalid_argument("edge (" + std::to_string(boost::source(*e, g)) + ", " +
-                                  std::to_string(boost::target(*e, g)) + ") has weight " +
-                                  std::to_string(w) +
-                                  ": edge weights must be finite and non-negative");
-  }
+// An edge's weight, checked where it is first used (searches touch only part of the graph).
+double edge_weight(const RoadGraphBase& g, RoadEdgeId e) {
+  const double w = g[e].weight;
+  if (!(w >= 0.0) || w == kInf)
+    throw std::invalid_argument("edge (" + std::to_string(boost::source(e, g)) + ", " +
+                                std::to_string(boost::target(e, g)) + ") has weight " +
+                                std::to_string(w) +
+                                ": edge weights must be finite and non-negative");
+  return w;
 }
+
+struct CheckedWeight {
+  const RoadGraphBase* g = nullptr;
+  double operator()(RoadEdgeId e) const { return edge_weight(*g, e); }
+};
 
 std::vector<char> usable_mask(const RoadGraphBase& g,
                               const std::function<bool(RoadVertexId)>& usable) {
@@ -54,73 +61,76 @@ struct MaskFilter {
 };
 using UsableGraph = boost::filtered_graph<RoadGraphBase, boost::keep_all, MaskFilter>;
 
-struct TargetReached {};
+struct StopVertexReached {};
 
-// Stops Dijkstra once the target's distance is final.
-struct StopAtTarget : boost::default_dijkstra_visitor {
-  RoadVertexId target = 0;
-  explicit StopAtTarget(RoadVertexId t) : target(t) {}
+// Stops Dijkstra when `stop` is examined: its distance and every smaller one are final.
+struct StopAt : boost::default_dijkstra_visitor {
+  RoadVertexId stop = 0;
+  explicit StopAt(RoadVertexId v) : stop(v) {}
   void examine_vertex(RoadVertexId v, const UsableGraph&) const {
-    if (v == target) throw TargetReached{};
+    if (v == stop) throw StopVertexReached{};
   }
 };
+
+// Dijkstra over the usable vertices from `from`, stopped once `stop` is settled. Returns
+// false if `stop` is unreachable.
+bool dijkstra_until(const RoadGraphBase& g, const std::vector<char>& mask, RoadVertexId from,
+                    RoadVertexId stop, std::vector<double>* dist,
+                    std::vector<RoadVertexId>* pred) {
+  const size_t n = boost::num_vertices(g);
+  dist->assign(n, kInf);
+  const UsableGraph view(g, boost::keep_all{}, MaskFilter{&mask});
+  const auto index = boost::get(boost::vertex_index, g);
+  const auto weight = boost::make_function_property_map<RoadEdgeId>(CheckedWeight{&g});
+  const auto dist_map = boost::make_iterator_property_map(dist->begin(), index);
+  try {
+    if (pred) {
+      pred->resize(n);
+      boost::dijkstra_shortest_paths(
+          view, from,
+          boost::distance_map(dist_map)
+              .predecessor_map(boost::make_iterator_property_map(pred->begin(), index))
+              .weight_map(weight)
+              .distance_inf(kInf)
+              .distance_zero(0.0)
+              .visitor(StopAt(stop)));
+    } else {
+      boost::dijkstra_shortest_paths(
+          view, from,
+          boost::distance_map(dist_map).weight_map(weight).distance_inf(kInf).distance_zero(
+              0.0).visitor(StopAt(stop)));
+    }
+  } catch (const StopVertexReached&) {
+    return true;
+  }
+  return false;  // the search ran out of vertices without reaching `stop`
+}
 
 // Cheapest edge weight between u and v, infinity if they are not adjacent.
 double cheapest_edge(const RoadGraphBase& g, RoadVertexId u, RoadVertexId v) {
   double best = kInf;
   for (auto [e, end] = boost::out_edges(u, g); e != end; ++e)
-    if (boost::target(*e, g) == v) best = std::min(best, g[*e].weight);
+    if (boost::target(*e, g) == v) best = std::min(best, edge_weight(g, *e));
   return best;
 }
 
-// Compact adjacency of the vertices that can reach the target (finite heuristic): sorted
-// neighbours, one entry per neighbour with the cheapest parallel edge, no self-loops.
-// Sorted neighbours make the first admissible neighbour the lexicographically smallest.
-struct Adjacency {
-  std::vector<size_t> offset;
-  std::vector<RoadVertexId> neighbor;
-  std::vector<double> weight;
+// Cost of each prefix of a path (prefix[i] = cost to vertex i), summed in path order.
+std::vector<double> prefix_costs(const RoadGraphBase& g, const std::vector<RoadVertexId>& path) {
+  std::vector<double> prefix(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i)
+    prefix[i] = prefix[i - 1] + cheapest_edge(g, path[i - 1], path[i]);
+  return prefix;
+}
 
-  Adjacency(const RoadGraphBase& g, const std::vector<double>& h) {
-    const size_t n = boost::num_vertices(g);
-    offset.assign(n + 1, 0);
-    std::vector<std::pair<RoadVertexId, double>> row;
-    for (RoadVertexId u = 0; u < n; ++u) {
-      offset[u] = neighbor.size();
-      if (h[u] == kInf) continue;
-      row.clear();
-      for (auto [e, end] = boost::out_edges(u, g); e != end; ++e) {
-        const RoadVertexId v = boost::target(*e, g);
-        if (v != u && h[v] != kInf) row.emplace_back(v, g[*e].weight);
-      }
-      std::sort(row.begin(), row.end());
-      for (size_t i = 0; i < row.size(); ++i) {
-        if (i > 0 && row[i].first == row[i - 1].first) continue;  // cheapest comes first
-        neighbor.push_back(row[i].first);
-        weight.push_back(row[i].second);
-      }
-    }
-    offset[n] = neighbor.size();
-  }
-
-  double weight_between(RoadVertexId u, RoadVertexId v) const {
-    const auto first = neighbor.begin() + static_cast<std::ptrdiff_t>(offset[u]);
-    const auto last = neighbor.begin() + static_cast<std::ptrdiff_t>(offset[u + 1]);
-    const auto it = std::lower_bound(first, last, v);
-    if (it == last || *it != v) return kInf;
-    return weight[static_cast<size_t>(it - neighbor.begin())];
-  }
-};
-
-// A* from a spur vertex to the target over the compact adjacency, with the exact
-// distance-to-target of the unrestricted graph as heuristic. Among the cheapest paths it
-// returns the lexicographically smallest vertex sequence. All per-vertex state is
-// generation-stamped, so a search costs only what it touches.
+// A* from a spur vertex to the target over the graph's adjacency, guided by the heuristic
+// h (infinite on vertices that may not be used). Among the cheapest paths it returns the
+// lexicographically smallest vertex sequence. All per-vertex state is generation-stamped,
+// so a search costs only what it touches.
 class SpurSearch {
  public:
-  SpurSearch(const Adjacency& adj, const std::vector<double>& h, RoadVertexId target)
-      : adj_(adj), h_(h), target_(target), n_(h.size()), g_(n_, kInf), pred_(n_, 0),
-        seen_(n_, 0), marked_(n_, 0), blocked_(n_, 0) {}
+  SpurSearch(const RoadGraphBase& g, const std::vector<double>& h, RoadVertexId target)
+      : graph_(g), h_(h), target_(target), g_(h.size(), kInf), pred_(h.size(), 0),
+        seen_(h.size(), 0), marked_(h.size(), 0), blocked_(h.size(), 0) {}
 
   // Starts a new root: no vertex blocked.
   void clear_blocked() { block_gen_ = next_generation(blocked_, block_gen_); }
@@ -131,7 +141,6 @@ class SpurSearch {
   bool run(RoadVertexId spur, const std::vector<RoadVertexId>& banned_next, double bound,
            std::vector<RoadVertexId>* path, size_t* expanded) {
     gen_ = next_generation(seen_, gen_);
-    mark_gen_ = next_generation(marked_, mark_gen_);
     if (h_[spur] > bound || is_blocked(spur)) return false;
     spur_ = spur;
     banned_ = &banned_next;
@@ -149,10 +158,10 @@ class SpurSearch {
         best = std::min(best, top.g);
         continue;  // a loopless path ends at the target
       }
-      for (size_t i = adj_.offset[top.v]; i < adj_.offset[top.v + 1]; ++i) {
-        const RoadVertexId u = adj_.neighbor[i];
-        if (!allowed_step(top.v, u)) continue;
-        const double ng = top.g + adj_.weight[i];
+      for (auto [e, end] = boost::out_edges(top.v, graph_); e != end; ++e) {
+        const RoadVertexId u = boost::target(*e, graph_);
+        if (h_[u] == kInf || !allowed_step(top.v, u)) continue;
+        const double ng = top.g + edge_weight(graph_, *e);
         if (seen_[u] == gen_ && ng >= g_[u]) continue;
         if (ng + h_[u] > bound) continue;
         relax(u, ng, top.v);
@@ -192,6 +201,10 @@ class SpurSearch {
   bool allowed_step(RoadVertexId from, RoadVertexId to) const {
     return !is_blocked(to) && !(from == spur_ && is_banned(to));
   }
+  // True if some edge u-v (parallel edges included) lies on a cheapest path to v.
+  bool tight(RoadEdgeId e, RoadVertexId u, RoadVertexId v) const {
+    return g_[u] + edge_weight(graph_, e) == g_[v];
+  }
 
   void relax(RoadVertexId v, double g, RoadVertexId pred) {
     seen_[v] = gen_;
@@ -204,40 +217,40 @@ class SpurSearch {
   // Marks every vertex on a cheapest spur-target path (walking back from the target along
   // tight edges), then walks forward from the spur taking the smallest tight neighbour.
   void extract_path(std::vector<RoadVertexId>* path) {
+    const uint32_t dag_gen = mark_gen_ = next_generation(marked_, mark_gen_);
     stack_.clear();
     stack_.push_back(target_);
-    marked_[target_] = mark_gen_;
+    marked_[target_] = dag_gen;
     while (!stack_.empty()) {
       const RoadVertexId v = stack_.back();
       stack_.pop_back();
-      for (size_t i = adj_.offset[v]; i < adj_.offset[v + 1]; ++i) {
-        const RoadVertexId u = adj_.neighbor[i];
-        if (marked_[u] == mark_gen_ || seen_[u] != gen_ || !allowed_step(u, v)) continue;
-        if (g_[u] + adj_.weight[i] == g_[v]) {
-          marked_[u] = mark_gen_;
+      for (auto [e, end] = boost::out_edges(v, graph_); e != end; ++e) {
+        const RoadVertexId u = boost::target(*e, graph_);
+        if (marked_[u] == dag_gen || seen_[u] != gen_ || !allowed_step(u, v)) continue;
+        if (tight(*e, u, v)) {
+          marked_[u] = dag_gen;
           stack_.push_back(u);
         }
       }
     }
-    // A second mark generation records the vertices already on the forward walk.
+    // A second generation marks the vertices already on the forward walk.
     const uint32_t walk_gen = mark_gen_ = next_generation(marked_, mark_gen_);
-    const uint32_t dag_gen = walk_gen - 1;
     path->clear();
     path->push_back(spur_);
     RoadVertexId u = spur_;
-    bool complete = dag_gen != 0;  // a wrap-around lost the marks: use the tree instead
+    bool complete = walk_gen != 1;  // 1: the stamps wrapped and the marks are lost
     while (complete && u != target_) {
       marked_[u] = walk_gen;
       RoadVertexId next = u;
-      for (size_t i = adj_.offset[u]; i < adj_.offset[u + 1]; ++i) {
-        const RoadVertexId v = adj_.neighbor[i];
-        if (marked_[v] == dag_gen && allowed_step(u, v) && g_[u] + adj_.weight[i] == g_[v]) {
+      for (auto [e, end] = boost::out_edges(u, graph_); e != end; ++e) {
+        const RoadVertexId v = boost::target(*e, graph_);
+        if ((next == u || v < next) && marked_[v] == dag_gen && allowed_step(u, v) &&
+            tight(*e, u, v))
           next = v;
-          break;
-        }
       }
-      if (next == u) complete = false;  // only with zero-weight cycles
-      else {
+      if (next == u) {
+        complete = false;  // only with zero-weight cycles
+      } else {
         path->push_back(next);
         u = next;
       }
@@ -250,10 +263,9 @@ class SpurSearch {
     }
   }
 
-  const Adjacency& adj_;
+  const RoadGraphBase& graph_;
   const std::vector<double>& h_;
   RoadVertexId target_;
-  size_t n_;
   std::vector<double> g_;
   std::vector<RoadVertexId> pred_;
   std::vector<uint32_t> seen_, marked_, blocked_;
@@ -314,14 +326,6 @@ struct CandidateOrder {
   }
 };
 
-// Cost of a path from its first vertex, and of each prefix (prefix[i] = cost to vertex i).
-std::vector<double> prefix_costs(const Adjacency& adj, const std::vector<RoadVertexId>& path) {
-  std::vector<double> prefix(path.size(), 0.0);
-  for (size_t i = 1; i < path.size(); ++i)
-    prefix[i] = prefix[i - 1] + adj.weight_between(path[i - 1], path[i]);
-  return prefix;
-}
-
 }  // namespace
 
 GraphPath shortest_path(const RoadGraphBase& g, RoadVertexId source, RoadVertexId target,
@@ -331,33 +335,15 @@ GraphPath shortest_path(const RoadGraphBase& g, RoadVertexId source, RoadVertexI
   const std::vector<char> mask = usable_mask(g, usable);
   if (!mask[source] || !mask[target]) return {};
   if (source == target) return GraphPath{{source}, 0.0};
-  check_weights(g);
 
-  const size_t n = boost::num_vertices(g);
-  std::vector<double> dist(n, kInf);
-  std::vector<RoadVertexId> pred(n);
-  for (RoadVertexId v = 0; v < n; ++v) pred[v] = v;
-  const UsableGraph view(g, boost::keep_all{}, MaskFilter{&mask});
-  const auto index = boost::get(boost::vertex_index, g);
-  try {
-    boost::dijkstra_shortest_paths(
-        view, source,
-        boost::distance_map(boost::make_iterator_property_map(dist.begin(), index))
-            .predecessor_map(boost::make_iterator_property_map(pred.begin(), index))
-            .weight_map(boost::get(&RoadEdge::weight, g))
-            .distance_inf(kInf)
-            .distance_zero(0.0)
-            .visitor(StopAtTarget(target)));
-  } catch (const TargetReached&) {
-  }
-  if (dist[target] == kInf) return {};
-
+  std::vector<double> dist;
+  std::vector<RoadVertexId> pred;
+  if (!dijkstra_until(g, mask, source, target, &dist, &pred)) return {};
   GraphPath result;
   for (RoadVertexId v = target; v != source; v = pred[v]) result.vertices.push_back(v);
   result.vertices.push_back(source);
   std::reverse(result.vertices.begin(), result.vertices.end());
-  for (size_t i = 1; i < result.vertices.size(); ++i)
-    result.cost += cheapest_edge(g, result.vertices[i - 1], result.vertices[i]);
+  result.cost = prefix_costs(g, result.vertices).back();
   return result;
 }
 
@@ -374,24 +360,17 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
   const std::vector<char> mask = usable_mask(g, usable);
   if (!mask[source] || !mask[target]) return {};
   if (source == target) return {GraphPath{{source}, 0.0}};
-  check_weights(g);
 
-  // Reverse shortest-path tree: the graph is undirected, so distances from the target are
-  // distances to it. Vertices that cannot reach the target (h = inf) are dropped.
-  const size_t n = boost::num_vertices(g);
-  std::vector<double> h(n, kInf);
-  const UsableGraph view(g, boost::keep_all{}, MaskFilter{&mask});
-  boost::dijkstra_shortest_paths(
-      view, target,
-      boost::distance_map(
-          boost::make_iterator_property_map(h.begin(), boost::get(boost::vertex_index, g)))
-          .weight_map(boost::get(&RoadEdge::weight, g))
-          .distance_inf(kInf)
-          .distance_zero(0.0));
-  if (h[source] == kInf) return {};
+  // Reverse shortest-path tree (the graph is undirected: distances from the target are
+  // distances to it), grown only until the source is settled at radius R; beyond R the
+  // heuristic is R itself, since min(dist, R) is still admissible and consistent. Unusable
+  // vertices get h = inf and are never entered.
+  std::vector<double> h;
+  if (!dijkstra_until(g, mask, target, source, &h, nullptr)) return {};
+  const double radius = h[source];
+  for (RoadVertexId v = 0; v < h.size(); ++v) h[v] = mask[v] ? std::min(h[v], radius) : kInf;
 
-  const Adjacency adj(g, h);
-  SpurSearch search(adj, h, target);
+  SpurSearch search(g, h, target);
   const std::vector<RoadVertexId> no_vertices;
 
   std::vector<GraphPath> accepted;
@@ -400,7 +379,7 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
     search.clear_blocked();
     GraphPath first;
     search.run(source, no_vertices, kInf, &first.vertices, &st.vertices_expanded);
-    first.cost = prefix_costs(adj, first.vertices).back();
+    first.cost = prefix_costs(g, first.vertices).back();
     accepted.push_back(std::move(first));
     deviation.push_back(0);
   }
@@ -412,7 +391,7 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
   while (accepted.size() < wanted) {
     const std::vector<RoadVertexId>& last = accepted.back().vertices;
     const std::vector<size_t> chain = tree.insert(last);
-    const std::vector<double> prefix = prefix_costs(adj, last);
+    const std::vector<double> prefix = prefix_costs(g, last);
     const size_t still_needed = wanted - accepted.size();
 
     // Lawler's refinement: prefixes shorter than the deviation point were searched with the
@@ -435,7 +414,7 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
         c.path.vertices.insert(c.path.vertices.end(), spur_path.begin(), spur_path.end());
         c.path.cost = prefix[i];
         for (size_t j = i + 1; j < c.path.vertices.size(); ++j)
-          c.path.cost += adj.weight_between(c.path.vertices[j - 1], c.path.vertices[j]);
+          c.path.cost += cheapest_edge(g, c.path.vertices[j - 1], c.path.vertices[j]);
         c.deviation = i;
         const auto [it, inserted] = candidates.insert(std::move(c));
         if (!inserted) it->deviation = std::min(it->deviation, i);

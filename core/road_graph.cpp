@@ -2,8 +2,11 @@
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/property_map.h>
 
 #include <algorithm>
 #include <chrono>
@@ -280,15 +283,28 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   rg.threat_field_ = ThreatField(known_threats, cost.distance_floor);
   rg.cost_ = cost;
 
-  // Duplicate sites collapse in the triangulation (one of them keeps its index as info).
-  std::vector<std::pair<Point, int>> sites;
+  // The range insert would spatial_sort with CGAL's global random generator, making face
+  // orientation (and so circumcentre rounding and vertex order) depend on earlier CGAL use.
+  // A Hilbert sort and hinted single inserts are as fast and reproducible.
+  using Site = std::pair<Point, int>;
+  std::vector<Site> sites;
   sites.reserve(known_threats.size());
   for (size_t j = 0; j < known_threats.size(); ++j) {
     sites.emplace_back(Point(known_threats[j].position.x(), known_threats[j].position.y()),
                        static_cast<int>(j));
   }
+  CGAL::hilbert_sort(
+      sites.begin(), sites.end(),
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<Site>>());
   Delaunay dt;
-  dt.insert(sites.begin(), sites.end());
+  Delaunay::Face_handle hint;
+  for (const Site& site : sites) {
+    const size_t before = dt.number_of_vertices();
+    const Delaunay::Vertex_handle v = dt.insert(site.first, hint);
+    // A duplicate returns the existing vertex, which keeps the first threat's index.
+    if (dt.number_of_vertices() > before) v->info() = site.second;
+    hint = v->face();
+  }
   rg.stats_.threats = dt.number_of_vertices();
 
   VertexPool pool(1e-9 * field.diagonal());
@@ -338,29 +354,29 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     for (size_t i = 0; i < centre.size(); ++i)
       if (strictly_inside(field, centre[i])) face_vertex[i] = pool.add(centre[i], false);
 
-    for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
-      const auto f = e->first;
-      const int i = e->second;
-      const auto g = f->neighbor(i);
-      const auto vp = f->vertex(Delaunay::cw(i));
-      const auto vq = f->vertex(Delaunay::ccw(i));
-      const int sp = vp->info(), sq = vq->info();
-      const bool f_finite = !dt.is_infinite(f), g_finite = !dt.is_infinite(g);
-      if (f_finite && g_finite) {
+    // Each Voronoi edge once, from the finite face with the smaller index (CGAL's edge
+    // iterator picks the side by face address, which is not reproducible).
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+      for (int i = 0; i < 3; ++i) {
+        const auto g = f->neighbor(i);
+        const bool g_finite = !dt.is_infinite(g);
+        if (g_finite && g->info() < f->info()) continue;
+        const auto vp = f->vertex(Delaunay::cw(i));
+        const auto vq = f->vertex(Delaunay::ccw(i));
+        const int sp = vp->info(), sq = vq->info();
         const Vec2& a = centre[f->info()];
-        const Vec2& b = centre[g->info()];
-        add_piece(a, b - a, 0.0, 1.0, face_vertex[f->info()], b, face_vertex[g->info()], sp,
-                  sq);
-      } else {
-        // Hull edge: a ray from the finite face's circumcentre, away from its third site.
-        const auto F = f_finite ? f : g;
-        const int j = f_finite ? i : g->index(f);
-        const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
-        const Vec2 r = to_vec(F->vertex(j)->point());
-        Vec2 d = perp(q - p).normalized();
-        if (d.dot(r - p) > 0.0) d = -d;
-        const Vec2& a = centre[F->info()];
-        add_piece(a, d, 0.0, kInf, face_vertex[F->info()], a, -1, sp, sq);
+        if (g_finite) {
+          const Vec2& b = centre[g->info()];
+          add_piece(a, b - a, 0.0, 1.0, face_vertex[f->info()], b, face_vertex[g->info()], sp,
+                    sq);
+        } else {
+          // Hull edge: a ray from the circumcentre, away from the face's third site.
+          const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
+          const Vec2 r = to_vec(f->vertex(i)->point());
+          Vec2 d = perp(q - p).normalized();
+          if (d.dot(r - p) > 0.0) d = -d;
+          add_piece(a, d, 0.0, kInf, face_vertex[f->info()], a, -1, sp, sq);
+        }
       }
     }
   }

@@ -4,6 +4,7 @@ add_library(cti_app STATIC
   json_output.cpp
   output_files.cpp
   svg.cpp
+  figures.cpp
 )
 target_include_directories(cti_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cti_app PUBLIC cti::formulations cti::core nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

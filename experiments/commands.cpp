@@ -4,13 +4,16 @@
 #include <fmt/ostream.h>
 
 #include <chrono>
+#include <cmath>
 #include <ostream>
 
 #include "core/candidate_paths.hpp"
 #include "core/input_error.hpp"
 #include "core/planning_error.hpp"
 #include "core/scenario_io.hpp"
+#include "experiments/figures.hpp"
 #include "experiments/json_output.hpp"
+#include "formulations/formulation.hpp"
 #include "experiments/output_files.hpp"
 
 namespace cti {
@@ -102,6 +105,68 @@ int cmd_paths(const PathsArgs& a, CommandIo io) {
   if (!a.json_out.empty()) {
     write_file_atomic(a.json_out, doc.dump(1) + "\n");
     fmt::print(io.out, "wrote {}\n", a.json_out);
+  }
+  return kExitOk;
+}
+
+}  // namespace cti
+
+namespace cti {
+
+int cmd_formulations(CommandIo io) {
+  for (const auto& e : FormulationRegistry::builtin().entries())
+    fmt::print(io.out, "{:<24} {}\n", e.name, e.summary);
+  return kExitOk;
+}
+
+int cmd_plan(const PlanArgs& a, CommandIo io) {
+  const Scenario s = load_scenario(a.scenario);
+  std::unique_ptr<Formulation> f;
+  try {
+    f = FormulationRegistry::builtin().create(a.formulation);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--formulation", 0, "", e.what());
+  }
+  const TeamPlan plan = f->plan(s, PlanningState::initial(s));
+
+  fmt::print(io.out, "{} plan for {} ({} vehicles)\n", plan.formulation, s.name.empty() ? a.scenario : s.name,
+             s.vehicles.size());
+  if (!plan.feasible_tot.empty()) {
+    std::string set;
+    for (const Interval& i : plan.feasible_tot)
+      set += fmt::format("{}[{:.2f}, {}]", set.empty() ? "" : " u ", i.lo,
+                         std::isfinite(i.hi) ? fmt::format("{:.2f}", i.hi) : std::string("inf"));
+    fmt::print(io.out, "team-feasible TOT: {} s\n", set);
+  }
+  fmt::print(io.out, "{:<8} {:>9} {:>9} {:>10} {:>10} {:>12} {:>12}\n", "vehicle", "candidate", "length",
+             "speed", "TOT", "exposure", "cost");
+  for (const VehiclePlan& v : plan.vehicles)
+    fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
+               v.length, v.speed, v.tot, v.exposure, v.cost, v.extended ? "  (jog)" : "");
+  fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
+             plan.communication_bytes);
+  fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, total {:.2f} ms\n",
+             plan.timing.graph_ms, plan.timing.paths_ms, plan.timing.coordination_ms,
+             plan.timing.trajectory_ms, plan.timing.total_ms);
+  for (const VehiclePlan& v : plan.vehicles)
+    if (!v.trajectory_report.message.empty())
+      fmt::print(io.out, "note: vehicle {} trajectory: {}\n", v.id, v.trajectory_report.message);
+  if (!plan.notes.empty()) fmt::print(io.out, "note: {}\n", plan.notes);
+
+  if (!a.json_out.empty()) {
+    write_file_atomic(a.json_out, plan_to_json(plan).dump(1) + "\n");
+    fmt::print(io.out, "wrote {}\n", a.json_out);
+  }
+  if (!a.figures_dir.empty()) {
+    ensure_directory(a.figures_dir);
+    const std::string map = a.figures_dir + "/map.svg";
+    write_file_atomic(map, plan_map_figure(s, plan));
+    fmt::print(io.out, "wrote {}\n", map);
+    if (!plan.coordination.empty()) {
+      const std::string cf = a.figures_dir + "/coordination.svg";
+      write_file_atomic(cf, coordination_figure(s, plan));
+      fmt::print(io.out, "wrote {}\n", cf);
+    }
   }
   return kExitOk;
 }

@@ -35,6 +35,16 @@ struct PathsArgs {
 };
 int cmd_paths(const PathsArgs& a, CommandIo io);
 
+struct PlanArgs {
+  std::string scenario;
+  std::string formulation = "decoupled";
+  std::string json_out;
+  std::string figures_dir;
+};
+int cmd_plan(const PlanArgs& a, CommandIo io);
+
+int cmd_formulations(CommandIo io);
+
 // Runs `body` and turns the project's exceptions into messages and exit codes: InputError
 // -> kExitBadInput, PlanningError -> kExitNoPlan, anything else -> kExitFailure.
 int run_guarded(CommandIo io, const std::function<int()>& body);

@@ -6,6 +6,8 @@
 #include "core/candidate_paths.hpp"
 #include "core/road_graph.hpp"
 #include "core/scenario.hpp"
+#include "core/trajectory.hpp"
+#include "formulations/formulation.hpp"
 
 namespace cti {
 
@@ -16,5 +18,11 @@ nlohmann::json points_to_json(const std::vector<Vec2>& pts);
 nlohmann::json graph_to_json(const RoadGraph& g, const Scenario& s);
 // {"vertices": [...], "waypoints": [...], "length", "exposure", "cost"}
 nlohmann::json path_to_json(const CandidatePath& p);
+// {"length", "segments": [{"type": "line", "from", "to", "length"} |
+//                          {"type": "arc", "centre", "radius", "start_angle", "sweep", "length"}]}
+nlohmann::json trajectory_to_json(const Trajectory& t);
+nlohmann::json solver_report_to_json(const SolverReport& r);
+// The plan document written by `cti plan --json`.
+nlohmann::json plan_to_json(const TeamPlan& plan);
 
 }  // namespace cti

@@ -35,6 +35,18 @@ int main(int argc, char** argv) {
     action = [&] { return cmd_paths(paths_args, io); };
   });
 
+  PlanArgs plan_args;
+  auto* plan = app.add_subcommand("plan", "Plan the team's mission and print each vehicle's path, speed and TOT");
+  plan->add_option("SCENARIO", plan_args.scenario, "scenario YAML file")->required();
+  plan->add_option("--formulation", plan_args.formulation, "team planner (see `cti formulations`)")
+      ->capture_default_str();
+  plan->add_option("--json", plan_args.json_out, "write the plan to this JSON file");
+  plan->add_option("--figures", plan_args.figures_dir, "write SVG figures (map, coordination functions) here");
+  plan->callback([&] { action = [&] { return cmd_plan(plan_args, io); }; });
+
+  auto* formulations = app.add_subcommand("formulations", "List the team planners");
+  formulations->callback([&] { action = [&] { return cmd_formulations(io); }; });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

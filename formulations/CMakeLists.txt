@@ -1,6 +1,8 @@
 # cti_formulations: team planners behind one interface, found by name.
 add_library(cti_formulations
   formulation.cpp
+  decoupled.cpp
+  independent.cpp
 )
 add_library(cti::formulations ALIAS cti_formulations)
 target_include_directories(cti_formulations PUBLIC ${PROJECT_SOURCE_DIR})

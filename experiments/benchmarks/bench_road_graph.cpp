@@ -1,1 +1,78 @@
-// placeholder
+// Road graph construction (triangulation, clipping, clearance and exposure of every edge)
+// against the number of threats, at constant threat density.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/road_graph.hpp"
+
+namespace {
+
+// n threats uniform in a square of side 10 sqrt(n): one threat per 100 m^2.
+std::vector<cti::Threat> uniform_threats(int n, cti::Rect* field) {
+  const double side = 10.0 * std::sqrt(static_cast<double>(n));
+  *field = cti::Rect{0.0, 0.0, side, side};
+  std::mt19937 rng(12345u);
+  std::uniform_real_distribution<double> u(0.0, side);
+  std::vector<cti::Threat> threats(n);
+  for (cti::Threat& t : threats) {
+    t.position = cti::Vec2(u(rng), u(rng));
+    t.lethal_radius = 1.0;
+  }
+  return threats;
+}
+
+void BM_RoadGraphBuild(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  cti::Rect field;
+  const std::vector<cti::Threat> threats = uniform_threats(n, &field);
+  cti::EdgeCostModel cost;
+  cost.distance_floor = 1e-3 * field.diagonal();
+  size_t vertices = 0, edges = 0;
+  for (auto _ : state) {
+    const cti::RoadGraph rg = cti::RoadGraph::build(field, threats, cost);
+    vertices = boost::num_vertices(rg.graph());
+    edges = boost::num_edges(rg.graph());
+    benchmark::DoNotOptimize(vertices);
+  }
+  state.counters["vertices"] = static_cast<double>(vertices);
+  state.counters["edges"] = static_cast<double>(edges);
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_RoadGraphBuild)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
+
+// Attaching one vehicle to a built graph (the graph copy is excluded from the timing).
+void BM_RoadGraphAttach(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  cti::Rect field;
+  const std::vector<cti::Threat> threats = uniform_threats(n, &field);
+  cti::EdgeCostModel cost;
+  cost.distance_floor = 1e-3 * field.diagonal();
+  const cti::RoadGraph base = cti::RoadGraph::build(field, threats, cost);
+  const cti::Vec2 start(0.02 * field.width(), 0.03 * field.height());
+  const cti::Vec2 target(0.97 * field.width(), 0.95 * field.height());
+  for (auto _ : state) {
+    state.PauseTiming();
+    cti::RoadGraph rg = base;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(rg.attach(0, start, target, 3));
+  }
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_RoadGraphAttach)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity();
+
+}  // namespace
