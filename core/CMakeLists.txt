@@ -11,6 +11,9 @@ add_library(cti_core
   coordination_function.cpp
   team_tot.cpp
   vehicle_plan.cpp
+  vehicle_model.cpp
+  tracking_controller.cpp
+  simulator.cpp
   fillet_corner.cpp
   trajectory.cpp
   trajectory_builder.cpp

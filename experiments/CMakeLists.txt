@@ -5,6 +5,8 @@ add_library(cti_app STATIC
   output_files.cpp
   svg.cpp
   figures.cpp
+  simulate_command.cpp
+  compare_command.cpp
 )
 target_include_directories(cti_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cti_app PUBLIC cti::formulations cti::core nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
@@ -22,6 +24,9 @@ if(CTI_BUILD_BENCHMARKS)
     benchmarks/bench_road_graph.cpp
     benchmarks/bench_k_best.cpp
     benchmarks/bench_fillet.cpp
+    benchmarks/bench_plan.cpp
+    benchmarks/bench_centralized.cpp
   )
   target_link_libraries(cti_bench PRIVATE cti::formulations cti::core benchmark::benchmark fmt::fmt)
+target_compile_definitions(cti_bench PRIVATE CTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

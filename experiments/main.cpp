@@ -3,6 +3,8 @@
 #include <iostream>
 
 #include "experiments/commands.hpp"
+#include "experiments/compare_command.hpp"
+#include "experiments/simulate_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace cti;
@@ -46,6 +48,47 @@ int main(int argc, char** argv) {
 
   auto* formulations = app.add_subcommand("formulations", "List the team planners");
   formulations->callback([&] { action = [&] { return cmd_formulations(io); }; });
+
+  SimulateArgs sim_args;
+  std::string sim_latency;
+  double sim_speed_scale = 1.0, sim_noise = 0.0;
+  unsigned sim_seed = 1;
+  auto* sim = app.add_subcommand("simulate", "Fly the mission closed loop, with pop-up threats and replanning");
+  sim->add_option("SCENARIO", sim_args.scenario, "scenario YAML file")->required();
+  sim->add_option("--formulation", sim_args.formulation, "team planner used to plan and replan")->capture_default_str();
+  sim->add_option("--latency", sim_latency,
+                  "replanning latency: none, measured[:FACTOR] (planner wall time x FACTOR) or seconds");
+  auto* sim_scale_opt = sim->add_option("--speed-scale", sim_speed_scale, "multiply every speed range by X");
+  auto* sim_seed_opt = sim->add_option("--seed", sim_seed, "seed of the position noise");
+  auto* sim_noise_opt = sim->add_option("--noise", sim_noise, "position noise standard deviation (m)");
+  sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg")
+      ->required();
+  sim->callback([&] {
+    if (sim_scale_opt->count()) sim_args.speed_scale = sim_speed_scale;
+    if (sim_seed_opt->count()) sim_args.seed = sim_seed;
+    if (sim_noise_opt->count()) sim_args.noise = sim_noise;
+    sim_args.latency = sim_latency.empty() ? sim_args.latency : sim_latency;
+    action = [&] { return cmd_simulate(sim_args, io); };
+  });
+
+  CompareArgs cmp_args;
+  std::string cmp_list;
+  auto* cmp = app.add_subcommand("compare", "Plan one scenario with several formulations and tabulate them");
+  cmp->add_option("SCENARIO", cmp_args.scenario, "scenario YAML file")->required();
+  cmp->add_option("--formulations", cmp_list, "comma-separated formulation names (default: all)");
+  cmp->add_option("--json", cmp_args.json_out, "write the comparison to this JSON file");
+  cmp->callback([&] {
+    std::string item;
+    for (char ch : cmp_list + ",") {
+      if (ch == ',') {
+        if (!item.empty()) cmp_args.formulations.push_back(item);
+        item.clear();
+      } else if (ch != ' ') {
+        item += ch;
+      }
+    }
+    action = [&] { return cmd_compare(cmp_args, io); };
+  });
 
   try {
     app.parse(argc, argv);

@@ -3,6 +3,8 @@ add_library(cti_formulations
   formulation.cpp
   decoupled.cpp
   independent.cpp
+  centralized_enum.cpp
+  centralized_trajectory.cpp
 )
 add_library(cti::formulations ALIAS cti_formulations)
 target_include_directories(cti_formulations PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "formulations/centralized_enum.hpp"
+#include "formulations/centralized_trajectory.hpp"
 #include "formulations/decoupled.hpp"
 #include "formulations/independent.hpp"
 
@@ -25,6 +27,12 @@ const FormulationRegistry& FormulationRegistry::builtin() {
     r.add("independent",
           "no coordination: each vehicle flies its cheapest path at its reference speed",
           [] { return std::make_unique<IndependentFormulation>(); });
+    r.add("centralized-enum",
+          "one planner, every combination of candidate paths, Ipopt for the TOT and speeds",
+          [] { return std::make_unique<CentralizedEnumFormulation>(); });
+    r.add("centralized-trajectory",
+          "one planner, Ipopt over all waypoints, speeds and the TOT, from the decoupled plan",
+          [] { return std::make_unique<CentralizedTrajectoryFormulation>(); });
     return r;
   }();
   return registry;
