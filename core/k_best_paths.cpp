@@ -29,14 +29,17 @@ void check_vertex(const RoadGraphBase& g, RoadVertexId v, const char* role) {
                                 std::to_string(boost::num_vertices(g)) + " vertices)");
 }
 
-// An edge's weight, checked where it is first used (searches touch only part of the graph).
-double edge_weight(const RoadGraphBase& g, RoadEdgeId e) {
+[[noreturn]] void throw_bad_weight(const RoadGraphBase& g, RoadEdgeId e) {
+  throw std::invalid_argument("edge (" + std::to_string(boost::source(e, g)) + ", " +
+                              std::to_string(boost::target(e, g)) + ") has weight " +
+                              std::to_string(g[e].weight) +
+                              ": edge weights must be finite and non-negative");
+}
+
+// An edge's weight, checked where it is used (searches touch only part of the graph).
+inline double edge_weight(const RoadGraphBase& g, RoadEdgeId e) {
   const double w = g[e].weight;
-  if (!(w >= 0.0) || w == kInf)
-    throw std::invalid_argument("edge (" + std::to_string(boost::source(e, g)) + ", " +
-                                std::to_string(boost::target(e, g)) + ") has weight " +
-                                std::to_string(w) +
-                                ": edge weights must be finite and non-negative");
+  if (!(w >= 0.0) || w == kInf) throw_bad_weight(g, e);
   return w;
 }
 
@@ -378,7 +381,8 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
   {
     search.clear_blocked();
     GraphPath first;
-    search.run(source, no_vertices, kInf, &first.vertices, &st.vertices_expanded);
+    if (!search.run(source, no_vertices, kInf, &first.vertices, &st.vertices_expanded))
+      return {};  // cannot happen: the reverse search reached the source
     first.cost = prefix_costs(g, first.vertices).back();
     accepted.push_back(std::move(first));
     deviation.push_back(0);

@@ -285,7 +285,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
 
   // The range insert would spatial_sort with CGAL's global random generator, making face
   // orientation (and so circumcentre rounding and vertex order) depend on earlier CGAL use.
-  // A Hilbert sort and hinted single inserts are as fast and reproducible.
+  // A Hilbert sort and hinted single inserts are reproducible (and no slower in practice).
   using Site = std::pair<Point, int>;
   std::vector<Site> sites;
   sites.reserve(known_threats.size());

@@ -72,7 +72,8 @@ class RoadGraph {
  public:
   // Builds the threat-only part: Voronoi vertices inside the field, Voronoi edges, rays and
   // lines clipped to the field boundary. Works with no, one, two, collinear or duplicate
-  // threats (the diagram may then have no vertices at all).
+  // threats (the diagram may then have no vertices at all). Edges whose clearance is negative
+  // are dropped, then vertices no edge reaches. Reproducible bit for bit.
   static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
                          const EdgeCostModel& cost);
   static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,

@@ -127,7 +127,7 @@ void expect_valid_paths(const TestGraph& tg, size_t s, size_t t,
         << "repeated vertex";
     double sum = 0.0;
     for (size_t j = 0; j < p.vertices.size(); ++j) {
-      if (usable) EXPECT_TRUE(usable(p.vertices[j])) << "unusable vertex " << p.vertices[j];
+      EXPECT_TRUE(!usable || usable(p.vertices[j])) << "unusable vertex " << p.vertices[j];
       if (j == 0) continue;
       const double wj = w[p.vertices[j - 1]][p.vertices[j]];
       EXPECT_LT(wj, kInf) << "not adjacent: " << p.vertices[j - 1] << ", " << p.vertices[j];
@@ -135,7 +135,9 @@ void expect_valid_paths(const TestGraph& tg, size_t s, size_t t,
     }
     EXPECT_NEAR(p.cost, sum, kCostTol);
     EXPECT_TRUE(distinct.insert(p.vertices).second) << "duplicate path";
-    if (i > 0) EXPECT_LE(paths[i - 1].cost, p.cost + kCostTol) << "cost decreases";
+    if (i > 0) {
+      EXPECT_LE(paths[i - 1].cost, p.cost + kCostTol) << "cost decreases";
+    }
   }
 }
 
@@ -327,6 +329,11 @@ TEST(KBestPaths, RejectsBadInput) {
   tg.add(1, 2, -1.0);
   EXPECT_THROW(k_best_paths(tg.g, 0, 2, 3), std::invalid_argument);
   EXPECT_THROW(shortest_path(tg.g, 0, 2), std::invalid_argument);
+  TestGraph nan_graph(3);
+  nan_graph.add(0, 1, 1.0);
+  nan_graph.add(1, 2, std::nan(""));
+  EXPECT_THROW(k_best_paths(nan_graph.g, 0, 2, 3), std::invalid_argument);
+  EXPECT_THROW(shortest_path(nan_graph.g, 0, 2), std::invalid_argument);
   EXPECT_THROW(k_best_paths(tg.g, 0, 7, 3), std::invalid_argument);
   EXPECT_THROW(shortest_path(tg.g, 9, 0), std::invalid_argument);
 }
@@ -381,6 +388,62 @@ TEST(KBestPaths, TiesOnAGridAreLexicographicAndRepeatable) {
   const auto got_big = k_best_paths(big.g, 0, 24, 300);
   expect_valid_paths(big, 0, 24, got_big);
   expect_matches_oracle(got_big, all_big, 300);
+}
+
+// The best `keep` simple paths by (cost, vertex sequence), for graphs with too many simple
+// paths to store them all.
+std::vector<GraphPath> best_simple_paths(const TestGraph& tg, size_t s, size_t t,
+                                         size_t keep) {
+  const auto w = tg.weight_matrix();
+  auto order = [](const GraphPath& a, const GraphPath& b) {
+    return std::tie(a.cost, a.vertices) < std::tie(b.cost, b.vertices);
+  };
+  std::set<GraphPath, decltype(order)> best(order);
+  std::vector<char> on_path(tg.n, 0);
+  GraphPath path{{s}, 0.0};
+  on_path[s] = 1;
+  std::function<void(size_t)> dfs = [&](size_t u) {
+    if (best.size() == keep && path.cost > std::prev(best.end())->cost) return;
+    if (u == t) {
+      best.insert(path);
+      if (best.size() > keep) best.erase(std::prev(best.end()));
+      return;
+    }
+    for (size_t v = 0; v < tg.n; ++v) {
+      if (w[u][v] == kInf || on_path[v]) continue;
+      on_path[v] = 1;
+      path.vertices.push_back(v);
+      const double before = path.cost;
+      path.cost += w[u][v];
+      dfs(v);
+      path.cost = before;
+      path.vertices.pop_back();
+      on_path[v] = 0;
+    }
+  };
+  dfs(s);
+  return {best.begin(), best.end()};
+}
+
+TEST(KBestPaths, MatchesBruteForceOnWeightedGrids) {
+  // 6 x 6 grids (1,262,816 corner-to-corner simple paths) with random weights: long paths
+  // and deep spur searches, where pruning and the heuristic matter.
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    std::mt19937 rng(seed);
+    const TestGraph plain = grid(6, 6, seed);
+    TestGraph tg(plain.n);
+    for (const auto& e : plain.edges) {
+      const double w = seed % 2 == 0 ? double(std::uniform_int_distribution<int>(1, 2)(rng))
+                                     : std::uniform_real_distribution<double>(0.5, 2.0)(rng);
+      tg.add(e.u, e.v, w);
+    }
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", " + tg.describe());
+    const int k = 60;
+    const auto oracle = best_simple_paths(tg, 0, 35, k);
+    const auto got = k_best_paths(tg.g, 0, 35, k);
+    expect_valid_paths(tg, 0, 35, got);
+    expect_matches_oracle(got, oracle, k);
+  }
 }
 
 TEST(KBestPaths, ShortestPathAgreesWithFirstKBestPath) {

@@ -178,14 +178,18 @@ TEST_P(RandomSites, VoronoiVerticesAreEquidistantFromTheirThreeNearestThreats) {
     const std::vector<double> d = sorted_distances(threats, p);
     if (on_boundary(kField, p)) {
       // A crossing of a bisector with the border (corners excepted): two nearest threats.
-      if (!is_corner(kField, p)) EXPECT_NEAR(d[0], d[1], 1e-9 * d[1]);
+      if (!is_corner(kField, p)) {
+        EXPECT_NEAR(d[0], d[1], 1e-9 * d[1]);
+      }
       continue;
     }
     ++interior;
     // The three nearest are equidistant; sorting puts any nearer threat first, so d[0] is
     // the brute-force nearest over all threats.
     EXPECT_NEAR(d[0], d[2], 1e-9 * d[2]);
-    if (d.size() > 3) EXPECT_GT(d[3] - d[2], 1e-9 * d[2]) << "cocircular input";
+    if (d.size() > 3) {
+      EXPECT_GT(d[3] - d[2], 1e-9 * d[2]) << "cocircular input";
+    }
   }
   EXPECT_GT(interior, static_cast<size_t>(n));  // ~2n Voronoi vertices for n random sites
 }
@@ -274,6 +278,25 @@ TEST(RoadGraph, InteriorVerticesMatchTheEmptyCircleOracle) {
     double best = std::numeric_limits<double>::infinity();
     for (const Vec2& p : interior) best = std::min(best, (p - o).norm());
     EXPECT_LT(best, 1e-9) << "oracle vertex " << describe(o) << " missing";
+  }
+}
+
+// Identical inputs give identical graphs, bit for bit, whatever ran before.
+TEST(RoadGraph, BuildIsReproducible) {
+  const std::vector<Threat> threats = random_threats(200, 55u);
+  const RoadGraph first = RoadGraph::build(kField, threats, test_cost());
+  for (int other : {10, 500}) RoadGraph::build(kField, random_threats(other, 56u), test_cost());
+  const RoadGraph again = RoadGraph::build(kField, threats, test_cost());
+  ASSERT_EQ(boost::num_vertices(first.graph()), boost::num_vertices(again.graph()));
+  ASSERT_EQ(boost::num_edges(first.graph()), boost::num_edges(again.graph()));
+  for (RoadVertexId v = 0; v < boost::num_vertices(first.graph()); ++v)
+    EXPECT_EQ(first.graph()[v].position, again.graph()[v].position) << "vertex " << v;
+  auto e1 = boost::edges(first.graph()).first;
+  auto e2 = boost::edges(again.graph()).first;
+  for (size_t k = 0; k < boost::num_edges(first.graph()); ++k, ++e1, ++e2) {
+    EXPECT_EQ(boost::source(*e1, first.graph()), boost::source(*e2, again.graph()));
+    EXPECT_EQ(boost::target(*e1, first.graph()), boost::target(*e2, again.graph()));
+    EXPECT_EQ(first.graph()[*e1].weight, again.graph()[*e2].weight);
   }
 }
 
@@ -494,6 +517,25 @@ TEST(RoadGraph, CocircularSitesShareOneVertex) {
   }
   EXPECT_EQ(centre_count, 1u);
   EXPECT_EQ(boost::num_edges(g), 4u);
+
+  // Regular hexagon at an odd angle: four triangles whose circumcentres differ by rounding
+  // only, merged into one vertex with six rays.
+  std::vector<Threat> hexagon;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 0.3 + k * M_PI / 3.0;
+    hexagon.push_back(make_threat(50.0 + 30.0 * std::cos(a), 50.0 + 30.0 * std::sin(a)));
+  }
+  RoadGraph hex = RoadGraph::build(kField, hexagon, test_cost(), RoadGraphOptions{false});
+  SCOPED_TRACE(describe(hexagon));
+  size_t interior = 0;
+  for (RoadVertexId v = 0; v < hex.shared_vertex_count(); ++v) {
+    if (on_boundary(kField, hex.graph()[v].position)) continue;
+    ++interior;
+    EXPECT_LT((hex.graph()[v].position - Vec2(50, 50)).norm(), 1e-9);
+    EXPECT_EQ(boost::out_degree(v, hex.graph()), 6u);
+  }
+  EXPECT_EQ(interior, 1u);
+  EXPECT_EQ(boost::num_edges(hex.graph()), 6u);
 
   // 4 x 4 grid of sites: the 3 x 3 inner grid points are each one shared vertex.
   std::vector<Threat> lattice;

@@ -19,12 +19,13 @@ struct KBestCase {
   cti::VehicleAttachment vehicle;
 };
 
-// n threats uniform in a square of side 10 sqrt(n) (one per 100 m^2), built once per n.
+// n threats uniform in a square of side sqrt(n) / 2 (4 per m^2: the paper's 5 m field at
+// n = 100), lethal radius 5 cm; exposure dominates the cost. Built once per n.
 const KBestCase& voronoi_case(int n) {
   static std::map<int, std::unique_ptr<KBestCase>> cache;
   std::unique_ptr<KBestCase>& slot = cache[n];
   if (!slot) {
-    const double side = 10.0 * std::sqrt(static_cast<double>(n));
+    const double side = 0.5 * std::sqrt(static_cast<double>(n));
     const cti::Rect field{0.0, 0.0, side, side};
     std::mt19937 rng(2024u);
     std::uniform_real_distribution<double> u(0.0, side);
@@ -32,7 +33,7 @@ const KBestCase& voronoi_case(int n) {
     for (size_t j = 0; j < threats.size(); ++j) {
       threats[j].id = "T" + std::to_string(j);
       threats[j].position = cti::Vec2(u(rng), u(rng));
-      threats[j].lethal_radius = 1.0;
+      threats[j].lethal_radius = 0.05;
     }
     cti::EdgeCostModel cost;
     cost.w_T = 1.0;
