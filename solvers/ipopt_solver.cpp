@@ -77,11 +77,15 @@ double max_constraint_violation(const NlpProblem& problem, const Eigen::VectorXd
   check_size(g_lo, m, "bounds: g_lo");
   check_size(g_hi, m, "bounds: g_hi");
   double violation = 0.0;
-  for (int i = 0; i < n; ++i) violation = std::max(violation, bound_violation(x(i), x_lo(i), x_hi(i)));
+  for (int i = 0; i < n; ++i) {
+    violation = std::max(violation, bound_violation(x(i), x_lo(i), x_hi(i)));
+  }
   if (m > 0) {
     problem.constraints(x, g);
     check_size(g, m, "constraints");
-    for (int j = 0; j < m; ++j) violation = std::max(violation, bound_violation(g(j), g_lo(j), g_hi(j)));
+    for (int j = 0; j < m; ++j) {
+      violation = std::max(violation, bound_violation(g(j), g_lo(j), g_hi(j)));
+    }
   }
   return violation;
 }
@@ -375,14 +379,13 @@ class TnlpAdapter : public Ipopt::TNLP {
 
   void finalize_solution(Ipopt::SolverReturn /*status*/, Index n, const Number* x,
                          const Number* z_L, const Number* z_U, Index m, const Number* /*g*/,
-                         const Number* lambda, Number obj_value, const Ipopt::IpoptData*,
+                         const Number* lambda, Number /*obj_value*/, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     finalized_ = true;
     final_x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
     final_z_lower_ = Eigen::Map<const Eigen::VectorXd>(z_L, n);
     final_z_upper_ = Eigen::Map<const Eigen::VectorXd>(z_U, n);
     final_lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
-    final_objective_ = obj_value;
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
@@ -400,7 +403,6 @@ class TnlpAdapter : public Ipopt::TNLP {
   const Eigen::VectorXd& final_lambda() const { return final_lambda_; }
   const Eigen::VectorXd& final_z_lower() const { return final_z_lower_; }
   const Eigen::VectorXd& final_z_upper() const { return final_z_upper_; }
-  double final_objective() const { return final_objective_; }
 
  private:
   void set_x(Index n, const Number* x) { x_ = Eigen::Map<const Eigen::VectorXd>(x, n); }
@@ -430,7 +432,6 @@ class TnlpAdapter : public Ipopt::TNLP {
   std::string exception_message_;
   int iterations_ = 0;
   Eigen::VectorXd final_x_, final_lambda_, final_z_lower_, final_z_upper_;
-  double final_objective_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
@@ -554,7 +555,9 @@ NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& opti
   set_str("mu_strategy", "adaptive");
   set_str("linear_solver", options.linear_solver);
   set_str("hessian_approximation", hessian ? "exact" : "limited-memory");
-  if (!options_ok) return give_up(SolverStatus::InvalidInput, "Ipopt rejected option(s):" + rejected);
+  if (!options_ok) {
+    return give_up(SolverStatus::InvalidInput, "Ipopt rejected option(s):" + rejected);
+  }
 
   TnlpAdapter* adapter = new TnlpAdapter(problem, std::move(data));
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = adapter;  // owns adapter
@@ -577,10 +580,10 @@ NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& opti
     solution.constraint_multipliers = adapter->final_lambda();
     solution.lower_bound_multipliers = adapter->final_z_lower();
     solution.upper_bound_multipliers = adapter->final_z_upper();
-    solution.report.objective = adapter->final_objective();
-  } else {
-    solution.report.objective = std::numeric_limits<double>::quiet_NaN();
   }
+  // Recomputed rather than Ipopt's value: honor_original_bounds may have moved x into the
+  // bounds after Ipopt evaluated f, and the report should describe the x returned.
+  solution.report.objective = std::numeric_limits<double>::quiet_NaN();
 
   if (adapter->threw()) {
     solution.report.status = SolverStatus::Failed;
@@ -591,7 +594,7 @@ NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& opti
   }
   try {
     solution.report.constraint_violation = max_constraint_violation(problem, solution.x);
-    if (!adapter->finalized()) solution.report.objective = problem.objective(solution.x);
+    solution.report.objective = problem.objective(solution.x);
   } catch (const std::exception& e) {
     solution.report.status = SolverStatus::Failed;
     solution.report.message += std::string(": NlpProblem threw after the solve: ") + e.what();

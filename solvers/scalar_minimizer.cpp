@@ -96,6 +96,19 @@ ScalarMinimum invalid_input(const std::string& solver, const std::string& why) {
   return m;
 }
 
+// Lower f wins; within a relative 1e-12 (the same minimum reached from two starts) a
+// Converged run beats one that stopped on round-off or the evaluation limit. Otherwise ties
+// keep the earlier start.
+bool better_minimum(const ScalarMinimum& candidate, const ScalarMinimum& incumbent) {
+  if (!std::isfinite(candidate.f)) return false;
+  if (!std::isfinite(incumbent.f)) return true;
+  const double tie = 1e-12 * std::max(1.0, std::abs(incumbent.f));
+  if (std::abs(candidate.f - incumbent.f) <= tie) {
+    return candidate.report.ok() && !incumbent.report.ok();
+  }
+  return candidate.f < incumbent.f;
+}
+
 }  // namespace
 
 bool ScalarMinimizerOptions::IsValid(std::string* why) const {
@@ -168,7 +181,7 @@ ScalarMinimum minimize_scalar(const ScalarObjective& f, double lo, double hi, do
     return result;
   }
 
-  nlopt_algorithm algorithm;
+  nlopt_algorithm algorithm = NLOPT_LN_BOBYQA;  // overwritten: IsValid checked the name
   known_algorithm(options.algorithm, &algorithm);
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt(nlopt_create(algorithm, 1));
   if (!opt) {
@@ -252,8 +265,7 @@ ScalarMinimum minimize_scalar_multistart(const ScalarObjective& f, double lo, do
       have_best = true;
       break;
     }
-    // Ties keep the earlier start, so the result does not depend on the order of round-off.
-    if (!have_best || (std::isfinite(local.f) && (!std::isfinite(best.f) || local.f < best.f))) {
+    if (!have_best || better_minimum(local, best)) {
       best = std::move(local);
       have_best = true;
     }

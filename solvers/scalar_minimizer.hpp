@@ -40,8 +40,9 @@ ScalarMinimum minimize_scalar(const ScalarObjective& f, double lo, double hi, do
 
 // Local solves from `starts` evenly spaced points of [lo, hi] (both ends included when
 // starts >= 2, the midpoint when starts == 1); returns the lowest minimum found with its own
-// status and message, the evaluations of all solves summed in report.iterations and the
-// total time in report.time_ms. A failure of any solve (InvalidInput, Failed) is returned at
+// status and message (among minima equal to a relative 1e-12, a Converged one), the
+// evaluations of all solves summed in report.iterations and the total time in
+// report.time_ms. A failure of any solve (InvalidInput, Failed) is returned at
 // once, since it would repeat for every start. starts < 1 gives InvalidInput.
 ScalarMinimum minimize_scalar_multistart(const ScalarObjective& f, double lo, double hi,
                                          int starts,

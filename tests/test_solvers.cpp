@@ -128,7 +128,8 @@ TEST(ScalarMinimizer, InvalidInputIsReportedNotThrown) {
   EXPECT_EQ(minimize_scalar(quadratic, -kInf, 5.0, 1.0).report.status, SolverStatus::InvalidInput);
   EXPECT_EQ(minimize_scalar(quadratic, 0.0, kInf, 1.0).report.status, SolverStatus::InvalidInput);
 
-  const ScalarMinimum bad_name = minimize_scalar(quadratic, 0.0, 5.0, 1.0, with_algorithm("LN_NOPE"));
+  const ScalarMinimum bad_name =
+      minimize_scalar(quadratic, 0.0, 5.0, 1.0, with_algorithm("LN_NOPE"));
   EXPECT_EQ(bad_name.report.status, SolverStatus::InvalidInput);
   EXPECT_NE(bad_name.report.message.find("LN_NOPE"), std::string::npos);
 
@@ -246,7 +247,9 @@ TEST(ScalarMinimizer, MultistartOnSumsOfMinimaOfSmoothPieces) {
       double sum = 0.0;
       for (const auto& vehicle : pieces) {
         double best = kInf;
-        for (const auto& q : vehicle) best = std::min(best, q[0] + q[1] * theta + q[2] / (theta * theta));
+        for (const auto& q : vehicle) {
+          best = std::min(best, q[0] + q[1] * theta + q[2] / (theta * theta));
+        }
         sum += best;
       }
       return sum;
