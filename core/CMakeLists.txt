@@ -11,6 +11,7 @@ add_library(cti_core
   coordination_function.cpp
   team_tot.cpp
   vehicle_plan.cpp
+  path_jog.cpp
   vehicle_model.cpp
   tracking_controller.cpp
   simulator.cpp

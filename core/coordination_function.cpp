@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/path_jog.hpp"
 #include "core/trajectory_builder.hpp"
 
 namespace cti {
@@ -75,19 +76,22 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
                                                  const CostParameters& w,
                                                  const ThreatField& threats,
                                                  const ExposureOptions& exposure,
+                                                 const Rect& field,
                                                  const CoordinationOptions& options) {
   std::vector<CoordinationPiece> pieces;
   // The start turn is costed at the middle speed's radius; the trajectory step then fixes the
   // speed so that the true flown length is covered in exactly the coordinated time.
-  // The start turn's radius grows with speed, so the flown length L(v) does too, weakly. The
-  // interval ends use the exact L(v_max) / v_max and L(v_min) / v_min so that every TOT in the
-  // interval has a speed in range; the cost uses L at the middle speed.
+  // The flown length is the length of the trajectory the vehicle will really fly: start turn
+  // included and, where corners crowd a segment and length matching fails, what the fillets
+  // achieve. It depends on the speed through the turn radius, weakly, so the interval ends use
+  // the exact L(v_max) / v_max and L(v_min) / v_min (every TOT in between then has a speed in
+  // range) and the cost uses L at the middle speed.
   auto flown = [&](const CandidatePath& cand, double v) {
-    double L = cand.length;
-    if (options.count_start_turn)
-      L += start_turn_extra_length(state.position, state.heading, cand.waypoints[1],
-                                   v / spec.psi_dot_max);
-    return L;
+    if (!options.count_start_turn) return cand.length;
+    std::vector<Vec2> wp = cand.waypoints;
+    wp.front() = state.position;
+    return build_length_matched_trajectory(wp, state.heading, v, spec.psi_dot_max, t0)
+        .trajectory.length();
   };
   for (size_t ci = 0; ci < candidates.size(); ++ci) {
     const CandidatePath& cand = candidates[ci];
@@ -106,29 +110,29 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     pieces.push_back(p);
 
     if (options.with_extension) {
-      // The jog goes on the segment with the least exposure per metre; the first leg is kept
-      // free when there is another, so the start turn is unchanged.
-      int best = -1;
-      double best_rho = std::numeric_limits<double>::infinity();
-      const int nseg = static_cast<int>(cand.waypoints.size()) - 1;
-      for (int sgi = (nseg > 1 ? 1 : 0); sgi < nseg; ++sgi) {
-        const Vec2& a = cand.waypoints[sgi];
-        const Vec2& b = cand.waypoints[sgi + 1];
-        const double Ls = (b - a).norm();
-        if (Ls <= 0.0) continue;
-        const double rho = segment_exposure(threats, a, b, exposure) / Ls;
-        if (rho < best_rho) best_rho = rho, best = sgi;
-      }
+      const double L_slow = flown(cand, spec.v_min);
+      double extra = std::isfinite(options.extension_reference_tot)
+                         ? spec.v_min * (options.extension_reference_tot - t0) - L_slow
+                         : 0.0;
+      if (!(extra > 1e-3 * L_slow)) extra = 0.1 * L_slow;
+      std::vector<Vec2> wp = cand.waypoints;
+      wp.front() = state.position;
+      const JogChoice jog = best_jog(wp, extra, field, threats, exposure);
+      // Exposure added per metre of jog; a jog that happens to move away from threats is
+      // costed at zero rather than as a gain, so extension pieces never decrease.
+      const double best_rho = std::max(0.0, (jog.exposure - E) / extra);
+      const int best = jog.segment;
       if (best >= 0) {
         CoordinationPiece x;
         x.candidate = static_cast<int>(ci);
         x.extension = true;
         x.exposure = E;
         x.jog_segment = best;
+        x.jog_side = jog.side;
         x.jog_density = best_rho;
         x.tot_min = p.tot_max;
         // Flown at v_min, so the jog starts from the v_min length.
-        x.length = flown(cand, spec.v_min);
+        x.length = L_slow;
         x.tot_max = std::numeric_limits<double>::infinity();
         const double vm = spec.v_min;
         x.a = w.w_T * (w.v_ref / vm) * (E - best_rho * x.length);

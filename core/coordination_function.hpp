@@ -40,6 +40,7 @@ struct CoordinationPiece {
   double length = 0.0;        // flown length L (path plus start turn)
   double exposure = 0.0;      // E
   int jog_segment = -1;       // for extension: waypoint index where the jog segment starts
+  double jog_side = 1.0;      // +1 left, -1 right of that segment
   double jog_density = 0.0;   // rho
 
   double cost(double theta, double t0) const {
@@ -87,6 +88,10 @@ struct VehicleState {
 struct CoordinationOptions {
   bool with_extension = false;  // add the jog pieces
   bool count_start_turn = true; // flown length includes the initial turn to the first leg
+  // The jog's exposure per metre is measured on a real jog sized for this TOT (the team's
+  // earliest common time, known from a min/max exchange of feasibility bounds), so the piece
+  // is exact there and linear in the extra length beyond. NaN: size it at 10% of the path.
+  double extension_reference_tot = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The coordination function of vehicle `vehicle` from its candidate paths. `threats` is the
@@ -97,6 +102,7 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
                                                  const CostParameters& cost,
                                                  const ThreatField& threats,
                                                  const ExposureOptions& exposure,
+                                                 const Rect& field,
                                                  const CoordinationOptions& options);
 
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/path_jog.hpp"
+
 namespace cti {
 
 double path_cost(const CostParameters& w, double length, double exposure, double speed) {
@@ -11,38 +13,6 @@ double path_cost(const CostParameters& w, double length, double exposure, double
 }
 
 namespace {
-
-// Replaces segment [a, b] by [a, j, b], j on the perpendicular bisector, so that the segment
-// grows by `extra`. Takes the side with less exposure that stays in the field.
-std::vector<Vec2> insert_jog(const std::vector<Vec2>& wp, int seg, double extra, const Rect& field,
-                             const ThreatField& threats, const ExposureOptions& opts) {
-  if (extra <= 0.0) return wp;
-  const Vec2 a = wp[seg], b = wp[seg + 1];
-  const double Ls = (b - a).norm();
-  const double half = 0.5 * (Ls + extra);
-  const double h = std::sqrt(std::max(0.0, half * half - 0.25 * Ls * Ls));
-  const Vec2 mid = 0.5 * (a + b);
-  const Vec2 n = Vec2(-(b - a).y(), (b - a).x()) / Ls;
-  std::vector<Vec2> best;
-  double best_e = INFINITY;
-  for (double side : {1.0, -1.0}) {
-    const Vec2 j = mid + side * h * n;
-    if (!field.contains(j)) continue;
-    const double e = segment_exposure(threats, a, j, opts) + segment_exposure(threats, j, b, opts);
-    if (e < best_e) {
-      best_e = e;
-      best = wp;
-      best.insert(best.begin() + seg + 1, j);
-    }
-  }
-  if (best.empty()) {  // neither side fits in the field: take the one closer to its centre
-    const Vec2 c((field.x_min + field.x_max) / 2, (field.y_min + field.y_max) / 2);
-    const double side = (mid + h * n - c).norm() < (mid - h * n - c).norm() ? 1.0 : -1.0;
-    best = wp;
-    best.insert(best.begin() + seg + 1, mid + side * h * n);
-  }
-  return best;
-}
 
 VehiclePlan finish(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                    std::vector<Vec2> waypoints, int candidate, double speed, bool extended,
@@ -70,7 +40,8 @@ VehiclePlan finish(const Scenario& s, int vehicle, const VehicleState& state, do
 
 VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleState& state,
                                  double t0, const CandidatePath& path, int candidate,
-                                 double theta, int jog_segment, const ThreatField& threats) {
+                                 double theta, int jog_segment, double jog_side,
+                                 const ThreatField& threats) {
   const VehicleSpec& spec = s.vehicles[vehicle];
   const double tau = theta - t0;
   std::vector<Vec2> wp = path.waypoints;
@@ -82,7 +53,7 @@ VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleSt
     double extra = want - path.length;
     std::vector<Vec2> jogged = wp;
     for (int it = 0; it < 8; ++it) {
-      jogged = insert_jog(wp, jog_segment, extra, s.field, threats, s.planner.exposure);
+      jogged = insert_jog(wp, jog_segment, jog_side, extra);
       const TrajectoryBuild tb = build_length_matched_trajectory(jogged, state.heading, spec.v_min,
                                                                  spec.psi_dot_max, t0);
       const double err = want - tb.trajectory.length();
@@ -91,21 +62,34 @@ VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleSt
     }
     return finish(s, vehicle, state, t0, jogged, candidate, spec.v_min, true, threats);
   }
-  // The start turn's length depends on the turn radius, hence on the speed: a fixed point
-  // v = L(v) / tau, which converges in a few steps because L depends on v only weakly.
-  double v = path.length / tau;
-  for (int it = 0; it < 20; ++it) {
-    const double vc = std::clamp(v, spec.v_min, spec.v_max);
-    const TrajectoryBuild tb =
-        build_length_matched_trajectory(wp, state.heading, vc, spec.psi_dot_max, t0);
-    const double next = tb.trajectory.length() / tau;
-    if (std::abs(next - v) <= 1e-13 * v) {
-      v = next;
-      break;
-    }
+  // The trajectory's length L(v) depends on the speed through the turn radius: solve
+  // L(v) = v tau on [v_min, v_max]. A fixed point v <- L(v) / tau converges in a few steps when
+  // L depends on v weakly (the usual case); bisection takes over when it does not.
+  auto flown = [&](double v) {
+    return build_length_matched_trajectory(wp, state.heading, v, spec.psi_dot_max, t0)
+        .trajectory.length();
+  };
+  double v = std::clamp(path.length / tau, spec.v_min, spec.v_max);
+  bool solved = false;
+  for (int it = 0; it < 12 && !solved; ++it) {
+    const double next = std::clamp(flown(v) / tau, spec.v_min, spec.v_max);
+    solved = std::abs(next - v) <= 1e-13 * v;
     v = next;
   }
-  v = std::clamp(v, spec.v_min, spec.v_max);
+  if (!solved) {
+    double lo = spec.v_min, hi = spec.v_max;
+    const double g_lo = flown(lo) - lo * tau;
+    const double g_hi = flown(hi) - hi * tau;
+    if (g_lo <= 0.0) v = lo;        // too short even at v_min: arrives early at v_min
+    else if (g_hi >= 0.0) v = hi;   // too long even at v_max: arrives late at v_max
+    else {
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (flown(mid) - mid * tau > 0.0 ? lo : hi) = mid;
+      }
+      v = 0.5 * (lo + hi);
+    }
+  }
   return finish(s, vehicle, state, t0, wp, candidate, v, false, threats);
 }
 

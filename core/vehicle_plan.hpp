@@ -32,12 +32,13 @@ double path_cost(const CostParameters& w, double length, double exposure, double
 
 // Turns a chosen path and time-over-target into a flyable plan: the speed is fixed so that
 // the trajectory's true length (start turn included) is flown in exactly theta - t0. With
-// `jog_segment` >= 0 the vehicle flies at v_min and a detour waypoint on that segment takes up
-// the extra length instead. Speeds outside the vehicle's range are clamped, and the TOT then
+// `jog_segment` >= 0 the vehicle flies at v_min and a detour waypoint on that segment (on side
+// `jog_side`, see path_jog.hpp) takes up the extra length instead. Speeds outside the vehicle's range are clamped, and the TOT then
 // reported is the one actually achieved.
 VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleState& state,
                                  double t0, const CandidatePath& path, int candidate,
-                                 double theta, int jog_segment, const ThreatField& threats);
+                                 double theta, int jog_segment, double jog_side,
+                                 const ThreatField& threats);
 
 // The plan for flying `path` at a given speed (no coordination): the independent baseline.
 VehiclePlan realise_vehicle_plan_at_speed(const Scenario& s, int vehicle,

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/planning_error.hpp"
 
@@ -20,16 +22,16 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   const ThreatField& threats = stage.graph.threat_field();
 
   const auto tc = std::chrono::steady_clock::now();
-  auto build_all = [&](bool with_extension) {
+  auto build_all = [&](bool with_extension, double reference_tot) {
     std::vector<CoordinationFunction> fs;
     for (size_t i = 0; i < s.vehicles.size(); ++i)
       fs.push_back(build_coordination_function(
           static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-          cost_parameters(s, s.vehicles[i]), threats, s.planner.exposure,
-          CoordinationOptions{with_extension, true}));
+          cost_parameters(s, s.vehicles[i]), threats, s.planner.exposure, s.field,
+          CoordinationOptions{with_extension, true, reference_tot}));
     return fs;
   };
-  std::vector<CoordinationFunction> local = build_all(false);
+  std::vector<CoordinationFunction> local = build_all(false, NAN);
   TeamPlan plan;
   plan.formulation = name();
   if (team_feasible_set(local).empty()) {
@@ -37,8 +39,16 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
     for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
     const std::string why = describe_infeasibility(local, names);
     if (!s.planner.allow_extension) throw PlanningError(why);
-    // Lengthening a path opens every interval upwards, so a common TOT now exists.
-    local = build_all(true);
+    // Lengthening a path opens every interval upwards, so a common TOT now exists; the
+    // earliest is the latest of the vehicles' earliest times, which a max-consensus round of
+    // one number per vehicle gives everyone.
+    double earliest = -INFINITY;
+    for (const CoordinationFunction& f : local) {
+      if (f.pieces().empty()) throw PlanningError(why);
+      earliest = std::max(earliest, f.feasible_set().front().lo);
+      plan.communication_bytes += sizeof(double);
+    }
+    local = build_all(true, earliest);
     plan.notes = "extension pieces added: " + why.substr(0, why.find(" (set planner"));
   }
 
@@ -66,7 +76,8 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
     const CoordinationPiece& piece = local[i].pieces()[pi];
     plan.vehicles.push_back(realise_vehicle_plan(
         s, static_cast<int>(i), state.vehicles[i], state.time, stage.candidates[i][piece.candidate],
-        piece.candidate, tot.theta, piece.extension ? piece.jog_segment : -1, threats));
+        piece.candidate, tot.theta, piece.extension ? piece.jog_segment : -1, piece.jog_side,
+        threats));
   }
   plan.timing.trajectory_ms = ms_since(tt);
   total_team_cost(plan);

@@ -1,1 +1,367 @@
-// placeholder
+// Coordination functions, the team-optimal TOT and the decoupled plan (`cti plan`).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "core/planning_error.hpp"
+#include "core/team_tot.hpp"
+#include "experiments/commands.hpp"
+#include "formulations/decoupled.hpp"
+#include "formulations/independent.hpp"
+#include "test_support.hpp"
+
+namespace cti {
+namespace {
+
+using testing_support::random_scenario;
+using testing_support::source_path;
+
+// Random coordination functions with pieces a + b tau + c / tau^2 on random intervals.
+std::vector<CoordinationFunction> random_functions(std::mt19937& rng, int vehicles, int pieces,
+                                                   bool fuel, double t0 = 0.0) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<CoordinationFunction> fs;
+  for (int i = 0; i < vehicles; ++i) {
+    std::vector<CoordinationPiece> ps;
+    for (int p = 0; p < pieces; ++p) {
+      CoordinationPiece c;
+      const double L = 80 + 60 * u(rng);
+      const double vmin = 1.0, vmax = 1.3;
+      c.tot_min = t0 + L / vmax;
+      c.tot_max = t0 + L / vmin;
+      c.a = L * u(rng);
+      c.b = 0.5 * u(rng);
+      c.c = fuel ? 2e5 * u(rng) * L : 0.0;
+      c.candidate = p;
+      ps.push_back(c);
+    }
+    fs.emplace_back(i, t0, ps);
+  }
+  return fs;
+}
+
+TEST(TeamTot, ExactAndNloptAgreeWithoutFuel) {
+  std::mt19937 rng(11);
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto fs = random_functions(rng, 2 + trial % 4, 3 + trial % 5, false, trial % 3 * 50.0);
+    if (team_feasible_set(fs).empty()) continue;
+    const TotSolution ex = solve_team_tot(fs, TotMethod::Exact);
+    ScalarMinimizerOptions o;
+    o.algorithm = "LN_COBYLA";
+    const TotSolution nl = solve_team_tot(fs, TotMethod::NLopt, o);
+    SCOPED_TRACE(testing::Message() << "trial " << trial << ": exact " << ex.theta << " / " << ex.team_cost
+                                    << ", nlopt " << nl.theta << " / " << nl.team_cost);
+    ASSERT_TRUE(ex.report.ok());
+    ASSERT_TRUE(nl.report.ok()) << nl.report.BriefReport();
+    EXPECT_NEAR(nl.team_cost, ex.team_cost, 1e-6 * std::abs(ex.team_cost));
+    EXPECT_NEAR(nl.theta, ex.theta, 1e-6 * ex.theta);
+    ++solved;
+  }
+  EXPECT_GT(solved, 100);
+}
+
+TEST(TeamTot, NloptMatchesDenseGridWithFuel) {
+  std::mt19937 rng(5);
+  int solved = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto fs = random_functions(rng, 2 + trial % 3, 4, true);
+    const auto set = team_feasible_set(fs);
+    if (set.empty()) continue;
+    ScalarMinimizerOptions o;
+    o.algorithm = "LN_COBYLA";
+    const TotSolution nl = solve_team_tot(fs, TotMethod::Auto, o);
+    ASSERT_EQ(nl.report.solver, "nlopt:LN_COBYLA");
+    // Oracle: a dense grid over the feasible set, then golden-section search within one grid
+    // step of its best point (the sum is unimodal at that scale), and every interval end.
+    double best = std::numeric_limits<double>::infinity(), best_x = 0;
+    Interval best_iv{};
+    const int n = 20000;
+    for (const Interval& iv : set)
+      for (int k = 0; k <= n; ++k) {
+        const double x = iv.lo + (iv.hi - iv.lo) * k / n;
+        const double f = team_cost(fs, x);
+        if (f < best) best = f, best_x = x, best_iv = iv;
+      }
+    // The sum jumps down where a piece's interval begins: evaluate every interval end too.
+    for (const CoordinationFunction& f : fs)
+      for (const CoordinationPiece& p : f.pieces())
+        for (double x : {p.tot_min, p.tot_max})
+          for (const Interval& iv : set)
+            if (iv.contains(x) && team_cost(fs, x) < best) best = team_cost(fs, x), best_x = x, best_iv = iv;
+    const double h = (best_iv.hi - best_iv.lo) / n;
+    double lo = std::max(best_iv.lo, best_x - h), hi = std::min(best_iv.hi, best_x + h);
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    for (int it = 0; it < 200; ++it) {
+      const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+      (team_cost(fs, x1) < team_cost(fs, x2) ? hi : lo) = (team_cost(fs, x1) < team_cost(fs, x2) ? x2 : x1);
+    }
+    if (team_cost(fs, 0.5 * (lo + hi)) < best) best_x = 0.5 * (lo + hi), best = team_cost(fs, best_x);
+    SCOPED_TRACE(testing::Message() << "trial " << trial << ": grid " << best_x << " / " << best << ", nlopt "
+                                    << nl.theta << " / " << nl.team_cost);
+    EXPECT_LE(nl.team_cost, best * (1 + 1e-9));
+    EXPECT_NEAR(nl.team_cost, best, 1e-6 * std::abs(best));
+    ++solved;
+  }
+  EXPECT_GT(solved, 20);
+}
+
+TEST(TeamTot, ExactSolverRejectsFuelPieces) {
+  std::mt19937 rng(1);
+  const auto fs = random_functions(rng, 2, 2, true);
+  if (!team_feasible_set(fs).empty()) {
+    EXPECT_THROW(solve_team_tot(fs, TotMethod::Exact), std::invalid_argument);
+  }
+}
+
+TEST(TeamTot, FeasibleSetIsIntersectionOfUnions) {
+  CoordinationPiece a, b, c;
+  a.tot_min = 10, a.tot_max = 20;
+  b.tot_min = 30, b.tot_max = 40;
+  c.tot_min = 15, c.tot_max = 35;
+  const std::vector<CoordinationFunction> fs = {CoordinationFunction(0, 0, {a, b}),
+                                                CoordinationFunction(1, 0, {c})};
+  const auto set = team_feasible_set(fs);
+  ASSERT_EQ(set.size(), 2u);
+  EXPECT_EQ(set[0], (Interval{15, 20}));
+  EXPECT_EQ(set[1], (Interval{30, 35}));
+}
+
+TEST(TeamTot, EmptyFeasibleSetNamesVehiclesAndRanges) {
+  CoordinationPiece a, b;
+  a.tot_min = 10, a.tot_max = 20;
+  b.tot_min = 30, b.tot_max = 40;
+  const std::vector<CoordinationFunction> fs = {CoordinationFunction(0, 0, {a}), CoordinationFunction(1, 0, {b})};
+  const std::string msg = describe_infeasibility(fs, {"alpha", "bravo"});
+  EXPECT_NE(msg.find("alpha ([10, 20] s) and bravo ([30, 40] s) do not overlap"), std::string::npos) << msg;
+  EXPECT_THROW(solve_team_tot(fs, TotMethod::Auto), PlanningError);
+}
+
+// phi_i is the minimum over candidates of J(P, v) at v = L / tau, independently recomputed.
+TEST(CoordinationFunction, EqualsDirectCostOfCheapestFeasibleCandidate) {
+  const Scenario s = random_scenario(3, 40, 1);
+  const DecoupledFormulation f;
+  const TeamPlan plan = f.plan(s, PlanningState::initial(s));
+  const CoordinationFunction& phi = plan.coordination[0];
+  const CostParameters w = cost_parameters(s, s.vehicles[0]);
+  for (const CoordinationPiece& p : phi.pieces()) {
+    for (double q : {0.0, 0.3, 0.77, 1.0}) {
+      const double th = p.tot_min + q * (p.tot_max - p.tot_min);
+      const double v = p.length / th;
+      EXPECT_NEAR(p.cost(th, 0.0), path_cost(w, p.length, p.exposure, v), 1e-9 * p.cost(th, 0.0));
+    }
+  }
+  for (int k = 0; k < 50; ++k) {
+    const double th = 60 + k * 2.0;
+    double best = std::numeric_limits<double>::infinity();
+    for (const CoordinationPiece& p : phi.pieces())
+      if (th >= p.tot_min && th <= p.tot_max) best = std::min(best, path_cost(w, p.length, p.exposure, p.length / th));
+    if (std::isinf(best)) EXPECT_TRUE(std::isinf(phi(th)));
+    else EXPECT_NEAR(phi(th), best, 1e-9 * best);
+  }
+}
+
+TEST(CoordinationFunction, MessageRoundTripAndSize) {
+  std::mt19937 rng(2);
+  const auto fs = random_functions(rng, 1, 7, true, 12.5);
+  const auto bytes = encode_coordination_function(fs[0]);
+  EXPECT_EQ(bytes.size(), 16u + 40u * 7u);
+  const CoordinationFunction back = decode_coordination_function(bytes);
+  ASSERT_EQ(back.pieces().size(), 7u);
+  EXPECT_EQ(back.t0(), 12.5);
+  for (size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(back.pieces()[i].a, fs[0].pieces()[i].a);
+    EXPECT_EQ(back.pieces()[i].c, fs[0].pieces()[i].c);
+    EXPECT_EQ(back.pieces()[i].tot_max, fs[0].pieces()[i].tot_max);
+  }
+  for (double th : {100.0, 120.0, 140.0}) EXPECT_EQ(back(th), fs[0](th));
+  auto truncated = bytes;
+  truncated.pop_back();
+  EXPECT_THROW(decode_coordination_function(truncated), std::invalid_argument);
+}
+
+void expect_coordinated(const Scenario& s, const TeamPlan& plan) {
+  ASSERT_EQ(plan.vehicles.size(), s.vehicles.size());
+  for (const VehiclePlan& v : plan.vehicles) {
+    const VehicleSpec& spec = s.vehicles[v.vehicle];
+    SCOPED_TRACE(testing::Message() << s.name << " vehicle " << v.id << (v.extended ? " (jog)" : "") << " speed "
+                                    << v.speed << " in [" << spec.v_min << ", " << spec.v_max << "], trajectory: "
+                                    << v.trajectory_report.message);
+    EXPECT_NEAR(v.tot, plan.tot, 1e-6 * plan.tot);
+    EXPECT_GE(v.speed, spec.v_min * (1 - 1e-12));
+    EXPECT_LE(v.speed, spec.v_max * (1 + 1e-12));
+    // The trajectory really is flown in the planned time.
+    EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-6 * plan.tot);
+  }
+  bool inside = false;
+  for (const Interval& i : plan.feasible_tot) inside = inside || i.contains(plan.tot);
+  EXPECT_TRUE(inside);
+}
+
+TEST(DecoupledPlan, EveryVehicleArrivesAtThetaStarWithinItsSpeedRange) {
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    Scenario s = random_scenario(seed, 30 + 5 * seed, 2 + seed % 4);
+    s.planner.allow_extension = true;
+    const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
+    expect_coordinated(s, plan);
+    EXPECT_EQ(plan.communication_bytes % 8, 0u);
+  }
+  const Scenario lab = load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"));
+  expect_coordinated(lab, DecoupledFormulation().plan(lab, PlanningState::initial(lab)));
+}
+
+TEST(DecoupledPlan, WithFuelTermUsesNloptAndStaysCoordinated) {
+  Scenario s = random_scenario(4, 40, 3);
+  s.weights.w_F = 0.5;
+  const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
+  ASSERT_FALSE(plan.solver_reports.empty());
+  EXPECT_EQ(plan.solver_reports[0].solver.rfind("nlopt:", 0), 0u);
+  expect_coordinated(s, plan);
+}
+
+TEST(DecoupledPlan, CommunicationBytesAreTheMessagesSent) {
+  const Scenario s = random_scenario(8, 40, 3);
+  const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
+  size_t expected = 0;
+  for (const CoordinationFunction& f : plan.coordination) expected += encode_coordination_function(f).size();
+  if (plan.notes.find("extension") != std::string::npos) expected += 8 * s.vehicles.size();
+  EXPECT_EQ(plan.communication_bytes, expected);
+}
+
+// Two vehicles whose trips differ so much in length that no common time exists.
+Scenario mismatched_pair() {
+  Scenario s = random_scenario(21, 30, 2);
+  s.vehicles[0].start = Vec2(5, 50);
+  s.vehicles[0].target = Vec2(95, 50);
+  s.vehicles[1].start = Vec2(80, 20);
+  s.vehicles[1].target = Vec2(95, 25);
+  s.vehicles[0].v_min = s.vehicles[1].v_min = 1.0;
+  s.vehicles[0].v_max = s.vehicles[1].v_max = 1.2;
+  s.threats.erase(std::remove_if(s.threats.begin(), s.threats.end(),
+                                 [](const Threat& t) {
+                                   return (t.position - Vec2(80, 20)).norm() < 5 ||
+                                          (t.position - Vec2(95, 25)).norm() < 5;
+                                 }),
+                  s.threats.end());
+  s.planner.k = 3;
+  validate_scenario(s);
+  return s;
+}
+
+TEST(DecoupledPlan, NoCommonTotIsAClearErrorWithoutExtension) {
+  Scenario s = mismatched_pair();
+  s.planner.allow_extension = false;
+  try {
+    DecoupledFormulation().plan(s, PlanningState::initial(s));
+    FAIL() << "planned an infeasible mission";
+  } catch (const PlanningError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("vehicles V0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("and V1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("do not overlap"), std::string::npos) << msg;
+  }
+}
+
+TEST(DecoupledPlan, ExtensionMakesAnInfeasibleMissionFeasible) {
+  Scenario s = mismatched_pair();
+  s.planner.allow_extension = true;
+  const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
+  expect_coordinated(s, plan);
+  EXPECT_TRUE(plan.vehicles[1].extended);
+  EXPECT_FALSE(plan.vehicles[0].extended);
+  // The short trip was lengthened to be flown at v_min in theta*.
+  EXPECT_NEAR(plan.vehicles[1].speed, s.vehicles[1].v_min, 1e-12);
+  EXPECT_GT(plan.vehicles[1].waypoints.size(), plan.candidates[1][plan.vehicles[1].candidate].waypoints.size());
+}
+
+TEST(DecoupledPlan, ReplanningMidMissionOffsetsTheTimes) {
+  const Scenario s = random_scenario(5, 40, 3);
+  PlanningState st = PlanningState::initial(s);
+  const TeamPlan first = DecoupledFormulation().plan(s, st);
+  st.time = 17.0;
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    const TrajectoryState ts = first.vehicles[i].trajectory.at(17.0);
+    st.vehicles[i] = {ts.position, ts.heading};
+  }
+  const TeamPlan second = DecoupledFormulation().plan(s, st);
+  expect_coordinated(s, second);
+  for (const CoordinationFunction& f : second.coordination) EXPECT_EQ(f.t0(), 17.0);
+  // Halfway along the same roads, the team can still make (about) the same time.
+  EXPECT_NEAR(second.tot, first.tot, 0.05 * first.tot);
+}
+
+TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
+  const Scenario s = random_scenario(6, 40, 3);
+  const TeamPlan plan = IndependentFormulation().plan(s, PlanningState::initial(s));
+  for (const VehiclePlan& v : plan.vehicles) {
+    EXPECT_EQ(v.candidate, 0);
+    EXPECT_DOUBLE_EQ(v.speed, s.vehicles[v.vehicle].v_mid());
+  }
+}
+
+TEST(Registry, BuildsEveryRegisteredFormulationByName) {
+  const auto& reg = FormulationRegistry::builtin();
+  for (const char* name : {"decoupled", "independent", "centralized-enum", "centralized-trajectory"}) {
+    ASSERT_TRUE(reg.contains(name)) << name;
+    EXPECT_EQ(reg.create(name)->name(), name);
+  }
+  EXPECT_THROW(reg.create("decoupeld"), std::invalid_argument);
+}
+
+TEST(PlanCommand, WritesJsonWithTheDocumentedKeysAndFigures) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cti_plan_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::ostringstream out, err;
+  PlanArgs a;
+  a.scenario = source_path("experiments/scenarios/magicc_lab.yaml");
+  a.json_out = (dir / "plan.json").string();
+  a.figures_dir = (dir / "figs").string();
+  ASSERT_EQ(run_guarded({out, err}, [&] { return cmd_plan(a, {out, err}); }), kExitOk) << err.str();
+  std::ifstream in(a.json_out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"formulation", "tot", "team_cost", "feasible_tot", "vehicles", "timing_ms", "communication_bytes"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"graph", "paths", "coordination", "total"}) EXPECT_TRUE(j["timing_ms"].contains(k)) << k;
+  ASSERT_EQ(j["vehicles"].size(), 3u);
+  for (const auto& v : j["vehicles"]) {
+    for (const char* k : {"id", "chosen_candidate", "speed", "tot", "cost", "length", "exposure", "waypoints", "trajectory"})
+      EXPECT_TRUE(v.contains(k)) << k;
+    EXPECT_NEAR(v["tot"].get<double>(), j["tot"].get<double>(), 1e-6 * j["tot"].get<double>());
+    EXPECT_NEAR(v["trajectory"]["length"].get<double>(), v["length"].get<double>(), 1e-9);
+  }
+  EXPECT_TRUE(fs::exists(dir / "figs" / "map.svg"));
+  EXPECT_TRUE(fs::exists(dir / "figs" / "coordination.svg"));
+  fs::remove_all(dir);
+}
+
+TEST(PlanCommand, BadInputExitsTwoAndWritesNothing) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cti_plan_bad_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scen = dir / "bad.yaml";
+  std::ofstream(scen) << "field: {x_min: 0, y_min: 0, x_max: 10, y_max: 10}\nvehicles:\n"
+                         "  - {id: A, start: [1, 1], v_min: 2, v_max: 1, psi_dot_max: 0.3, target: [9, 9]}\n";
+  std::ostringstream out, err;
+  PlanArgs a;
+  a.scenario = scen.string();
+  a.json_out = (dir / "plan.json").string();
+  EXPECT_EQ(run_guarded({out, err}, [&] { return cmd_plan(a, {out, err}); }), kExitBadInput);
+  EXPECT_NE(err.str().find("bad.yaml:3: vehicles[0].v_min"), std::string::npos) << err.str();
+  EXPECT_FALSE(fs::exists(dir / "plan.json"));
+  a.scenario = source_path("experiments/scenarios/magicc_lab.yaml");
+  a.formulation = "nope";
+  EXPECT_EQ(run_guarded({out, err}, [&] { return cmd_plan(a, {out, err}); }), kExitBadInput);
+  EXPECT_FALSE(fs::exists(dir / "plan.json"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cti
