@@ -8,7 +8,7 @@ RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
                            const std::vector<Vec2>& starts) {
   if (starts.size() != s.vehicles.size())
     throw std::invalid_argument("build_road_graph: one start per vehicle is required");
-  RoadGraph g = RoadGraph::build(s.field, known, EdgeCostModel::from(s));
+  RoadGraph g = RoadGraph::build(s.field, known, EdgeCostModel::from(s), RoadGraphOptions{s.planner.boundary_edges});
   for (size_t i = 0; i < s.vehicles.size(); ++i)
     g.attach(static_cast<int>(i), starts[i], s.vehicles[i].target, s.planner.m);
   return g;

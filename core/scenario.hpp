@@ -65,6 +65,7 @@ struct PlannerOptions {
   int m = 3;                     // nearest graph vertices joined to each start and target
   ExposureOptions exposure;
   bool allow_extension = true;   // detour "jog" waypoints when no common TOT exists
+  bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
 };
 
 enum class LatencyModel {

@@ -70,7 +70,7 @@ def full_scale():
         "  Generated from magicc_lab.yaml by scripts/make_scenarios.py.",
         f"field: {{x_min: 0, y_min: 0, x_max: {5*k:g}, y_max: {5*k:g}}}",
         f"weights: {{w_L: {lab['weights']['w_L']/k:.10g}, w_T: {lab['weights']['w_T']*k**3:.10g}, w_F: 0.0}}",
-        "planner: {k: 10, m: 3, exposure: three_point, allow_extension: true}",
+        "planner: {" + ", ".join(f"{k}: {str(v).lower() if isinstance(v, bool) else v}" for k, v in lab["planner"].items()) + "}",
         "simulation: {control_rate_hz: 10, latency: none, seed: 1}",
         "threats:",
     ]
