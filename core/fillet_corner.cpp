@@ -57,21 +57,21 @@ double length_matching_lambda(double beta) {
   if (!(beta > 0.0 && beta < M_PI))
     throw std::invalid_argument("length_matching_lambda: beta = " + std::to_string(beta) +
                                 " rad is outside (0, pi)");
-  // g(0) = 2 (tan h - h) > 0, g decreasing, g(lambda_w) < 0: safeguarded Newton on the
-  // bracket [lo, hi], which always holds the root.
-  double lo = 0.0;
-  double hi = through_waypoint_lambda(beta);
-  double x = 0.78 * hi;  // lambda* / lambda_w is 0.75 .. 1 over (0, pi)
+  // g(0) = 2 (tan h - h) > 0, g decreasing and concave (g'' = -4 cos l tan h - 4 sin l < 0),
+  // g(lambda_w) < 0. Newton from lambda_w therefore stays right of the root and converges
+  // monotonically (each tangent lies above g, so it crosses zero at or right of the root).
+  // A start inside the bracket can overshoot the root from the left and fall back to slow
+  // bisection once the bracket's right end sits on the root.
+  double x = through_waypoint_lambda(beta);
   for (int iter = 0; iter < 100; ++iter) {
     const double f = fillet_length_gap(x, beta);
-    if (f == 0.0) return x;
-    if (f > 0.0) lo = x; else hi = x;
+    if (f >= 0.0) return x;  // reached the root to rounding
     const double df = fillet_length_gap_derivative(x, beta);
-    double next = (df < 0.0) ? x - f / df : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - x);
+    double next = x - f / df;
+    if (!(next < x)) return x;          // the step is below rounding
+    if (!(next > 0.0)) next = 0.5 * x;  // cannot happen in exact arithmetic; stay in (0, x)
+    if (x - next <= 2.0 * std::numeric_limits<double>::epsilon() * next) return next;
     x = next;
-    if (step <= 2.0 * std::numeric_limits<double>::epsilon() * x || hi - lo <= 0.0) break;
   }
   return x;
 }
@@ -103,8 +103,7 @@ double fillet_length_excess_derivative(double lambda, double beta, double R) {
 FilletCorner::FilletCorner(const Vec2& waypoint, const Vec2& dir_in, const Vec2& dir_out,
                            double radius)
     : waypoint_(waypoint), radius_(radius) {
-  if (!waypoint.allFinite())
-    throw std::invalid_argument("FilletCorner: waypoint is not finite");
+  if (!waypoint.allFinite()) throw std::invalid_argument("FilletCorner: waypoint is not finite");
   if (!(radius > 0.0) || !std::isfinite(radius))
     throw std::invalid_argument("FilletCorner: radius = " + std::to_string(radius) +
                                 " must be positive and finite");
@@ -126,17 +125,16 @@ FilletCorner::FilletCorner(const Vec2& waypoint, const Vec2& dir_in, const Vec2&
   // An exact reversal has no side; call it left so the corner is still well defined.
   turn_sign_ = cross > 0.0 ? 1 : (cross < 0.0 ? -1 : 1);
   lambda_w_ = through_waypoint_lambda(beta_);
-  lambda_star_ = is_reversal() ? std::numeric_limits<double>::quiet_NaN()
-                               : length_matching_lambda(beta_);
+  lambda_star_ =
+      is_reversal() ? std::numeric_limits<double>::quiet_NaN() : length_matching_lambda(beta_);
 }
 
 void FilletCorner::require_transition(const char* what) const {
   if (has_transition()) return;
-  throw std::logic_error(std::string("FilletCorner::") + what + ": the corner at (" +
-                         std::to_string(waypoint_.x()) + ", " + std::to_string(waypoint_.y()) +
-                         ") with beta = " + deg(beta_) + " deg is " +
-                         (is_straight() ? "a straight pass" : "a reversal") +
-                         " and has no transition");
+  throw std::logic_error(
+      std::string("FilletCorner::") + what + ": the corner at (" + std::to_string(waypoint_.x()) +
+      ", " + std::to_string(waypoint_.y()) + ") with beta = " + deg(beta_) + " deg is " +
+      (is_straight() ? "a straight pass" : "a reversal") + " and has no transition");
 }
 
 double FilletCorner::tangent_distance(double lambda) const {

@@ -35,7 +35,8 @@ inline constexpr double kReversalMargin = 1e-6;
 // without the cancellation that the plain formula suffers for small beta and lambda.
 double fillet_length_gap(double lambda, double beta);
 double fillet_length_gap_derivative(double lambda, double beta);
-// lambda*: the root of g in (0, lambda_w) (bracketed Newton, to ~1 ulp); independent of R.
+// lambda*: the root of g in (0, lambda_w) (Newton from lambda_w, monotone, to ~1 ulp);
+// independent of R.
 // Throws std::invalid_argument unless beta is in (0, pi).
 double length_matching_lambda(double beta);
 // lambda_w = acos((1 + cos(beta/2)) / 2), in the cancellation-free form
@@ -65,8 +66,8 @@ class FilletCorner {
   const Vec2& dir_in() const { return dir_in_; }
   const Vec2& dir_out() const { return dir_out_; }
   double radius() const { return radius_; }
-  double beta() const { return beta_; }          // [0, pi]
-  int turn_sign() const { return turn_sign_; }   // +1 left, -1 right, 0 straight
+  double beta() const { return beta_; }         // [0, pi]
+  int turn_sign() const { return turn_sign_; }  // +1 left, -1 right, 0 straight
   bool is_straight() const { return beta_ < kStraightTurnAngle; }
   bool is_reversal() const { return M_PI - beta_ < kReversalMargin; }
   bool has_transition() const { return !is_straight() && !is_reversal(); }
@@ -87,8 +88,8 @@ class FilletCorner {
   double length_excess(double lambda) const;
   double length_excess_derivative(double lambda) const;
 
-  Vec2 entry_point(double lambda) const;   // waypoint - D dir_in
-  Vec2 exit_point(double lambda) const;    // waypoint + D dir_out
+  Vec2 entry_point(double lambda) const;  // waypoint - D dir_in
+  Vec2 exit_point(double lambda) const;   // waypoint + D dir_out
   Vec2 main_centre(double lambda) const;
 
   // Turn-away arc, main arc, turn-back arc (the first and last have zero sweep at lambda = 0).

@@ -64,16 +64,17 @@ Vec2 segment_point(const PathSegment& segment, double s) {
 }
 
 double segment_heading(const PathSegment& segment, double s) {
-  return std::visit(Overloaded{[](const LineSegment& l) {
-                                 const Vec2 d = l.p1 - l.p0;
-                                 if (d.squaredNorm() <= 0.0) return 0.0;
-                                 return std::atan2(d.y(), d.x());
-                               },
-                               [s](const ArcSegment& a) {
-                                 const double sg = sweep_sign(a);
-                                 return wrap_angle(a.start_angle + sg * s / a.radius + sg * M_PI / 2);
-                               }},
-                    segment);
+  return std::visit(
+      Overloaded{[](const LineSegment& l) {
+                   const Vec2 d = l.p1 - l.p0;
+                   if (d.squaredNorm() <= 0.0) return 0.0;
+                   return std::atan2(d.y(), d.x());
+                 },
+                 [s](const ArcSegment& a) {
+                   const double sg = sweep_sign(a);
+                   return wrap_angle(a.start_angle + sg * s / a.radius + sg * M_PI / 2);
+                 }},
+      segment);
 }
 
 double segment_curvature(const PathSegment& segment) {
@@ -99,8 +100,8 @@ Trajectory::Trajectory(std::vector<PathSegment> segments, double speed, double t
       if (!(a->radius > 0.0) || !std::isfinite(a->radius) || !std::isfinite(a->sweep) ||
           !std::isfinite(a->start_angle) || !a->centre.allFinite())
         throw std::invalid_argument("Trajectory: arc segment " + std::to_string(i) +
-                                    " has radius " + std::to_string(a->radius) +
-                                    ", sweep " + std::to_string(a->sweep) +
+                                    " has radius " + std::to_string(a->radius) + ", sweep " +
+                                    std::to_string(a->sweep) +
                                     " (radius must be positive, all values finite)");
     } else {
       const auto& l = std::get<LineSegment>(seg);
@@ -110,8 +111,8 @@ Trajectory::Trajectory(std::vector<PathSegment> segments, double speed, double t
     }
     total += segment_length(seg);
     cumulative_.push_back(total);
-    scale = std::max({scale, segment_start(seg).cwiseAbs().maxCoeff(),
-                      segment_end(seg).cwiseAbs().maxCoeff()});
+    scale = std::max(
+        {scale, segment_start(seg).cwiseAbs().maxCoeff(), segment_end(seg).cwiseAbs().maxCoeff()});
   }
   scale = std::max(scale, total);
   const double tol = 1e-9 * (1.0 + scale);
@@ -149,8 +150,8 @@ TrajectoryState Trajectory::at_arc_length(double s) const {
     state.turn_rate = 0.0;
     return state;
   }
-  const size_t i = static_cast<size_t>(
-      std::upper_bound(cumulative_.begin(), cumulative_.end(), s) - cumulative_.begin());
+  const size_t i = static_cast<size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), s) -
+                                       cumulative_.begin());
   const size_t k = std::min(i, segments_.size() - 1);
   const double local = s - (k == 0 ? 0.0 : cumulative_[k - 1]);
   state.position = segment_point(segments_[k], local);

@@ -19,13 +19,23 @@ double deg(double rad) { return rad * 180.0 / M_PI; }
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // ---------------------------------------------------------------------------------------
-// Joint fit weights. The length residual is in units of R; the pull towards lambda* is weak
-// so it only chooses among length-matching solutions; the overrun penalty is strong and
-// aims at a slightly shortened segment so the solver's tiny residual violation stays inside
-// the true segment. A final projection/polish step makes both exact.
-constexpr double kPullWeight = 1e-3;
-constexpr double kOverrunWeight = 1e3;
-constexpr double kSegmentMargin = 1e-9;  // relative
+// Joint fit weights. The length residual is in units of R. The pull towards lambda* only
+// chooses among length-matching solutions, and costs a length error ~ w^2 R: a first solve
+// with a firm pull finds the region fast, a second from its result with a far weaker pull
+// settles the length (started cold, so weak a pull leaves a valley so narrow that the solver
+// crawls along it; on random crowded paths 1e-1 then 1e-6 took a median of 21 iterations,
+// 1e-3 then 1e-6 took 73). The overrun penalty is strong against the pull but moderate
+// against the length: a weight of 1e3 made the problem so stiff that Levenberg-Marquardt took
+// 10-30 times more iterations. It aims slightly inside the usable length so the solver's
+// residual violation stays inside; a final projection and polish make the fit exact.
+constexpr double kPullWeights[] = {1e-1, 1e-6};
+constexpr double kOverrunWeight = 10.0;
+constexpr double kSegmentMargin = 1e-9;  // relative, inside the usable length
+
+// Corners may use all of a segment but this fraction, so the line left on a tight segment is
+// long enough (1e-5 of the segment) for its end points to carry its heading in floating point.
+constexpr double kRoomMargin = 1e-5;
+double usable_length(double segment_length) { return segment_length * (1.0 - kRoomMargin); }
 
 struct FitGeometry {
   const std::vector<FilletCorner>& corners;
@@ -135,9 +145,10 @@ struct PathPoint {
 struct Layout {
   std::optional<StartTurn> start_turn;
   double start_arc_length = 0.0;
-  std::vector<Vec2> pts;               // pts[0]: where the straight flight starts
-  std::vector<FilletCorner> corners;   // at pts[1 .. n-2]
-  std::vector<double> seg_len;         // pts.size() - 1
+  std::vector<Vec2> pts;              // pts[0]: where the straight flight starts
+  std::vector<FilletCorner> corners;  // at pts[1 .. n-2]
+  std::vector<double> seg_len;        // pts.size() - 1
+  std::vector<Vec2> seg_dir;          // unit directions of the segments
   double base_length() const {
     double l = start_arc_length;
     for (double s : seg_len) l += s;
@@ -163,19 +174,18 @@ Layout make_layout(const std::vector<PathPoint>& wps, double heading, bool honou
     lay.start_turn = st;
   }
   for (size_t i = 1; i < wps.size(); ++i) lay.pts.push_back(wps[i].p);
-  for (size_t i = 0; i + 1 < lay.pts.size(); ++i)
+  for (size_t i = 0; i + 1 < lay.pts.size(); ++i) {
     lay.seg_len.push_back((lay.pts[i + 1] - lay.pts[i]).norm());
-  for (size_t i = 1; i + 1 < lay.pts.size(); ++i) {
-    const Vec2 in = (i == 1) ? first_dir : (lay.pts[i] - lay.pts[i - 1]).normalized();
-    const Vec2 out = (lay.pts[i + 1] - lay.pts[i]).normalized();
-    lay.corners.emplace_back(lay.pts[i], in, out, R);
+    lay.seg_dir.push_back(i == 0 ? first_dir : (lay.pts[i + 1] - lay.pts[i]).normalized());
   }
+  for (size_t i = 1; i + 1 < lay.pts.size(); ++i)
+    lay.corners.emplace_back(lay.pts[i], lay.seg_dir[i - 1], lay.seg_dir[i], R);
   return lay;
 }
 
-// Segments of the trajectory for a layout and its corner parameters. Lines join the actual
-// arc end points, so line-arc joins are exact; lines too short to have a direction are left
-// out (the gap is below the trajectory's continuity tolerance).
+// Segments of the trajectory for a layout and its corner parameters. Each line starts where
+// the previous arc ends and runs along its polyline segment's direction for exactly the room
+// the corners leave, so the joins are exact up to rounding; lines with no room are left out.
 std::vector<PathSegment> assemble(const Layout& lay, const std::vector<double>& lambda) {
   std::vector<PathSegment> segs;
   double scale = 1.0;
@@ -189,19 +199,20 @@ std::vector<PathSegment> assemble(const Layout& lay, const std::vector<double>& 
     add_arc(lay.start_turn->arc);
     cursor = segment_end(lay.start_turn->arc);
   }
-  auto add_line = [&](const Vec2& to) {
-    if ((to - cursor).norm() > min_line) segs.emplace_back(LineSegment{cursor, to});
-    cursor = to;
-  };
-  for (size_t i = 0; i < lay.corners.size(); ++i) {
-    const auto arcs = lay.corners[i].arcs(lambda[i]);
-    // The first arc with length starts the transition (the turn-away arc has none at 0).
-    const ArcSegment& first = (arcs[0].sweep != 0.0) ? arcs[0] : arcs[1];
-    add_line(segment_start(first));
-    for (const ArcSegment& a : arcs) add_arc(a);
+  const size_t nc = lay.corners.size();
+  for (size_t j = 0; j <= nc; ++j) {
+    const double d_start = j == 0 ? 0.0 : lay.corners[j - 1].tangent_distance(lambda[j - 1]);
+    const double d_end = j == nc ? 0.0 : lay.corners[j].tangent_distance(lambda[j]);
+    const double room = lay.seg_len[j] - d_start - d_end;
+    if (room > min_line) {
+      const Vec2 to = cursor + room * lay.seg_dir[j];
+      segs.emplace_back(LineSegment{cursor, to});
+      cursor = to;
+    }
+    if (j == nc) break;
+    for (const ArcSegment& a : lay.corners[j].arcs(lambda[j])) add_arc(a);
     cursor = segment_end(segs.back());
   }
-  add_line(lay.pts.back());
   return segs;
 }
 
@@ -263,7 +274,8 @@ double start_turn_extra_length(const Vec2& start, double heading, const Vec2& ne
 
 bool FilletOptions::IsValid(std::string* why) const {
   if (!(length_rel_tol > 0.0 && length_rel_tol < 1e-2)) {
-    if (why != nullptr) *why = fmt::format("length_rel_tol = {} must be in (0, 0.01)", length_rel_tol);
+    if (why != nullptr)
+      *why = fmt::format("length_rel_tol = {} must be in (0, 0.01)", length_rel_tol);
     return false;
   }
   return fit.IsValid(why);
@@ -275,8 +287,9 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
                              const LeastSquaresOptions& options) {
   const size_t n = corners.size();
   if (segment_lengths.size() != n + 1)
-    throw std::invalid_argument(fmt::format("fit_corner_lambdas: {} segment lengths for {} corners (need {})",
-                                            segment_lengths.size(), n, n + 1));
+    throw std::invalid_argument(
+        fmt::format("fit_corner_lambdas: {} segment lengths for {} corners (need {})",
+                    segment_lengths.size(), n, n + 1));
   if (!initial_lambda.empty() && initial_lambda.size() != n)
     throw std::invalid_argument(fmt::format("fit_corner_lambdas: {} initial lambdas for {} corners",
                                             initial_lambda.size(), n));
@@ -285,18 +298,22 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
   double R = 0.0;
   for (size_t i = 0; i < n; ++i) {
     if (!corners[i].has_transition())
-      throw std::invalid_argument(fmt::format("fit_corner_lambdas: corner {} (beta = {:.6g} deg) has no transition",
-                                              i, deg(corners[i].beta())));
+      throw std::invalid_argument(
+          fmt::format("fit_corner_lambdas: corner {} (beta = {:.6g} deg) has no transition", i,
+                      deg(corners[i].beta())));
     R = std::max(R, corners[i].radius());
   }
   double total = 0.0;
   for (double l : segment_lengths) {
     if (!(l >= 0.0) || !std::isfinite(l))
-      throw std::invalid_argument(fmt::format("fit_corner_lambdas: segment length {} is invalid", l));
+      throw std::invalid_argument(
+          fmt::format("fit_corner_lambdas: segment length {} is invalid", l));
     total += l;
   }
 
-  const FitGeometry geo{corners, segment_lengths};
+  std::vector<double> usable(n + 1);
+  for (size_t j = 0; j <= n; ++j) usable[j] = usable_length(segment_lengths[j]);
+  const FitGeometry geo{corners, usable};
   CornerFit result;
   if (n == 0) {
     result.length_error = -target_excess;
@@ -318,9 +335,10 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
   // Residuals over all corners: r[0] length (units of R), r[1..n] pull towards lambda*,
   // r[n+1..2n+1] segment overruns, each a hinge or, once found active, an equality.
   std::vector<double> L_fit(n + 1);
-  for (size_t j = 0; j <= n; ++j) L_fit[j] = segment_lengths[j] * (1.0 - kSegmentMargin);
+  for (size_t j = 0; j <= n; ++j) L_fit[j] = usable[j] * (1.0 - kSegmentMargin);
   const size_t rows = 1 + n + (n + 1);
   std::vector<char> tight(n + 1, 0);
+  double pull = 0.0;
   auto evaluate_all = [&](const double* p, double* r, double* J) {
     if (J != nullptr) std::fill(J, J + rows * n, 0.0);
     double e = -target_excess;
@@ -330,8 +348,8 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
     }
     r[0] = e / R;
     for (size_t i = 0; i < n; ++i) {
-      r[1 + i] = kPullWeight * (p[i] - star[i]);
-      if (J != nullptr) J[(1 + i) * n + i] = kPullWeight;
+      r[1 + i] = pull * (p[i] - star[i]);
+      if (J != nullptr) J[(1 + i) * n + i] = pull;
     }
     for (size_t j = 0; j <= n; ++j) {
       const size_t row = 1 + n + j;
@@ -339,74 +357,54 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
       const bool on = tight[j] || over > 0.0;
       r[row] = on ? kOverrunWeight * over / R : 0.0;
       if (J == nullptr || !on) continue;
-      if (j > 0) J[row * n + (j - 1)] = kOverrunWeight * corners[j - 1].tangent_distance_derivative(p[j - 1]) / R;
+      if (j > 0)
+        J[row * n + (j - 1)] =
+            kOverrunWeight * corners[j - 1].tangent_distance_derivative(p[j - 1]) / R;
       if (j < n) J[row * n + j] = kOverrunWeight * corners[j].tangent_distance_derivative(p[j]) / R;
     }
   };
 
-  // Active-set rounds around Ceres. Ceres' bounds project each step, which stalls when
-  // corners sit on a bound (the step the others get assumes the bounded ones move), and a
-  // hinge hides a constraint from the model until it is crossed. So each round freezes the
-  // corners a bound holds and turns touching hinges into equalities; a later round releases
-  // them when the gradient (multiplier) says so.
-  for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], 0.0, lw[i]);
-  std::vector<char> fixed(n, 0);
-  std::vector<double> r(rows), J(rows * n);
+  // Rounds around the solver: a hinge hides a constraint from the Gauss-Newton model until
+  // it is crossed, so a solve creeps along it. Each round turns the hinges that touch into
+  // equalities and turns back the ones the solution moved away from (whose multiplier would
+  // be negative). Bounds are the solver's business.
+  BoundedLeastSquaresProblem problem;
+  problem.num_parameters = static_cast<int>(n);
+  problem.num_residuals = static_cast<int>(rows);
+  problem.lower.assign(n, 0.0);
+  problem.upper = lw;
+  problem.evaluate = evaluate_all;
+  // Segments that do not fit at lambda* will most likely be tight at the solution.
+  for (size_t j = 0; j <= n; ++j) tight[j] = geo.overrun(j, star.data()) > 0.0;
   int total_iterations = 0;
   double total_ms = 0.0;
-  for (int round = 0; round < 8; ++round) {
-    std::vector<size_t> free_index;
-    for (size_t i = 0; i < n; ++i)
-      if (!fixed[i]) free_index.push_back(i);
-    if (!free_index.empty()) {
-      const size_t nf = free_index.size();
-      std::vector<double> full = x, jac(rows * n);
-      BoundedLeastSquaresProblem problem;
-      problem.num_parameters = static_cast<int>(nf);
-      problem.num_residuals = static_cast<int>(rows);
-      for (size_t k = 0; k < nf; ++k) {
-        problem.lower.push_back(0.0);
-        problem.upper.push_back(lw[free_index[k]]);
-      }
-      problem.evaluate = [&](const double* p, double* res, double* jac_out) {
-        for (size_t k = 0; k < nf; ++k) full[free_index[k]] = p[k];
-        evaluate_all(full.data(), res, jac_out != nullptr ? jac.data() : nullptr);
-        if (jac_out == nullptr) return;
-        for (size_t row = 0; row < rows; ++row)
-          for (size_t k = 0; k < nf; ++k) jac_out[row * nf + k] = jac[row * n + free_index[k]];
-      };
-      std::vector<double> xf(nf);
-      for (size_t k = 0; k < nf; ++k) xf[k] = x[free_index[k]];
-      result.report = solve_least_squares(problem, xf, options);
+  bool solver_ok = true;
+  std::vector<std::vector<char>> seen{tight};
+  for (const double stage_pull : kPullWeights) {
+    pull = stage_pull;
+    for (int round = 0; round < 8 && solver_ok; ++round) {
+      std::vector<double> trial = x;
+      result.report = solve_least_squares(problem, trial, options);
       total_iterations += result.report.iterations;
       total_ms += result.report.time_ms;
-      const bool usable = result.report.status == SolverStatus::Converged ||
-                          result.report.status == SolverStatus::MaxIterations;
-      if (!usable) break;
-      for (size_t k = 0; k < nf; ++k) x[free_index[k]] = xf[k];
-    }
-    // Multiplier tests at the new point: gradient of 0.5 |r|^2 is J^T r.
-    evaluate_all(x.data(), r.data(), J.data());
-    bool changed = false;
-    for (size_t i = 0; i < n; ++i) {
-      double g = 0.0;
-      for (size_t row = 0; row < rows; ++row) g += J[row * n + i] * r[row];
-      const bool at_lower = x[i] <= 0.0, at_upper = x[i] >= lw[i];
-      const bool held = (at_lower && g > 0.0) || (at_upper && g < 0.0);
-      if (held != static_cast<bool>(fixed[i])) {
-        fixed[i] = held;
-        changed = true;
+      solver_ok = result.report.status == SolverStatus::Converged ||
+                  result.report.status == SolverStatus::MaxIterations;
+      if (!solver_ok) break;
+      x = trial;
+      std::vector<char> next = tight;
+      for (size_t j = 0; j <= n; ++j) {
+        const double over = geo.d_start(j, x.data()) + geo.d_end(j, x.data()) - L_fit[j];
+        // A hinge the solve crept up to becomes an equality; an equality the solution pulls
+        // away from (negative multiplier: its residual went negative) becomes a hinge again.
+        const bool want =
+            tight[j] ? over >= -1e-12 * segment_lengths[j] : over >= -1e-6 * segment_lengths[j];
+        next[j] = want;
       }
+      // Stop at a fixed point or on a cycle.
+      if (next == tight || std::find(seen.begin(), seen.end(), next) != seen.end()) break;
+      seen.push_back(next);
+      tight = next;
     }
-    for (size_t j = 0; j <= n; ++j) {
-      const double over = geo.d_start(j, x.data()) + geo.d_end(j, x.data()) - L_fit[j];
-      const bool want = over >= -1e-12 * segment_lengths[j];  // touching, or pushed against
-      if (want != static_cast<bool>(tight[j])) {
-        tight[j] = want;
-        changed = true;
-      }
-    }
-    if (!changed) break;
   }
   result.report.iterations = total_iterations;
   result.report.time_ms = total_ms;
@@ -421,11 +419,12 @@ CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
     }
     x = geo.fits(blend.data()) ? blend : safe;
   }
-  if (geo.fits(x.data())) polish_length(geo, target_excess, x, 1e-15 * (total + std::abs(target_excess)));
+  if (geo.fits(x.data()))
+    polish_length(geo, target_excess, x, 1e-15 * (total + std::abs(target_excess)));
 
   result.lambda = x;
   result.length_error = geo.excess(x.data()) - target_excess;
-  result.max_overrun = geo.max_overrun(x.data());
+  result.max_overrun = FitGeometry{corners, segment_lengths}.max_overrun(x.data());
   return result;
 }
 
@@ -434,19 +433,25 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
                                                 double psi_dot_max, double t0,
                                                 const FilletOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("build_length_matched_trajectory: " + why);
+  if (!options.IsValid(&why))
+    throw std::invalid_argument("build_length_matched_trajectory: " + why);
   if (!(speed > 0.0) || !std::isfinite(speed))
-    throw std::invalid_argument(fmt::format("build_length_matched_trajectory: speed = {} must be positive", speed));
+    throw std::invalid_argument(
+        fmt::format("build_length_matched_trajectory: speed = {} must be positive", speed));
   if (!(psi_dot_max > 0.0) || !std::isfinite(psi_dot_max))
-    throw std::invalid_argument(fmt::format("build_length_matched_trajectory: psi_dot_max = {} must be positive", psi_dot_max));
+    throw std::invalid_argument(fmt::format(
+        "build_length_matched_trajectory: psi_dot_max = {} must be positive", psi_dot_max));
   if (!std::isfinite(start_heading) || !std::isfinite(t0))
-    throw std::invalid_argument("build_length_matched_trajectory: start_heading and t0 must be finite");
+    throw std::invalid_argument(
+        "build_length_matched_trajectory: start_heading and t0 must be finite");
   if (waypoints.size() < 2)
-    throw std::invalid_argument(fmt::format("build_length_matched_trajectory: {} waypoints, need at least 2", waypoints.size()));
+    throw std::invalid_argument(fmt::format(
+        "build_length_matched_trajectory: {} waypoints, need at least 2", waypoints.size()));
   double scale = 1.0;
   for (size_t i = 0; i < waypoints.size(); ++i) {
     if (!waypoints[i].allFinite())
-      throw std::invalid_argument(fmt::format("build_length_matched_trajectory: waypoint {} is not finite", i));
+      throw std::invalid_argument(
+          fmt::format("build_length_matched_trajectory: waypoint {} is not finite", i));
     scale = std::max(scale, waypoints[i].cwiseAbs().maxCoeff());
   }
   const double R = speed / psi_dot_max;
@@ -466,8 +471,9 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
   TrajectoryBuild out;
   TrajectoryBuildReport& rep = out.report;
   rep.polyline_length = polyline_length(waypoints);
-  rep.start_turn_extra =
-      options.honour_start_heading ? start_turn_extra_length(wps[0].p, start_heading, wps[1].p, R) : 0.0;
+  rep.start_turn_extra = options.honour_start_heading
+                             ? start_turn_extra_length(wps[0].p, start_heading, wps[1].p, R)
+                             : 0.0;
   rep.target_length = rep.polyline_length + rep.start_turn_extra;
 
   // Drop straight passes and give way where no transition fits, until every segment can
@@ -495,7 +501,9 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
         const double d = lay.corners[i].tangent_distance(star[i]);
         const double before = i == 0 ? 0.0 : lay.corners[i - 1].tangent_distance(star[i - 1]);
         const double after = i + 1 == nc ? 0.0 : lay.corners[i + 1].tangent_distance(star[i + 1]);
-        if (before + d > lay.seg_len[i] || d + after > lay.seg_len[i + 1]) ++rep.crowded_corners;
+        if (before + d > usable_length(lay.seg_len[i]) ||
+            d + after > usable_length(lay.seg_len[i + 1]))
+          ++rep.crowded_corners;
       }
     }
     // The segment that worst fails to hold its corners' smallest transitions.
@@ -504,7 +512,7 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
     for (size_t j = 0; j <= nc; ++j) {
       const double a = j == 0 ? 0.0 : lay.corners[j - 1].min_tangent_distance();
       const double b = j == nc ? 0.0 : lay.corners[j].min_tangent_distance();
-      const double over = a + b - lay.seg_len[j];
+      const double over = a + b - usable_length(lay.seg_len[j]);
       if (over > worst_over) {
         worst_over = over;
         worst = j;
@@ -518,28 +526,35 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
     auto corner_text = [&](size_t c) {
       const FilletCorner& k = lay.corners[c];
       if (k.is_reversal())
-        return fmt::format("corner at {} (beta = {:.4g} deg) reverses the path", corner_name(wps, c), deg(k.beta()));
-      return fmt::format("corner at {} (beta = {:.4g} deg) needs D >= {:.4g} m", corner_name(wps, c),
-                         deg(k.beta()), k.min_tangent_distance());
+        return fmt::format("corner at {} (beta = {:.4g} deg) reverses the path",
+                           corner_name(wps, c), deg(k.beta()));
+      return fmt::format("corner at {} (beta = {:.4g} deg) needs D >= {:.4g} m",
+                         corner_name(wps, c), deg(k.beta()), k.min_tangent_distance());
     };
     std::string what;
     if (has_a && has_b)
       what = fmt::format("{} and {} but the segment between them is {:.4g} m", corner_text(a),
                          corner_text(b), lay.seg_len[j]);
     else if (has_b)
-      what = fmt::format("{} but only {:.4g} m remain after the start", corner_text(b), lay.seg_len[j]);
+      what = fmt::format("{} but only {:.4g} m remain after the start", corner_text(b),
+                         lay.seg_len[j]);
     else
-      what = fmt::format("{} but only {:.4g} m remain before the target", corner_text(a), lay.seg_len[j]);
+      what = fmt::format("{} but only {:.4g} m remain before the target", corner_text(a),
+                         lay.seg_len[j]);
 
     auto drop = [&](size_t corner) {
       notes.push_back(fmt::format("{}: dropped {}", what, wps[corner + 1].name));
       wps.erase(wps.begin() + static_cast<long>(corner + 1));
       ++rep.removed_waypoints;
     };
-    if (has_a && lay.corners[a].is_reversal()) drop(a);
-    else if (has_b && lay.corners[b].is_reversal()) drop(b);
-    else if (!has_a) drop(b);
-    else if (!has_b) drop(a);
+    if (has_a && lay.corners[a].is_reversal())
+      drop(a);
+    else if (has_b && lay.corners[b].is_reversal())
+      drop(b);
+    else if (!has_a)
+      drop(b);
+    else if (!has_b)
+      drop(a);
     else {
       // A short interior segment becomes one corner: where the neighbouring segments' lines
       // meet when both corners turn the same way and not too far in total, else its middle.
@@ -563,11 +578,23 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
       wps[a + 1] = {merged, name};
       wps.erase(wps.begin() + static_cast<long>(b + 1));
       rep.removed_waypoints += 1;
-      // The merged point may land on a neighbour: drop it then (start and target stay).
-      const size_t k = a + 1;
-      const bool on_prev = (wps[k].p - wps[k - 1].p).norm() <= 1e-12 * scale;
-      const bool on_next = (wps[k].p - wps[k + 1].p).norm() <= 1e-12 * scale;
-      if (on_prev || on_next) wps.erase(wps.begin() + static_cast<long>(k));
+    }
+    // A merged or newly adjacent point may coincide with its neighbour: drop the interior
+    // one (start and target stay).
+    for (size_t k = 1; k < wps.size();) {
+      if ((wps[k].p - wps[k - 1].p).norm() > 1e-12 * scale) {
+        ++k;
+      } else if (k + 1 < wps.size()) {
+        wps.erase(wps.begin() + static_cast<long>(k));
+      } else if (k > 1) {
+        wps.erase(wps.begin() + static_cast<long>(k - 1));
+        --k;
+      } else {
+        throw std::runtime_error(
+            "build_length_matched_trajectory: the path returns to its start and "
+            "no corner of it fits: " +
+            notes.back());
+      }
     }
   }
 
@@ -581,10 +608,11 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
   for (size_t j = 0; j <= nc && !need_fit; ++j) {
     const double a = j == 0 ? 0.0 : lay.corners[j - 1].tangent_distance(lambda[j - 1]);
     const double b = j == nc ? 0.0 : lay.corners[j].tangent_distance(lambda[j]);
-    if (a + b > lay.seg_len[j]) need_fit = true;
+    if (a + b > usable_length(lay.seg_len[j])) need_fit = true;
   }
   if (need_fit && nc > 0) {
-    const CornerFit fit = fit_corner_lambdas(lay.corners, lay.seg_len, target_excess, {}, options.fit);
+    const CornerFit fit =
+        fit_corner_lambdas(lay.corners, lay.seg_len, target_excess, {}, options.fit);
     rep.used_joint_fit = true;
     rep.fit = fit.report;
     lambda = fit.lambda;
@@ -603,16 +631,39 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
       hi += lay.corners[i].length_excess(lay.corners[i].lambda_w());
     }
     std::string reason;
-    if (nc == 0)
+    if (nc == 0) {
       reason = "no corner is left to take up the length";
-    else if (rep.target_length > hi || rep.target_length < lo)
-      reason = fmt::format("the corners span {:.6g} .. {:.6g} m even unconstrained", lo, hi);
-    else
-      reason = "the segments' room limits the corners (" + rep.fit.BriefReport() + ")";
-    notes.push_back(fmt::format("length not matched: {}; achievable length {:.6g} m vs polyline {:.6g} m "
-                                "(+ start turn {:.6g} m = {:.6g} m)",
-                                reason, rep.trajectory_length, rep.polyline_length,
-                                rep.start_turn_extra, rep.target_length));
+    } else if (rep.target_length > hi || rep.target_length < lo) {
+      reason = fmt::format("the corners span {:.6g} .. {:.6g} m even with unlimited room", lo, hi);
+    } else {
+      // Name the segments too short for their corners at lambda*.
+      std::vector<std::string> short_segments;
+      for (size_t j = 0; j <= nc; ++j) {
+        const double a =
+            j == 0 ? 0.0 : lay.corners[j - 1].tangent_distance(lay.corners[j - 1].lambda_star());
+        const double b =
+            j == nc ? 0.0 : lay.corners[j].tangent_distance(lay.corners[j].lambda_star());
+        if (a + b <= usable_length(lay.seg_len[j])) continue;
+        auto text = [&](size_t c, double d) {
+          return fmt::format("{} (beta = {:.4g} deg) needs D = {:.4g} m", corner_name(wps, c),
+                             deg(lay.corners[c].beta()), d);
+        };
+        std::string who = j == 0
+                              ? text(j, b)
+                              : (j == nc ? text(j - 1, a) : text(j - 1, a) + " and " + text(j, b));
+        short_segments.push_back(
+            fmt::format("{} at lambda* but the segment gives {:.4g} m", who, lay.seg_len[j]));
+      }
+      reason = "the corners' room is too short: ";
+      for (size_t k = 0; k < short_segments.size(); ++k)
+        reason += (k == 0 ? "" : ", ") + short_segments[k];
+      reason += " (fit: " + rep.fit.BriefReport() + ")";
+    }
+    notes.push_back(
+        fmt::format("length not matched: {}; achievable length {:.6g} m vs polyline {:.6g} m "
+                    "(+ start turn {:.6g} m = {:.6g} m)",
+                    reason, rep.trajectory_length, rep.polyline_length, rep.start_turn_extra,
+                    rep.target_length));
   } else if (!notes.empty()) {
     notes.push_back("length matched by the remaining corners");
   }

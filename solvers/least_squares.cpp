@@ -61,8 +61,10 @@ bool BoundedLeastSquaresProblem::IsValid(std::string* why) const {
     if (why != nullptr) *why = text;
     return false;
   };
-  if (num_parameters <= 0) return fail(fmt::format("num_parameters = {} must be positive", num_parameters));
-  if (num_residuals <= 0) return fail(fmt::format("num_residuals = {} must be positive", num_residuals));
+  if (num_parameters <= 0)
+    return fail(fmt::format("num_parameters = {} must be positive", num_parameters));
+  if (num_residuals <= 0)
+    return fail(fmt::format("num_residuals = {} must be positive", num_residuals));
   if (!evaluate) return fail("evaluate callback is empty");
   const auto n = static_cast<size_t>(num_parameters);
   if (!lower.empty() && lower.size() != n)
@@ -83,10 +85,14 @@ bool LeastSquaresOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = text;
     return false;
   };
-  if (max_iterations <= 0) return fail(fmt::format("max_iterations = {} must be positive", max_iterations));
-  if (!(function_tolerance >= 0.0)) return fail(fmt::format("function_tolerance = {} must be >= 0", function_tolerance));
-  if (!(gradient_tolerance >= 0.0)) return fail(fmt::format("gradient_tolerance = {} must be >= 0", gradient_tolerance));
-  if (!(parameter_tolerance >= 0.0)) return fail(fmt::format("parameter_tolerance = {} must be >= 0", parameter_tolerance));
+  if (max_iterations <= 0)
+    return fail(fmt::format("max_iterations = {} must be positive", max_iterations));
+  if (!(function_tolerance >= 0.0))
+    return fail(fmt::format("function_tolerance = {} must be >= 0", function_tolerance));
+  if (!(gradient_tolerance >= 0.0))
+    return fail(fmt::format("gradient_tolerance = {} must be >= 0", gradient_tolerance));
+  if (!(parameter_tolerance >= 0.0))
+    return fail(fmt::format("parameter_tolerance = {} must be >= 0", parameter_tolerance));
   return true;
 }
 
@@ -102,26 +108,16 @@ SolverReport solve_least_squares(const BoundedLeastSquaresProblem& problem, std:
   }
   if (x.size() != static_cast<size_t>(problem.num_parameters)) {
     report.status = SolverStatus::InvalidInput;
-    report.message = fmt::format("x has {} entries, problem has {} parameters", x.size(), problem.num_parameters);
+    report.message = fmt::format("x has {} entries, problem has {} parameters", x.size(),
+                                 problem.num_parameters);
     return report;
   }
 
   // Ceres rejects a start outside the bounds.
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!problem.lower.empty()) x[i] = std::max(x[i], problem.lower[i]);
-    if (!problem.upper.empty()) x[i] = std::min(x[i], problem.upper[i]);
-  }
-
-  std::string callback_error;
-  ceres::Problem ceres_problem;  // owns the cost function
-  ceres_problem.AddResidualBlock(new CallbackCostFunction(problem, &callback_error), nullptr, x.data());
-  for (int i = 0; i < problem.num_parameters; ++i) {
-    const auto k = static_cast<size_t>(i);
-    if (!problem.lower.empty() && std::isfinite(problem.lower[k]))
-      ceres_problem.SetParameterLowerBound(x.data(), i, problem.lower[k]);
-    if (!problem.upper.empty() && std::isfinite(problem.upper[k]))
-      ceres_problem.SetParameterUpperBound(x.data(), i, problem.upper[k]);
-  }
+  const size_t n = x.size();
+  auto lower = [&](size_t i) { return problem.lower.empty() ? -HUGE_VAL : problem.lower[i]; };
+  auto upper = [&](size_t i) { return problem.upper.empty() ? HUGE_VAL : problem.upper[i]; };
+  for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], lower(i), upper(i));
 
   ceres::Solver::Options ceres_options;
   ceres_options.linear_solver_type = ceres::DENSE_QR;
@@ -134,8 +130,57 @@ SolverReport solve_least_squares(const BoundedLeastSquaresProblem& problem, std:
   ceres_options.minimizer_progress_to_stdout = false;
   ceres_options.num_threads = 1;
 
+  // Ceres keeps bounds by projecting each step, so a step computed as if a bounded
+  // coordinate could move is cut short for all the others, and the solve can stall next to
+  // the optimum. Active-set rounds fix that: coordinates a bound holds (gradient pointing
+  // out) are held constant through a SubsetManifold, so the step is computed without them,
+  // and released again when the gradient turns inward.
+  std::string callback_error;
+  std::vector<int> held;
+  std::vector<std::vector<int>> seen{held};
+  std::vector<double> residuals(static_cast<size_t>(problem.num_residuals));
+  std::vector<double> jacobian(residuals.size() * n);
+  int iterations = 0;
+  double seconds = 0.0;
   ceres::Solver::Summary summary;
-  ceres::Solve(ceres_options, &ceres_problem, &summary);
+  for (int round = 0; round < 10; ++round) {
+    if (held.size() == n) break;   // every coordinate sits on a bound it pushes against
+    ceres::Problem ceres_problem;  // owns the cost function and the manifold
+    ceres_problem.AddResidualBlock(new CallbackCostFunction(problem, &callback_error), nullptr,
+                                   x.data());
+    for (size_t i = 0; i < n; ++i) {
+      const int k = static_cast<int>(i);
+      if (std::isfinite(lower(i))) ceres_problem.SetParameterLowerBound(x.data(), k, lower(i));
+      if (std::isfinite(upper(i))) ceres_problem.SetParameterUpperBound(x.data(), k, upper(i));
+    }
+    if (!held.empty())
+      ceres_problem.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(n), held));
+    ceres::Solve(ceres_options, &ceres_problem, &summary);
+    // iterations[0] is the start point, not an iteration.
+    if (!summary.iterations.empty()) iterations += static_cast<int>(summary.iterations.size()) - 1;
+    seconds += summary.total_time_in_seconds;
+    if (!callback_error.empty() || !summary.IsSolutionUsable()) break;
+
+    // Gradient of 0.5 |r|^2 at the solution: J^T r.
+    try {
+      problem.evaluate(x.data(), residuals.data(), jacobian.data());
+    } catch (const std::exception& e) {
+      callback_error = e.what();
+      break;
+    }
+    std::vector<int> now_held;
+    for (size_t i = 0; i < n; ++i) {
+      double g = 0.0;
+      for (size_t r = 0; r < residuals.size(); ++r) g += jacobian[r * n + i] * residuals[r];
+      if ((x[i] <= lower(i) && g > 0.0) || (x[i] >= upper(i) && g < 0.0))
+        now_held.push_back(static_cast<int>(i));
+    }
+    // Stop at a fixed point, and on a cycle (a set seen before: the solves that led to it
+    // did not converge well enough for the gradient signs to settle).
+    if (now_held == held || std::find(seen.begin(), seen.end(), now_held) != seen.end()) break;
+    seen.push_back(now_held);
+    held = now_held;
+  }
 
   report.status = map_termination(summary);
   report.message = summary.message;
@@ -145,11 +190,10 @@ SolverReport solve_least_squares(const BoundedLeastSquaresProblem& problem, std:
   }
   if (!summary.IsSolutionUsable() && report.status == SolverStatus::Converged)
     report.status = SolverStatus::Failed;
-  // iterations[0] is the start point, not an iteration.
-  report.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+  report.iterations = iterations;
   report.objective = summary.final_cost;
   report.constraint_violation = 0.0;  // bounds are kept by the solver
-  report.time_ms = summary.total_time_in_seconds * 1e3;
+  report.time_ms = seconds * 1e3;
   return report;
 }
 
