@@ -1,5 +1,6 @@
 #include "core/candidate_paths.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace cti {
@@ -21,10 +22,30 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
   const VehicleAttachment& a = g.attachments()[vehicle];
   const auto usable = [&g, vehicle](RoadVertexId v) { return g.usable_by(v, vehicle); };
   const std::vector<GraphPath> paths = k_best_paths(g.graph(), a.start, a.target, k, usable, stats);
+  // A path that crosses a lethal radius (only the direct fallback edge or a forced attachment
+  // can) is a hit, however small the sampled exposure says it is: keep such paths only when
+  // nothing else exists.
+  const RoadGraphBase& gb = g.graph();
+  auto crosses_lethal = [&gb](const GraphPath& p) {
+    for (size_t i = 1; i < p.vertices.size(); ++i) {
+      double best_w = INFINITY, clearance = INFINITY;
+      for (auto e : boost::make_iterator_range(boost::out_edges(p.vertices[i - 1], gb)))
+        if (boost::target(e, gb) == p.vertices[i] && gb[e].weight < best_w)
+          best_w = gb[e].weight, clearance = gb[e].clearance;
+      if (clearance < 0.0) return true;
+    }
+    return false;
+  };
+  std::vector<const GraphPath*> kept;
+  for (const GraphPath& p : paths)
+    if (!crosses_lethal(p)) kept.push_back(&p);
+  if (kept.empty())
+    for (const GraphPath& p : paths) kept.push_back(&p);
   std::vector<CandidatePath> out;
-  out.reserve(paths.size());
+  out.reserve(kept.size());
   const ExposureOptions& opts = g.cost_model().exposure;
-  for (const GraphPath& p : paths) {
+  for (const GraphPath* pp : kept) {
+    const GraphPath& p = *pp;
     CandidatePath c;
     c.vertices = p.vertices;
     for (RoadVertexId v : p.vertices) c.waypoints.push_back(g.graph()[v].position);

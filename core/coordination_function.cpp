@@ -102,8 +102,13 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     p.candidate = static_cast<int>(ci);
     p.length = L;
     p.exposure = E;
-    p.tot_min = t0 + flown(cand, spec.v_max) / spec.v_max;
-    p.tot_max = t0 + flown(cand, spec.v_min) / spec.v_min;
+    // Normally L(v_max) / v_max < L(v_min) / v_min; where a larger turn radius forces longer
+    // transitions the order can flip. Every time between the two is still reachable
+    // (realise_vehicle_plan handles the jumps in L), so keep the interval they span.
+    const double t_fast = t0 + flown(cand, spec.v_max) / spec.v_max;
+    const double t_slow = t0 + flown(cand, spec.v_min) / spec.v_min;
+    p.tot_min = std::min(t_fast, t_slow);
+    p.tot_max = std::max(t_fast, t_slow);
     p.a = w.w_L * L;
     p.b = w.w_T * E * w.v_ref / L;
     p.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);

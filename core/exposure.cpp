@@ -66,15 +66,19 @@ double gauss_legendre_8(const ThreatField& field, const Vec2& a, const Vec2& d, 
   return sum * half * L;
 }
 
+// Bisects until the two halves agree with the whole to the local tolerance. `budget` caps the
+// number of subintervals: where the distance floor puts a kink in the integrand (a segment
+// through a threat) agreement can be slow, and the cap keeps the cost bounded.
 double adaptive(const ThreatField& field, const Vec2& a, const Vec2& d, double L, double t0,
-                double t1, double whole, double abs_tol, int depth) {
+                double t1, double whole, double abs_tol, int depth, int& budget) {
   const double mid = 0.5 * (t0 + t1);
   const double left = gauss_legendre_8(field, a, d, L, t0, mid);
   const double right = gauss_legendre_8(field, a, d, L, mid, t1);
   const double halves = left + right;
-  if (depth <= 0 || std::abs(halves - whole) <= abs_tol) return halves;
-  return adaptive(field, a, d, L, t0, mid, left, 0.5 * abs_tol, depth - 1) +
-         adaptive(field, a, d, L, mid, t1, right, 0.5 * abs_tol, depth - 1);
+  if (depth <= 0 || budget <= 0 || std::abs(halves - whole) <= abs_tol) return halves;
+  budget -= 2;
+  return adaptive(field, a, d, L, t0, mid, left, 0.5 * abs_tol, depth - 1, budget) +
+         adaptive(field, a, d, L, mid, t1, right, 0.5 * abs_tol, depth - 1, budget);
 }
 
 }  // namespace
@@ -88,7 +92,8 @@ double segment_exposure_gauss_legendre(const ThreatField& field, const Vec2& a, 
   // The integrand is positive, so a relative tolerance on a lower estimate is safe; the
   // tiny absolute part stops endless refinement where the exposure underflows.
   const double scale = std::max(whole, 1e-300);
-  return adaptive(field, a, d, L, 0.0, 1.0, whole, rel_tol * scale, max_depth);
+  int budget = 4096;
+  return adaptive(field, a, d, L, 0.0, 1.0, whole, rel_tol * scale, max_depth, budget);
 }
 
 double segment_exposure(const ThreatField& field, const Vec2& a, const Vec2& b,

@@ -5,11 +5,18 @@ add_library(cti_app STATIC
   output_files.cpp
   svg.cpp
   figures.cpp
+  simulation_figures.cpp
   simulate_command.cpp
   compare_command.cpp
+  experiment.cpp
+  scenario_generator.cpp
+  runner.cpp
+  report.cpp
+  run_command.cpp
 )
 target_include_directories(cti_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cti_app PUBLIC cti::formulations cti::core nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(cti_app PUBLIC TBB::tbb)
 target_compile_definitions(cti_app PRIVATE CTI_VERSION="${PROJECT_VERSION}" CTI_GIT_COMMIT="${CTI_GIT_COMMIT}")
 
 add_executable(cti main.cpp)
