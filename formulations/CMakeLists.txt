@@ -5,6 +5,7 @@ add_library(cti_formulations
   independent.cpp
   centralized_enum.cpp
   centralized_trajectory.cpp
+  centralized_common.cpp
 )
 add_library(cti::formulations ALIAS cti_formulations)
 target_include_directories(cti_formulations PUBLIC ${PROJECT_SOURCE_DIR})
