@@ -4,6 +4,7 @@
 
 #include "experiments/commands.hpp"
 #include "experiments/compare_command.hpp"
+#include "experiments/run_command.hpp"
 #include "experiments/simulate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -88,6 +89,23 @@ int main(int argc, char** argv) {
       }
     }
     action = [&] { return cmd_compare(cmp_args, io); };
+  });
+
+  RunArgs run_args;
+  size_t run_max_cases = 0;
+  auto* run = app.add_subcommand("run", "Run an experiment file's cases in parallel, resumably, and write its tables and figures");
+  run->add_option("EXPERIMENT", run_args.experiment, "experiment YAML file")->required();
+  run->add_option("--out", run_args.out_dir, "folder for runs.jsonl, results.csv, summary.md and figures/")->required();
+  run->add_option("--jobs,-j", run_args.jobs, "cases run at once (default: the hardware concurrency)")->check(CLI::NonNegativeNumber);
+  auto* run_resume = run->add_flag("--resume", run_args.resume, "finish an interrupted run in --out, skipping recorded cases");
+  run->add_flag("--force", run_args.force, "replace the results of an earlier run in --out")->excludes(run_resume);
+  auto* run_max_opt = run->add_option("--max-cases", run_max_cases, "run at most N cases now (finish later with --resume)")
+                          ->check(CLI::PositiveNumber);
+  run->callback([&] {
+    if (run_max_opt->count()) run_args.max_cases = run_max_cases;
+    for (int i = 0; i < argc; ++i) run_args.command_line += (i ? " " : "") + std::string(argv[i]);
+    run_args.interactive = true;
+    action = [&] { return cmd_run(run_args, io); };
   });
 
   try {

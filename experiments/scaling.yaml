@@ -1,0 +1,24 @@
+# Run: cti run experiments/scaling.yaml --out results/scaling
+name: scaling
+description: >
+  How the decoupled planner's time grows with the number of threats and vehicles, stage by
+  stage (road graph, k-best paths, coordination, trajectories) and in total, on random
+  missions in a 10 km x 10 km field: 100 to 10,000 threats, 3 to 100 vehicles, k = 10, three
+  seeds per size. The growth rate is the slope of a log-log fit.
+generator: {field: [10000, 10000], threats: 100, vehicles: 3, speed: [20, 26], crossing: straight,
+            psi_dot_max_deg: 20, lethal_radius: 10, k: 10}
+mode: plan
+formulations: [decoupled]
+sweep:
+  generator.threats: [100, 300, 1000, 3000, 10000]
+  generator.vehicles: [3, 10, 30, 100]
+seeds: 3
+metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms, communication_bytes, team_cost]
+growth:
+  - {x: generator.threats, metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms]}
+  - {x: generator.vehicles, metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms]}
+figures:
+  - {name: plan_time_threats, title: "Plan time against threats, per team size", x: generator.threats, y: plan_ms, log_x: true, log_y: true}
+  - {name: graph_time_threats, title: "Road-graph time against threats", x: generator.threats, y: graph_ms, log_x: true, log_y: true}
+  - {name: paths_time_threats, title: "k-best paths time against threats", x: generator.threats, y: paths_ms, log_x: true, log_y: true}
+  - {name: plan_time_vehicles, title: "Plan time against team size, per threat count", x: generator.vehicles, y: plan_ms, log_x: true, log_y: true}

@@ -1,0 +1,486 @@
+// The experiment runner end to end: experiment files, case expansion, parallel runs, records,
+// resume after an interruption, rejection of bad files, and the report's statistics.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/input_error.hpp"
+#include "core/simulator.hpp"
+#include "experiments/experiment.hpp"
+#include "experiments/report.hpp"
+#include "experiments/run_command.hpp"
+#include "experiments/runner.hpp"
+#include "formulations/formulation.hpp"
+
+namespace cti {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test under the build tree.
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(CTI_BINARY_DIR) / "test_runner_tmp" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+struct RunResult {
+  int rc = -1;
+  std::string out, err;
+};
+
+RunResult run(const fs::path& experiment, const fs::path& out_dir, int jobs, bool resume = false, bool force = false,
+        std::optional<size_t> max_cases = std::nullopt) {
+  std::ostringstream o, e;
+  RunArgs a;
+  a.experiment = experiment.string();
+  a.out_dir = out_dir.string();
+  a.jobs = jobs;
+  a.resume = resume;
+  a.force = force;
+  a.max_cases = max_cases;
+  RunResult r;
+  r.rc = run_guarded({o, e}, [&] { return cmd_run(a, {o, e}); });
+  r.out = o.str(), r.err = e.str();
+  return r;
+}
+
+// A small plan-mode experiment: 2 formulations x 2 values of k x 3 seeds = 12 cases.
+const char* kPlanExperiment = R"(name: tiny_plan
+description: two formulations on small random missions
+generator: {field: [100, 100], threats: 12, vehicles: 3, speed: [1.0, 1.3], k: 4}
+mode: plan
+formulations: [decoupled, independent]
+sweep:
+  planner.k: [3, 5]
+seeds: 3
+metrics: [team_cost, tot_s, tot_spread_s, plan_ms, communication_bytes]
+versus: {baseline: decoupled, ratio: [plan_ms], relative_difference: [team_cost]}
+figures:
+  - {name: cost, x: planner.k, y: team_cost}
+case_figures: {kinds: [map]}
+)";
+
+// A tiny closed-loop experiment with a pop-up threat.
+const char* kSimulateExperiment = R"(name: tiny_sim
+generator: {field: [60, 60], threats: 8, popups: 2, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3, lethal_radius: 1.0, sensor_range: 25}
+mode: simulate
+formulations: [decoupled]
+set: {simulation.position_noise_std: 0.01}
+sweep:
+  simulation.latency: [none, 1.5]
+seeds: 2
+tables: [groups, vehicles]
+case_figures: {kinds: [map, range], where: {simulation.latency: none}}
+)";
+
+std::map<std::string, nlohmann::json> records_by_id(const fs::path& runs) {
+  std::map<std::string, nlohmann::json> m;
+  for (const std::string& l : lines(read(runs))) {
+    const nlohmann::json j = nlohmann::json::parse(l);
+    EXPECT_EQ(m.count(j["case"]), 0u) << "duplicate case " << j["case"];
+    m[j["case"]] = j;
+  }
+  return m;
+}
+
+// The record without what depends on wall time.
+nlohmann::json reproducible_part(nlohmann::json j, ExperimentMode mode) {
+  j.erase("wall_s");
+  j.erase("finished");
+  j.erase("index");
+  for (const MetricInfo& m : case_metrics(mode))
+    if (m.wall_time) j["metrics"].erase(m.name);
+  return j;
+}
+
+TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {
+  const fs::path dir = scratch("plan_e2e");
+  write(dir / "exp.yaml", kPlanExperiment);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.out << r.err;
+
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 12u);
+  EXPECT_EQ(lines(read(dir / "out/results.csv")).size(), 13u);  // header + 12
+  EXPECT_EQ(read(dir / "out/experiment.yaml"), kPlanExperiment);
+  EXPECT_TRUE(fs::exists(dir / "out/manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "out/figures/cost.svg"));
+  EXPECT_TRUE(fs::exists(dir / "out/figures/case_decoupled_k-3_map.svg"));
+
+  // The recorded numbers are the planner's: re-plan each case directly and compare.
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  ASSERT_EQ(cases.size(), 12u);
+  for (const ExperimentCase& c : cases) {
+    SCOPED_TRACE(c.label());
+    ASSERT_EQ(recs.count(c.id), 1u);
+    const nlohmann::json& j = recs.at(c.id);
+    ASSERT_EQ(j["status"], "ok") << j.dump();
+    const TeamPlan plan = FormulationRegistry::builtin().create(c.formulation)->plan(*c.scenario, PlanningState::initial(*c.scenario));
+    EXPECT_NEAR(j["metrics"]["team_cost"].get<double>(), plan.team_cost, 1e-9 * std::abs(plan.team_cost));
+    EXPECT_EQ(j["metrics"]["communication_bytes"].get<double>(), static_cast<double>(plan.communication_bytes));
+    EXPECT_EQ(c.scenario->planner.k, std::stoi(c.value("planner.k")));
+    if (c.formulation == "decoupled") {
+      EXPECT_LT(j["metrics"]["tot_spread_s"].get<double>(), 1e-6);  // a common TOT
+      EXPECT_GT(j["metrics"]["communication_bytes"].get<double>(), 0.0);
+    } else {
+      EXPECT_EQ(j["metrics"]["communication_bytes"].get<double>(), 0.0);
+    }
+  }
+
+  const std::string summary = read(dir / "out/summary.md");
+  EXPECT_NE(summary.find("| formulation | k | cases | failed | team_cost |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## Versus decoupled"), std::string::npos);
+  EXPECT_NE(summary.find("| independent | 5 | 3 | 0 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("jobs | 2"), std::string::npos);
+}
+
+TEST(Runner, SimulateExperimentRecordsTheSimulatorsMetrics) {
+  const fs::path dir = scratch("sim_e2e");
+  write(dir / "exp.yaml", kSimulateExperiment);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.out << r.err;
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 4u);
+
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  std::set<unsigned> noise_seeds;
+  for (const ExperimentCase& c : cases) {
+    SCOPED_TRACE(c.label());
+    const nlohmann::json& j = recs.at(c.id);
+    ASSERT_EQ(j["status"], "ok") << j.dump();
+    EXPECT_EQ(c.scenario->simulation.seed, c.seed);
+    EXPECT_DOUBLE_EQ(c.scenario->simulation.position_noise_std, 0.01);
+    noise_seeds.insert(c.seed);
+    const bool fixed = c.value("simulation.latency") == "1.5";
+    EXPECT_EQ(c.scenario->simulation.latency, fixed ? LatencyModel::Fixed : LatencyModel::None);
+    EXPECT_DOUBLE_EQ(c.scenario->simulation.latency_s, fixed ? 1.5 : 0.0);
+    // Deterministic (no measured latency): the simulator itself gives the recorded numbers.
+    const SimulationResult res = simulate(*c.scenario, *FormulationRegistry::builtin().create("decoupled"), c.scenario->simulation);
+    EXPECT_EQ(j["metrics"]["hits"].get<double>(), res.total_hits);
+    EXPECT_EQ(j["metrics"]["replans"].get<double>(), static_cast<double>(res.replans.size()));
+    if (std::isfinite(res.tot_spread)) {
+      EXPECT_DOUBLE_EQ(j["metrics"]["tot_spread_s"].get<double>(), res.tot_spread);
+    }
+    ASSERT_EQ(j["vehicles"].size(), 2u);
+  }
+  EXPECT_EQ(noise_seeds.size(), 2u);  // one per Monte Carlo seed, shared by the latency settings
+  double replans = 0.0;
+  for (const auto& [id, j] : recs) replans += j["metrics"]["replans"].get<double>();
+  EXPECT_GT(replans, 0.0);  // the pop-ups were detected and replanned
+  EXPECT_TRUE(fs::exists(dir / "out/figures/case_latency-none_map.svg"));
+  EXPECT_TRUE(fs::exists(dir / "out/figures/case_latency-none_range.svg"));
+  EXPECT_FALSE(fs::exists(dir / "out/figures/case_latency-1.5_map.svg"));
+  EXPECT_NE(read(dir / "out/summary.md").find("## Per vehicle"), std::string::npos);
+}
+
+TEST(Runner, SameFileGivesTheSameNumbers) {
+  const fs::path dir = scratch("determinism");
+  write(dir / "exp.yaml", kPlanExperiment);
+  ASSERT_EQ(run(dir / "exp.yaml", dir / "a", 2).rc, kExitOk);
+  ASSERT_EQ(run(dir / "exp.yaml", dir / "b", 1).rc, kExitOk);
+  const auto a = records_by_id(dir / "a/runs.jsonl"), b = records_by_id(dir / "b/runs.jsonl");
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [id, j] : a) {
+    ASSERT_EQ(b.count(id), 1u) << id;
+    EXPECT_EQ(reproducible_part(j, ExperimentMode::Plan), reproducible_part(b.at(id), ExperimentMode::Plan));
+  }
+}
+
+TEST(Runner, ResumeAfterAnInterruptionGivesTheUninterruptedRows) {
+  const fs::path dir = scratch("resume");
+  write(dir / "exp.yaml", kPlanExperiment);
+  ASSERT_EQ(run(dir / "exp.yaml", dir / "full", 2).rc, kExitOk);
+
+  // Interrupted: 5 cases, then the last record cut in the middle of its line.
+  const RunResult part = run(dir / "exp.yaml", dir / "cut", 2, false, false, 5);
+  ASSERT_EQ(part.rc, kExitOk) << part.err;
+  EXPECT_NE(part.out.find("incomplete"), std::string::npos) << part.out;
+  std::string runs = read(dir / "cut/runs.jsonl");
+  ASSERT_EQ(lines(runs).size(), 5u);
+  runs.resize(runs.size() - 40);  // the 5th line loses its end and newline
+  write(dir / "cut/runs.jsonl", runs);
+  std::string csv = read(dir / "cut/results.csv");
+  write(dir / "cut/results.csv", csv.substr(0, csv.size() - 10));
+  EXPECT_NE(read(dir / "cut/summary.md").find("Incomplete"), std::string::npos);
+
+  // Resuming without --resume is refused and changes nothing.
+  const RunResult refused = run(dir / "exp.yaml", dir / "cut", 2);
+  EXPECT_EQ(refused.rc, kExitBadInput);
+  EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+  EXPECT_EQ(read(dir / "cut/runs.jsonl"), runs);
+
+  const RunResult resumed = run(dir / "exp.yaml", dir / "cut", 2, true);
+  ASSERT_EQ(resumed.rc, kExitOk) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("dropped a partly written last line"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("(8 run now"), std::string::npos) << resumed.out;  // 4 kept, 8 run
+
+  const auto full = records_by_id(dir / "full/runs.jsonl");
+  const auto cut = records_by_id(dir / "cut/runs.jsonl");  // also checks for duplicates
+  ASSERT_EQ(cut.size(), full.size());
+  EXPECT_EQ(lines(read(dir / "cut/runs.jsonl")).size(), full.size());
+  for (const auto& [id, j] : full) {
+    ASSERT_EQ(cut.count(id), 1u) << id;
+    EXPECT_EQ(reproducible_part(j, ExperimentMode::Plan), reproducible_part(cut.at(id), ExperimentMode::Plan));
+  }
+  EXPECT_EQ(lines(read(dir / "cut/results.csv")).size(), full.size() + 1);
+  EXPECT_EQ(read(dir / "cut/summary.md").find("Incomplete"), std::string::npos);
+
+  // Resuming a complete run runs nothing; --force starts over.
+  const RunResult again = run(dir / "exp.yaml", dir / "cut", 1, true);
+  ASSERT_EQ(again.rc, kExitOk);
+  EXPECT_NE(again.out.find("(0 run now"), std::string::npos) << again.out;
+  const RunResult forced = run(dir / "exp.yaml", dir / "cut", 2, false, true);
+  ASSERT_EQ(forced.rc, kExitOk);
+  EXPECT_EQ(records_by_id(dir / "cut/runs.jsonl").size(), full.size());
+}
+
+TEST(Runner, ChangedExperimentRunsOnlyTheChangedCases) {
+  const fs::path dir = scratch("changed");
+  write(dir / "exp.yaml", kPlanExperiment);
+  ASSERT_EQ(run(dir / "exp.yaml", dir / "out", 2).rc, kExitOk);
+  // One more value of k: only its 6 cases are new.
+  std::string text = kPlanExperiment;
+  text.replace(text.find("[3, 5]"), 6, "[3, 5, 6]");
+  write(dir / "exp.yaml", text);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2, true);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("(6 run now"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("differs from the copy"), std::string::npos) << r.out;
+  EXPECT_EQ(read(dir / "out/experiment.yaml"), text);
+}
+
+TEST(Runner, FailedCasesAreRecordedAndDoNotStopTheRun) {
+  const fs::path dir = scratch("failures");
+  // Speed ranges of 0.01 %: paths of different lengths have no common TOT without the jog.
+  write(dir / "exp.yaml", R"(name: failing
+generator: {field: [100, 100], threats: 10, vehicles: 3, speed: [1.0, 1.0001], k: 3}
+mode: plan
+formulations: [decoupled]
+sweep:
+  planner.allow_extension: [true, false]
+seeds: 2
+)");
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 4u);
+  size_t failed = 0;
+  for (const auto& [id, j] : recs) {
+    const bool extension = j["params"]["planner.allow_extension"] == "true";
+    EXPECT_EQ(j["status"], extension ? "ok" : "failed") << j.dump();
+    if (!extension) {
+      ++failed;
+      EXPECT_NE(j["error"].get<std::string>().find("planning failed"), std::string::npos) << j.dump();
+      EXPECT_TRUE(j["metrics"].empty());
+    }
+  }
+  EXPECT_EQ(failed, 2u);
+  const std::string summary = read(dir / "out/summary.md");
+  EXPECT_NE(summary.find("## Failures (2 of 4 recorded cases)"), std::string::npos) << summary;
+  EXPECT_NE(r.out.find("2 failed"), std::string::npos) << r.out;
+}
+
+// A malformed experiment: the message names file:line, the key and the problem, and nothing runs.
+struct BadFile {
+  std::string name;
+  std::string yaml;
+  int line;
+  std::string key, problem;
+};
+
+class RejectsMalformedExperiment : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(RejectsMalformedExperiment, BeforeAnythingRuns) {
+  const BadFile& bad = GetParam();
+  const fs::path dir = scratch("bad_" + bad.name);
+  write(dir / "exp.yaml", bad.yaml);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  EXPECT_EQ(r.rc, kExitBadInput) << r.out << r.err;
+  const std::string where = fmt::format("{}:{}: {}: ", (dir / "exp.yaml").string(), bad.line, bad.key);
+  EXPECT_NE(r.err.find(where), std::string::npos) << "expected '" << where << "' in: " << r.err;
+  EXPECT_NE(r.err.find(bad.problem), std::string::npos) << "expected '" << bad.problem << "' in: " << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out/runs.jsonl"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+const char* kGood = R"(name: bad
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled]
+)";
+
+std::string with(const std::string& extra) { return std::string(kGood) + extra; }
+
+INSTANTIATE_TEST_SUITE_P(
+    Runner, RejectsMalformedExperiment,
+    ::testing::Values(
+        BadFile{"unknown_key", with("metricz: [team_cost]\n"), 5, "metricz", "unknown key (did you mean 'metrics'?)"},
+        BadFile{"bad_leaf", with("sweep:\n  simulation.speed_scal: [1, 3]\n"), 6, "sweep.simulation.speed_scal",
+                "unknown key (did you mean 'speed_scale'?)"},
+        BadFile{"bad_section", with("sweep:\n  simulaton.speed_scale: [1, 3]\n"), 6, "sweep.simulaton.speed_scale",
+                "unknown section 'simulaton' (did you mean 'simulation'?"},
+        BadFile{"bad_generator_key", with("sweep:\n  generator.threat: [10, 20]\n"), 6, "sweep.generator.threat",
+                "unknown key (did you mean 'threats'?)"},
+        BadFile{"bad_metric", with("metrics: [team_cost,\n  tot_spread]\n"), 6, "metrics[1]",
+                "unknown metric 'tot_spread' (did you mean 'tot_spread_s'?"},
+        BadFile{"metric_of_other_mode", with("metrics: [hits]\n"), 5, "metrics[0]", "for mode plan"},
+        BadFile{"bad_value_type", with("sweep:\n  planner.k: [5, ten]\n"), 6, "sweep.planner.k",
+                "value ten: expected a number, got 'ten'"},
+        BadFile{"bad_value", with("set:\n  simulation.speed_scale: -2\n"), 6, "set.simulation.speed_scale",
+                "value -2: must be > 0"},
+        BadFile{"bad_generator_value", with("sweep:\n  generator.vehicles: [2, 0]\n"), 6, "sweep.generator.vehicles",
+                "value 0: must be >= 1"},
+        BadFile{"bad_seeds", with("seeds: many\n"), 5, "seeds", "expected a number, got 'many'"},
+        BadFile{"sweep_not_a_list", with("sweep:\n  planner.k: 5\n"), 6, "sweep.planner.k", "expected a non-empty list"},
+        BadFile{"bad_formulation", "name: bad\ngenerator: {threats: 5}\nmode: plan\nformulations: [decoupld]\n", 4,
+                "formulations[0]", "unknown formulation 'decoupld' (did you mean 'decoupled'?"},
+        BadFile{"bad_mode", "name: bad\ngenerator: {threats: 5}\nmode: simulated\nformulations: [decoupled]\n", 3, "mode",
+                "must be 'plan' or 'simulate'"},
+        BadFile{"exclude_unknown_value", with("sweep:\n  planner.k: [3, 5]\nexclude:\n  - {planner.k: 4}\n"), 8,
+                "exclude[0].planner.k", "'4' is not one of its values (3, 5)"},
+        BadFile{"index_out_of_range", with("set:\n  vehicles[7].v_max: 2\n"), 6, "set.vehicles[7].v_max",
+                "index 7 is out of range"},
+        BadFile{"figure_unknown_x", with("figures:\n  - {name: f, x: planner.m, y: team_cost}\n"), 6, "figures[0].x",
+                "unknown group_by key 'planner.m'"}),
+    [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
+
+TEST(Runner, ScenarioFileExperimentReportsTheScenariosOwnErrors) {
+  const fs::path dir = scratch("bad_scenario_file");
+  write(dir / "scen.yaml", "field: {x_min: 0, y_min: 0, x_max: 10, y_max: 10}\nvehicles:\n  - {start: [1, 1], v_min: 1, v_max: 0.5, psi_dot_max: 1, target: [9, 9]}\n");
+  write(dir / "exp.yaml", "name: s\nscenario: scen.yaml\nmode: plan\nformulations: [decoupled]\n");
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 1);
+  EXPECT_EQ(r.rc, kExitBadInput);
+  EXPECT_NE(r.err.find("scen.yaml:3: vehicles[0].v_min: must not exceed v_max"), std::string::npos) << r.err;
+  write(dir / "exp.yaml", "name: s\nscenario: missing.yaml\nmode: plan\nformulations: [decoupled]\n");
+  const RunResult m = run(dir / "exp.yaml", dir / "out", 1);
+  EXPECT_EQ(m.rc, kExitBadInput);
+  EXPECT_NE(m.err.find("exp.yaml:2: scenario: cannot open scenario file"), std::string::npos) << m.err;
+}
+
+TEST(Runner, KeyPathsReachListsAndTheLatencyAlias) {
+  const fs::path dir = scratch("key_paths");
+  write(dir / "exp.yaml", R"(name: keys
+generator: {field: [100, 100], threats: 10, vehicles: 3, k: 3}
+mode: simulate
+formulations: [decoupled]
+set: {"vehicles[*].v_max": 1.7, "threats[0].strength": 2.5}
+sweep:
+  simulation.latency: [none, measured, "measured:2", 4]
+  "planner.k, generator.threats": [[3, 10], [4, 20]]
+)");
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  ASSERT_EQ(cases.size(), 8u);
+  for (const ExperimentCase& c : cases) {
+    SCOPED_TRACE(c.label());
+    const Scenario& s = *c.scenario;
+    for (const VehicleSpec& v : s.vehicles) EXPECT_DOUBLE_EQ(v.v_max, 1.7);
+    EXPECT_DOUBLE_EQ(s.threats[0].strength, 2.5);
+    EXPECT_DOUBLE_EQ(s.threats[1].strength, 1.0);
+    const std::string lat = c.value("simulation.latency");
+    const SimulationOptions& o = s.simulation;
+    const LatencyModel model = lat == "none" ? LatencyModel::None : lat == "4" ? LatencyModel::Fixed : LatencyModel::Measured;
+    EXPECT_EQ(o.latency, model);
+    EXPECT_DOUBLE_EQ(o.latency_factor, lat == "measured:2" ? 2.0 : 1.0);
+    EXPECT_DOUBLE_EQ(o.latency_s, lat == "4" ? 4.0 : 0.0);
+    // Zipped values go together.
+    EXPECT_EQ(s.planner.k, c.value("planner.k") == "3" ? 3 : 4);
+    EXPECT_EQ(s.threats.size(), c.value("planner.k") == "3" ? 10u : 20u);
+  }
+  // Common random numbers: the scenario depends on the seed and generator values only.
+  EXPECT_EQ(cases[0].seed, cases[2].seed);  // two latency settings, same generator values
+  EXPECT_EQ(cases[0].scenario->threats[3].position, cases[2].scenario->threats[3].position);
+  EXPECT_NE(cases[0].seed, cases[1].seed);  // different generator.threats
+  std::set<std::string> ids;
+  for (const ExperimentCase& c : cases) ids.insert(c.id);
+  EXPECT_EQ(ids.size(), cases.size());
+}
+
+TEST(Runner, ExcludedCasesAreLeftOut) {
+  const fs::path dir = scratch("exclude");
+  write(dir / "exp.yaml", R"(name: ex
+generator: {threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled, independent]
+sweep:
+  planner.k: [3, 4, 5]
+exclude:
+  - {formulation: independent, planner.k: [4, 5]}
+seeds: 2
+)");
+  const std::vector<ExperimentCase> cases = expand_cases(load_experiment((dir / "exp.yaml").string()));
+  EXPECT_EQ(cases.size(), 8u);  // 2 x 3 x 2 minus 2 x 2
+  for (const ExperimentCase& c : cases)
+    EXPECT_FALSE(c.formulation == "independent" && c.value("planner.k") != "3") << c.label();
+}
+
+TEST(Runner, RunsFileDropsOnlyAPartialLastLine) {
+  const fs::path dir = scratch("runs_file");
+  CaseRecord r;
+  r.id = "0123456789abcdef";
+  r.ok = true;
+  r.metrics["team_cost"] = 1.5;
+  r.metrics["tot_spread_s"] = std::nan("");
+  const std::string line = record_to_json_line(r);
+  write(dir / "runs.jsonl", line + line.substr(0, 20));
+  RunsFile f = read_runs_file((dir / "runs.jsonl").string());
+  ASSERT_EQ(f.records.size(), 1u);
+  EXPECT_TRUE(f.partial_tail);
+  EXPECT_EQ(f.valid_bytes, line.size());
+  EXPECT_DOUBLE_EQ(f.records[0].metrics["team_cost"], 1.5);
+  EXPECT_TRUE(std::isnan(f.records[0].metrics["tot_spread_s"]));
+
+  write(dir / "runs.jsonl", line + "{\"case\": \"broken\n" + line);
+  EXPECT_THROW(read_runs_file((dir / "runs.jsonl").string()), InputError);
+}
+
+TEST(Report, GroupStatisticsAndGrowthSlope) {
+  const GroupStat m = group_stat({2, 4, 4, 4, 5, 5, 7, 9, std::nan("")}, Statistic::MeanStd);
+  EXPECT_EQ(m.n, 8u);
+  EXPECT_DOUBLE_EQ(m.center, 5.0);
+  EXPECT_NEAR(m.spread, std::sqrt(32.0 / 7.0), 1e-12);  // sample standard deviation
+  const GroupStat q = group_stat({1, 2, 3, 4, 5}, Statistic::MedianIqr);
+  EXPECT_DOUBLE_EQ(q.center, 3.0);
+  EXPECT_DOUBLE_EQ(q.lo, 2.0);
+  EXPECT_DOUBLE_EQ(q.hi, 4.0);
+  EXPECT_EQ(group_stat({}, Statistic::MeanStd).n, 0u);
+
+  std::vector<double> x{100, 300, 1000, 3000, 10000}, y;
+  for (double v : x) y.push_back(3.0 * std::pow(v, 1.5));
+  EXPECT_NEAR(loglog_slope(x, y), 1.5, 1e-12);
+  EXPECT_TRUE(std::isnan(loglog_slope({5, 5}, {1, 2})));
+}
+
+}  // namespace
+}  // namespace cti
