@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Regenerates results/: runs each experiment file and writes its summary.md, results.csv,
+# runs.jsonl and figures under results/NAME/.
+#
+#   bash scripts/run_experiments.sh                 # all four experiments, replacing old results
+#   bash scripts/run_experiments.sh scaling         # only the named ones
+#   RESUME=1 bash scripts/run_experiments.sh        # finish interrupted runs instead of replacing
+#   JOBS=4 CTI=build-asan/experiments/cti bash scripts/run_experiments.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cti=${CTI:-build/experiments/cti}
+if [ ! -x "$cti" ]; then
+  bash scripts/build.sh
+fi
+jobs=${JOBS:-$(nproc)}
+mode=--force
+if [ "${RESUME:-0}" = 1 ]; then
+  mode=--resume
+fi
+names=("$@")
+if [ ${#names[@]} -eq 0 ]; then
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling)
+fi
+for name in "${names[@]}"; do
+  echo "== $name"
+  "$cti" run "experiments/$name.yaml" --out "results/$name" --jobs "$jobs" "$mode"
+done
