@@ -78,7 +78,8 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
                        fmt::format("unknown formulation '{}' (known: {})", names[i], known));
     }
     if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i)
-      throw InputError("--formulations", 0, "", fmt::format("formulation '{}' is listed twice", names[i]));
+      throw InputError("--formulations", 0, "",
+                       fmt::format("formulation '{}' is listed twice", names[i]));
   }
 
   std::vector<CompareRow> rows;
@@ -89,8 +90,8 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
   for (CompareRow& r : rows)
     if (r.ok) r.gap = r.team_cost == best ? 0.0 : 100.0 * (r.team_cost - best) / std::abs(best);
 
-  fmt::print(io.out, "comparison on {} ({} vehicles, k = {})\n", s.name.empty() ? a.scenario : s.name,
-             s.vehicles.size(), s.planner.k);
+  fmt::print(io.out, "comparison on {} ({} vehicles, k = {})\n",
+             s.name.empty() ? a.scenario : s.name, s.vehicles.size(), s.planner.k);
   fmt::print(io.out, "{:<24} {:>14} {:>12} {:>11} {:>11} {:>8} {:>11} {:>9}\n", "formulation",
              "team cost", "theta* (s)", "spread (s)", "plan (ms)", "solves", "comm (B)", "gap (%)");
   for (const CompareRow& r : rows) {
@@ -108,25 +109,27 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
   if (!a.json_out.empty()) {
     nlohmann::json arr = nlohmann::json::array();
     for (const CompareRow& r : rows)
-      arr.push_back({{"formulation", r.formulation},
-                     {"ok", r.ok},
-                     {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
-                     {"team_cost", number_or_null(r.ok, r.team_cost)},
-                     {"tot", number_or_null(r.ok, r.tot)},
-                     {"tot_spread", number_or_null(r.ok, r.tot_spread)},
-                     {"plan_ms", number_or_null(r.ok, r.plan_ms)},
-                     {"solver_calls", r.ok ? nlohmann::json(r.solver_calls) : nlohmann::json(nullptr)},
-                     {"communication_bytes",
-                      r.ok ? nlohmann::json(r.communication_bytes) : nlohmann::json(nullptr)},
-                     {"gap", number_or_null(r.ok, r.gap)},  // percent above the cheapest plan
-                     {"notes", r.notes}});
+      arr.push_back(
+          {{"formulation", r.formulation},
+           {"ok", r.ok},
+           {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
+           {"team_cost", number_or_null(r.ok, r.team_cost)},
+           {"tot", number_or_null(r.ok, r.tot)},
+           {"tot_spread", number_or_null(r.ok, r.tot_spread)},
+           {"plan_ms", number_or_null(r.ok, r.plan_ms)},
+           {"solver_calls", r.ok ? nlohmann::json(r.solver_calls) : nlohmann::json(nullptr)},
+           {"communication_bytes",
+            r.ok ? nlohmann::json(r.communication_bytes) : nlohmann::json(nullptr)},
+           {"gap", number_or_null(r.ok, r.gap)},  // percent above the cheapest plan
+           {"notes", r.notes}});
     const nlohmann::json doc = {{"scenario", s.name.empty() ? a.scenario : s.name},
                                 {"scenario_file", a.scenario},
                                 {"rows", arr}};
     write_file_atomic(a.json_out, doc.dump(1) + "\n");
     fmt::print(io.out, "wrote {}\n", a.json_out);
   }
-  const bool any_ok = std::any_of(rows.begin(), rows.end(), [](const CompareRow& r) { return r.ok; });
+  const bool any_ok =
+      std::any_of(rows.begin(), rows.end(), [](const CompareRow& r) { return r.ok; });
   if (!any_ok) {
     fmt::print(io.err, "planning failed: every formulation failed\n");
     return kExitNoPlan;

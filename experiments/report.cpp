@@ -261,8 +261,8 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
   const std::string title = spec.title.empty() ? fmt::format("{}: {} against {}", e.name, spec.y, spec.x) : spec.title;
   c.text_px({0.5 * (bl.x() + tr.x()), 22}, title, 14, "middle");
   c.text_px({0.5 * (bl.x() + tr.x()), 38},
-            e.statistic == Statistic::MeanStd ? "points: mean; bars: ± one standard deviation"
-                                              : "points: median; bars: interquartile range",
+            e.statistic == Statistic::MeanStd ? "points: mean; bars: ± one standard deviation; no point: no case has the value"
+                                              : "points: median; bars: interquartile range; no point: no case has the value",
             10, "middle", "#666");
 
   const double dodge = numeric ? 0.0 : std::min(0.08, 0.5 / std::max<size_t>(1, series_names.size()));
@@ -318,8 +318,8 @@ Report build_report(const ReportInput& in) {
   add(fmt::format("# {}\n\n", e.name));
   if (!e.description.empty()) add(e.description + (e.description.back() == '\n' ? "\n" : "\n\n"));
   if (!out.complete())
-    add(fmt::format("**Incomplete:** {} of {} cases are recorded. Finish with `cti run {} --out DIR --resume`.\n\n",
-                    out.records.size(), out.total, e.file));
+    add(fmt::format("**Incomplete:** {} of {} cases are recorded. Finish with `cti run {} --out {} --resume`.\n\n",
+                    out.records.size(), out.total, e.file, in.out_dir.empty() ? "DIR" : in.out_dir));
   size_t failed = 0;
   for (const CaseRecord& r : out.records) failed += !r.ok;
   double wall_total = 0.0;

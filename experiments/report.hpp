@@ -40,6 +40,7 @@ struct ReportInput {
   const std::vector<ExperimentCase>* cases = nullptr;
   const RunOutcome* outcome = nullptr;
   std::vector<RunSession> sessions;  // earliest first; the last is this one
+  std::string out_dir;               // for the resume hint of an incomplete run
 };
 
 // The summary.md text and the charts (path relative to the output folder, SVG text).

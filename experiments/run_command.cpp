@@ -289,6 +289,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   in.cases = &cases;
   in.outcome = &out;
   in.sessions = sessions;
+  in.out_dir = a.out_dir;
   write_report(in, a.out_dir);
 
   if (out.dropped_partial_line) fmt::print(io.out, "note: dropped a partly written last line of runs.jsonl (an interrupted run)\n");

@@ -50,7 +50,8 @@ size_t centralized_uplink_bytes(const PlanningState& state) {
 
 size_t centralized_downlink_bytes(const std::vector<VehiclePlan>& plans) {
   size_t bytes = 0;
-  for (const VehiclePlan& p : plans) bytes += 2 * kInt + 2 * kDouble * p.waypoints.size() + 2 * kDouble;
+  for (const VehiclePlan& p : plans)
+    bytes += 2 * kInt + 2 * kDouble * p.waypoints.size() + 2 * kDouble;
   return bytes;
 }
 

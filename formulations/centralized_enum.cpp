@@ -78,14 +78,15 @@ CombinationNlp::CombinationNlp(std::vector<CombinationTerm> terms, double t0)
   time_scale_ = 0.0;
   for (size_t i = 0; i < terms_.size(); ++i) {
     const CombinationTerm& t = terms_[i];
-    const bool ok = t.tau_lo > 0.0 && std::isfinite(t.tau_lo) && t.tau_hi >= t.tau_lo &&
-                    std::isfinite(t.a) && std::isfinite(t.b) && std::isfinite(t.c) &&
-                    (t.jog ? (t.v_min > 0.0 && std::isfinite(t.v_min))
-                           : (t.length > 0.0 && std::isfinite(t.length) && std::isfinite(t.tau_hi)));
+    const bool ok =
+        t.tau_lo > 0.0 && std::isfinite(t.tau_lo) && t.tau_hi >= t.tau_lo && std::isfinite(t.a) &&
+        std::isfinite(t.b) && std::isfinite(t.c) &&
+        (t.jog ? (t.v_min > 0.0 && std::isfinite(t.v_min))
+               : (t.length > 0.0 && std::isfinite(t.length) && std::isfinite(t.tau_hi)));
     if (!ok)
-      throw std::invalid_argument(fmt::format(
-          "CombinationNlp: term {} is malformed (tau in [{}, {}], L = {}, v_min = {})", i,
-          t.tau_lo, t.tau_hi, t.length, t.v_min));
+      throw std::invalid_argument(
+          fmt::format("CombinationNlp: term {} is malformed (tau in [{}, {}], L = {}, v_min = {})",
+                      i, t.tau_lo, t.tau_hi, t.length, t.v_min));
     time_scale_ = std::max(time_scale_, t.tau_lo);
   }
   cost_scale_ = 0.0;
@@ -215,6 +216,24 @@ double piece_minimum(const CoordinationPiece& p, double t0, double lo, double hi
   return p.cost(tau + t0, t0);
 }
 
+// The product of the counts; throws PlanningError naming k, N and k^N beyond the limit.
+long long checked_combinations(const std::vector<size_t>& counts, long long limit) {
+  long double total = 1.0L;
+  size_t k_max = 0;
+  for (size_t c : counts) total *= static_cast<long double>(c), k_max = std::max(k_max, c);
+  if (total > static_cast<long double>(limit)) {
+    std::string list;
+    for (size_t c : counts) list += (list.empty() ? "" : ", ") + std::to_string(c);
+    throw PlanningError(fmt::format(
+        "centralized-enum: N = {} vehicles with up to k = {} candidate pieces each ({}) give "
+        "{:.0Lf} combinations (k^N = {:.0Lf}), more than max_combinations = {}; lower planner.k "
+        "or use the decoupled method",
+        counts.size(), k_max, list, total,
+        std::pow(static_cast<long double>(k_max), static_cast<long double>(counts.size())), limit));
+  }
+  return static_cast<long long>(total);
+}
+
 struct Failure {
   double bound = 0.0;
   SolverReport report;
@@ -236,32 +255,20 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
   if (n == 0) return out;
 
   // The enumeration space, checked before any work (k^N grows quickly).
-  long double total = 1.0L;
-  size_t k_max = 0;
-  for (const CoordinationFunction& f : functions) {
-    total *= static_cast<long double>(f.pieces().size());
-    k_max = std::max(k_max, f.pieces().size());
-  }
-  if (total > static_cast<long double>(options.max_combinations)) {
-    std::string counts;
-    for (const CoordinationFunction& f : functions)
-      counts += (counts.empty() ? "" : ", ") + std::to_string(f.pieces().size());
-    throw PlanningError(fmt::format(
-        "centralized-enum: N = {} vehicles with up to k = {} candidate pieces each ({}) give "
-        "{:.0Lf} combinations (k^N = {:.0Lf}), more than max_combinations = {}; lower planner.k "
-        "or use the decoupled method",
-        n, k_max, counts, total, std::pow(static_cast<long double>(k_max), static_cast<long double>(n)),
-        options.max_combinations));
-  }
-  out.combinations = static_cast<long long>(total);
+  std::vector<size_t> counts;
+  for (const CoordinationFunction& f : functions) counts.push_back(f.pieces().size());
+  out.combinations = checked_combinations(counts, options.max_combinations);
   if (out.combinations == 0) return out;
 
   const double t0 = functions[0].t0();
   // leaves[d]: combinations below a choice at depth d.
   std::vector<long long> leaves(n, 1);
-  for (size_t d = n - 1; d > 0; --d) leaves[d - 1] = leaves[d] * static_cast<long long>(functions[d].pieces().size());
+  for (size_t d = n - 1; d > 0; --d)
+    leaves[d - 1] = leaves[d] * static_cast<long long>(functions[d].pieces().size());
 
-  auto piece_of = [&](size_t i, int p) -> const CoordinationPiece& { return functions[i].pieces()[p]; };
+  auto piece_of = [&](size_t i, int p) -> const CoordinationPiece& {
+    return functions[i].pieces()[p];
+  };
   // Cheapest piece of vehicle i over [lo, hi], +inf when none of its intervals meets it.
   auto vehicle_bound = [&](size_t i, double lo, double hi) {
     double best = kInf;
@@ -374,7 +381,8 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
   return out;
 }
 
-// --- The formulation ------------------------------------------------------------------------------
+// --- The formulation
+// ------------------------------------------------------------------------------
 
 TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState& state) const {
   std::string why;
@@ -384,6 +392,17 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   const ThreatField& threats = stage.graph.threat_field();
 
   const auto tc = std::chrono::steady_clock::now();
+  // Every usable candidate gives a piece (extension can only add more), so k^N can be checked
+  // before the pieces are built.
+  {
+    std::vector<size_t> counts;
+    for (const std::vector<CandidatePath>& cs : stage.candidates)
+      counts.push_back(
+          static_cast<size_t>(std::count_if(cs.begin(), cs.end(), [](const CandidatePath& c) {
+            return c.waypoints.size() >= 2 && c.length > 0.0;
+          })));
+    checked_combinations(counts, options_.max_combinations);
+  }
   TeamPlan plan;
   plan.formulation = name();
   std::vector<CoordinationFunction> fs = team_coordination_functions(s, state, stage, &plan.notes);
@@ -414,10 +433,10 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   plan.feasible_tot = team_feasible_set(fs);
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     const CoordinationPiece& piece = fs[i].pieces()[search.pieces[i]];
-    plan.vehicles.push_back(realise_vehicle_plan(
-        s, static_cast<int>(i), state.vehicles[i], state.time, stage.candidates[i][piece.candidate],
-        piece.candidate, search.theta, piece.extension ? piece.jog_segment : -1, piece.jog_side,
-        threats));
+    plan.vehicles.push_back(
+        realise_vehicle_plan(s, static_cast<int>(i), state.vehicles[i], state.time,
+                             stage.candidates[i][piece.candidate], piece.candidate, search.theta,
+                             piece.extension ? piece.jog_segment : -1, piece.jog_side, threats));
   }
   plan.timing.trajectory_ms = ms_since(tt);
   total_team_cost(plan);

@@ -2,23 +2,25 @@
 // Centralized joint optimisation over every combination of the vehicles' candidate paths:
 // for each combination Ipopt solves for the common TOT and the speeds; the best wins.
 //
-// The pieces are the decoupled method's own (same flown lengths L, start turn included,
-// same exposures, same TOT intervals), so over the same candidates the two methods solve the
-// same problem and must agree. A combination's NLP, in the vehicles' terms u_i:
+// The pieces are the decoupled method's own, built by the same code with the same options
+// (team_coordination_functions): same flown lengths L (the trajectory's, start turn and
+// fillets included), same exposures, same TOT intervals. Over the same candidates the two
+// methods therefore solve the same problem and must agree. A combination's NLP, in the
+// vehicles' terms u_i:
 //   min over (theta, u_1..u_N) of sum_i J_i(u_i)
 //   s.t. a speed term:  u_i (theta - t0) = L_i,  J_i = a + b L / u + c u^2 / L^2
 //                       (= w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2 with u = v),
 //        u_i in [L_i / (tot_max - t0), L_i / (tot_min - t0)];
 //        a jog term (an extension piece: flown at v_min, the path lengthened to u metres):
-//                       u_i = v_min (theta - t0),  J_i = a + (b / v_min) u,  u_i >= v_min (tot_min - t0).
-// The speed bounds are the piece's interval in speed form. The decoupled interval ends use the
-// flown length at v_max and v_min (the start turn's radius grows with speed) while the cost
-// uses L at the middle speed, so these bounds lie a hair inside [v_min, v_max]: they are the
-// speeds at which the middle-speed length L keeps the true flown length within the range.
+//          u_i = v_min (theta - t0),  J_i = a + (b / v_min) u,  u_i >= v_min (tot_min - t0).
+// The speed bounds are the piece's TOT interval in speed form, not [v_min, v_max]: the
+// decoupled interval ends use the flown length at v_max and at v_min (the turn radius grows
+// with speed) while the cost uses L at the middle speed, so [v_min, v_max] with L would give a
+// slightly different interval and a different problem. With these bounds the feasible TOTs,
+// and the cost at each, are exactly the decoupled method's.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "formulations/formulation.hpp"
 #include "solvers/ipopt_solver.hpp"
@@ -37,12 +39,12 @@ struct CentralizedEnumOptions {
 struct CombinationTerm {
   bool jog = false;
   double a = 0.0, b = 0.0, c = 0.0;
-  double length = 0.0;              // L of a speed term
-  double v_min = 0.0;               // speed of a jog term
-  double u_lo = 0.0, u_hi = 0.0;    // bounds of u (u_hi = +inf for a jog term)
+  double length = 0.0;                // L of a speed term
+  double v_min = 0.0;                 // speed of a jog term
+  double u_lo = 0.0, u_hi = 0.0;      // bounds of u (u_hi = +inf for a jog term)
   double tau_lo = 0.0, tau_hi = 0.0;  // the piece's TOT interval minus t0
 
-  double cost(double u) const;      // J(u)
+  double cost(double u) const;  // J(u)
   double cost_derivative(double u) const;
   double cost_second_derivative(double u) const;
 };
@@ -97,18 +99,18 @@ class CombinationNlp : public NlpProblem {
 // than the best solved combination. Bounds are closed-form minima of the convex pieces, so the
 // pruning is exact. combinations == interval_infeasible + bound_pruned + solved.
 struct CombinationSearch {
-  bool found = false;             // a solved combination exists
+  bool found = false;  // a solved combination exists
   double theta = 0.0;
-  double team_cost = 0.0;         // sum of the pieces' costs at theta (the NLP objective)
-  std::vector<int> pieces;        // per vehicle, index into its function's pieces
-  std::vector<double> u;          // per vehicle, speed (jog term: flown length)
-  SolverReport report;            // the winning combination's Ipopt report
+  double team_cost = 0.0;              // sum of the pieces' costs at theta (the NLP objective)
+  std::vector<int> pieces;             // per vehicle, index into its function's pieces
+  std::vector<double> u;               // per vehicle, speed (jog term: flown length)
+  SolverReport report;                 // the winning combination's Ipopt report
   double relative_tot_residual = 0.0;  // max_i of the winner's |u_i tau - L_i| / L_i
-  long long combinations = 0;     // product of the piece counts
+  long long combinations = 0;          // product of the piece counts
   long long interval_infeasible = 0;
   long long bound_pruned = 0;
-  long long solved = 0;           // Ipopt calls
-  long long failed = 0;           // of which did not converge
+  long long solved = 0;  // Ipopt calls
+  long long failed = 0;  // of which did not converge
   // A failed solve whose combination could have beaten the winner (its lower bound is below
   // the winner's cost): its report. The planner must then not return a plan.
   bool failure_could_win = false;

@@ -20,13 +20,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSpeedMargin = 1e-8;   // relative, see bounds()
-constexpr double kTimeMoveLimit = 0.1;   // relative change of tau per solve with a move limit
-constexpr double kLengthSmoothing = 1e-3;  // eps / field size in sqrt(|d|^2 + eps^2)
+constexpr double kSpeedMargin = 1e-8;       // relative, see bounds()
+constexpr double kTimeMoveLimit = 0.1;      // relative change of tau per solve with a move limit
+constexpr double kLengthSmoothing = 1e-3;   // eps / field size in sqrt(|d|^2 + eps^2)
 constexpr double kPanelLengthFactor = 2.0;  // panel length / distance to the nearest threat
-constexpr int kMaxPanels = 16;               // per segment
-constexpr double kExtraLengthTol = 1e-9;  // relative change of d_i that ends the passes
-constexpr double kTotTol = 1e-9;          // relative to theta - t0: arrivals that count as equal
+constexpr int kMaxPanels = 16;              // per segment
+constexpr double kExtraLengthTol = 1e-9;    // relative change of d_i that ends the passes
+constexpr double kTotTol = 1e-9;            // relative to theta - t0: arrivals that count as equal
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -41,7 +41,8 @@ bool CentralizedTrajectoryOptions::IsValid(std::string* why) const {
   };
   if (quadrature_points < 1 || quadrature_points > 64)
     return fail(fmt::format("quadrature_points = {} must be in [1, 64]", quadrature_points));
-  if (max_iterations < 1) return fail(fmt::format("max_iterations = {} must be >= 1", max_iterations));
+  if (max_iterations < 1)
+    return fail(fmt::format("max_iterations = {} must be >= 1", max_iterations));
   if (subdivisions < 0 || subdivisions > 16)
     return fail(fmt::format("subdivisions = {} must be in [0, 16]", subdivisions));
   if (!(move_limit >= 0.0) || !std::isfinite(move_limit))
@@ -54,7 +55,8 @@ bool CentralizedTrajectoryOptions::IsValid(std::string* why) const {
 }
 
 void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>& weights) {
-  if (n < 1) throw std::invalid_argument(fmt::format("gauss_legendre_unit: n = {} must be >= 1", n));
+  if (n < 1)
+    throw std::invalid_argument(fmt::format("gauss_legendre_unit: n = {} must be >= 1", n));
   nodes.assign(n, 0.0);
   weights.assign(n, 0.0);
   // Newton on the Legendre polynomial P_n from the usual cosine guesses; symmetric pairs.
@@ -88,15 +90,21 @@ JointTrajectoryNlp::JointTrajectoryNlp(std::vector<TrajectoryNlpVehicle> vehicle
                                        const Rect& field, double t0, double theta0,
                                        int quadrature_points, std::vector<KeepOutRow> keep_out,
                                        double move_limit)
-    : vehicles_(std::move(vehicles)), field_(field), t0_(t0), theta0_(theta0),
-      move_limit_(move_limit), rows_(std::move(keep_out)) {
-  if (!(move_limit > 0.0)) throw std::invalid_argument("JointTrajectoryNlp: move_limit must be > 0");
+    : vehicles_(std::move(vehicles)),
+      field_(field),
+      t0_(t0),
+      theta0_(theta0),
+      move_limit_(move_limit),
+      rows_(std::move(keep_out)) {
+  if (!(move_limit > 0.0))
+    throw std::invalid_argument("JointTrajectoryNlp: move_limit must be > 0");
   if (vehicles_.empty()) throw std::invalid_argument("JointTrajectoryNlp: no vehicles");
   if (quadrature_points < 1 || quadrature_points > 64)
-    throw std::invalid_argument(
-        fmt::format("JointTrajectoryNlp: quadrature_points = {} must be in [1, 64]", quadrature_points));
+    throw std::invalid_argument(fmt::format(
+        "JointTrajectoryNlp: quadrature_points = {} must be in [1, 64]", quadrature_points));
   if (!(theta0 > t0)) throw std::invalid_argument("JointTrajectoryNlp: theta0 must be after t0");
-  if (!(distance_floor > 0.0)) throw std::invalid_argument("JointTrajectoryNlp: distance floor must be > 0");
+  if (!(distance_floor > 0.0))
+    throw std::invalid_argument("JointTrajectoryNlp: distance floor must be > 0");
   for (size_t i = 0; i < vehicles_.size(); ++i) {
     const TrajectoryNlpVehicle& v = vehicles_[i];
     if (v.waypoints.size() < 2 || !(v.v_min > 0.0) || !(v.v_max >= v.v_min) ||
@@ -152,7 +160,8 @@ JointTrajectoryNlp::JointTrajectoryNlp(std::vector<TrajectoryNlpVehicle> vehicle
                     r.segment + 1 < static_cast<int>(vehicles_[r.vehicle].waypoints.size()) &&
                     (column(r.vehicle, r.segment) >= 0 || column(r.vehicle, r.segment + 1) >= 0) &&
                     r.s >= 0.0 && r.s <= 1.0 && r.threat >= 0 &&
-                    r.threat < static_cast<int>(threat_pos_.size()) && threat_radius_[r.threat] > 0.0;
+                    r.threat < static_cast<int>(threat_pos_.size()) &&
+                    threat_radius_[r.threat] > 0.0;
     if (!ok)
       throw std::invalid_argument(fmt::format(
           "JointTrajectoryNlp: keep-out row (vehicle {}, segment {}, s {}, threat {}) is invalid",
@@ -196,18 +205,20 @@ JointTrajectoryNlp::JointTrajectoryNlp(std::vector<TrajectoryNlpVehicle> vehicle
 
 double JointTrajectoryNlp::model_length(const std::vector<Vec2>& pts) const {
   double l = 0.0;
-  for (size_t k = 0; k + 1 < pts.size(); ++k) l += std::sqrt((pts[k + 1] - pts[k]).squaredNorm() + eps2_);
+  for (size_t k = 0; k + 1 < pts.size(); ++k)
+    l += std::sqrt((pts[k + 1] - pts[k]).squaredNorm() + eps2_);
   return l;
 }
 
-std::vector<KeepOutRow> JointTrajectoryNlp::samples_within(const Eigen::VectorXd& x, double factor) const {
+std::vector<KeepOutRow> JointTrajectoryNlp::samples_within(const Eigen::VectorXd& x,
+                                                           double factor) const {
   std::vector<KeepOutRow> out;
   for (int i = 0; i < n_veh(); ++i) {
     const int m = static_cast<int>(vehicles_[i].waypoints.size());
     for (int k = 0; k + 1 < m; ++k) {
       if (column(i, k) < 0 && column(i, k + 1) < 0) continue;  // nothing on it moves
       std::vector<double> samples = rules_[i][k].s;
-      if (column(i, k + 1) >= 0) samples.push_back(1.0);      // the free waypoint itself
+      if (column(i, k + 1) >= 0) samples.push_back(1.0);  // the free waypoint itself
       const Vec2 a = point(x, i, k), b = point(x, i, k + 1);
       for (double sv : samples)
         for (size_t j = 0; j < threat_pos_.size(); ++j)
@@ -228,7 +239,8 @@ bool JointTrajectoryNlp::at_move_limit(const Eigen::VectorXd& x) const {
       const Vec2 p = point(x, i, static_cast<int>(k));
       const Vec2& w = vehicles_[i].waypoints[k];
       for (int a = 0; a < 2; ++a) {
-        const double lo = a == 0 ? field_.x_min : field_.y_min, hi = a == 0 ? field_.x_max : field_.y_max;
+        const double lo = a == 0 ? field_.x_min : field_.y_min,
+                     hi = a == 0 ? field_.x_max : field_.y_max;
         if ((p(a) <= w(a) - move_limit_ + tol && w(a) - move_limit_ > lo) ||
             (p(a) >= w(a) + move_limit_ - tol && w(a) + move_limit_ < hi))
           return true;
@@ -251,7 +263,8 @@ Vec2 JointTrajectoryNlp::point(const Eigen::VectorXd& x, int i, int k) const {
 
 std::vector<Vec2> JointTrajectoryNlp::waypoints(const Eigen::VectorXd& x, int i) const {
   std::vector<Vec2> w;
-  for (size_t k = 0; k < vehicles_[i].waypoints.size(); ++k) w.push_back(point(x, i, static_cast<int>(k)));
+  for (size_t k = 0; k < vehicles_[i].waypoints.size(); ++k)
+    w.push_back(point(x, i, static_cast<int>(k)));
   return w;
 }
 
@@ -319,7 +332,8 @@ Eigen::Matrix2d JointTrajectoryNlp::intensity_hessian(const Vec2& p) const {
     if (d2 <= floor2_) continue;
     const double inv3 = 1.0 / (d2 * d2 * d2);
     // f = s / (d.d)^2: grad = -4 s d / (d.d)^3, Hessian = -4 s I / (d.d)^3 + 24 s d d^T / (d.d)^4.
-    h += threat_strength_[j] * inv3 * (-4.0 * Eigen::Matrix2d::Identity() + (24.0 / d2) * d * d.transpose());
+    h += threat_strength_[j] * inv3 *
+         (-4.0 * Eigen::Matrix2d::Identity() + (24.0 / d2) * d * d.transpose());
   }
   return h;
 }
@@ -363,7 +377,8 @@ void JointTrajectoryNlp::vehicle_hessians(const Eigen::VectorXd& x, int i, Eigen
 }
 
 void JointTrajectoryNlp::hessian_values(const Eigen::VectorXd& x, double obj_factor,
-                                        const Eigen::VectorXd& lambda, Eigen::VectorXd& values) const {
+                                        const Eigen::VectorXd& lambda,
+                                        Eigen::VectorXd& values) const {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_var_, n_var_);  // full and symmetric, then read
   std::vector<double> dl, de;
   Eigen::MatrixXd hl, he;
@@ -378,7 +393,8 @@ void JointTrajectoryNlp::hessian_values(const Eigen::VectorXd& x, double obj_fac
     const double v = speed(x, i), r = v / w.v_ref;
     const double li = lambda(i) / length_scale_[i];
     const Eigen::MatrixXd hww = of * ((w.w_L + w.w_F * r * r) * hl + (w.w_T / r) * he) + li * hl;
-    const double hvv = of * (2.0 * w.w_T * w.v_ref * exposure / (v * v * v) + 2.0 * w.w_F * l / (w.v_ref * w.v_ref));
+    const double hvv = of * (2.0 * w.w_T * w.v_ref * exposure / (v * v * v) +
+                             2.0 * w.w_F * l / (w.v_ref * w.v_ref));
     const int sv = 1 + i;
     H(sv, sv) += veh.v_max * veh.v_max * hvv;
     const double hvt = -li * veh.v_max * time_scale_;
@@ -395,20 +411,23 @@ void JointTrajectoryNlp::hessian_values(const Eigen::VectorXd& x, double obj_fac
       for (int k2 = std::max(1, k - 1); k2 <= std::min(m - 2, k + 1); ++k2) {
         const int c2 = column(i, k2);
         for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b) H(ck + a, c2 + b) += pos_scale_ * pos_scale_ * hww(2 * k + a, 2 * k2 + b);
+          for (int b = 0; b < 2; ++b)
+            H(ck + a, c2 + b) += pos_scale_ * pos_scale_ * hww(2 * k + a, 2 * k2 + b);
       }
     }
   }
   for (size_t rr = 0; rr < rows_.size(); ++rr) {
     const KeepOutRow& k = rows_[rr];
-    const Vec2 p = (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
+    const Vec2 p =
+        (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
     const Vec2 d = p - threat_pos_[k.threat];
     const double dn = d.norm();
     if (!(dn > 0.0)) continue;
     const Vec2 u = d / dn;
     // Hessian of |p - c| / r: (I - u u^T) / (|p - c| r), times the endpoints' shares.
     const Eigen::Matrix2d hp = lambda(n_veh() + static_cast<int>(rr)) * pos_scale_ * pos_scale_ *
-                               (Eigen::Matrix2d::Identity() - u * u.transpose()) / (dn * threat_radius_[k.threat]);
+                               (Eigen::Matrix2d::Identity() - u * u.transpose()) /
+                               (dn * threat_radius_[k.threat]);
     for (int e : {k.segment, k.segment + 1}) {
       const int ce = column(k.vehicle, e);
       if (ce < 0) continue;
@@ -461,8 +480,10 @@ void JointTrajectoryNlp::initial_point(Eigen::VectorXd& x0) const {
     x0(1 + i) = std::clamp(v.speed, v.v_min, v.v_max) / v.v_max;
     for (size_t k = 1; k + 1 < v.waypoints.size(); ++k) {
       const int c = column(i, static_cast<int>(k));
-      x0(c) = std::clamp((v.waypoints[k].x() - field_.x_min) / pos_scale_, 0.0, field_.width() / pos_scale_);
-      x0(c + 1) = std::clamp((v.waypoints[k].y() - field_.y_min) / pos_scale_, 0.0, field_.height() / pos_scale_);
+      x0(c) = std::clamp((v.waypoints[k].x() - field_.x_min) / pos_scale_, 0.0,
+                         field_.width() / pos_scale_);
+      x0(c + 1) = std::clamp((v.waypoints[k].y() - field_.y_min) / pos_scale_, 0.0,
+                             field_.height() / pos_scale_);
     }
   }
 }
@@ -480,7 +501,9 @@ double JointTrajectoryNlp::team_cost(const Eigen::VectorXd& x) const {
   return f;
 }
 
-double JointTrajectoryNlp::objective(const Eigen::VectorXd& x) const { return team_cost(x) / cost_scale_; }
+double JointTrajectoryNlp::objective(const Eigen::VectorXd& x) const {
+  return team_cost(x) / cost_scale_;
+}
 
 void JointTrajectoryNlp::gradient(const Eigen::VectorXd& x, Eigen::VectorXd& grad) const {
   grad.setZero();
@@ -491,7 +514,8 @@ void JointTrajectoryNlp::gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gra
     const CostParameters& w = vehicles_[i].cost;
     const double l = length + vehicles_[i].extra_length;
     const double v = speed(x, i), r = v / w.v_ref;
-    const double dJ_dv = -w.w_T * exposure * w.v_ref / (v * v) + 2.0 * w.w_F * l * v / (w.v_ref * w.v_ref);
+    const double dJ_dv =
+        -w.w_T * exposure * w.v_ref / (v * v) + 2.0 * w.w_F * l * v / (w.v_ref * w.v_ref);
     grad(1 + i) = vehicles_[i].v_max * dJ_dv / cost_scale_;
     const double dJ_dl = w.w_L + w.w_F * r * r, dJ_de = w.w_T / r;
     for (size_t k = 1; k + 1 < vehicles_[i].waypoints.size(); ++k) {
@@ -511,7 +535,8 @@ void JointTrajectoryNlp::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& 
   }
   for (size_t r = 0; r < rows_.size(); ++r) {
     const KeepOutRow& k = rows_[r];
-    const Vec2 p = (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
+    const Vec2 p =
+        (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
     g(n_veh() + r) = (p - threat_pos_[k.threat]).norm() / threat_radius_[k.threat];
   }
 }
@@ -555,7 +580,8 @@ void JointTrajectoryNlp::jacobian_values(const Eigen::VectorXd& x, Eigen::Vector
     }
   }
   for (const KeepOutRow& k : rows_) {
-    const Vec2 p = (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
+    const Vec2 p =
+        (1.0 - k.s) * point(x, k.vehicle, k.segment) + k.s * point(x, k.vehicle, k.segment + 1);
     const Vec2 d = p - threat_pos_[k.threat];
     const double dn = d.norm();
     const Vec2 dg = dn > 0.0 ? Vec2(d / (dn * threat_radius_[k.threat])) : Vec2(Vec2::Zero());
@@ -613,7 +639,8 @@ RealisedPass realise_pass(const Scenario& s, const PlanningState& state,
     for (size_t k = 0; k + 1 < v.waypoints.size(); ++k)
       for (const Threat& th : state.known_threats)
         if (th.lethal_radius > 0.0 &&
-            point_segment_distance(th.position, v.waypoints[k], v.waypoints[k + 1]) < th.lethal_radius) {
+            point_segment_distance(th.position, v.waypoints[k], v.waypoints[k + 1]) <
+                th.lethal_radius) {
           r.reject = fmt::format("vehicle {}'s path enters threat {}'s lethal radius", v.id, th.id);
           return r;
         }
@@ -622,7 +649,8 @@ RealisedPass realise_pass(const Scenario& s, const PlanningState& state,
 
 }  // namespace
 
-TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const PlanningState& state) const {
+TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
+                                                const PlanningState& state) const {
   std::string why;
   if (!options_.IsValid(&why)) throw InputError("centralized-trajectory options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
@@ -638,9 +666,10 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
     // Extra waypoints, evenly spaced on every segment, free the path where the road graph gave
     // it none (a direct start-target leg has no interior waypoint at all).
     std::vector<Vec2> wp;
+    const double parts = options_.subdivisions + 1.0;
     for (size_t k = 0; k + 1 < p.waypoints.size(); ++k)
       for (int q = 0; q <= options_.subdivisions; ++q)
-        wp.push_back(p.waypoints[k] + (p.waypoints[k + 1] - p.waypoints[k]) * (double(q) / (options_.subdivisions + 1)));
+        wp.push_back(p.waypoints[k] + (p.waypoints[k + 1] - p.waypoints[k]) * (q / parts));
     wp.push_back(p.waypoints.back());
     vs.push_back({wp, 0.0, p.speed, spec.v_min, spec.v_max, cost_parameters(s, spec)});
   }
@@ -670,7 +699,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
   // Every pass's flown plan is evaluated by the scenario's rule; the cheapest usable one that
   // beats the decoupled plan is returned.
   std::vector<SolverReport> reports;
-  double theta = base.tot, nlp_ms = 0.0, realise_ms = 0.0;
+  double theta = base.tot, best_theta = base.tot, nlp_ms = 0.0, realise_ms = 0.0;
   double extra_change = kInf;
   bool violated = false, limited = false, restarted = false, retry = false;
   int passes = 0, best_pass = 0;
@@ -686,7 +715,8 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
     ++passes;
     reports.push_back(sol.report);
     if (!sol.report.ok()) {
-      last_reject = fmt::format("pass {}: Ipopt did not converge: {}", passes, sol.report.BriefReport());
+      last_reject =
+          fmt::format("pass {}: Ipopt did not converge: {}", passes, sol.report.BriefReport());
       nlp_ms += ms_since(tc);
       // Its last iterate is no plan, but often close to one: a fresh solve from there (Ipopt
       // restarts its barrier) usually converges. Once only, and never from nonsense.
@@ -705,7 +735,8 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
     violated = false;
     if (options_.lethal_radius_constraints)
       for (const KeepOutRow& r : nlp.samples_within(sol.x, 1.0))
-        if (std::find(rows.begin(), rows.end(), r) == rows.end()) rows.push_back(r), violated = true;
+        if (std::find(rows.begin(), rows.end(), r) == rows.end())
+          rows.push_back(r), violated = true;
     for (int i = 0; i < nlp.n_veh(); ++i) {
       vs[i].waypoints = nlp.waypoints(sol.x, i);
       vs[i].speed = nlp.speed(sol.x, i);
@@ -715,11 +746,14 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
     const auto tt = std::chrono::steady_clock::now();
     RealisedPass r = realise_pass(s, state, vs, theta, threats);
     if (r.reject.empty() && !(r.team_cost < best.team_cost))
-      r.reject = fmt::format("the continuous optimum costs {:.10g} under the scenario's exposure "
-                             "rule, not less than {:.10g}", r.team_cost, best.team_cost);
+      r.reject = fmt::format(
+          "the continuous optimum costs {:.10g} under the scenario's exposure "
+          "rule, not less than {:.10g}",
+          r.team_cost, best.team_cost);
     if (r.reject.empty()) {
       best = std::move(r);
       best_pass = passes;
+      best_theta = theta;
       best_note = fmt::format("joint NLP cost {:.10g} (fixed {}-point Gauss-Legendre exposure)",
                               nlp.team_cost(sol.x), options_.quadrature_points);
     } else {
@@ -749,7 +783,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
   } else {
     plan.formulation = name();
     plan.vehicles = std::move(best.vehicles);
-    plan.tot = plan.vehicles.front().tot;
+    plan.tot = best_theta;
     total_team_cost(plan);
     plan.graph = base.graph;
     plan.candidates = std::move(base.candidates);
@@ -758,12 +792,14 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
       if (!v.trajectory_report.length_matched)
         unmatched += fmt::format("{}vehicle {}: {}", unmatched.empty() ? "" : "; ", v.id,
                                  v.trajectory_report.message);
-    plan.notes = fmt::format("pass {} of {}: {}; team cost {:.10g} against the decoupled plan's "
-                             "{:.10g} ({:.3f}% less)",
-                             best_pass, passes, best_note, plan.team_cost, base.team_cost,
-                             100.0 * (base.team_cost - plan.team_cost) / std::abs(base.team_cost));
+    plan.notes = fmt::format(
+        "pass {} of {}: {}; team cost {:.10g} against the decoupled plan's "
+        "{:.10g} ({:.3f}% less)",
+        best_pass, passes, best_note, plan.team_cost, base.team_cost,
+        100.0 * (base.team_cost - plan.team_cost) / std::abs(base.team_cost));
     if (!unmatched.empty())
-      plan.notes += "; fillet length matching failed (speed set from the true length): " + unmatched;
+      plan.notes +=
+          "; fillet length matching failed (speed set from the true length): " + unmatched;
     plan.timing = base.timing;
     plan.solver_calls = base.solver_calls;
     plan.solver_reports = base.solver_reports;
@@ -773,7 +809,8 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s, const Plannin
   plan.timing.trajectory_ms += realise_ms;
   plan.solver_calls += passes;
   for (const SolverReport& r : reports) plan.solver_reports.push_back(r);
-  plan.communication_bytes = centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);
+  plan.communication_bytes =
+      centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);
   plan.timing.total_ms = ms_since(start);
   return plan;
 }

@@ -28,13 +28,16 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string magicc_path() { return std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml"; }
+std::string magicc_path() {
+  return std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml";
+}
 
 // A small random mission in a 20 m x 20 m field: threats of random strength, vehicles crossing
 // west to east. Starts and targets are kept clear of the threats so the scenario is valid.
 // With `short_first`, vehicle 0's target is close to its start, so that its TOT range misses
 // the others' and the decoupled method needs extension (jog) pieces.
-Scenario small_scenario(unsigned seed, int vehicles, int k, double w_F = 0.0, bool short_first = false) {
+Scenario small_scenario(unsigned seed, int vehicles, int k, double w_F = 0.0,
+                        bool short_first = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scenario s;
@@ -101,14 +104,16 @@ TEST(JointTrajectoryNlp, AnalyticDerivativesMatchFiniteDifferences) {
                   cost_parameters(s, s.vehicles[i])});
   }
   // Every sample against every threat, so that each kind of row is checked.
-  const JointTrajectoryNlp probe(vs, st.known_threats, s.distance_floor(), s.field, 0.0, base.tot, 8);
+  const JointTrajectoryNlp probe(vs, st.known_threats, s.distance_floor(), s.field, 0.0, base.tot,
+                                 8);
   for (size_t i = 0; i < vs.size(); ++i)
     vs[i].extra_length = base.vehicles[i].length - probe.model_length(vs[i].waypoints);
   Eigen::VectorXd x0(probe.num_variables());
   probe.initial_point(x0);
   const std::vector<KeepOutRow> rows = probe.samples_within(x0, kInf);
   ASSERT_GT(rows.size(), 1000u);
-  const JointTrajectoryNlp nlp(vs, st.known_threats, s.distance_floor(), s.field, 0.0, base.tot, 8, rows);
+  const JointTrajectoryNlp nlp(vs, st.known_threats, s.distance_floor(), s.field, 0.0, base.tot, 8,
+                               rows);
   ASSERT_EQ(nlp.num_constraints(), 3 + static_cast<int>(rows.size()));
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -126,7 +131,8 @@ TEST(JointTrajectoryNlp, AnalyticDerivativesMatchFiniteDifferences) {
   nlp.constraints(x0, g);
   // (up to the decoupled plan's own TOT spread, when a vehicle's speed was clamped).
   for (int i = 0; i < nlp.n_veh(); ++i)
-    EXPECT_NEAR(g(i), 0.0, 1e-9 + std::abs(base.vehicles[i].tot - base.tot) / base.tot) << "vehicle " << i;
+    EXPECT_NEAR(g(i), 0.0, 1e-9 + std::abs(base.vehicles[i].tot - base.tot) / base.tot)
+        << "vehicle " << i;
   EXPECT_NEAR(nlp.objective(x0), 1.0, 1e-12);
 }
 
@@ -142,9 +148,9 @@ TEST(CentralizedEnum, SameOptimumAsDecoupledOnRandomInstances) {
     const double w_F = seed % 4 == 3 ? 0.5 : 0.0;
     const bool short_first = seed % 5 == 0;
     const Scenario s = small_scenario(seed, vehicles, k, w_F, short_first);
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " (" << vehicles << " vehicles, k = " << k
-                                    << ", w_F = " << w_F << (short_first ? ", short first path" : "")
-                                    << ")");
+    SCOPED_TRACE(testing::Message()
+                 << "seed " << seed << " (" << vehicles << " vehicles, k = " << k
+                 << ", w_F = " << w_F << (short_first ? ", short first path" : "") << ")");
     const PlanningState st = PlanningState::initial(s);
     const CandidateStage stage = build_candidate_stage(s, st);
     std::string notes;
@@ -253,8 +259,8 @@ TEST(CombinationNlp, AnalyticDerivativesMatchFiniteDifferences) {
 // failure, never as a solution.
 TEST(CombinationNlp, InfeasibleCombinationIsReportedAsFailure) {
   CoordinationPiece a, b;
-  a.length = 100.0, a.tot_min = 100.0 / 1.3, a.tot_max = 100.0 / 1.0;   // [76.9, 100] s
-  b.length = 200.0, b.tot_min = 200.0 / 1.3, b.tot_max = 200.0 / 1.0;   // [153.8, 200] s
+  a.length = 100.0, a.tot_min = 100.0 / 1.3, a.tot_max = 100.0 / 1.0;  // [76.9, 100] s
+  b.length = 200.0, b.tot_min = 200.0 / 1.3, b.tot_max = 200.0 / 1.0;  // [153.8, 200] s
   a.b = b.b = 0.1;
   const CombinationNlp nlp({combination_term(a, 0.0, 1.0), combination_term(b, 0.0, 1.0)}, 0.0);
   EXPECT_FALSE(nlp.intervals_intersect());
@@ -350,14 +356,21 @@ void expect_trajectory_plan_sound(const Scenario& s, bool expect_improvement,
   EXPECT_LE(c.team_cost, d.team_cost * (1.0 + 1e-12));
   double recomputed = 0.0;
   for (const VehiclePlan& v : c.vehicles) {
-    const double e = polyline_exposure(ThreatField(st.known_threats, s.distance_floor()), v.waypoints,
-                                       s.planner.exposure);
+    const double e = polyline_exposure(ThreatField(st.known_threats, s.distance_floor()),
+                                       v.waypoints, s.planner.exposure);
     EXPECT_NEAR(v.exposure, e, 1e-9 * e);
-    recomputed += path_cost(cost_parameters(s, s.vehicles[v.vehicle]), v.trajectory.length(), e, v.speed);
+    recomputed +=
+        path_cost(cost_parameters(s, s.vehicles[v.vehicle]), v.trajectory.length(), e, v.speed);
     EXPECT_GE(v.speed, s.vehicles[v.vehicle].v_min);
     EXPECT_LE(v.speed, s.vehicles[v.vehicle].v_max);
   }
   EXPECT_NEAR(c.team_cost, recomputed, 1e-9 * recomputed);
+  size_t down = 0;
+  for (const VehiclePlan& v : c.vehicles) down += 8 + 16 * v.waypoints.size() + 16;
+  EXPECT_EQ(c.communication_bytes,
+            s.vehicles.size() * (4 + 64 + 4 + 32 * st.known_threats.size()) + down);
+  EXPECT_GT(c.solver_calls, d.solver_calls);  // the decoupled start's, then Ipopt's
+  EXPECT_GE(c.timing.total_ms, c.timing.coordination_ms);
   const bool fell_back = c.notes.find("returned the decoupled plan") != std::string::npos;
   if (expect_improvement) {
     EXPECT_FALSE(fell_back);
@@ -374,7 +387,8 @@ void expect_trajectory_plan_sound(const Scenario& s, bool expect_improvement,
       EXPECT_NEAR(v.trajectory.end_time(), c.tot, 1e-6);
       for (const Threat& t : st.known_threats)
         for (size_t k = 0; k + 1 < v.waypoints.size(); ++k)
-          EXPECT_GE(point_segment_distance(t.position, v.waypoints[k], v.waypoints[k + 1]), t.lethal_radius);
+          EXPECT_GE(point_segment_distance(t.position, v.waypoints[k], v.waypoints[k + 1]),
+                    t.lethal_radius);
     }
     // The plan comes from a converged solve, which is feasible.
     int converged = 0;
@@ -455,7 +469,8 @@ TEST(CompareCommand, TabulatesFormulationsAndWritesJson) {
     best = std::min(best, row["team_cost"].get<double>());
   }
   for (const auto& row : doc["rows"])
-    EXPECT_NEAR(row["gap"].get<double>(), 100.0 * (row["team_cost"].get<double>() - best) / best, 1e-9);
+    EXPECT_NEAR(row["gap"].get<double>(), 100.0 * (row["team_cost"].get<double>() - best) / best,
+                1e-9);
   // decoupled and centralized-enum agree, so both have the smallest gap.
   EXPECT_NEAR(doc["rows"][0]["team_cost"].get<double>(), doc["rows"][1]["team_cost"].get<double>(),
               1e-6 * best);

@@ -2,7 +2,6 @@
 // grows (N = 2..6 vehicles, k = 5 and 10 candidates each), and on the MAGICC lab scenario the
 // continuous trajectory optimisation's cost and time against the decoupled plan it starts from.
 #include <benchmark/benchmark.h>
-
 #include <fmt/format.h>
 
 #include <chrono>
@@ -71,7 +70,8 @@ void set_plan_counters(benchmark::State& state, const cti::TeamPlan& plan) {
 
 // Whole plans (road graph, k best paths, coordination, trajectories) by each formulation.
 void BM_CentralizedScaling_DecoupledPlan(benchmark::State& state) {
-  const cti::Scenario& s = team_scenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const cti::Scenario& s =
+      team_scenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const cti::PlanningState st = cti::PlanningState::initial(s);
   cti::TeamPlan plan;
   for (auto _ : state) plan = cti::DecoupledFormulation().plan(s, st);
@@ -79,7 +79,8 @@ void BM_CentralizedScaling_DecoupledPlan(benchmark::State& state) {
 }
 
 void BM_CentralizedScaling_EnumPlan(benchmark::State& state) {
-  const cti::Scenario& s = team_scenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const cti::Scenario& s =
+      team_scenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const cti::PlanningState st = cti::PlanningState::initial(s);
   cti::TeamPlan plan;
   try {
@@ -115,15 +116,18 @@ const CoordinationCase& coordination_case(int vehicles, int k) {
 }
 
 void BM_CentralizedCoordination_DecoupledTot(benchmark::State& state) {
-  const CoordinationCase& c = coordination_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const CoordinationCase& c =
+      coordination_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   cti::TotSolution tot;
-  for (auto _ : state) tot = cti::solve_team_tot(c.functions, cti::TotMethod::Auto, cti::DecoupledOptions().nlopt);
+  for (auto _ : state)
+    tot = cti::solve_team_tot(c.functions, cti::TotMethod::Auto, cti::DecoupledOptions().nlopt);
   state.counters["team_cost"] = tot.team_cost;
   state.counters["subintervals"] = tot.subintervals;
 }
 
 void run_search(benchmark::State& state, bool branch_and_bound) {
-  const CoordinationCase& c = coordination_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const CoordinationCase& c =
+      coordination_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   cti::CentralizedEnumOptions o;
   o.branch_and_bound = branch_and_bound;
   if (!branch_and_bound) o.max_combinations = 1000;
@@ -142,7 +146,9 @@ void run_search(benchmark::State& state, bool branch_and_bound) {
 }
 
 void BM_CentralizedCoordination_EnumSearch(benchmark::State& state) { run_search(state, true); }
-void BM_CentralizedCoordination_EnumExhaustive(benchmark::State& state) { run_search(state, false); }
+void BM_CentralizedCoordination_EnumExhaustive(benchmark::State& state) {
+  run_search(state, false);
+}
 
 void team_sizes(benchmark::internal::Benchmark* b) {
   for (int k : {5, 10})
@@ -159,7 +165,8 @@ BENCHMARK(BM_CentralizedCoordination_EnumExhaustive)->Apply(team_sizes)->Iterati
 // --- MAGICC lab: what the Voronoi discretisation leaves on the table ----------------------------
 
 const cti::Scenario& magicc() {
-  static const cti::Scenario s = cti::load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  static const cti::Scenario s =
+      cti::load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
   return s;
 }
 
@@ -192,6 +199,10 @@ void BM_CentralizedMagicc_Trajectory(benchmark::State& state) {
 
 BENCHMARK(BM_CentralizedMagicc_Decoupled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CentralizedMagicc_Enum)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CentralizedMagicc_Trajectory)->ArgName("subdivisions")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CentralizedMagicc_Trajectory)
+    ->ArgName("subdivisions")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
