@@ -2,7 +2,7 @@
 name: magicc_lab
 description: >
   The MAGICC Lab experiment of McLain, Beard et al.: three robots cross the 5 m x 5 m field of
-  17 known threats to their targets, arriving together, while three pop-up threats are
+  27 known threats to their targets, arriving together, while three pop-up threats are
   detected by robots 2, 1 and 3 in turn and the decoupled planner replans each time. Three
   latency models: none (a new plan is applied at once), this planner's own measured wall time,
   and a fixed 7.5 s, the middle of the paper's Matlab planner's 5 to 10 s. The case figures are
