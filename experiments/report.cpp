@@ -178,7 +178,7 @@ std::vector<double> log_ticks(double lo, double hi) {
 std::string tick_label(double v, bool log) {
   const double x = log ? std::pow(10.0, v) : v;
   if (log) {
-    if (x >= 1e5 || x < 1e-3) return fmt::format("{:.0e}", x);
+    if (x >= 1e7 || x < 1e-3) return fmt::format("{:.0e}", x);
     return fmt::format("{:g}", x);
   }
   return fmt::format("{:.4g}", x);
@@ -371,10 +371,11 @@ Report build_report(const ReportInput& in) {
   }
 
   // ---- group table
-  auto group_header = [&](const std::vector<std::string>& extra) {
+  // Key columns (and the first `text_extra` extra ones) left-aligned, numbers right-aligned.
+  auto group_header = [&](const std::vector<std::string>& extra, size_t text_extra = 0) {
     std::string h = "|", sep = "|";
     for (const std::string& k : e.group_by) h += " " + column_name(e, k) + " |", sep += "---|";
-    for (const std::string& x : extra) h += " " + x + " |", sep += "---:|";
+    for (size_t i = 0; i < extra.size(); ++i) h += " " + extra[i] + " |", sep += i < text_extra ? "---|" : "---:|";
     return h + "\n" + sep + "\n";
   };
   auto group_cells = [&](const Group& g) {
@@ -405,7 +406,7 @@ Report build_report(const ReportInput& in) {
     add(fmt::format("\n## Per vehicle\n\nEach cell: {} over the group's successful cases.\n\n", stat_name(e.statistic)));
     std::vector<std::string> cols{"vehicle"};
     for (const std::string& m : e.vehicle_metrics) cols.push_back(m);
-    add(group_header(cols));
+    add(group_header(cols, 1));
     for (const Group& g : groups) {
       std::vector<std::string> ids;
       for (const CaseRecord* r : g.ok)

@@ -718,16 +718,16 @@ bool RunOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// An advisory lock on the output folder, so two runs cannot interleave their records.
+// An advisory lock on the output folder itself (no lock file is left behind), so two runs
+// cannot interleave their records.
 class FolderLock {
  public:
   explicit FolderLock(const std::string& dir) {
-    const std::string path = dir + "/.cti-run.lock";
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path, std::strerror(errno)));
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open folder {}: {}", dir, std::strerror(errno)));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw std::runtime_error(fmt::format("another `cti run` is writing {} (lock {})", dir, path));
+      throw std::runtime_error(fmt::format("another `cti run` is writing {}", dir));
     }
   }
   ~FolderLock() {
