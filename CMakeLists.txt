@@ -1,25 +1,42 @@
 cmake_minimum_required(VERSION 3.22)
-project(cti VERSION 0.1.0 DESCRIPTION "Cooperative target intercept planning and simulation" LANGUAGES CXX)
+project(cti VERSION 0.2.0 DESCRIPTION "Cooperative target intercept planning and simulation" LANGUAGES CXX)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Defaults only for a top-level build: a parent project that embeds cti with add_subdirectory
+# keeps its own build type and options.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   # CGAL is 35-190x slower unoptimised; Release is the only sensible default.
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT DEFINED CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+endif()
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
 
 option(CTI_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CTI_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(CTI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CTI_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(CTI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(CTI_SHARED_LIBS "Build the cti libraries as shared libraries" ON)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(CTI_WARNINGS -Wall -Wextra -Wpedantic)
 if(CTI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+find_program(CTI_CCACHE ccache)
+if(CTI_CCACHE AND PROJECT_IS_TOP_LEVEL AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CTI_CCACHE})
+endif()
+
+# Installed libraries find each other, and the cti program finds them, next to themselves.
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # CGAL's config would otherwise warn about and override the build type.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
@@ -38,16 +55,36 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 
-# The git commit is recorded in every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CTI_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CTI_GIT_COMMIT)
-  set(CTI_GIT_COMMIT "unknown")
-endif()
+# cti_add_library(NAME SOURCES ... [PUBLIC deps...] [PRIVATE deps...] [INSTALL [INTERNAL_HEADERS h...]] [STATIC])
+# One library of the layered package: target cti_NAME, alias cti::NAME. Its headers are
+# included as "FOLDER/file.hpp" from the source tree, and from include/cti once installed.
+function(cti_add_library name)
+  cmake_parse_arguments(A "INSTALL;STATIC" "" "SOURCES;PUBLIC;PRIVATE;INTERNAL_HEADERS" ${ARGN})
+  if(CTI_SHARED_LIBS AND NOT A_STATIC)
+    add_library(cti_${name} SHARED ${A_SOURCES})
+  else()
+    add_library(cti_${name} STATIC ${A_SOURCES})
+  endif()
+  add_library(cti::${name} ALIAS cti_${name})
+  set_target_properties(cti_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(cti_${name} PRIVATE ${CTI_WARNINGS})
+  target_include_directories(cti_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cti>)
+  target_link_libraries(cti_${name} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
+  if(A_INSTALL)
+    set_property(GLOBAL APPEND PROPERTY CTI_INSTALL_TARGETS cti_${name})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+    file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+    foreach(h IN LISTS A_INTERNAL_HEADERS)
+      list(REMOVE_ITEM headers ${CMAKE_CURRENT_SOURCE_DIR}/${h})
+    endforeach()
+    install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cti/${rel})
+  endif()
+endfunction()
 
-add_subdirectory(core)
+# Layers, lowest first: each may use only those above it in this list.
 add_subdirectory(solvers)
+add_subdirectory(core)
 add_subdirectory(formulations)
 add_subdirectory(experiments)
 
@@ -56,3 +93,36 @@ if(CTI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- the installed package: find_package(cti) gives cti::core, cti::formulations, ...
+get_property(cti_install_targets GLOBAL PROPERTY CTI_INSTALL_TARGETS)
+install(TARGETS ${cti_install_targets} EXPORT ctiTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT ctiTargets NAMESPACE cti:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cti)
+set(cti_config_in "${PROJECT_BINARY_DIR}/ctiConfig.cmake.in")
+file(WRITE ${cti_config_in} [=[
+@PACKAGE_INIT@
+# What the public cti headers include; everything else stays inside the libraries.
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.3 NO_MODULE)
+find_dependency(Boost 1.74)
+if(NOT @CTI_SHARED_LIBS@)
+  set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+  find_dependency(CGAL)
+  find_dependency(Ceres)
+  find_dependency(NLopt)
+  find_dependency(PkgConfig)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+  find_dependency(yaml-cpp)
+  find_dependency(fmt)
+endif()
+include("${CMAKE_CURRENT_LIST_DIR}/ctiTargets.cmake")
+check_required_components(cti)
+]=])
+configure_package_config_file(${cti_config_in} ${PROJECT_BINARY_DIR}/ctiConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cti)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ctiConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ctiConfig.cmake ${PROJECT_BINARY_DIR}/ctiConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cti)

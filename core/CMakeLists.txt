@@ -1,27 +1,17 @@
-# cti_core: scenario model and the planning algorithms. CGAL is confined to road_graph.cpp.
-add_library(cti_core
-  geometry.cpp
-  scenario.cpp
-  scenario_io.cpp
-  yaml_fields.cpp
-  exposure.cpp
-  road_graph.cpp
-  k_best_paths.cpp
-  candidate_paths.cpp
-  coordination_function.cpp
-  team_tot.cpp
-  vehicle_plan.cpp
-  path_jog.cpp
-  vehicle_model.cpp
-  tracking_controller.cpp
-  simulator.cpp
-  fillet_corner.cpp
-  trajectory.cpp
-  trajectory_builder.cpp
-)
+# cti::core: the planning pipeline, one library per stage in data-flow order. A stage links
+# only the stages listed before it (and cti::solvers); nothing here sees formulations/ or
+# experiments/.
+add_subdirectory(model)         # cti::model: the mission, its files, errors, version
+add_subdirectory(threats)       # cti::threats: exposure to the threat field
+add_subdirectory(graph)         # cti::graph: Voronoi road graph, k best paths
+add_subdirectory(trajectory)    # cti::trajectory: fillets, flown trajectories, jogs
+add_subdirectory(coordination)  # cti::coordination: coordination functions, team TOT
+add_subdirectory(planning)      # cti::planning: the Formulation interface, TeamPlan, shared stages
+add_subdirectory(simulation)    # cti::simulation: vehicle, controller, closed loop
+
+add_library(cti_core INTERFACE)
 add_library(cti::core ALIAS cti_core)
-target_include_directories(cti_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cti_core
-  PUBLIC Eigen3::Eigen Boost::boost cti::solvers
-  PUBLIC yaml-cpp
-  PRIVATE CGAL::CGAL fmt::fmt)
+set_target_properties(cti_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(cti_core INTERFACE
+  cti::model cti::threats cti::graph cti::trajectory cti::coordination cti::planning cti::simulation)
+set_property(GLOBAL APPEND PROPERTY CTI_INSTALL_TARGETS cti_core)

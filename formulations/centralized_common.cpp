@@ -4,8 +4,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/planning_error.hpp"
-#include "core/team_tot.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/coordination/team_tot.hpp"
 
 namespace cti {
 

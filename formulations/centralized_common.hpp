@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/coordination_function.hpp"
-#include "formulations/formulation.hpp"
+#include "core/coordination/coordination_function.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/planning/formulation.hpp"
 
 namespace cti {
 

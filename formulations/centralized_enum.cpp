@@ -10,9 +10,10 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "core/input_error.hpp"
-#include "core/planning_error.hpp"
-#include "core/team_tot.hpp"
+#include "core/model/input_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/coordination/team_tot.hpp"
 #include "formulations/centralized_common.hpp"
 
 namespace cti {

@@ -8,9 +8,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/input_error.hpp"
-#include "core/planning_error.hpp"
-#include "core/trajectory_builder.hpp"
+#include "core/model/input_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/trajectory/trajectory_builder.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/decoupled.hpp"
 

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "formulations/formulation.hpp"
+#include "core/planning/formulation.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 

@@ -6,7 +6,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/planning_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
 
 namespace cti {
 

@@ -2,8 +2,8 @@
 // The paper's method: each vehicle reduces its candidate paths to a coordination function
 // phi_i(theta); only those cross the network; the team-optimal TOT minimises their sum, and
 // each vehicle inverts it into its own path and speed.
-#include "core/team_tot.hpp"
-#include "formulations/formulation.hpp"
+#include "core/coordination/team_tot.hpp"
+#include "core/planning/formulation.hpp"
 
 namespace cti {
 

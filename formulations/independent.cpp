@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "core/planning_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
 
 namespace cti {
 

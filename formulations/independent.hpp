@@ -1,7 +1,7 @@
 #pragma once
 // Baseline without coordination: each vehicle flies its cheapest candidate at its reference
 // speed. Its TOT spread is what coordination buys.
-#include "formulations/formulation.hpp"
+#include "core/planning/formulation.hpp"
 
 namespace cti {
 

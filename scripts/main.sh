@@ -7,5 +7,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ./build/experiments/cti validate experiments/scenarios/magicc_lab.yaml
-./build/experiments/cti run experiments/magicc_lab.yaml --out out/magicc_lab --force
+./build/experiments/cti run experiments/configs/magicc_lab.yaml --out out/magicc_lab --force
 echo "main job done: see out/magicc_lab/summary.md"

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libcgal-dev
   libboost-graph-dev libceres-dev libgtest-dev libgmock-dev libyaml-cpp-dev libcli11-dev
   libfmt-dev nlohmann-json3-dev libbenchmark-dev libtbb-dev

@@ -3,8 +3,9 @@ include(GoogleTest)
 # One executable per area so that a change rebuilds only its own tests.
 function(cti_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE cti_app cti::formulations cti::core GTest::gtest GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE cti::cli cti::formulations cti::core GTest::gtest GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE CTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CTI_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_compile_options(${name} PRIVATE ${CTI_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -12,11 +12,12 @@
 #include <random>
 #include <sstream>
 
-#include "core/planning_error.hpp"
-#include "core/scenario_io.hpp"
-#include "core/team_tot.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/compare_command.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/coordination/team_tot.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/cli/compare_command.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/centralized_enum.hpp"
 #include "formulations/centralized_trajectory.hpp"

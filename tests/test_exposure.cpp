@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/exposure.hpp"
+#include "core/threats/exposure.hpp"
 
 namespace cti {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/fillet_corner.hpp"
-#include "core/geometry.hpp"
-#include "core/trajectory.hpp"
-#include "core/trajectory_builder.hpp"
+#include "core/trajectory/fillet_corner.hpp"
+#include "core/model/geometry.hpp"
+#include "core/trajectory/trajectory.hpp"
+#include "core/trajectory/trajectory_builder.hpp"
 #include "solvers/least_squares.hpp"
 
 namespace cti {

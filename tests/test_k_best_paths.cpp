@@ -1,5 +1,5 @@
 // k-best loopless paths checked against brute-force enumeration of all simple paths.
-#include "core/k_best_paths.hpp"
+#include "core/graph/k_best_paths.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,9 +9,10 @@
 #include <random>
 #include <sstream>
 
-#include "core/planning_error.hpp"
-#include "core/team_tot.hpp"
-#include "experiments/commands.hpp"
+#include "core/model/planning_error.hpp"
+#include "formulations/builtin.hpp"
+#include "core/coordination/team_tot.hpp"
+#include "experiments/cli/commands.hpp"
 #include "formulations/decoupled.hpp"
 #include "formulations/independent.hpp"
 #include "test_support.hpp"
@@ -306,7 +307,7 @@ TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
 }
 
 TEST(Registry, BuildsEveryRegisteredFormulationByName) {
-  const auto& reg = FormulationRegistry::builtin();
+  const auto& reg = builtin_formulations();
   for (const char* name : {"decoupled", "independent", "centralized-enum", "centralized-trajectory"}) {
     ASSERT_TRUE(reg.contains(name)) << name;
     EXPECT_EQ(reg.create(name)->name(), name);

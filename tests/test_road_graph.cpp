@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/exposure.hpp"
-#include "core/road_graph.hpp"
+#include "core/threats/exposure.hpp"
+#include "core/graph/road_graph.hpp"
 
 namespace cti {
 namespace {

@@ -11,13 +11,14 @@
 #include <set>
 #include <sstream>
 
-#include "core/input_error.hpp"
-#include "core/simulator.hpp"
-#include "experiments/experiment.hpp"
-#include "experiments/report.hpp"
-#include "experiments/run_command.hpp"
-#include "experiments/runner.hpp"
-#include "formulations/formulation.hpp"
+#include "core/model/input_error.hpp"
+#include "core/simulation/simulator.hpp"
+#include "experiments/runner/experiment.hpp"
+#include "experiments/report/report.hpp"
+#include "experiments/cli/run_command.hpp"
+#include "experiments/runner/runner.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
 
 namespace cti {
 namespace {
@@ -145,7 +146,7 @@ TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {
     ASSERT_EQ(recs.count(c.id), 1u);
     const nlohmann::json& j = recs.at(c.id);
     ASSERT_EQ(j["status"], "ok") << j.dump();
-    const TeamPlan plan = FormulationRegistry::builtin().create(c.formulation)->plan(*c.scenario, PlanningState::initial(*c.scenario));
+    const TeamPlan plan = builtin_formulations().create(c.formulation)->plan(*c.scenario, PlanningState::initial(*c.scenario));
     EXPECT_NEAR(j["metrics"]["team_cost"].get<double>(), plan.team_cost, 1e-9 * std::abs(plan.team_cost));
     EXPECT_EQ(j["metrics"]["communication_bytes"].get<double>(), static_cast<double>(plan.communication_bytes));
     EXPECT_EQ(c.scenario->planner.k, std::stoi(c.value("planner.k")));
@@ -186,7 +187,7 @@ TEST(Runner, SimulateExperimentRecordsTheSimulatorsMetrics) {
     EXPECT_EQ(c.scenario->simulation.latency, fixed ? LatencyModel::Fixed : LatencyModel::None);
     EXPECT_DOUBLE_EQ(c.scenario->simulation.latency_s, fixed ? 1.5 : 0.0);
     // Deterministic (no measured latency): the simulator itself gives the recorded numbers.
-    const SimulationResult res = simulate(*c.scenario, *FormulationRegistry::builtin().create("decoupled"), c.scenario->simulation);
+    const SimulationResult res = simulate(*c.scenario, *builtin_formulations().create("decoupled"), c.scenario->simulation);
     EXPECT_EQ(j["metrics"]["hits"].get<double>(), res.total_hits);
     EXPECT_EQ(j["metrics"]["replans"].get<double>(), static_cast<double>(res.replans.size()));
     if (std::isfinite(res.tot_spread)) {

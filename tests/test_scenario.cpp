@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/scenario_io.hpp"
+#include "core/model/scenario_io.hpp"
 
 namespace cti {
 namespace {

@@ -8,15 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/exposure.hpp"
-#include "core/planning_error.hpp"
-#include "core/scenario_io.hpp"
-#include "core/simulator.hpp"
-#include "core/tracking_controller.hpp"
-#include "core/vehicle_model.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/simulate_command.hpp"
-#include "formulations/formulation.hpp"
+#include "core/threats/exposure.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/simulation/simulator.hpp"
+#include "core/simulation/tracking_controller.hpp"
+#include "core/simulation/vehicle_model.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/cli/simulate_command.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
 
 namespace cti {
 namespace {
@@ -368,7 +369,7 @@ TEST(Simulator, SpeedScaleScalesTheRangeNotTheTurnRate) {
 // ---------------------------------------------------------------------------------------
 // The MAGICC Lab mission with the decoupled planner.
 
-std::unique_ptr<Formulation> decoupled() { return FormulationRegistry::builtin().create("decoupled"); }
+std::unique_ptr<Formulation> decoupled() { return builtin_formulations().create("decoupled"); }
 
 std::string describe(const SimulationResult& r) {
   std::ostringstream o;

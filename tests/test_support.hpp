@@ -3,8 +3,8 @@
 #include <random>
 #include <string>
 
-#include "core/scenario.hpp"
-#include "core/scenario_io.hpp"
+#include "core/model/scenario.hpp"
+#include "core/model/scenario_io.hpp"
 
 namespace cti::testing_support {
 

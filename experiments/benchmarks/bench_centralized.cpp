@@ -12,9 +12,10 @@
 #include <string>
 #include <utility>
 
-#include "core/planning_error.hpp"
-#include "core/scenario_io.hpp"
-#include "core/team_tot.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/coordination/team_tot.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/centralized_enum.hpp"
 #include "formulations/centralized_trajectory.hpp"

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/fillet_corner.hpp"
-#include "core/trajectory_builder.hpp"
+#include "core/trajectory/fillet_corner.hpp"
+#include "core/trajectory/trajectory_builder.hpp"
 
 namespace cti {
 namespace {

@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "core/k_best_paths.hpp"
-#include "core/road_graph.hpp"
+#include "core/graph/k_best_paths.hpp"
+#include "core/graph/road_graph.hpp"
 
 namespace {
 

@@ -2,8 +2,9 @@
 // planner took 5 to 10 s per replan.
 #include <benchmark/benchmark.h>
 
-#include "core/scenario_io.hpp"
-#include "core/team_tot.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/coordination/team_tot.hpp"
 #include "formulations/decoupled.hpp"
 
 namespace cti {

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "core/road_graph.hpp"
+#include "core/graph/road_graph.hpp"
 
 namespace {
 

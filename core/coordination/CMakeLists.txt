@@ -1,0 +1,4 @@
+cti_add_library(coordination INSTALL
+  SOURCES coordination_function.cpp team_tot.cpp
+  PUBLIC cti::graph cti::trajectory cti::solvers
+  PRIVATE fmt::fmt)

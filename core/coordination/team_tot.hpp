@@ -1,0 +1,46 @@
+#pragma once
+// The team-optimal time-over-target: theta* = argmin over the team-feasible set of
+// sum_i phi_i(theta).
+#include <string>
+#include <vector>
+
+#include "core/coordination/coordination_function.hpp"
+#include "solvers/scalar_minimizer.hpp"
+#include "solvers/solver_report.hpp"
+
+namespace cti {
+
+enum class TotMethod {
+  Exact,  // every piece non-decreasing in theta (c = 0, i.e. w_F = 0): optimum at a left end
+  NLopt,  // any pieces: bounded NLopt solves between consecutive breakpoints
+  Auto,   // Exact when it applies, NLopt otherwise
+};
+
+struct TotSolution {
+  double theta = 0.0;
+  double team_cost = 0.0;
+  std::vector<int> active_pieces;  // per vehicle, index of the piece achieving phi_i(theta)
+  std::vector<Interval> feasible_set;
+  SolverReport report;             // solver "exact" or "nlopt:<algorithm>"
+  int subintervals = 0;            // breakpoint intervals searched
+};
+
+// The team-feasible set: intersection over vehicles of each one's union of intervals.
+std::vector<Interval> team_feasible_set(const std::vector<CoordinationFunction>& functions);
+
+// Sum of the coordination functions at theta (+infinity outside the team-feasible set).
+double team_cost(const std::vector<CoordinationFunction>& functions, double theta);
+
+// Solves for theta*. The feasible set must be non-empty (throws PlanningError otherwise,
+// naming the vehicles whose ranges do not overlap); a solver failure is returned in the report.
+TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, TotMethod method,
+                           const ScalarMinimizerOptions& nlopt = {});
+
+// A readable account of why the team-feasible set is empty: each vehicle's TOT ranges and the
+// pair of vehicles whose ranges do not overlap. `names` are the vehicles' ids.
+std::string describe_infeasibility(const std::vector<CoordinationFunction>& functions,
+                                   const std::vector<std::string>& names);
+
+const char* to_string(TotMethod m);
+
+}  // namespace cti

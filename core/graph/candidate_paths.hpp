@@ -1,0 +1,29 @@
+#pragma once
+// Candidate paths for one vehicle: the k best road-graph paths from its start to its target,
+// with the geometry and cost terms the coordination step needs.
+#include <vector>
+
+#include "core/graph/k_best_paths.hpp"
+#include "core/graph/road_graph.hpp"
+#include "core/model/scenario.hpp"
+
+namespace cti {
+
+struct CandidatePath {
+  std::vector<RoadVertexId> vertices;
+  std::vector<Vec2> waypoints;  // start first, target last
+  double length = 0.0;          // polyline length
+  double exposure = 0.0;        // spatial exposure E(P)
+  double cost = 0.0;            // sum of edge weights (cost flown at v_ref)
+};
+
+// The road graph of a scenario for the given threats, with every vehicle attached from
+// `starts[i]` (its current position) to its target.
+RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
+                           const std::vector<Vec2>& starts);
+
+// The k best candidate paths of vehicle `vehicle` (index into the attachments), best first.
+std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int k,
+                                           KBestStats* stats = nullptr);
+
+}  // namespace cti

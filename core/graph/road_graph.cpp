@@ -1,0 +1,543 @@
+#include "core/graph/road_graph.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/property_map.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+namespace cti {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;  // threat index
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;  // pool vertex or -1
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
+using Point = Kernel::Point_2;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Vec2 to_vec(const Point& p) { return Vec2(p.x(), p.y()); }
+Vec2 perp(const Vec2& v) { return Vec2(-v.y(), v.x()); }
+
+// Candidate graph vertices, merged when closer than `tol` (cocircular sites give repeated
+// circumcentres; several clipped edges can meet the border at one point).
+class VertexPool {
+ public:
+  explicit VertexPool(double tol) : tol_(tol) {}
+
+  int add(const Vec2& p, bool boundary) {
+    const int64_t ix = cell(p.x()), iy = cell(p.y());
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = cells_.find(key(ix + dx, iy + dy));
+        if (it == cells_.end()) continue;
+        for (int id : it->second) {
+          if ((positions[id] - p).norm() <= tol_) {
+            if (boundary) on_boundary[id] = 1;
+            return id;
+          }
+        }
+      }
+    }
+    const int id = static_cast<int>(positions.size());
+    positions.push_back(p);
+    on_boundary.push_back(boundary ? 1 : 0);
+    cells_[key(ix, iy)].push_back(id);
+    return id;
+  }
+
+  std::vector<Vec2> positions;
+  std::vector<char> on_boundary;
+
+ private:
+  int64_t cell(double v) const { return static_cast<int64_t>(std::floor(v / tol_)); }
+  // Colliding keys only put two cells in one bucket; the distance test stays exact.
+  static uint64_t key(int64_t ix, int64_t iy) {
+    return static_cast<uint64_t>(ix) * 0x9E3779B97F4A7C15ULL ^ static_cast<uint64_t>(iy);
+  }
+
+  double tol_;
+  std::unordered_map<uint64_t, std::vector<int>> cells_;
+};
+
+// Uniform bucket grid over the threat centres, for the clearance of Voronoi edges.
+class ThreatGrid {
+ public:
+  explicit ThreatGrid(const std::vector<Threat>& threats) {
+    if (threats.empty()) return;
+    double x_lo = kInf, y_lo = kInf, x_hi = -kInf, y_hi = -kInf;
+    for (const Threat& t : threats) {
+      x_lo = std::min(x_lo, t.position.x());
+      x_hi = std::max(x_hi, t.position.x());
+      y_lo = std::min(y_lo, t.position.y());
+      y_hi = std::max(y_hi, t.position.y());
+    }
+    const double n = static_cast<double>(threats.size());
+    const double w = x_hi - x_lo, h = y_hi - y_lo;
+    // About one threat per cell, and at most ~3n cells even for threats along a line.
+    cell_ = std::max({std::sqrt(w * h / n), w / n, h / n});
+    if (!(cell_ > 0.0)) cell_ = 1.0;
+    x0_ = x_lo;
+    y0_ = y_lo;
+    nx_ = static_cast<int>(w / cell_) + 1;
+    ny_ = static_cast<int>(h / cell_) + 1;
+    std::vector<int> cell_of(threats.size());
+    start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
+    for (size_t j = 0; j < threats.size(); ++j) {
+      cell_of[j] = index(clamp_x(threats[j].position.x()), clamp_y(threats[j].position.y()));
+      ++start_[cell_of[j] + 1];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    items_.resize(threats.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t j = 0; j < threats.size(); ++j) items_[fill[cell_of[j]]++] = static_cast<int>(j);
+  }
+
+  // Calls f(j) for every threat whose centre may lie in [x_lo, x_hi] x [y_lo, y_hi].
+  template <class F>
+  void for_each_in(double x_lo, double x_hi, double y_lo, double y_hi, F&& f) const {
+    if (items_.empty()) return;
+    const int ix_lo = clamp_x(x_lo), ix_hi = clamp_x(x_hi);
+    const int iy_lo = clamp_y(y_lo), iy_hi = clamp_y(y_hi);
+    for (int iy = iy_lo; iy <= iy_hi; ++iy) {
+      for (int ix = ix_lo; ix <= ix_hi; ++ix) {
+        const int c = index(ix, iy);
+        for (int k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
+      }
+    }
+  }
+
+ private:
+  int clamp_i(double v, int n) const {
+    if (!(v > 0.0)) return 0;
+    return v >= n - 1 ? n - 1 : static_cast<int>(v);
+  }
+  int clamp_x(double x) const { return clamp_i((x - x0_) / cell_, nx_); }
+  int clamp_y(double y) const { return clamp_i((y - y0_) / cell_, ny_); }
+  int index(int ix, int iy) const { return iy * nx_ + ix; }
+
+  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> start_, items_;
+};
+
+// Min over threats of (distance from the threat centre to [a, b] minus its lethal radius).
+// With stop_below_zero it returns as soon as the value is known to be negative.
+double segment_clearance(const std::vector<Threat>& threats, const Vec2& a, const Vec2& b,
+                         bool stop_below_zero = false) {
+  double c = kInf;
+  for (const Threat& t : threats) {
+    c = std::min(c, point_segment_distance(t.position, a, b) - t.lethal_radius);
+    if (stop_below_zero && c < 0.0) return c;
+  }
+  return c;
+}
+
+// One side of the field rectangle: 0 x_min, 1 x_max, 2 y_min, 3 y_max; -1 none.
+struct ClippedLine {
+  double t_in = 0.0, t_out = 0.0;
+  int side_in = -1, side_out = -1;
+};
+
+// Liang-Barsky: the part of a + t d, t in [t0, t1] (possibly infinite), inside the field.
+// False if less than a positive-length piece remains.
+bool clip_to_field(const Rect& f, const Vec2& a, const Vec2& d, double t0, double t1,
+                   ClippedLine* out) {
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x() - f.x_min, f.x_max - a.x(), a.y() - f.y_min, f.y_max - a.y()};
+  ClippedLine c;
+  c.t_in = t0;
+  c.t_out = t1;
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0) {
+      if (q[k] < 0.0) return false;
+      continue;
+    }
+    const double r = q[k] / p[k];
+    if (p[k] < 0.0) {
+      if (r > c.t_in) {
+        c.t_in = r;
+        c.side_in = k;
+      }
+    } else if (r < c.t_out) {
+      c.t_out = r;
+      c.side_out = k;
+    }
+  }
+  if (!(c.t_in < c.t_out)) return false;
+  *out = c;
+  return true;
+}
+
+// The crossing a + t d with the given side, put exactly on that side.
+Vec2 border_point(const Rect& f, const Vec2& a, const Vec2& d, double t, int side) {
+  Vec2 p = a + t * d;
+  p.x() = std::clamp(p.x(), f.x_min, f.x_max);
+  p.y() = std::clamp(p.y(), f.y_min, f.y_max);
+  switch (side) {
+    case 0: p.x() = f.x_min; break;
+    case 1: p.x() = f.x_max; break;
+    case 2: p.y() = f.y_min; break;
+    case 3: p.y() = f.y_max; break;
+    default: break;
+  }
+  return p;
+}
+
+bool strictly_inside(const Rect& f, const Vec2& p) {
+  return p.x() > f.x_min && p.x() < f.x_max && p.y() > f.y_min && p.y() < f.y_max;
+}
+
+// Arc length along the border, counter-clockwise from (x_min, y_min), of a point on it.
+double perimeter_coordinate(const Rect& f, const Vec2& p) {
+  const double bottom = p.y() - f.y_min, right = f.x_max - p.x();
+  const double top = f.y_max - p.y(), left = p.x() - f.x_min;
+  const double m = std::min({bottom, right, top, left});
+  const double W = f.width(), H = f.height();
+  if (bottom <= m) return p.x() - f.x_min;
+  if (right <= m) return W + (p.y() - f.y_min);
+  if (top <= m) return W + H + (f.x_max - p.x());
+  return 2.0 * W + H + (f.y_max - p.y());
+}
+
+// A piece of the diagram between two pool vertices; sites are -1 for border edges.
+struct CandidateEdge {
+  int u = -1, v = -1;
+  int site_p = -1, site_q = -1;
+};
+
+RoadEdge costed_edge(const ThreatField& field, const EdgeCostModel& cost, const Vec2& a,
+                     const Vec2& b, double clearance, bool direct) {
+  RoadEdge e;
+  e.length = (b - a).norm();
+  e.exposure = segment_exposure(field, a, b, cost.exposure);
+  e.weight = cost.weight(e.length, e.exposure);
+  e.clearance = clearance;
+  e.direct = direct;
+  return e;
+}
+
+void validate_inputs(const Rect& field, const std::vector<Threat>& threats) {
+  const bool finite = std::isfinite(field.x_min) && std::isfinite(field.x_max) &&
+                      std::isfinite(field.y_min) && std::isfinite(field.y_max);
+  if (!finite || !(field.width() > 0.0) || !(field.height() > 0.0)) {
+    throw std::invalid_argument(
+        "RoadGraph::build: the field must be a finite rectangle of positive size, got [" +
+        std::to_string(field.x_min) + ", " + std::to_string(field.x_max) + "] x [" +
+        std::to_string(field.y_min) + ", " + std::to_string(field.y_max) + "]");
+  }
+  for (const Threat& t : threats) {
+    if (!t.position.allFinite()) {
+      throw std::invalid_argument("RoadGraph::build: threat '" + t.id +
+                                  "' has a non-finite position");
+    }
+    if (!(t.lethal_radius >= 0.0) || !std::isfinite(t.lethal_radius)) {
+      throw std::invalid_argument("RoadGraph::build: threat '" + t.id +
+                                  "' has lethal radius " + std::to_string(t.lethal_radius) +
+                                  ", expected a finite value >= 0");
+    }
+  }
+}
+
+}  // namespace
+
+EdgeCostModel EdgeCostModel::from(const Scenario& s) {
+  EdgeCostModel c;
+  c.w_L = s.weights.w_L;
+  c.w_T = s.weights.w_T;
+  c.w_F = s.weights.w_F;
+  c.exposure = s.planner.exposure;
+  c.distance_floor = s.distance_floor();
+  return c;
+}
+
+RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_threats,
+                           const EdgeCostModel& cost) {
+  return build(field, known_threats, cost, RoadGraphOptions{});
+}
+
+RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_threats,
+                           const EdgeCostModel& cost, const RoadGraphOptions& options) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  validate_inputs(field, known_threats);
+
+  RoadGraph rg;
+  rg.field_ = field;
+  rg.threats_ = known_threats;
+  rg.threat_field_ = ThreatField(known_threats, cost.distance_floor);
+  rg.cost_ = cost;
+
+  // The range insert would spatial_sort with CGAL's global random generator, making face
+  // orientation (and so circumcentre rounding and vertex order) depend on earlier CGAL use.
+  // A Hilbert sort and hinted single inserts are reproducible (and no slower in practice).
+  using Site = std::pair<Point, int>;
+  std::vector<Site> sites;
+  sites.reserve(known_threats.size());
+  for (size_t j = 0; j < known_threats.size(); ++j) {
+    sites.emplace_back(Point(known_threats[j].position.x(), known_threats[j].position.y()),
+                       static_cast<int>(j));
+  }
+  CGAL::hilbert_sort(
+      sites.begin(), sites.end(),
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<Site>>());
+  Delaunay dt;
+  Delaunay::Face_handle hint;
+  for (const Site& site : sites) {
+    const size_t before = dt.number_of_vertices();
+    const Delaunay::Vertex_handle v = dt.insert(site.first, hint);
+    // A duplicate returns the existing vertex, which keeps the first threat's index.
+    if (dt.number_of_vertices() > before) v->info() = site.second;
+    hint = v->face();
+  }
+  rg.stats_.threats = dt.number_of_vertices();
+
+  VertexPool pool(1e-9 * field.diagonal());
+  std::vector<CandidateEdge> candidates;
+
+  // Adds the clipped piece of a + t d, t in [t0, t1]; an unclipped end that is a Voronoi
+  // vertex strictly inside the field uses that vertex (end_vertex >= 0).
+  auto add_piece = [&](const Vec2& a, const Vec2& d, double t0, double t1, int start_vertex,
+                       const Vec2& b, int end_vertex, int site_p, int site_q) {
+    ClippedLine c;
+    if (!clip_to_field(field, a, d, t0, t1, &c)) return;
+    int u = start_vertex;
+    if (u < 0 || c.side_in >= 0) {
+      u = pool.add(c.side_in >= 0 ? border_point(field, a, d, c.t_in, c.side_in) : a, true);
+    }
+    int v = end_vertex;
+    if (v < 0 || c.side_out >= 0) {
+      v = pool.add(c.side_out >= 0 ? border_point(field, a, d, c.t_out, c.side_out) : b, true);
+    }
+    if (u != v) candidates.push_back({u, v, site_p, site_q});
+  };
+
+  if (dt.dimension() == 1) {
+    // Collinear sites: lexicographic order is the order along the line; consecutive sites
+    // are Delaunay neighbours and each bisector is a full line.
+    std::vector<std::pair<Vec2, int>> line;
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      line.emplace_back(to_vec(v->point()), v->info());
+    std::sort(line.begin(), line.end(), [](const auto& l, const auto& r) {
+      return l.first.x() < r.first.x() || (l.first.x() == r.first.x() && l.first.y() < r.first.y());
+    });
+    for (size_t i = 1; i < line.size(); ++i) {
+      const Vec2& p = line[i - 1].first;
+      const Vec2& q = line[i].first;
+      const Vec2 mid = 0.5 * (p + q);
+      add_piece(mid, perp(q - p).normalized(), -kInf, kInf, -1, mid, -1, line[i - 1].second,
+                line[i].second);
+    }
+  } else if (dt.dimension() == 2) {
+    std::vector<Vec2> centre;
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+      const Vec2 c = to_vec(dt.circumcenter(f));
+      f->info() = static_cast<int>(centre.size());
+      centre.push_back(c);
+    }
+    std::vector<int> face_vertex(centre.size(), -1);
+    for (size_t i = 0; i < centre.size(); ++i)
+      if (strictly_inside(field, centre[i])) face_vertex[i] = pool.add(centre[i], false);
+
+    // Each Voronoi edge once, from the finite face with the smaller index (CGAL's edge
+    // iterator picks the side by face address, which is not reproducible).
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+      for (int i = 0; i < 3; ++i) {
+        const auto g = f->neighbor(i);
+        const bool g_finite = !dt.is_infinite(g);
+        if (g_finite && g->info() < f->info()) continue;
+        const auto vp = f->vertex(Delaunay::cw(i));
+        const auto vq = f->vertex(Delaunay::ccw(i));
+        const int sp = vp->info(), sq = vq->info();
+        const Vec2& a = centre[f->info()];
+        if (g_finite) {
+          const Vec2& b = centre[g->info()];
+          add_piece(a, b - a, 0.0, 1.0, face_vertex[f->info()], b, face_vertex[g->info()], sp,
+                    sq);
+        } else {
+          // Hull edge: a ray from the circumcentre, away from the face's third site.
+          const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
+          const Vec2 r = to_vec(f->vertex(i)->point());
+          Vec2 d = perp(q - p).normalized();
+          if (d.dot(r - p) > 0.0) d = -d;
+          add_piece(a, d, 0.0, kInf, face_vertex[f->info()], a, -1, sp, sq);
+        }
+      }
+    }
+  }
+
+  // Border edges between consecutive boundary vertices, corners included.
+  const size_t voronoi_candidates = candidates.size();
+  if (options.join_boundary) {
+    std::vector<int> boundary;
+    for (size_t id = 0; id < pool.positions.size(); ++id)
+      if (pool.on_boundary[id]) boundary.push_back(static_cast<int>(id));
+    if (!boundary.empty()) {
+      for (const Vec2& corner : {Vec2(field.x_min, field.y_min), Vec2(field.x_max, field.y_min),
+                                 Vec2(field.x_max, field.y_max), Vec2(field.x_min, field.y_max)}) {
+        const int id = pool.add(corner, true);
+        if (std::find(boundary.begin(), boundary.end(), id) == boundary.end())
+          boundary.push_back(id);
+      }
+      std::vector<std::pair<double, int>> around;
+      for (int id : boundary)
+        around.emplace_back(perimeter_coordinate(field, pool.positions[id]), id);
+      std::sort(around.begin(), around.end());
+      for (size_t k = 0; k < around.size(); ++k) {
+        const int u = around[k].second, v = around[(k + 1) % around.size()].second;
+        if (u != v) candidates.push_back({u, v, -1, -1});
+      }
+    }
+  }
+
+  // Cost the candidates; drop duplicates and blocked corridors.
+  const ThreatGrid grid(known_threats);
+  double max_lethal = 0.0;
+  for (const Threat& t : known_threats) max_lethal = std::max(max_lethal, t.lethal_radius);
+
+  struct KeptEdge {
+    int u, v;
+    RoadEdge e;
+  };
+  std::vector<KeptEdge> kept;
+  std::unordered_set<uint64_t> seen;
+  size_t kept_voronoi = 0, kept_boundary = 0;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const CandidateEdge& c = candidates[k];
+    const uint64_t key = (static_cast<uint64_t>(std::min(c.u, c.v)) << 32) |
+                         static_cast<uint64_t>(std::max(c.u, c.v));
+    if (!seen.insert(key).second) continue;
+    const Vec2& a = pool.positions[c.u];
+    const Vec2& b = pool.positions[c.v];
+    double clearance;
+    if (c.site_p >= 0) {
+      // Every point of a Voronoi edge is nearest to its two sites, so another threat can
+      // only lower the clearance through a larger lethal radius: it must lie within
+      // (clearance by the sites + largest lethal radius) of the edge.
+      const Threat& tp = known_threats[c.site_p];
+      const Threat& tq = known_threats[c.site_q];
+      clearance = std::min(point_segment_distance(tp.position, a, b) - tp.lethal_radius,
+                           point_segment_distance(tq.position, a, b) - tq.lethal_radius);
+      if (clearance < 0.0) continue;
+      const double reach = clearance + max_lethal;
+      grid.for_each_in(std::min(a.x(), b.x()) - reach, std::max(a.x(), b.x()) + reach,
+                       std::min(a.y(), b.y()) - reach, std::max(a.y(), b.y()) + reach,
+                       [&](int j) {
+                         const Threat& t = known_threats[j];
+                         clearance = std::min(
+                             clearance, point_segment_distance(t.position, a, b) - t.lethal_radius);
+                       });
+    } else {
+      clearance = segment_clearance(known_threats, a, b);
+    }
+    if (clearance < 0.0) continue;
+    kept.push_back({c.u, c.v, costed_edge(rg.threat_field_, cost, a, b, clearance, false)});
+    ++(k < voronoi_candidates ? kept_voronoi : kept_boundary);
+  }
+
+  // Only vertices that some edge reaches: an isolated vertex would waste an attach slot.
+  std::vector<int> degree(pool.positions.size(), 0);
+  for (const KeptEdge& k : kept) {
+    ++degree[k.u];
+    ++degree[k.v];
+  }
+  std::vector<RoadVertexId> vertex_of(pool.positions.size());
+  for (size_t id = 0; id < pool.positions.size(); ++id) {
+    if (degree[id] == 0) continue;
+    RoadVertex rv;
+    rv.position = pool.positions[id];
+    vertex_of[id] = boost::add_vertex(rv, rg.g_);
+  }
+  for (const KeptEdge& k : kept) boost::add_edge(vertex_of[k.u], vertex_of[k.v], k.e, rg.g_);
+
+  rg.shared_vertices_ = boost::num_vertices(rg.g_);
+  rg.stats_.voronoi_vertices = rg.shared_vertices_;
+  rg.stats_.voronoi_edges = kept_voronoi;
+  rg.stats_.boundary_edges = kept_boundary;
+  rg.stats_.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin)
+          .count();
+  return rg;
+}
+
+RoadEdgeId RoadGraph::add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct) {
+  const size_t n = boost::num_vertices(g_);
+  if (u >= n || v >= n) {
+    throw std::invalid_argument("RoadGraph::add_costed_edge: vertex " +
+                                std::to_string(u >= n ? u : v) + " does not exist (graph has " +
+                                std::to_string(n) + " vertices)");
+  }
+  const Vec2& a = g_[u].position;
+  const Vec2& b = g_[v].position;
+  const RoadEdge e = costed_edge(threat_field_, cost_, a, b, segment_clearance(threats_, a, b),
+                                 direct);
+  return boost::add_edge(u, v, e, g_).first;
+}
+
+VehicleAttachment RoadGraph::attach(int vehicle, const Vec2& start, const Vec2& target, int m) {
+  if (vehicle < 0)
+    throw std::invalid_argument("RoadGraph::attach: vehicle index " + std::to_string(vehicle) +
+                                " is negative");
+  if (m < 0)
+    throw std::invalid_argument("RoadGraph::attach: m = " + std::to_string(m) +
+                                " nearest vertices requested, expected m >= 0");
+  if (!start.allFinite() || !target.allFinite())
+    throw std::invalid_argument("RoadGraph::attach: vehicle " + std::to_string(vehicle) +
+                                " has a non-finite start or target");
+
+  // Chosen before the new vertices exist, so only shared vertices are candidates.
+  auto nearest_shared = [&](const Vec2& p) {
+    std::vector<std::pair<double, RoadVertexId>> order;
+    order.reserve(shared_vertices_);
+    for (RoadVertexId v = 0; v < shared_vertices_; ++v)
+      order.emplace_back((g_[v].position - p).squaredNorm(), v);
+    std::sort(order.begin(), order.end());
+    const size_t want = std::min(static_cast<size_t>(m), order.size());
+    std::vector<RoadVertexId> chosen;
+    // Inside a lethal radius every edge from p is blocked: then just take the nearest.
+    const double own = segment_clearance(threats_, p, p, true);
+    if (own >= 0.0) {
+      for (size_t k = 0; k < order.size() && chosen.size() < want; ++k) {
+        const Vec2& q = g_[order[k].second].position;
+        if (segment_clearance(threats_, p, q, true) >= 0.0) chosen.push_back(order[k].second);
+      }
+    }
+    if (chosen.empty())
+      for (size_t k = 0; k < want; ++k) chosen.push_back(order[k].second);
+    return chosen;
+  };
+  const std::vector<RoadVertexId> near_start = nearest_shared(start);
+  const std::vector<RoadVertexId> near_target = nearest_shared(target);
+
+  VehicleAttachment att;
+  RoadVertex rv;
+  rv.vehicle = vehicle;
+  rv.position = start;
+  rv.kind = VertexKind::Start;
+  att.start = boost::add_vertex(rv, g_);
+  rv.position = target;
+  rv.kind = VertexKind::Target;
+  att.target = boost::add_vertex(rv, g_);
+  for (RoadVertexId v : near_start) add_costed_edge(att.start, v);
+  for (RoadVertexId v : near_target) add_costed_edge(att.target, v);
+  add_costed_edge(att.start, att.target, true);
+  attachments_.push_back(att);
+  return att;
+}
+
+}  // namespace cti

@@ -1,0 +1,115 @@
+#pragma once
+// The road graph: the Voronoi diagram of the known threats clipped to the field (shared by
+// all vehicles), plus each vehicle's start and target joined to their m nearest graph
+// vertices and to each other by a direct edge. Carried on a Boost.Graph adjacency list.
+// CGAL stays inside road_graph.cpp.
+#include <boost/graph/adjacency_list.hpp>
+#include <string>
+#include <vector>
+
+#include "core/threats/exposure.hpp"
+#include "core/model/geometry.hpp"
+#include "core/model/scenario.hpp"
+
+namespace cti {
+
+enum class VertexKind { Voronoi, Start, Target };
+
+struct RoadVertex {
+  Vec2 position = Vec2::Zero();
+  VertexKind kind = VertexKind::Voronoi;
+  int vehicle = -1;  // owning vehicle index for Start/Target vertices
+};
+
+struct RoadEdge {
+  double length = 0.0;
+  double exposure = 0.0;
+  double weight = 0.0;     // w_L L + w_T E + w_F L: the cost of the edge flown at v_ref
+  double clearance = 0.0;  // min over threats of (distance to segment - lethal radius)
+  bool direct = false;     // the start-target fallback edge
+};
+
+using RoadGraphBase = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS,
+                                            RoadVertex, RoadEdge>;
+using RoadVertexId = RoadGraphBase::vertex_descriptor;
+using RoadEdgeId = RoadGraphBase::edge_descriptor;
+
+// Per-edge cost terms, fixed for one graph.
+struct EdgeCostModel {
+  double w_L = 0.0;
+  double w_T = 1.0;
+  double w_F = 0.0;
+  ExposureOptions exposure;
+  double distance_floor = 1e-3;
+
+  double weight(double length, double exposure) const {
+    return (w_L + w_F) * length + w_T * exposure;
+  }
+  static EdgeCostModel from(const Scenario& s);
+};
+
+struct VehicleAttachment {
+  RoadVertexId start = 0;
+  RoadVertexId target = 0;
+};
+
+struct RoadGraphStats {
+  size_t threats = 0;          // distinct sites given to the triangulation
+  size_t voronoi_vertices = 0; // inside the field, after clipping (boundary points included)
+  size_t voronoi_edges = 0;
+  size_t boundary_edges = 0;   // edges along the field border (RoadGraphOptions)
+  double build_ms = 0.0;       // CGAL + clipping + edge costing
+};
+
+struct RoadGraphOptions {
+  // Join consecutive boundary vertices (and the four field corners) along the field border,
+  // so that the pieces of a clipped diagram are connected. Only when the clipped diagram
+  // reaches the border at all: with 0 or 1 threats the graph stays empty.
+  bool join_boundary = true;
+};
+
+class RoadGraph {
+ public:
+  // Builds the threat-only part: Voronoi vertices inside the field, Voronoi edges, rays and
+  // lines clipped to the field boundary. Works with no, one, two, collinear or duplicate
+  // threats (the diagram may then have no vertices at all). Edges whose clearance is negative
+  // are dropped, then vertices no edge reaches. Reproducible bit for bit.
+  static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
+                         const EdgeCostModel& cost);
+  static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
+                         const EdgeCostModel& cost, const RoadGraphOptions& options);
+
+  // Adds a vehicle's start and target, joined to their m nearest graph vertices (edges that
+  // cross a lethal radius are skipped while others exist) and to each other directly.
+  VehicleAttachment attach(int vehicle, const Vec2& start, const Vec2& target, int m);
+
+  const RoadGraphBase& graph() const { return g_; }
+  const Rect& field() const { return field_; }
+  const ThreatField& threat_field() const { return threat_field_; }
+  const EdgeCostModel& cost_model() const { return cost_; }
+  const RoadGraphStats& stats() const { return stats_; }
+  const std::vector<VehicleAttachment>& attachments() const { return attachments_; }
+  // Number of vertices belonging to the shared threat part (they come first).
+  size_t shared_vertex_count() const { return shared_vertices_; }
+
+  // True if vertex v may be used by vehicle i (shared vertices, or its own start/target).
+  bool usable_by(RoadVertexId v, int vehicle) const {
+    const RoadVertex& rv = g_[v];
+    return rv.kind == VertexKind::Voronoi || rv.vehicle == vehicle;
+  }
+
+  // Adds an edge with its length, exposure, weight and clearance computed.
+  RoadEdgeId add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct = false);
+
+ private:
+  RoadGraphBase g_;
+  Rect field_;
+  std::vector<Threat> threats_;
+  ThreatField threat_field_;
+  EdgeCostModel cost_;
+  RoadGraphStats stats_;
+  std::vector<VehicleAttachment> attachments_;
+  size_t shared_vertices_ = 0;
+};
+
+}  // namespace cti

@@ -1,0 +1,14 @@
+# The commit is read at build time, so a long-lived build folder never records a stale one.
+set(build_info ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(cti_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${build_info}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${build_info} VERBATIM)
+
+# yaml_fields.hpp is for cti's own readers (scenarios, experiments): not installed, so that
+# yaml-cpp stays out of the public headers.
+cti_add_library(model INSTALL INTERNAL_HEADERS yaml_fields.hpp
+  SOURCES geometry.cpp scenario.cpp scenario_io.cpp yaml_fields.cpp ${build_info}
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp fmt::fmt)
+add_dependencies(cti_model cti_build_info)

@@ -1,0 +1,18 @@
+#include "core/model/scenario.hpp"
+
+namespace cti {
+
+std::vector<Threat> Scenario::known_threats() const {
+  std::vector<Threat> out;
+  for (const Threat& t : threats)
+    if (t.detection == Detection::Known) out.push_back(t);
+  return out;
+}
+
+const VehicleSpec* Scenario::find_vehicle(const std::string& id) const {
+  for (const VehicleSpec& v : vehicles)
+    if (v.id == id) return &v;
+  return nullptr;
+}
+
+}  // namespace cti

@@ -1,0 +1,109 @@
+#pragma once
+// The immutable description of a mission: field, threats, vehicles, cost weights and
+// planner options. Everything is SI (metres, seconds, radians); degree-valued config keys
+// are converted when the file is read.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/geometry.hpp"
+
+namespace cti {
+
+// How a threat becomes known to the team.
+enum class Detection {
+  Known,      // known before the mission starts
+  Scheduled,  // pop-up: becomes known at `detect_time`
+  Sensor,     // pop-up: becomes known when a vehicle is within its sensor range
+};
+
+struct Threat {
+  std::string id;
+  Vec2 position = Vec2::Zero();
+  double strength = 1.0;       // s_j in the exposure integrand s_j / d^4
+  double lethal_radius = 0.0;  // entering it is a hit
+  Detection detection = Detection::Known;
+  double detect_time = 0.0;    // for Detection::Scheduled
+};
+
+struct VehicleSpec {
+  std::string id;
+  Vec2 start = Vec2::Zero();
+  double start_heading = 0.0;  // rad, from +x counter-clockwise
+  double v_min = 0.0;          // m/s
+  double v_max = 0.0;          // m/s
+  double psi_dot_max = 0.0;    // rad/s, heading-rate limit
+  double sensor_range = 0.0;   // m, for Detection::Sensor pop-ups
+  Vec2 target = Vec2::Zero();
+  double capture_radius = 0.0;  // m; 0 means "pick a default from the field size"
+
+  double v_mid() const { return 0.5 * (v_min + v_max); }
+};
+
+struct CostWeights {
+  double w_L = 0.0;  // per metre of path
+  double w_T = 1.0;  // per unit of time exposure
+  double w_F = 0.0;  // speed-dependent fuel term, off by default
+  std::optional<double> v_ref;  // reference speed; unset = middle of each vehicle's range
+
+  double v_ref_for(const VehicleSpec& v) const { return v_ref ? *v_ref : v.v_mid(); }
+};
+
+enum class ExposureRule {
+  ThreePoint,     // the paper's rule: samples at 1/6, 1/2, 5/6 of each edge
+  GaussLegendre,  // adaptive Gauss-Legendre quadrature to a relative tolerance
+};
+
+struct ExposureOptions {
+  ExposureRule rule = ExposureRule::ThreePoint;
+  double distance_floor = 0.0;   // m; 0 means 1e-3 of the field diagonal
+  double gl_rel_tol = 1e-10;     // for GaussLegendre
+};
+
+struct PlannerOptions {
+  int k = 10;                    // candidate paths per vehicle
+  int m = 3;                     // nearest graph vertices joined to each start and target
+  ExposureOptions exposure;
+  bool allow_extension = true;   // detour "jog" waypoints when no common TOT exists
+  bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
+};
+
+enum class LatencyModel {
+  None,      // a new plan is applied at once
+  Fixed,     // a new plan is applied `latency_s` seconds after the detection
+  Measured,  // measured planner wall time times `latency_factor`
+};
+
+struct SimulationOptions {
+  double control_rate_hz = 10.0;
+  double time_limit = 0.0;          // s; 0 means 2x the first planned TOT
+  double position_noise_std = 0.0;  // m, seeded Gaussian noise on the measured position
+  unsigned seed = 1;
+  LatencyModel latency = LatencyModel::None;
+  double latency_s = 0.0;
+  double latency_factor = 1.0;
+  double speed_scale = 1.0;         // multiplies every vehicle's speed range (the paper's x3)
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source_file;       // where it was read from, for messages
+  Rect field;
+  std::vector<Threat> threats;
+  std::vector<VehicleSpec> vehicles;
+  CostWeights weights;
+  PlannerOptions planner;
+  SimulationOptions simulation;
+
+  // The distance floor in force (resolves the 0 = automatic default).
+  double distance_floor() const {
+    return planner.exposure.distance_floor > 0.0 ? planner.exposure.distance_floor
+                                                 : 1e-3 * field.diagonal();
+  }
+  // Threats known before the mission starts.
+  std::vector<Threat> known_threats() const;
+  const VehicleSpec* find_vehicle(const std::string& id) const;
+};
+
+}  // namespace cti

@@ -1,0 +1,270 @@
+#include "core/model/scenario_io.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "core/model/yaml_fields.hpp"
+
+namespace cti {
+
+const char* to_string(ExposureRule r) {
+  return r == ExposureRule::ThreePoint ? "three_point" : "gauss_legendre";
+}
+const char* to_string(Detection d) {
+  switch (d) {
+    case Detection::Known: return "known";
+    case Detection::Scheduled: return "scheduled";
+    case Detection::Sensor: return "sensor";
+  }
+  return "known";
+}
+const char* to_string(LatencyModel m) {
+  switch (m) {
+    case LatencyModel::None: return "none";
+    case LatencyModel::Fixed: return "fixed";
+    case LatencyModel::Measured: return "measured";
+  }
+  return "none";
+}
+
+namespace {
+
+// Reads an angle given either in radians under `key` or in degrees under `key_deg`.
+std::optional<double> angle(const YamlMap& m, const std::string& key) {
+  const std::string deg = key + "_deg";
+  const bool has_rad = m.has(key), has_deg = m.has(deg);
+  if (has_rad && has_deg) m.fail(deg, fmt::format("give either '{}' (rad) or '{}', not both", key, deg));
+  if (has_deg) return m.number(deg) * M_PI / 180.0;
+  if (has_rad) return m.number(key);
+  m.number_or(key, 0.0);  // mark both as known keys
+  m.number_or(deg, 0.0);
+  return std::nullopt;
+}
+
+void positive(const YamlMap& m, const std::string& key, double v) {
+  if (!(v > 0.0)) m.fail(key, fmt::format("must be > 0, got {}", v));
+}
+void non_negative(const YamlMap& m, const std::string& key, double v) {
+  if (v < 0.0) m.fail(key, fmt::format("must be >= 0, got {}", v));
+}
+
+Threat read_threat(const YamlMap& t, size_t index) {
+  Threat th;
+  th.id = t.string_or("id", fmt::format("T{}", index + 1));
+  th.position = t.point("position");
+  th.strength = t.number_or("strength", 1.0);
+  positive(t, "strength", th.strength);
+  th.lethal_radius = t.number_or("lethal_radius", 0.0);
+  non_negative(t, "lethal_radius", th.lethal_radius);
+  if (auto p = t.optional_map("popup")) {
+    const std::string rule = p->string("detect");
+    if (rule == "sensor") {
+      th.detection = Detection::Sensor;
+    } else if (rule == "scheduled") {
+      th.detection = Detection::Scheduled;
+      th.detect_time = p->number("time");
+      non_negative(*p, "time", th.detect_time);
+    } else {
+      p->fail("detect", fmt::format("must be 'sensor' or 'scheduled', got '{}'", rule));
+    }
+    if (th.detection == Detection::Sensor && p->has("time"))
+      p->fail("time", "only a 'scheduled' pop-up takes a time");
+    p->reject_unknown_keys();
+  }
+  t.reject_unknown_keys();
+  return th;
+}
+
+VehicleSpec read_vehicle(const YamlMap& v, size_t index) {
+  VehicleSpec s;
+  s.id = v.string_or("id", fmt::format("{}", index + 1));
+  s.start = v.point("start");
+  s.start_heading = angle(v, "heading").value_or(0.0);
+  s.v_min = v.number("v_min");
+  s.v_max = v.number("v_max");
+  if (!(s.v_min > 0.0)) v.fail("v_min", fmt::format("must be > 0, got {}", s.v_min));
+  if (s.v_min > s.v_max)
+    v.fail("v_min", fmt::format("must not exceed v_max ({} > {})", s.v_min, s.v_max));
+  const auto psi = angle(v, "psi_dot_max");
+  if (!psi) v.fail("psi_dot_max", "missing required key (give psi_dot_max in rad/s or psi_dot_max_deg)");
+  s.psi_dot_max = *psi;
+  if (!(s.psi_dot_max > 0.0))
+    v.fail(v.has("psi_dot_max_deg") ? "psi_dot_max_deg" : "psi_dot_max",
+           fmt::format("heading-rate limit must be > 0, got {}", s.psi_dot_max));
+  s.sensor_range = v.number_or("sensor_range", 0.0);
+  non_negative(v, "sensor_range", s.sensor_range);
+  s.target = v.point("target");
+  s.capture_radius = v.number_or("capture_radius", 0.0);
+  non_negative(v, "capture_radius", s.capture_radius);
+  v.reject_unknown_keys();
+  return s;
+}
+
+}  // namespace
+
+Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file) {
+  const YamlMap root(root_node, file, "");
+  Scenario s;
+  s.source_file = file;
+  s.name = root.string_or("name", "");
+  s.description = root.string_or("description", "");
+
+  const YamlMap f = root.map("field");
+  s.field = {f.number("x_min"), f.number("y_min"), f.number("x_max"), f.number("y_max")};
+  if (!(s.field.x_max > s.field.x_min)) f.fail("x_max", "must be greater than x_min");
+  if (!(s.field.y_max > s.field.y_min)) f.fail("y_max", "must be greater than y_min");
+  f.reject_unknown_keys();
+
+  if (auto w = root.optional_map("weights")) {
+    s.weights.w_L = w->number_or("w_L", s.weights.w_L);
+    s.weights.w_T = w->number_or("w_T", s.weights.w_T);
+    s.weights.w_F = w->number_or("w_F", s.weights.w_F);
+    non_negative(*w, "w_L", s.weights.w_L);
+    non_negative(*w, "w_T", s.weights.w_T);
+    non_negative(*w, "w_F", s.weights.w_F);
+    if (s.weights.w_L + s.weights.w_T + s.weights.w_F <= 0.0)
+      w->fail("w_T", "at least one of w_L, w_T, w_F must be positive");
+    s.weights.v_ref = w->optional_number("v_ref");
+    if (s.weights.v_ref) positive(*w, "v_ref", *s.weights.v_ref);
+    w->reject_unknown_keys();
+  }
+
+  if (auto p = root.optional_map("planner")) {
+    s.planner.k = p->integer_or("k", s.planner.k);
+    if (s.planner.k < 1) p->fail("k", fmt::format("must be >= 1, got {}", s.planner.k));
+    s.planner.m = p->integer_or("m", s.planner.m);
+    if (s.planner.m < 1) p->fail("m", fmt::format("must be >= 1, got {}", s.planner.m));
+    const std::string rule = p->string_or("exposure", "three_point");
+    if (rule == "three_point") s.planner.exposure.rule = ExposureRule::ThreePoint;
+    else if (rule == "gauss_legendre") s.planner.exposure.rule = ExposureRule::GaussLegendre;
+    else p->fail("exposure", fmt::format("must be 'three_point' or 'gauss_legendre', got '{}'", rule));
+    s.planner.exposure.distance_floor = p->number_or("distance_floor", 0.0);
+    non_negative(*p, "distance_floor", s.planner.exposure.distance_floor);
+    s.planner.exposure.gl_rel_tol = p->number_or("gl_rel_tol", s.planner.exposure.gl_rel_tol);
+    positive(*p, "gl_rel_tol", s.planner.exposure.gl_rel_tol);
+    s.planner.allow_extension = p->boolean_or("allow_extension", s.planner.allow_extension);
+    s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
+    p->reject_unknown_keys();
+  }
+
+  if (auto m = root.optional_map("simulation")) {
+    SimulationOptions& o = s.simulation;
+    o.control_rate_hz = m->number_or("control_rate_hz", o.control_rate_hz);
+    positive(*m, "control_rate_hz", o.control_rate_hz);
+    o.time_limit = m->number_or("time_limit", o.time_limit);
+    non_negative(*m, "time_limit", o.time_limit);
+    o.position_noise_std = m->number_or("position_noise_std", o.position_noise_std);
+    non_negative(*m, "position_noise_std", o.position_noise_std);
+    const int seed = m->integer_or("seed", static_cast<int>(o.seed));
+    if (seed < 0) m->fail("seed", "must be >= 0");
+    o.seed = static_cast<unsigned>(seed);
+    const std::string lat = m->string_or("latency", "none");
+    if (lat == "none") o.latency = LatencyModel::None;
+    else if (lat == "fixed") o.latency = LatencyModel::Fixed;
+    else if (lat == "measured") o.latency = LatencyModel::Measured;
+    else m->fail("latency", fmt::format("must be 'none', 'fixed' or 'measured', got '{}'", lat));
+    o.latency_s = m->number_or("latency_s", o.latency_s);
+    non_negative(*m, "latency_s", o.latency_s);
+    o.latency_factor = m->number_or("latency_factor", o.latency_factor);
+    non_negative(*m, "latency_factor", o.latency_factor);
+    o.speed_scale = m->number_or("speed_scale", o.speed_scale);
+    positive(*m, "speed_scale", o.speed_scale);
+    m->reject_unknown_keys();
+  }
+
+  const auto threats = root.sequence_of_maps("threats", /*allow_missing=*/true);
+  for (size_t i = 0; i < threats.size(); ++i) s.threats.push_back(read_threat(threats[i], i));
+  const auto vehicles = root.sequence_of_maps("vehicles");
+  if (vehicles.empty()) root.fail("vehicles", "at least one vehicle is required");
+  for (size_t i = 0; i < vehicles.size(); ++i) s.vehicles.push_back(read_vehicle(vehicles[i], i));
+  root.reject_unknown_keys();
+
+  // Semantic checks, reported at the line of the offending entry.
+  try {
+    validate_scenario(s);
+  } catch (const InputError& e) {
+    // Find the line of the entry named by the key path ("vehicles[1].start").
+    int line = e.line();
+    const std::string& key = e.key();
+    const auto dot = key.find('.');
+    const std::string head = key.substr(0, dot);
+    const auto lb = head.find('[');
+    if (lb != std::string::npos) {
+      const std::string seq = head.substr(0, lb);
+      const size_t idx = std::stoul(head.substr(lb + 1));
+      const auto entries = seq == "vehicles" ? vehicles : threats;
+      if (idx < entries.size())
+        line = dot == std::string::npos ? entries[idx].line()
+                                        : entries[idx].line_of(key.substr(dot + 1));
+    }
+    throw InputError(file, line, key, e.problem());
+  }
+  return s;
+}
+
+void validate_scenario(const Scenario& s) {
+  const std::string& file = s.source_file.empty() ? std::string("<scenario>") : s.source_file;
+  auto fail = [&](const std::string& key, const std::string& problem) {
+    throw InputError(file, 0, key, problem);
+  };
+  if (!(s.field.x_max > s.field.x_min) || !(s.field.y_max > s.field.y_min))
+    fail("field", "the field rectangle is empty");
+  if (s.vehicles.empty()) fail("vehicles", "at least one vehicle is required");
+  std::set<std::string> ids;
+  for (size_t i = 0; i < s.threats.size(); ++i) {
+    const Threat& t = s.threats[i];
+    const std::string key = fmt::format("threats[{}]", i);
+    if (!t.position.allFinite()) fail(key + ".position", "must be finite");
+    if (!ids.insert(t.id).second) fail(key + ".id", fmt::format("duplicate threat id '{}'", t.id));
+    if (!(t.strength > 0.0) || !std::isfinite(t.strength)) fail(key + ".strength", "must be > 0");
+    if (!(t.lethal_radius >= 0.0) || !std::isfinite(t.lethal_radius))
+      fail(key + ".lethal_radius", "must be >= 0");
+  }
+  ids.clear();
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    const VehicleSpec& v = s.vehicles[i];
+    const std::string key = fmt::format("vehicles[{}]", i);
+    if (!ids.insert(v.id).second) fail(key + ".id", fmt::format("duplicate vehicle id '{}'", v.id));
+    if (!(v.v_min > 0.0) || !std::isfinite(v.v_min))
+      fail(key + ".v_min", fmt::format("must be > 0, got {}", v.v_min));
+    if (!(v.v_max >= v.v_min) || !std::isfinite(v.v_max))
+      fail(key + ".v_min", fmt::format("must not exceed v_max ({} > {})", v.v_min, v.v_max));
+    if (!(v.psi_dot_max > 0.0) || !std::isfinite(v.psi_dot_max))
+      fail(key + ".psi_dot_max", "heading-rate limit must be > 0");
+    if (!std::isfinite(v.start_heading)) fail(key + ".heading", "must be finite");
+    for (const auto& [name, p] : {std::pair<std::string, Vec2>{"start", v.start}, {"target", v.target}}) {
+      if (!p.allFinite()) fail(key + "." + name, "must be finite");
+      if (!s.field.contains(p))
+        fail(key + "." + name,
+             fmt::format("({:g}, {:g}) is outside the field [{:g}, {:g}] x [{:g}, {:g}]", p.x(),
+                         p.y(), s.field.x_min, s.field.x_max, s.field.y_min, s.field.y_max));
+      for (const Threat& t : s.threats) {
+        const double d = (p - t.position).norm();
+        if (t.lethal_radius > 0.0 && d <= t.lethal_radius)
+          fail(key + "." + name,
+               fmt::format("({:g}, {:g}) is inside the lethal radius of threat '{}' ({:g} m from it, "
+                           "radius {:g} m)",
+                           p.x(), p.y(), t.id, d, t.lethal_radius));
+      }
+    }
+    if ((v.start - v.target).norm() == 0.0) fail(key + ".target", "target coincides with start");
+  }
+  if (s.weights.v_ref && !(*s.weights.v_ref > 0.0)) fail("weights.v_ref", "must be > 0");
+  if (s.planner.k < 1) fail("planner.k", "must be >= 1");
+  if (s.planner.m < 1) fail("planner.m", "must be >= 1");
+}
+
+}  // namespace cti
+
+namespace cti {
+
+Scenario load_scenario(const std::string& file) { return scenario_from_yaml(parse_yaml_file(file), file); }
+
+Scenario load_scenario_from_string(const std::string& text, const std::string& name) {
+  return scenario_from_yaml(parse_yaml_text(text, name), name);
+}
+
+}  // namespace cti

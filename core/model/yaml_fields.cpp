@@ -1,0 +1,227 @@
+#include "core/model/yaml_fields.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace cti {
+
+InputError::InputError(std::string file, int line, std::string key, std::string problem)
+    : std::runtime_error(fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : "",
+                                     key.empty() ? "" : key + ": ", problem)),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      problem_(std::move(problem)),
+      line_(line) {}
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+const char* type_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: return "a scalar";
+    case YAML::NodeType::Sequence: return "a sequence";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "undefined";
+  }
+}
+
+}  // namespace
+
+YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
+    : node_(node), file_(std::move(file)), path_(std::move(path)) {
+  if (!node_.IsMap())
+    throw InputError(file_, line(), path_.empty() ? "(document)" : path_,
+                     fmt::format("expected a mapping, got {}", type_name(node_)));
+}
+
+int YamlMap::line() const { return node_.Mark().line >= 0 ? node_.Mark().line + 1 : 0; }
+
+int YamlMap::line_of(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (n && n.Mark().line >= 0) return n.Mark().line + 1;
+  return line();
+}
+
+std::string YamlMap::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void YamlMap::fail(const std::string& key, const std::string& problem) const {
+  throw InputError(file_, line_of(key), key_path(key), problem);
+}
+
+bool YamlMap::has(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  return n && !n.IsNull();
+}
+
+YAML::Node YamlMap::child(const std::string& key) const {
+  used_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n || n.IsNull()) throw InputError(file_, line(), key_path(key), "missing required key");
+  return n;
+}
+
+YAML::Node YamlMap::raw(const std::string& key) const {
+  used_.insert(key);
+  return node_[key];
+}
+
+namespace {
+double to_number(const YamlMap& m, const std::string& key, const YAML::Node& n) {
+  if (!n.IsScalar()) m.fail(key, fmt::format("expected a number, got {}", type_name(n)));
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    m.fail(key, fmt::format("expected a number, got '{}'", n.Scalar()));
+  }
+  if (!std::isfinite(v)) m.fail(key, fmt::format("must be finite, got '{}'", n.Scalar()));
+  return v;
+}
+}  // namespace
+
+double YamlMap::number(const std::string& key) const { return to_number(*this, key, child(key)); }
+
+double YamlMap::number_or(const std::string& key, double fallback) const {
+  used_.insert(key);
+  return has(key) ? number(key) : fallback;
+}
+
+std::optional<double> YamlMap::optional_number(const std::string& key) const {
+  used_.insert(key);
+  if (!has(key)) return std::nullopt;
+  return number(key);
+}
+
+int YamlMap::integer(const std::string& key) const {
+  const YAML::Node n = child(key);
+  const double v = to_number(*this, key, n);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    fail(key, fmt::format("expected an integer, got '{}'", n.Scalar()));
+  return static_cast<int>(v);
+}
+
+int YamlMap::integer_or(const std::string& key, int fallback) const {
+  used_.insert(key);
+  return has(key) ? integer(key) : fallback;
+}
+
+bool YamlMap::boolean_or(const std::string& key, bool fallback) const {
+  used_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = child(key);
+  bool b = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+    fail(key, fmt::format("expected true or false, got '{}'", n.IsScalar() ? n.Scalar() : type_name(n)));
+  return b;
+}
+
+std::string YamlMap::string(const std::string& key) const {
+  const YAML::Node n = child(key);
+  if (!n.IsScalar()) fail(key, fmt::format("expected a string, got {}", type_name(n)));
+  return n.Scalar();
+}
+
+std::string YamlMap::string_or(const std::string& key, const std::string& fallback) const {
+  used_.insert(key);
+  return has(key) ? string(key) : fallback;
+}
+
+Vec2 YamlMap::point(const std::string& key) const {
+  const YAML::Node n = child(key);
+  if (!n.IsSequence() || n.size() != 2)
+    fail(key, fmt::format("expected a point [x, y], got {}", n.IsSequence()
+                                                                  ? fmt::format("{} values", n.size())
+                                                                  : type_name(n)));
+  Vec2 p;
+  for (int i = 0; i < 2; ++i) {
+    const YAML::Node c = n[i];
+    double v = 0.0;
+    bool ok = c.IsScalar();
+    if (ok) {
+      try {
+        v = c.as<double>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) fail(key, fmt::format("coordinate {} is not a number", i == 0 ? "x" : "y"));
+    if (!std::isfinite(v))
+      fail(key, fmt::format("coordinate {} must be finite, got '{}'", i == 0 ? "x" : "y", c.Scalar()));
+    p[i] = v;
+  }
+  return p;
+}
+
+YamlMap YamlMap::map(const std::string& key) const {
+  return YamlMap(child(key), file_, key_path(key));
+}
+
+std::optional<YamlMap> YamlMap::optional_map(const std::string& key) const {
+  used_.insert(key);
+  if (!has(key)) return std::nullopt;
+  return map(key);
+}
+
+std::vector<YamlMap> YamlMap::sequence_of_maps(const std::string& key, bool allow_missing) const {
+  used_.insert(key);
+  if (allow_missing && !has(key)) return {};
+  const YAML::Node n = child(key);
+  if (!n.IsSequence()) fail(key, fmt::format("expected a sequence, got {}", type_name(n)));
+  std::vector<YamlMap> out;
+  for (size_t i = 0; i < n.size(); ++i)
+    out.emplace_back(n[i], file_, fmt::format("{}[{}]", key_path(key), i));
+  return out;
+}
+
+void YamlMap::reject_unknown_keys() const {
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (used_.count(key)) continue;
+    std::string best;
+    size_t best_d = 3;  // suggest only close matches
+    for (const std::string& k : used_) {
+      const size_t d = edit_distance(key, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    const int ln = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : line();
+    throw InputError(file_, ln, key_path(key),
+                     best.empty() ? "unknown key"
+                                  : fmt::format("unknown key (did you mean '{}'?)", best));
+  }
+}
+
+YAML::Node parse_yaml_text(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "malformed YAML: " + e.msg);
+  }
+}
+
+YAML::Node parse_yaml_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, 0, "", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_yaml_text(ss.str(), file);
+}
+
+}  // namespace cti

@@ -1,0 +1,30 @@
+#include "core/planning/candidate_stage.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace cti {
+
+CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& state) {
+  using clock = std::chrono::steady_clock;
+  if (state.vehicles.size() != s.vehicles.size())
+    throw std::invalid_argument("planning state has the wrong number of vehicles");
+  std::vector<Vec2> starts;
+  for (const VehicleState& v : state.vehicles) starts.push_back(v.position);
+  const auto t0 = clock::now();
+  CandidateStage st{build_road_graph(s, state.known_threats, starts), {}, 0.0, 0.0};
+  const auto t1 = clock::now();
+  for (size_t i = 0; i < s.vehicles.size(); ++i)
+    st.candidates.push_back(candidate_paths(st.graph, static_cast<int>(i), s.planner.k));
+  const auto t2 = clock::now();
+  st.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  st.paths_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  return st;
+}
+
+void total_team_cost(TeamPlan& plan) {
+  plan.team_cost = 0.0;
+  for (const VehiclePlan& v : plan.vehicles) plan.team_cost += v.cost;
+}
+
+}  // namespace cti

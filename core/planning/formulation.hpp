@@ -1,0 +1,62 @@
+#pragma once
+// A team planner: from a scenario and the team's current state, a plan for every vehicle.
+// Implementations are found by name in a FormulationRegistry (formulations/builtin.hpp
+// lists the built-in ones).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/graph/candidate_paths.hpp"
+#include "core/coordination/coordination_function.hpp"
+#include "core/graph/road_graph.hpp"
+#include "core/model/scenario.hpp"
+#include "core/planning/vehicle_plan.hpp"
+#include "solvers/solver_report.hpp"
+
+namespace cti {
+
+// The team's situation when (re)planning.
+struct PlanningState {
+  double time = 0.0;                  // s; TOT intervals are offset by it
+  std::vector<VehicleState> vehicles; // one per Scenario::vehicles entry
+  std::vector<Threat> known_threats;
+
+  static PlanningState initial(const Scenario& s);
+};
+
+struct PlanTiming {
+  double graph_ms = 0.0;
+  double paths_ms = 0.0;
+  double coordination_ms = 0.0;  // coordination functions and TOT (or the joint solve)
+  double trajectory_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct TeamPlan {
+  std::string formulation;
+  double tot = 0.0;               // common time-over-target (independent: the latest arrival)
+  double team_cost = 0.0;         // sum of the vehicles' costs of the plan as flown
+  std::vector<Interval> feasible_tot;
+  std::vector<VehiclePlan> vehicles;
+  PlanTiming timing;
+  size_t communication_bytes = 0;
+  int solver_calls = 0;
+  std::vector<SolverReport> solver_reports;
+  // Kept for figures and inspection.
+  std::shared_ptr<const RoadGraph> graph;
+  std::vector<std::vector<CandidatePath>> candidates;
+  std::vector<CoordinationFunction> coordination;
+  std::string notes;              // what had to give (extension used, clamped speeds, ...)
+};
+
+class Formulation {
+ public:
+  virtual ~Formulation() = default;
+  virtual std::string name() const = 0;
+  // Throws PlanningError when no plan exists or a solver fails (with its status), InputError
+  // for options that make no sense.
+  virtual TeamPlan plan(const Scenario& s, const PlanningState& state) const = 0;
+};
+
+
+}  // namespace cti

@@ -1,0 +1,3 @@
+cti_add_library(threats INSTALL
+  SOURCES exposure.cpp
+  PUBLIC cti::model)

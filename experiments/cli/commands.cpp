@@ -1,0 +1,175 @@
+#include "experiments/cli/commands.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <chrono>
+#include <cmath>
+#include <ostream>
+
+#include "core/graph/candidate_paths.hpp"
+#include "core/model/input_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "experiments/figures/figures.hpp"
+#include "experiments/records/json_output.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
+#include "experiments/records/output_files.hpp"
+
+namespace cti {
+
+int run_guarded(CommandIo io, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    fmt::print(io.err, "error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const PlanningError& e) {
+    fmt::print(io.err, "planning failed: {}\n", e.what());
+    return kExitNoPlan;
+  } catch (const std::exception& e) {
+    fmt::print(io.err, "error: {}\n", e.what());
+    return kExitFailure;
+  }
+}
+
+int cmd_validate(const std::string& scenario_file, CommandIo io) {
+  const Scenario s = load_scenario(scenario_file);
+  size_t popups = 0;
+  for (const Threat& t : s.threats) popups += t.detection != Detection::Known;
+  fmt::print(io.out, "{}: ok ({} vehicles, {} threats of which {} pop-up, field {:g} x {:g} m)\n",
+             scenario_file, s.vehicles.size(), s.threats.size(), popups, s.field.width(),
+             s.field.height());
+  return kExitOk;
+}
+
+namespace {
+
+std::vector<Vec2> start_positions(const Scenario& s) {
+  std::vector<Vec2> starts;
+  for (const VehicleSpec& v : s.vehicles) starts.push_back(v.start);
+  return starts;
+}
+
+}  // namespace
+
+int cmd_graph(const GraphArgs& a, CommandIo io) {
+  const Scenario s = load_scenario(a.scenario);
+  const RoadGraph g = build_road_graph(s, s.known_threats(), start_positions(s));
+  const RoadGraphStats& st = g.stats();
+  fmt::print(io.out, "road graph: {} vertices ({} Voronoi), {} edges, from {} known threats, built in {:.2f} ms\n",
+             boost::num_vertices(g.graph()), st.voronoi_vertices, boost::num_edges(g.graph()),
+             st.threats, st.build_ms);
+  if (!a.json_out.empty()) {
+    write_file_atomic(a.json_out, graph_to_json(g, s).dump(1) + "\n");
+    fmt::print(io.out, "wrote {}\n", a.json_out);
+  }
+  return kExitOk;
+}
+
+int cmd_paths(const PathsArgs& a, CommandIo io) {
+  const Scenario s = load_scenario(a.scenario);
+  const int k = a.k.value_or(s.planner.k);
+  if (k < 1) throw InputError("--k", 0, "", fmt::format("k must be >= 1, got {}", k));
+  std::vector<int> which;
+  for (size_t i = 0; i < s.vehicles.size(); ++i)
+    if (a.vehicle.empty() || s.vehicles[i].id == a.vehicle) which.push_back(static_cast<int>(i));
+  if (which.empty()) {
+    std::string ids;
+    for (const VehicleSpec& v : s.vehicles) ids += (ids.empty() ? "" : ", ") + v.id;
+    throw InputError(a.scenario, 0, "--vehicle",
+                     fmt::format("no vehicle '{}' in the scenario (vehicles: {})", a.vehicle, ids));
+  }
+  if (!a.json_out.empty() && which.size() != 1)
+    throw InputError("--json", 0, "", "--json needs --vehicle ID (one vehicle per file)");
+
+  const RoadGraph g = build_road_graph(s, s.known_threats(), start_positions(s));
+  nlohmann::json doc;
+  for (int i : which) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<CandidatePath> paths = candidate_paths(g, i, k);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const VehicleSpec& v = s.vehicles[i];
+    fmt::print(io.out, "vehicle {}: {} candidate paths ({:.2f} ms)\n", v.id, paths.size(), ms);
+    fmt::print(io.out, "  {:>4} {:>10} {:>12} {:>12} {:>9} {:>9}\n", "rank", "length", "exposure",
+               "cost", "TOT min", "TOT max");
+    for (size_t r = 0; r < paths.size(); ++r) {
+      const CandidatePath& p = paths[r];
+      fmt::print(io.out, "  {:>4} {:>10.4g} {:>12.5g} {:>12.5g} {:>9.4g} {:>9.4g}\n", r, p.length,
+                 p.exposure, p.cost, p.length / v.v_max, p.length / v.v_min);
+    }
+    nlohmann::json arr = nlohmann::json::array();
+    for (const CandidatePath& p : paths) arr.push_back(path_to_json(p));
+    doc = {{"vehicle", v.id}, {"paths", arr}};
+  }
+  if (!a.json_out.empty()) {
+    write_file_atomic(a.json_out, doc.dump(1) + "\n");
+    fmt::print(io.out, "wrote {}\n", a.json_out);
+  }
+  return kExitOk;
+}
+
+}  // namespace cti
+
+namespace cti {
+
+int cmd_formulations(CommandIo io) {
+  for (const auto& e : builtin_formulations().entries())
+    fmt::print(io.out, "{:<24} {}\n", e.name, e.summary);
+  return kExitOk;
+}
+
+int cmd_plan(const PlanArgs& a, CommandIo io) {
+  const Scenario s = load_scenario(a.scenario);
+  std::unique_ptr<Formulation> f;
+  try {
+    f = builtin_formulations().create(a.formulation);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--formulation", 0, "", e.what());
+  }
+  const TeamPlan plan = f->plan(s, PlanningState::initial(s));
+
+  fmt::print(io.out, "{} plan for {} ({} vehicles)\n", plan.formulation, s.name.empty() ? a.scenario : s.name,
+             s.vehicles.size());
+  if (!plan.feasible_tot.empty()) {
+    std::string set;
+    for (const Interval& i : plan.feasible_tot)
+      set += fmt::format("{}[{:.2f}, {}]", set.empty() ? "" : " u ", i.lo,
+                         std::isfinite(i.hi) ? fmt::format("{:.2f}", i.hi) : std::string("inf"));
+    fmt::print(io.out, "team-feasible TOT: {} s\n", set);
+  }
+  fmt::print(io.out, "{:<8} {:>9} {:>9} {:>10} {:>10} {:>12} {:>12}\n", "vehicle", "candidate", "length",
+             "speed", "TOT", "exposure", "cost");
+  for (const VehiclePlan& v : plan.vehicles)
+    fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
+               v.length, v.speed, v.tot, v.exposure, v.cost, v.extended ? "  (jog)" : "");
+  fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
+             plan.communication_bytes);
+  fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, total {:.2f} ms\n",
+             plan.timing.graph_ms, plan.timing.paths_ms, plan.timing.coordination_ms,
+             plan.timing.trajectory_ms, plan.timing.total_ms);
+  for (const VehiclePlan& v : plan.vehicles)
+    if (!v.trajectory_report.message.empty())
+      fmt::print(io.out, "note: vehicle {} trajectory: {}\n", v.id, v.trajectory_report.message);
+  if (!plan.notes.empty()) fmt::print(io.out, "note: {}\n", plan.notes);
+
+  if (!a.json_out.empty()) {
+    write_file_atomic(a.json_out, plan_to_json(plan).dump(1) + "\n");
+    fmt::print(io.out, "wrote {}\n", a.json_out);
+  }
+  if (!a.figures_dir.empty()) {
+    ensure_directory(a.figures_dir);
+    const std::string map = a.figures_dir + "/map.svg";
+    write_file_atomic(map, plan_map_figure(s, plan));
+    fmt::print(io.out, "wrote {}\n", map);
+    if (!plan.coordination.empty()) {
+      const std::string cf = a.figures_dir + "/coordination.svg";
+      write_file_atomic(cf, coordination_figure(s, plan));
+      fmt::print(io.out, "wrote {}\n", cf);
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace cti

@@ -1,0 +1,17 @@
+#pragma once
+// `cti compare`: one scenario planned by several formulations, side by side.
+#include <string>
+#include <vector>
+
+#include "experiments/cli/commands.hpp"
+
+namespace cti {
+
+struct CompareArgs {
+  std::string scenario;
+  std::vector<std::string> formulations;  // empty: decoupled, centralized-enum, centralized-trajectory, independent
+  std::string json_out;
+};
+int cmd_compare(const CompareArgs& a, CommandIo io);
+
+}  // namespace cti

@@ -1,0 +1,302 @@
+#include "experiments/cli/run_command.hpp"
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <ctime>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "core/model/input_error.hpp"
+#include "core/model/version.hpp"
+#include "experiments/runner/experiment.hpp"
+#include "experiments/records/output_files.hpp"
+#include "experiments/report/report.hpp"
+#include "experiments/runner/runner.hpp"
+
+
+namespace cti {
+
+namespace {
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+  return fmt::format("{}:{:02}", t / 60, t % 60);
+}
+
+// ---- Ctrl-C: the first one stops starting cases, the second one ends the process.
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_interrupts{0};
+
+extern "C" void on_interrupt(int) {
+  if (g_interrupts.fetch_add(1) == 0) {
+    g_stop = true;
+    const char msg[] = "\ninterrupt: finishing the running cases, then stopping (Ctrl-C again to abort now)\n";
+    const ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)ignored;
+  } else {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+  }
+}
+
+class InterruptGuard {
+ public:
+  explicit InterruptGuard(bool active) : active_(active) {
+    if (!active_) return;
+    g_stop = false;
+    g_interrupts = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_);
+  }
+  ~InterruptGuard() {
+    if (active_) ::sigaction(SIGINT, &old_, nullptr);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  bool active_;
+  struct sigaction old_ {};
+};
+
+// Progress on stderr: a bar redrawn in place on a terminal, one line per case otherwise.
+class Progress {
+ public:
+  Progress(std::ostream& err, bool bar) : err_(err), bar_(bar), t0_(std::chrono::steady_clock::now()) {}
+  ~Progress() { finish(); }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void start(size_t to_run, size_t done, size_t total) {
+    std::lock_guard<std::mutex> g(mu_);
+    to_run_ = to_run, done_ = done, total_ = total;
+    if (done > 0) fmt::print(err_, "resuming: {} of {} cases recorded already, {} to run\n", done, total, to_run);
+    if (bar_ && to_run > 0) {
+      draw_locked();
+      ticker_ = std::thread([this] {
+        std::unique_lock<std::mutex> lk(mu_);
+        while (!finished_) {
+          cv_.wait_for(lk, std::chrono::milliseconds(500));
+          if (!finished_) draw_locked();
+        }
+      });
+    }
+  }
+
+  void case_done(const CaseProgress& p) {
+    std::lock_guard<std::mutex> g(mu_);
+    done_ = p.done, ran_ = p.ran, failed_ = p.failed;
+    const CaseRecord& r = *p.record;
+    const std::string what = fmt::format("{}{}, seed {}", r.formulation, params_text(r), r.mc_seed);
+    if (bar_) {
+      if (!r.ok) {
+        fmt::print(err_, "\r\033[KFAILED {} ({}): {}\n", what, r.id, r.error);
+      }
+      draw_locked();
+    } else {
+      fmt::print(err_, "[{:>{}}/{}] {:<6} {:>7.2f} s  {}{}  (elapsed {}, ETA {})\n", done_, digits(), total_,
+                 r.ok ? "ok" : "FAILED", r.wall_s, what, r.ok ? "" : ": " + r.error, clock_text(elapsed()), clock_text(eta()));
+    }
+    err_.flush();
+  }
+
+  void finish() {
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      if (finished_) return;
+      finished_ = true;
+      if (bar_ && to_run_ > 0) {
+        draw_locked();
+        fmt::print(err_, "\n");
+      }
+    }
+    cv_.notify_all();
+    if (ticker_.joinable()) ticker_.join();
+  }
+
+ private:
+  static std::string params_text(const CaseRecord& r) {
+    std::string s;
+    for (const auto& [k, v] : r.params) s += fmt::format(", {}={}", k, v);
+    return s;
+  }
+  int digits() const { return static_cast<int>(std::to_string(total_).size()); }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double eta() const {
+    if (ran_ == 0) return -1.0;
+    return elapsed() / ran_ * (to_run_ - std::min(ran_, to_run_));
+  }
+  void draw_locked() {
+    const int width = 30;
+    const double frac = total_ ? static_cast<double>(done_) / total_ : 1.0;
+    const int filled = static_cast<int>(std::floor(frac * width));
+    fmt::print(err_, "\r\033[K[{}{}] {}/{} ({:.0f}%){}  elapsed {}  ETA {}", std::string(filled, '#'),
+               std::string(width - filled, '.'), done_, total_, 100.0 * frac,
+               failed_ ? fmt::format("  {} failed", failed_) : std::string(), clock_text(elapsed()), clock_text(eta()));
+    err_.flush();
+  }
+
+  std::ostream& err_;
+  bool bar_;
+  std::chrono::steady_clock::time_point t0_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::thread ticker_;
+  bool finished_ = false;
+  size_t to_run_ = 0, done_ = 0, total_ = 0, ran_ = 0, failed_ = 0;
+};
+
+std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
+  std::vector<RunSession> out;
+  std::ifstream in(manifest_path);
+  if (!in) return out;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+  if (j.is_discarded() || !j.contains("sessions") || !j["sessions"].is_array()) return out;
+  for (const auto& s : j["sessions"]) {
+    if (!s.is_object()) continue;
+    RunSession r;
+    r.started = s.value("started", "");
+    r.finished = s.value("finished", "");
+    r.command = s.value("command", "");
+    r.host = s.value("host", "");
+    r.version = s.value("version", "");
+    r.commit = s.value("commit", "");
+    r.jobs = s.value("jobs", 1);
+    r.wall_s = s.value("wall_s", 0.0);
+    r.cases_run = s.value("cases_run", size_t{0});
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string manifest_json(const Experiment& e, const RunOutcome& out, const std::vector<RunSession>& sessions) {
+  nlohmann::json ss = nlohmann::json::array();
+  for (const RunSession& s : sessions)
+    ss.push_back({{"started", s.started},
+                  {"finished", s.finished},
+                  {"command", s.command},
+                  {"host", s.host},
+                  {"version", s.version},
+                  {"commit", s.commit},
+                  {"jobs", s.jobs},
+                  {"wall_s", s.wall_s},
+                  {"cases_run", s.cases_run}});
+  const nlohmann::json j = {{"experiment", e.name},
+                            {"experiment_file", e.file},
+                            {"scenario_file", e.scenario_file},
+                            {"mode", to_string(e.mode)},
+                            {"seeds", e.seeds},
+                            {"cases", out.total},
+                            {"recorded", out.records.size()},
+                            {"failed", out.failed},
+                            {"complete", out.complete()},
+                            {"orphan_records", out.orphans},
+                            {"sessions", ss}};
+  return j.dump(1) + "\n";
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& a, CommandIo io) {
+  if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
+  RunSession session;
+  session.started = utc_now();
+  session.host = host_name();
+  session.version = cti_version();
+  session.commit = cti_git_commit();
+
+  // Everything is validated before anything is written.
+  const Experiment e = load_experiment(a.experiment);
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+
+  RunOptions o;
+  o.out_dir = a.out_dir;
+  o.jobs = a.jobs;
+  o.resume = a.resume;
+  o.force = a.force;
+  o.max_cases = a.max_cases;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("cti run", 0, "", why);
+  if (a.command_line.empty()) {
+    session.command = fmt::format("cti run {} --out {}", a.experiment, a.out_dir);
+    if (a.jobs) session.command += fmt::format(" --jobs {}", a.jobs);
+    if (a.resume) session.command += " --resume";
+    if (a.force) session.command += " --force";
+    if (a.max_cases) session.command += fmt::format(" --max-cases {}", *a.max_cases);
+  } else {
+    session.command = a.command_line;
+  }
+  fmt::print(io.out, "{}: {} cases ({} mode, {} formulation{}, {} seed{}), results in {}\n", e.name, cases.size(),
+             to_string(e.mode), e.formulations.size(), e.formulations.size() == 1 ? "" : "s", e.seeds.size(),
+             e.seeds.size() == 1 ? "" : "s", a.out_dir);
+  io.out.flush();
+
+  const InterruptGuard guard(a.interactive);
+  Progress progress(io.err, a.interactive && ::isatty(STDERR_FILENO) != 0);
+  o.stop = a.interactive ? &g_stop : nullptr;
+  o.on_start = [&](size_t to_run, size_t done, size_t total) { progress.start(to_run, done, total); };
+  o.on_case_done = [&](const CaseProgress& p) { progress.case_done(p); };
+  const RunOutcome out = run_experiment(e, cases, o);
+  progress.finish();
+
+  session.finished = utc_now();
+  session.jobs = out.jobs;
+  session.wall_s = out.wall_s;
+  session.cases_run = out.ran;
+  std::vector<RunSession> sessions = a.resume ? earlier_sessions(a.out_dir + "/manifest.json") : std::vector<RunSession>{};
+  sessions.push_back(session);
+  write_file_atomic(a.out_dir + "/manifest.json", manifest_json(e, out, sessions));
+  ReportInput in;
+  in.experiment = &e;
+  in.cases = &cases;
+  in.outcome = &out;
+  in.sessions = sessions;
+  in.out_dir = a.out_dir;
+  write_report(in, a.out_dir);
+
+  if (out.dropped_partial_line) fmt::print(io.out, "note: dropped a partly written last line of runs.jsonl (an interrupted run)\n");
+  if (out.experiment_changed)
+    fmt::print(io.out, "note: the experiment file differs from the copy in {} (kept as experiment.previous.yaml); "
+                       "cases whose definition changed were run again\n", a.out_dir);
+  if (out.orphans) fmt::print(io.out, "note: {} records in runs.jsonl belong to no case of this experiment file\n", out.orphans);
+  fmt::print(io.out, "{} of {} cases recorded ({} run now in {:.1f} s with {} jobs), {} failed; wrote {}/summary.md\n",
+             out.records.size(), out.total, out.ran, out.wall_s, out.jobs, out.failed, a.out_dir);
+  if (!out.complete())
+    fmt::print(io.out, "incomplete: finish with `cti run {} --out {} --resume`\n", a.experiment, a.out_dir);
+  return a.interactive && g_stop ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace cti

@@ -1,0 +1,29 @@
+#pragma once
+// `cti run EXPERIMENT --out DIR [--jobs N] [--resume | --force] [--max-cases N]`: runs every
+// case of an experiment file in parallel, records each as it finishes, and writes the report.
+// See experiment.hpp for the file format and runner.hpp for the output folder.
+#include <optional>
+#include <string>
+
+#include "experiments/cli/commands.hpp"
+
+namespace cti {
+
+// Exit code of a run stopped by Ctrl-C (128 + SIGINT, as shells report it).
+constexpr int kExitInterrupted = 130;
+
+struct RunArgs {
+  std::string experiment;
+  std::string out_dir;
+  int jobs = 0;                     // 0: the hardware concurrency
+  bool resume = false;
+  bool force = false;
+  std::optional<size_t> max_cases;  // run at most this many cases now (resume later)
+  std::string command_line;         // recorded in the results; empty: rebuilt from the arguments
+  // Run from the command line: a progress bar redrawn in place when stderr is a terminal (one
+  // line per case otherwise), and Ctrl-C finishes the running cases and stops (a second aborts).
+  bool interactive = false;
+};
+int cmd_run(const RunArgs& a, CommandIo io);
+
+}  // namespace cti

@@ -1,0 +1,309 @@
+#include "experiments/cli/simulate_command.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "core/model/input_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/simulation/simulator.hpp"
+#include "experiments/records/json_output.hpp"
+#include "experiments/records/output_files.hpp"
+#include "experiments/figures/simulation_figures.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
+
+namespace cti {
+
+namespace {
+
+// The whole string as a finite number, or nothing.
+std::optional<double> parse_number(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// --latency none | measured[:FACTOR] | SECONDS (a fixed delay).
+void apply_latency_option(const std::string& text, SimulationOptions& o) {
+  if (text.empty()) return;
+  auto bad = [&](const std::string& why) {
+    throw InputError("--latency", 0, "",
+                     fmt::format("'{}' {}; use none, measured, measured:FACTOR or a number of seconds", text, why));
+  };
+  if (text == "none") {
+    o.latency = LatencyModel::None;
+    return;
+  }
+  if (text.rfind("measured", 0) == 0) {
+    const std::string rest = text.substr(8);
+    if (!rest.empty()) {
+      if (rest[0] != ':') bad("is not a latency model");
+      const std::optional<double> f = parse_number(rest.substr(1));
+      if (!f) bad("has no number after 'measured:'");
+      if (*f < 0.0) bad("has a negative factor");
+      o.latency_factor = *f;
+    }
+    o.latency = LatencyModel::Measured;
+    return;
+  }
+  const std::optional<double> sec = parse_number(text);
+  if (!sec) bad("is not a latency model or a number of seconds");
+  if (*sec < 0.0) bad("is a negative delay");
+  o.latency = LatencyModel::Fixed;
+  o.latency_s = *sec;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::string threat_list(const Scenario& s, const std::vector<int>& threats) {
+  std::string ids;
+  for (int j : threats) ids += (ids.empty() ? "" : ";") + s.threats[j].id;
+  return ids;
+}
+
+nlohmann::json summary_json(const SimulationResult& r, const std::string& scenario_file) {
+  const Scenario& s = r.scenario;
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const VehicleMetrics& m : r.vehicles)
+    vehicles.push_back({{"id", m.id},
+                        {"arrival_time", m.arrival_time ? nlohmann::json(*m.arrival_time) : nlohmann::json(nullptr)},
+                        {"miss_distance", m.arrival_time ? nlohmann::json(m.miss_distance) : nlohmann::json(nullptr)},
+                        {"exposure", m.exposure},
+                        {"min_threat_distance", number_or_null(m.min_threat_distance)},
+                        {"closest_threat", m.closest_threat},
+                        {"hits", m.hits},
+                        {"hit_threats", m.hit_threats},
+                        {"planned_tot", m.planned_tot},
+                        {"tot_error", number_or_null(m.tot_error)},
+                        {"flown_length", m.flown_length}});
+  nlohmann::json detections = nlohmann::json::array();
+  for (const DetectionEvent& d : r.detections)
+    detections.push_back({{"time", d.time},
+                          {"threat", s.threats[d.threat].id},
+                          {"by", d.vehicle < 0 ? std::string("schedule") : s.vehicles[d.vehicle].id},
+                          {"range", d.range}});
+  nlohmann::json replans = nlohmann::json::array();
+  for (const ReplanEvent& e : r.replans) {
+    nlohmann::json threats = nlohmann::json::array();
+    for (int j : e.threats) threats.push_back(s.threats[j].id);
+    replans.push_back({{"requested_time", e.requested_time},
+                       {"threats", threats},
+                       {"known_threats", e.known_threats},
+                       {"planner_ms", e.planner_ms},
+                       {"latency_s", e.latency_s},
+                       {"applied_time", number_or_null(e.applied_time)},
+                       {"status", to_string(e.status)},
+                       {"message", e.message},
+                       {"planned_tot", number_or_null(e.planned_tot)}});
+  }
+  nlohmann::json plans = nlohmann::json::array();
+  for (const PlanInForce& p : r.plans) {
+    nlohmann::json vs = nlohmann::json::array();
+    for (const VehiclePlan& v : p.plan.vehicles)
+      vs.push_back({{"id", v.id},
+                    {"speed", v.speed},
+                    {"tot", v.tot},
+                    {"length", v.length},
+                    {"extended", v.extended},
+                    {"waypoints", points_to_json(v.waypoints)}});
+    plans.push_back({{"requested_time", p.requested_time},
+                     {"applied_time", p.applied_time},
+                     {"tot", p.plan.tot},
+                     {"team_cost", p.plan.team_cost},
+                     {"communication_bytes", p.plan.communication_bytes},
+                     {"vehicles", vs}});
+  }
+  return {{"scenario", s.name},
+          {"scenario_file", scenario_file},
+          {"formulation", r.formulation},
+          {"latency", {{"model", to_string(r.options.latency)},
+                       {"latency_s", r.options.latency_s},
+                       {"factor", r.options.latency_factor}}},
+          {"speed_scale", r.options.speed_scale},
+          {"seed", r.options.seed},
+          {"position_noise_std", r.options.position_noise_std},
+          {"control_rate_hz", r.options.control_rate_hz},
+          {"time_limit", r.time_limit},
+          {"termination", to_string(r.termination)},
+          {"end_time", r.end_time},
+          {"planned_tot", r.planned_tot},
+          {"final_planned_tot", r.final_planned_tot},
+          {"tot_spread_s", number_or_null(r.tot_spread)},
+          {"all_arrived", r.all_arrived()},
+          {"replans", r.replans.size()},
+          {"replan_failures", r.replan_failures},
+          {"planner_ms_initial", r.initial_planner_ms},
+          {"planner_ms_mean", r.planner_ms_mean},
+          {"planner_ms_max", r.planner_ms_max},
+          {"communication_bytes", r.communication_bytes},
+          {"hits", r.total_hits},
+          {"vehicles", vehicles},
+          {"detections", detections},
+          {"replan_events", replans},
+          {"plans", plans}};
+}
+
+std::string trajectory_csv(const SimulationResult& r) {
+  std::string out = "time,vehicle,x,y,heading,speed,desired_x,desired_y,range_to_target,in_latency\n";
+  out.reserve(out.size() + r.samples.size() * 96);
+  for (const SimulationSample& smp : r.samples)
+    out += fmt::format("{:.4f},{},{:.7f},{:.7f},{:.7f},{:.8g},{:.7f},{:.7f},{:.7f},{}\n", smp.time,
+                       csv_field(r.scenario.vehicles[smp.vehicle].id), smp.position.x(), smp.position.y(),
+                       smp.heading, smp.speed, smp.desired.x(), smp.desired.y(), smp.range_to_target,
+                       smp.in_latency ? 1 : 0);
+  return out;
+}
+
+std::string events_csv(const SimulationResult& r) {
+  const Scenario& s = r.scenario;
+  struct Row {
+    double time;
+    std::string type, vehicle, threat, planner_ms, latency_s, detail;
+  };
+  std::vector<Row> rows;
+  rows.push_back({0.0, "plan", "", "", fmt::format("{:.3f}", r.initial_planner_ms), "",
+                  fmt::format("initial plan, TOT {:.3f} s", r.planned_tot)});
+  for (const DetectionEvent& d : r.detections)
+    rows.push_back({d.time, "detection", d.vehicle < 0 ? std::string("schedule") : s.vehicles[d.vehicle].id,
+                    s.threats[d.threat].id, "", "",
+                    d.vehicle < 0 ? std::string("scheduled") : fmt::format("range {:.4f} m", d.range)});
+  for (const ReplanEvent& e : r.replans) {
+    std::string detail = fmt::format("status {}", to_string(e.status));
+    detail += std::isfinite(e.applied_time) ? fmt::format("; applied at {:.3f} s", e.applied_time)
+                                            : std::string("; never applied (mission ended)");
+    if (std::isfinite(e.planned_tot)) detail += fmt::format("; TOT {:.3f} s", e.planned_tot);
+    if (!e.message.empty()) detail += "; " + e.message;
+    rows.push_back({e.requested_time, "replan", "", threat_list(s, e.threats), fmt::format("{:.3f}", e.planner_ms),
+                    fmt::format("{:.3f}", e.latency_s), detail});
+    if (std::isfinite(e.applied_time) && e.applied_time > e.requested_time)
+      rows.push_back({e.applied_time, e.status == ReplanStatus::Ok ? "plan_applied" : "plan_kept", "",
+                      threat_list(s, e.threats), "", fmt::format("{:.3f}", e.latency_s),
+                      e.status == ReplanStatus::Ok ? fmt::format("TOT {:.3f} s", e.planned_tot)
+                                                   : std::string("replan failed: previous plan kept")});
+  }
+  for (const ArrivalEvent& a : r.arrivals) {
+    const VehicleMetrics& m = r.vehicles[a.vehicle];
+    rows.push_back({a.time, "arrival", s.vehicles[a.vehicle].id, "", "", "",
+                    fmt::format("miss {:.4f} m; planned TOT {:.3f} s; error {:.3f} s", a.miss_distance, m.planned_tot,
+                                m.tot_error)});
+  }
+  rows.push_back({r.end_time, "end", "", "", "", "", to_string(r.termination)});
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.time < b.time; });
+  std::string out = "time,type,vehicle,threat,planner_ms,latency_s,detail\n";
+  for (const Row& row : rows)
+    out += fmt::format("{:.4f},{},{},{},{},{},{}\n", row.time, row.type, csv_field(row.vehicle), csv_field(row.threat),
+                       row.planner_ms, row.latency_s, csv_field(row.detail));
+  return out;
+}
+
+void print_summary(const SimulationResult& r, const std::string& scenario_file, std::ostream& out) {
+  const Scenario& s = r.scenario;
+  std::string latency = to_string(r.options.latency);
+  if (r.options.latency == LatencyModel::Fixed) latency += fmt::format(" {:g} s", r.options.latency_s);
+  if (r.options.latency == LatencyModel::Measured) latency += fmt::format(" x{:g}", r.options.latency_factor);
+  fmt::print(out, "{}: {} closed loop, latency {}, speed x{:g}, noise {:g} m, seed {}\n",
+             s.name.empty() ? scenario_file : s.name, r.formulation, latency, r.options.speed_scale,
+             r.options.position_noise_std, r.options.seed);
+  // Detections and replans in time order (a detection comes before the replan it starts).
+  size_t di = 0;
+  for (const ReplanEvent& e : r.replans) {
+    for (; di < r.detections.size() && r.detections[di].time <= e.requested_time; ++di) {
+      const DetectionEvent& d = r.detections[di];
+      fmt::print(out, "  t = {:8.2f} s  detected {} ({})\n", d.time, s.threats[d.threat].id,
+                 d.vehicle < 0 ? std::string("scheduled") : "by vehicle " + s.vehicles[d.vehicle].id);
+    }
+    fmt::print(out, "  t = {:8.2f} s  replan for {}: {}, planner {:.1f} ms, applied at {}", e.requested_time,
+               threat_list(s, e.threats), to_string(e.status), e.planner_ms,
+               std::isfinite(e.applied_time) ? fmt::format("{:.2f} s", e.applied_time) : std::string("never"));
+    if (std::isfinite(e.planned_tot)) fmt::print(out, ", TOT {:.2f} s", e.planned_tot);
+    fmt::print(out, "\n");
+    if (e.status != ReplanStatus::Ok) fmt::print(out, "      {}\n", e.message);
+  }
+  for (; di < r.detections.size(); ++di) {
+    const DetectionEvent& d = r.detections[di];
+    fmt::print(out, "  t = {:8.2f} s  detected {} ({})\n", d.time, s.threats[d.threat].id,
+               d.vehicle < 0 ? std::string("scheduled") : "by vehicle " + s.vehicles[d.vehicle].id);
+  }
+  fmt::print(out, "{:<8} {:>10} {:>10} {:>9} {:>12} {:>10} {:>5}\n", "vehicle", "arrival", "planned", "|error|",
+             "exposure", "min dist", "hits");
+  for (const VehicleMetrics& m : r.vehicles)
+    fmt::print(out, "{:<8} {:>10} {:>10.2f} {:>9} {:>12.5g} {:>10.4f} {:>5}{}\n", m.id,
+               m.arrival_time ? fmt::format("{:.2f}", *m.arrival_time) : std::string("-"), m.planned_tot,
+               std::isfinite(m.tot_error) ? fmt::format("{:.2f}", m.tot_error) : std::string("-"), m.exposure,
+               m.min_threat_distance, m.hits, m.hits > 0 ? "  (" + m.closest_threat + ")" : "");
+  fmt::print(out, "planned TOT {:.2f} s (final {:.2f} s), TOT spread {}, {} replans ({} failed), planner {:.1f} ms mean, {:.1f} ms max, {} bytes\n",
+             r.planned_tot, r.final_planned_tot,
+             std::isfinite(r.tot_spread) ? fmt::format("{:.3f} s", r.tot_spread) : std::string("- (not all arrived)"),
+             r.replans.size(), r.replan_failures, r.planner_ms_mean, r.planner_ms_max, r.communication_bytes);
+  fmt::print(out, "ended at {:.2f} s: {}\n", r.end_time, to_string(r.termination));
+}
+
+}  // namespace
+
+int cmd_simulate(const SimulateArgs& a, CommandIo io) {
+  if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
+  const Scenario s = load_scenario(a.scenario);
+  std::unique_ptr<Formulation> f;
+  try {
+    f = builtin_formulations().create(a.formulation);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--formulation", 0, "", e.what());
+  }
+  SimulationOptions o = s.simulation;
+  apply_latency_option(a.latency, o);
+  if (a.speed_scale) {
+    if (!(*a.speed_scale > 0.0) || !std::isfinite(*a.speed_scale))
+      throw InputError("--speed-scale", 0, "", fmt::format("must be positive, got {}", *a.speed_scale));
+    o.speed_scale = *a.speed_scale;
+  }
+  if (a.seed) o.seed = *a.seed;
+  if (a.noise) {
+    if (!(*a.noise >= 0.0) || !std::isfinite(*a.noise))
+      throw InputError("--noise", 0, "", fmt::format("must be >= 0, got {}", *a.noise));
+    o.position_noise_std = *a.noise;
+  }
+
+  const SimulationResult r = simulate(s, *f, o);
+  // Everything is rendered before anything is written.
+  const std::string summary = summary_json(r, a.scenario).dump(1) + "\n";
+  const std::string trajectory = trajectory_csv(r);
+  const std::string events = events_csv(r);
+  const std::string map = simulation_map_figure(r);
+  const std::string range = simulation_range_figure(r);
+
+  print_summary(r, a.scenario, io.out);
+  ensure_directory(a.out_dir);
+  for (const auto& [name, content] : {std::pair<const char*, const std::string&>{"summary.json", summary},
+                                      {"trajectory.csv", trajectory},
+                                      {"events.csv", events},
+                                      {"map.svg", map},
+                                      {"range.svg", range}}) {
+    const std::string path = a.out_dir + "/" + name;
+    write_file_atomic(path, content);
+    fmt::print(io.out, "wrote {}\n", path);
+  }
+  return kExitOk;
+}
+
+}  // namespace cti

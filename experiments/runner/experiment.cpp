@@ -1,0 +1,641 @@
+#include "experiments/runner/experiment.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/model/scenario_io.hpp"
+#include "core/model/yaml_fields.hpp"
+#include "experiments/runner/scenario_generator.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
+
+namespace cti {
+
+const char* to_string(ExperimentMode m) { return m == ExperimentMode::Plan ? "plan" : "simulate"; }
+const char* to_string(Statistic s) { return s == Statistic::MeanStd ? "mean_std" : "median_iqr"; }
+
+const std::vector<MetricInfo>& case_metrics(ExperimentMode mode) {
+  static const std::vector<MetricInfo> plan = {
+      {"team_cost", "sum of the vehicles' costs of the plan", false},
+      {"tot_s", "common time over target theta* (s)", false},
+      {"tot_spread_s", "spread of the vehicles' planned arrival times (s)", false},
+      {"plan_ms", "plan time, total (ms)", true},
+      {"graph_ms", "road graph (ms)", true},
+      {"paths_ms", "k-best candidate paths (ms)", true},
+      {"coordination_ms", "coordination functions and team TOT, or the joint solve (ms)", true},
+      {"trajectory_ms", "length-matched trajectories (ms)", true},
+      {"communication_bytes", "bytes the vehicles exchange", false},
+      {"solver_calls", "numerical solver calls", false},
+      {"extended_vehicles", "vehicles whose path needed a detour jog", false},
+      {"vehicles", "vehicles in the scenario", false},
+      {"threats", "known threats in the scenario", false},
+  };
+  static const std::vector<MetricInfo> simulate = {
+      {"tot_spread_s", "max - min arrival time (s); empty unless every vehicle arrived", false},
+      {"tot_error_max_s", "largest |arrival - planned TOT| (s)", false},
+      {"arrival_max_s", "last arrival (s)", false},
+      {"planned_tot_s", "TOT of the initial plan (s)", false},
+      {"final_planned_tot_s", "TOT of the last plan applied (s)", false},
+      {"all_arrived", "1 if every vehicle reached its target", false},
+      {"hits", "entries into a lethal radius, whole team", false},
+      {"vehicles_hit", "vehicles with at least one hit", false},
+      {"exposure", "time exposure of the flown paths, whole team", false},
+      {"min_threat_distance", "closest approach to any threat centre (m)", false},
+      {"flown_length", "flown length, whole team (m)", false},
+      {"replans", "replans triggered by pop-up detections", false},
+      {"replan_failures", "replans that produced no plan", false},
+      {"planner_ms_initial", "initial plan wall time (ms)", true},
+      {"planner_ms_mean", "replan wall time, mean (ms)", true},
+      {"planner_ms_max", "replan wall time, max (ms)", true},
+      {"latency_s_mean", "latency of the replans, mean (s)", false},
+      {"latency_s_max", "latency of the replans, max (s)", false},
+      {"communication_bytes", "bytes exchanged over every plan computed", false},
+      {"team_cost", "cost of the initial plan", false},
+  };
+  return mode == ExperimentMode::Plan ? plan : simulate;
+}
+
+const std::vector<MetricInfo>& vehicle_metrics(ExperimentMode mode) {
+  static const std::vector<MetricInfo> plan = {
+      {"tot_s", "planned arrival time (s)", false},   {"speed", "planned speed (m/s)", false},
+      {"length", "flown length of the plan (m)", false}, {"exposure", "spatial exposure of the path", false},
+      {"cost", "cost of the plan", false},            {"candidate", "index of the chosen candidate path", false},
+      {"extended", "1 if a detour jog lengthens the path", false},
+  };
+  static const std::vector<MetricInfo> simulate = {
+      {"arrival_time_s", "time over target (s); empty if it never arrived", false},
+      {"planned_tot_s", "TOT of the last plan it received (s)", false},
+      {"tot_error_s", "|arrival - planned TOT| (s)", false},
+      {"miss_distance", "closest approach to the target (m)", false},
+      {"exposure", "time exposure of the flown path", false},
+      {"min_threat_distance", "closest approach to any threat centre (m)", false},
+      {"hits", "entries into a lethal radius", false},
+      {"flown_length", "flown length (m)", false},
+  };
+  return mode == ExperimentMode::Plan ? plan : simulate;
+}
+
+const MetricInfo* find_metric(ExperimentMode mode, const std::string& name) {
+  for (const MetricInfo& m : case_metrics(mode))
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::string yaml_flow_text(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Emitter out;
+  out.SetMapFormat(YAML::Flow);
+  out.SetSeqFormat(YAML::Flow);
+  out << node;
+  return out.c_str();
+}
+
+std::vector<std::string> Experiment::sweep_keys() const {
+  std::vector<std::string> keys;
+  for (const SweepAxis& a : sweep) keys.insert(keys.end(), a.keys.begin(), a.keys.end());
+  return keys;
+}
+
+std::vector<std::string> Experiment::key_values(const std::string& key) const {
+  if (key == "formulation") return formulations;
+  std::vector<std::string> values;
+  for (const SweepAxis& a : sweep)
+    for (size_t j = 0; j < a.keys.size(); ++j)
+      if (a.keys[j] == key)
+        for (const auto& point : a.points)
+          if (std::find(values.begin(), values.end(), point[j].text) == values.end())
+            values.push_back(point[j].text);
+  return values;
+}
+
+namespace {
+
+int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// "unknown X 'name' (did you mean 'y'?; known: a, b, c)".
+std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known) {
+  std::string best, list;
+  size_t best_d = std::max<size_t>(3, name.size() / 3);
+  for (const std::string& k : known) {
+    list += (list.empty() ? "" : ", ") + k;
+    const size_t d = edit_distance(name, k);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return fmt::format("unknown {} '{}' ({}known: {})", what, name, best.empty() ? "" : "did you mean '" + best + "'? ",
+                     list);
+}
+
+bool is_number(const std::string& text, double* value = nullptr) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  if (value) *value = v;
+  return true;
+}
+
+// Reads a list of names under `key`; element errors name "key[i]" at the element's line.
+std::vector<std::string> name_list(const YamlMap& m, const std::string& key, bool required) {
+  const YAML::Node n = m.raw(key);
+  if (!n || n.IsNull()) {
+    if (required) m.fail(key, "missing required key");
+    return {};
+  }
+  if (!n.IsSequence()) m.fail(key, fmt::format("expected a list, e.g. [a, b], got {}", n.IsScalar() ? "'" + n.Scalar() + "'" : "a mapping"));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node e = n[i];
+    const std::string k = fmt::format("{}[{}]", m.key_path(key), i);
+    if (!e.IsScalar() || e.Scalar().empty())
+      throw InputError(m.file(), node_line(e) ? node_line(e) : m.line_of(key), k, "expected a name");
+    if (std::find(out.begin(), out.end(), e.Scalar()) != out.end())
+      throw InputError(m.file(), node_line(e), k, fmt::format("'{}' is listed twice", e.Scalar()));
+    out.push_back(e.Scalar());
+  }
+  return out;
+}
+
+// Where each key path may point: the scenario document's sections, or the generator.
+const std::vector<std::string>& known_sections() {
+  static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "threats", "vehicles", "generator"};
+  return s;
+}
+
+class ExperimentReader {
+ public:
+  ExperimentReader(const YAML::Node& root, Experiment& e) : root_(root, e.file, ""), e_(e) {}
+
+  void read(const std::string& base_dir) {
+    e_.name = root_.string("name");
+    if (e_.name.empty()) root_.fail("name", "must not be empty");
+    e_.description = root_.string_or("description", "");
+    read_scenario_source(base_dir);
+    read_mode();
+    read_formulations();
+    read_fixed();
+    read_sweep();
+    read_seeds();
+    read_metrics();
+    read_grouping();
+    read_exclude();
+    read_tables();
+    read_versus();
+    read_growth();
+    read_figures();
+    read_case_figures();
+    root_.reject_unknown_keys();
+  }
+
+ private:
+  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key, const std::string& problem) const {
+    throw InputError(e_.file, node_line(n), key, problem);
+  }
+
+  void read_scenario_source(const std::string& base_dir) {
+    const bool has_file = root_.has("scenario"), has_gen = root_.has("generator");
+    if (has_file && has_gen) root_.fail("generator", "give either 'scenario' (a file) or 'generator', not both");
+    if (!has_file && !has_gen) {
+      root_.raw("scenario");
+      root_.raw("generator");
+      root_.fail("scenario", "missing required key: give 'scenario' (a scenario file) or 'generator'");
+    }
+    if (has_file) {
+      const std::string rel = root_.string("scenario");
+      namespace fs = std::filesystem;
+      const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(base_dir) / rel;
+      e_.scenario_file = p.lexically_normal().string();
+      std::ifstream in(e_.scenario_file);
+      if (!in) root_.fail("scenario", fmt::format("cannot open scenario file '{}'", e_.scenario_file));
+      std::stringstream ss;
+      ss << in.rdbuf();
+      e_.scenario_text = ss.str();
+      // The scenario as written must be valid on its own (its errors name its own lines).
+      load_scenario_from_string(e_.scenario_text, e_.scenario_file);
+    } else {
+      root_.raw("scenario");
+      e_.has_generator = true;
+      e_.generator_line = root_.line_of("generator");
+      read_generator_params(root_.map("generator"));
+    }
+  }
+
+  void read_mode() {
+    const std::string mode = root_.string("mode");
+    if (mode == "plan") e_.mode = ExperimentMode::Plan;
+    else if (mode == "simulate") e_.mode = ExperimentMode::Simulate;
+    else root_.fail("mode", fmt::format("must be 'plan' or 'simulate', got '{}'", mode));
+  }
+
+  void read_formulations() {
+    e_.formulations = name_list(root_, "formulations", true);
+    e_.formulations_line = root_.line_of("formulations");
+    if (e_.formulations.empty()) root_.fail("formulations", "at least one formulation is required");
+    const FormulationRegistry& reg = builtin_formulations();
+    std::vector<std::string> known;
+    for (const auto& entry : reg.entries()) known.push_back(entry.name);
+    const YAML::Node n = root_.raw("formulations");
+    for (size_t i = 0; i < e_.formulations.size(); ++i)
+      if (!reg.contains(e_.formulations[i]))
+        fail_at(n[i], fmt::format("formulations[{}]", i), unknown_name("formulation", e_.formulations[i], known));
+  }
+
+  // Syntax and section of a key path; its leaf is checked when the scenario is read.
+  void check_key_path(const std::string& key, const YAML::Node& at, const std::string& label) const {
+    std::vector<KeySegment> segs;
+    try {
+      segs = parse_key_path(key);
+    } catch (const std::invalid_argument& ex) {
+      fail_at(at, label, ex.what());
+    }
+    const std::string& head = segs.front().name;
+    if (std::find(known_sections().begin(), known_sections().end(), head) == known_sections().end())
+      fail_at(at, label,
+              unknown_name("section", head, known_sections()) +
+                  fmt::format("; a key path is SECTION.KEY, e.g. simulation.speed_scale"));
+    if (head == "generator") {
+      if (!e_.has_generator) fail_at(at, label, "generator keys need a 'generator:' (this experiment reads a scenario file)");
+      if (segs.size() != 2 || segs[1].index != KeySegment::kNone)
+        fail_at(at, label, "a generator key path is generator.KEY, e.g. generator.threats");
+    } else if (segs.size() < 2) {
+      fail_at(at, label, fmt::format("'{}' is a section; name a key in it, e.g. {}.KEY", head, head));
+    }
+  }
+
+  void check_value_node(const YAML::Node& v, const std::string& label) const {
+    if (!v.IsScalar() && !v.IsSequence())
+      fail_at(v, label, "expected a value (a number, a name or a list such as [100, 100])");
+  }
+
+  void read_fixed() {
+    const YAML::Node n = root_.raw("set");
+    if (!n || n.IsNull()) return;
+    if (!n.IsMap()) root_.fail("set", "expected a mapping of key paths to values, e.g. {simulation.position_noise_std: 0.005}");
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      const std::string label = "set." + key;
+      check_key_path(key, kv.first, label);
+      check_value_node(kv.second, label);
+      e_.fixed.push_back({key, {kv.second, yaml_flow_text(kv.second)}, node_line(kv.first)});
+    }
+  }
+
+  static std::vector<std::string> split_keys(const std::string& s) {
+    std::vector<std::string> keys;
+    std::string cur;
+    for (char c : s + ",") {
+      if (c == ',') {
+        keys.push_back(cur);
+        cur.clear();
+      } else if (c != ' ' && c != '\t') {
+        cur += c;
+      }
+    }
+    return keys;
+  }
+
+  void read_sweep() {
+    const YAML::Node n = root_.raw("sweep");
+    if (!n || n.IsNull()) return;
+    if (!n.IsMap()) root_.fail("sweep", "expected a mapping of key paths to lists of values, e.g. {planner.k: [5, 10]}");
+    std::set<std::string> seen;
+    for (const FixedValue& f : e_.fixed) seen.insert(f.key);
+    for (const auto& kv : n) {
+      SweepAxis axis;
+      axis.line = node_line(kv.first);
+      const std::string label = "sweep." + kv.first.Scalar();
+      axis.keys = split_keys(kv.first.Scalar());
+      for (const std::string& key : axis.keys) {
+        if (key.empty()) fail_at(kv.first, label, "empty key path in a zipped list 'a, b'");
+        check_key_path(key, kv.first, label);
+        if (!seen.insert(key).second)
+          fail_at(kv.first, label, fmt::format("key path '{}' is given twice (in 'set' or 'sweep')", key));
+      }
+      const YAML::Node values = kv.second;
+      if (!values.IsSequence() || values.size() == 0)
+        fail_at(kv.first, label, axis.keys.size() == 1 ? "expected a non-empty list of values, e.g. [1, 3, 10]"
+                                                       : "expected a non-empty list of value tuples, e.g. [[5, 2], [10, 3]]");
+      std::set<std::string> texts;
+      for (size_t i = 0; i < values.size(); ++i) {
+        const YAML::Node v = values[i];
+        const std::string vlabel = fmt::format("{}[{}]", label, i);
+        std::vector<ParamValue> point;
+        if (axis.keys.size() == 1) {
+          check_value_node(v, vlabel);
+          point.push_back({v, yaml_flow_text(v)});
+        } else {
+          if (!v.IsSequence() || v.size() != axis.keys.size())
+            fail_at(v.Mark().line >= 0 ? v : kv.first, vlabel,
+                    fmt::format("expected a list of {} values, one for each of {}", axis.keys.size(), kv.first.Scalar()));
+          for (size_t j = 0; j < v.size(); ++j) {
+            check_value_node(v[j], vlabel);
+            point.push_back({v[j], yaml_flow_text(v[j])});
+          }
+        }
+        std::string whole;
+        for (const ParamValue& p : point) whole += p.text + "\x1f";
+        if (!texts.insert(whole).second)
+          fail_at(v.Mark().line >= 0 ? v : kv.first, vlabel, fmt::format("value {} is listed twice", yaml_flow_text(v)));
+        axis.points.push_back(std::move(point));
+      }
+      e_.sweep.push_back(std::move(axis));
+    }
+  }
+
+  void read_seeds() {
+    const YAML::Node n = root_.raw("seeds");
+    if (!n || n.IsNull()) return;
+    e_.seeds.clear();
+    if (n.IsScalar()) {
+      const int count = root_.integer("seeds");
+      if (count < 1 || count > 100000) root_.fail("seeds", fmt::format("a number of seeds must be in 1..100000, got {}", count));
+      for (int s = 1; s <= count; ++s) e_.seeds.push_back(s);
+      return;
+    }
+    if (!n.IsSequence() || n.size() == 0) root_.fail("seeds", "expected a number of seeds N (seeds 1..N) or a non-empty list of seeds");
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string label = fmt::format("seeds[{}]", i);
+      double v = 0.0;
+      if (!n[i].IsScalar() || !is_number(n[i].Scalar(), &v) || v != std::floor(v) || v < 0 || v > 2e9)
+        fail_at(n[i], label, fmt::format("expected a non-negative integer, got '{}'", yaml_flow_text(n[i])));
+      const int s = static_cast<int>(v);
+      if (std::find(e_.seeds.begin(), e_.seeds.end(), s) != e_.seeds.end())
+        fail_at(n[i], label, fmt::format("seed {} is listed twice", s));
+      e_.seeds.push_back(s);
+    }
+  }
+
+  std::vector<std::string> metric_names(const std::vector<MetricInfo>& infos) const {
+    std::vector<std::string> names;
+    for (const MetricInfo& m : infos) names.push_back(m.name);
+    return names;
+  }
+
+  // Checks every name of the list under `key` against `known`.
+  void check_names(const YamlMap& m, const std::string& key, const std::vector<std::string>& names,
+                   const std::vector<std::string>& known, const std::string& what) const {
+    const YAML::Node n = m.raw(key);
+    for (size_t i = 0; i < names.size(); ++i)
+      if (std::find(known.begin(), known.end(), names[i]) == known.end())
+        throw InputError(e_.file, node_line(n[i]), fmt::format("{}[{}]", m.key_path(key), i),
+                         unknown_name(what, names[i], known) + (what == "metric" ? fmt::format(" for mode {}", to_string(e_.mode)) : ""));
+  }
+
+  void read_metrics() {
+    const std::vector<std::string> known = metric_names(case_metrics(e_.mode));
+    e_.metrics = name_list(root_, "metrics", false);
+    check_names(root_, "metrics", e_.metrics, known, "metric");
+    if (!root_.has("metrics")) {
+      e_.metrics = e_.mode == ExperimentMode::Plan
+                       ? std::vector<std::string>{"team_cost", "tot_s", "plan_ms", "communication_bytes"}
+                       : std::vector<std::string>{"tot_spread_s", "tot_error_max_s", "hits", "exposure",
+                                                  "min_threat_distance", "replans", "planner_ms_mean"};
+    } else if (e_.metrics.empty()) {
+      root_.fail("metrics", "list at least one metric");
+    }
+    e_.vehicle_metrics = name_list(root_, "vehicle_metrics", false);
+    check_names(root_, "vehicle_metrics", e_.vehicle_metrics, metric_names(vehicle_metrics(e_.mode)), "vehicle metric");
+    if (e_.vehicle_metrics.empty()) e_.vehicle_metrics = metric_names(vehicle_metrics(e_.mode));
+  }
+
+  std::vector<std::string> group_keys_known() const {
+    std::vector<std::string> k{"formulation"};
+    for (const std::string& s : e_.sweep_keys()) k.push_back(s);
+    return k;
+  }
+
+  void read_grouping() {
+    const std::vector<std::string> known = group_keys_known();
+    e_.group_by = name_list(root_, "group_by", false);
+    check_names(root_, "group_by", e_.group_by, known, "group_by key (use 'formulation' or a swept key path)");
+    if (!root_.has("group_by")) {
+      // The formulation is a column when there is a choice of them (or nothing else to group by).
+      e_.group_by = e_.sweep_keys();
+      if (e_.formulations.size() > 1 || e_.group_by.empty()) e_.group_by.insert(e_.group_by.begin(), "formulation");
+    }
+    const std::string stat = root_.string_or("statistic", "mean_std");
+    if (stat == "mean_std") e_.statistic = Statistic::MeanStd;
+    else if (stat == "median_iqr") e_.statistic = Statistic::MedianIqr;
+    else root_.fail("statistic", fmt::format("must be 'mean_std' or 'median_iqr', got '{}'", stat));
+  }
+
+  // {key: value or [values]} -> CaseCondition; keys are 'formulation' or swept keys, and
+  // values must be among the key's listed values (a typo would silently match nothing).
+  CaseCondition read_condition(const YAML::Node& n, const std::string& label) const {
+    if (!n.IsMap() || n.size() == 0)
+      fail_at(n, label, "expected a mapping of keys to values, e.g. {formulation: centralized-enum, planner.k: 10}");
+    CaseCondition c;
+    c.line = node_line(n);
+    const std::vector<std::string> known = group_keys_known();
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      const std::string klabel = label + "." + key;
+      if (std::find(known.begin(), known.end(), key) == known.end())
+        fail_at(kv.first, klabel, unknown_name("key", key, known) + "; conditions name 'formulation' or swept keys");
+      const std::vector<std::string> listed = e_.key_values(key);
+      std::vector<std::string> values;
+      auto add = [&](const YAML::Node& v) {
+        const std::string t = yaml_flow_text(v);
+        if (std::find(listed.begin(), listed.end(), t) == listed.end()) {
+          std::string all;
+          for (const std::string& l : listed) all += (all.empty() ? "" : ", ") + l;
+          fail_at(v.Mark().line >= 0 ? v : kv.first, klabel, fmt::format("'{}' is not one of its values ({})", t, all));
+        }
+        values.push_back(t);
+      };
+      // A list is a set of values unless the key's own values are lists.
+      const bool values_are_lists = !listed.empty() && listed.front().rfind('[', 0) == 0;
+      if (kv.second.IsSequence() && !values_are_lists) {
+        for (size_t i = 0; i < kv.second.size(); ++i) add(kv.second[i]);
+      } else {
+        add(kv.second);
+      }
+      c.any_of.emplace_back(key, values);
+    }
+    return c;
+  }
+
+  std::vector<CaseCondition> read_conditions(const YAML::Node& n, const std::string& label) const {
+    std::vector<CaseCondition> out;
+    if (!n || n.IsNull()) return out;
+    if (n.IsMap()) {
+      out.push_back(read_condition(n, label));
+    } else if (n.IsSequence()) {
+      for (size_t i = 0; i < n.size(); ++i) out.push_back(read_condition(n[i], fmt::format("{}[{}]", label, i)));
+    } else {
+      fail_at(n, label, "expected a mapping or a list of mappings of keys to values");
+    }
+    return out;
+  }
+
+  void read_exclude() { e_.exclude = read_conditions(root_.raw("exclude"), "exclude"); }
+
+  void read_tables() {
+    const std::vector<std::string> tables = name_list(root_, "tables", false);
+    check_names(root_, "tables", tables, {"groups", "vehicles"}, "table");
+    if (root_.has("tables")) {
+      e_.table_groups = std::find(tables.begin(), tables.end(), "groups") != tables.end();
+      e_.table_vehicles = std::find(tables.begin(), tables.end(), "vehicles") != tables.end();
+    }
+  }
+
+  bool numeric_positive_key(const std::string& key) const {
+    const std::vector<std::string> values = e_.key_values(key);
+    for (const std::string& v : values) {
+      double x = 0.0;
+      if (!is_number(v, &x) || !(x > 0.0)) return false;
+    }
+    return !values.empty();
+  }
+
+  void read_versus() {
+    const auto m = root_.optional_map("versus");
+    if (!m) return;
+    VersusSpec v;
+    v.baseline = m->string("baseline");
+    if (std::find(e_.formulations.begin(), e_.formulations.end(), v.baseline) == e_.formulations.end())
+      m->fail("baseline", unknown_name("baseline formulation", v.baseline, e_.formulations) + " (must be one of 'formulations')");
+    if (e_.formulations.size() < 2) m->fail("baseline", "a comparison needs at least two formulations");
+    if (std::find(e_.group_by.begin(), e_.group_by.end(), "formulation") == e_.group_by.end())
+      m->fail("baseline", "a comparison needs 'formulation' in group_by");
+    const std::vector<std::string> known = metric_names(case_metrics(e_.mode));
+    v.ratio = name_list(*m, "ratio", false);
+    check_names(*m, "ratio", v.ratio, known, "metric");
+    v.relative_difference = name_list(*m, "relative_difference", false);
+    check_names(*m, "relative_difference", v.relative_difference, known, "metric");
+    if (v.ratio.empty() && v.relative_difference.empty()) m->fail("ratio", "list metrics under 'ratio' or 'relative_difference'");
+    m->reject_unknown_keys();
+    e_.versus = v;
+  }
+
+  void read_growth() {
+    const auto list = root_.sequence_of_maps("growth", true);
+    const std::vector<std::string> known = metric_names(case_metrics(e_.mode));
+    for (const YamlMap& g : list) {
+      GrowthSpec spec;
+      spec.x = g.string("x");
+      if (std::find(e_.group_by.begin(), e_.group_by.end(), spec.x) == e_.group_by.end())
+        g.fail("x", unknown_name("group_by key", spec.x, e_.group_by));
+      if (!numeric_positive_key(spec.x)) g.fail("x", fmt::format("'{}' must take positive numbers to fit a log-log slope", spec.x));
+      spec.metrics = name_list(g, "metrics", true);
+      check_names(g, "metrics", spec.metrics, known, "metric");
+      g.reject_unknown_keys();
+      e_.growth.push_back(spec);
+    }
+  }
+
+  void read_figures() {
+    const auto list = root_.sequence_of_maps("figures", true);
+    const std::vector<std::string> known = metric_names(case_metrics(e_.mode));
+    std::set<std::string> names;
+    for (const YamlMap& f : list) {
+      ChartSpec c;
+      c.name = f.string("name");
+      if (c.name.empty() || c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+        f.fail("name", fmt::format("'{}' must be a file name made of letters, digits, '_' and '-'", c.name));
+      if (!names.insert(c.name).second) f.fail("name", fmt::format("figure name '{}' is used twice", c.name));
+      c.title = f.string_or("title", "");
+      c.x = f.string("x");
+      if (std::find(e_.group_by.begin(), e_.group_by.end(), c.x) == e_.group_by.end())
+        f.fail("x", unknown_name("group_by key", c.x, e_.group_by));
+      c.y = f.string("y");
+      if (std::find(known.begin(), known.end(), c.y) == known.end()) f.fail("y", unknown_name("metric", c.y, known));
+      c.series = name_list(f, "series", false);
+      std::vector<std::string> others;
+      for (const std::string& k : e_.group_by)
+        if (k != c.x) others.push_back(k);
+      check_names(f, "series", c.series, others, "series key (a group_by key other than x)");
+      if (!f.has("series")) c.series = others;
+      c.log_x = f.boolean_or("log_x", false);
+      c.log_y = f.boolean_or("log_y", false);
+      if (c.log_x && !numeric_positive_key(c.x)) f.fail("log_x", fmt::format("'{}' must take positive numbers for a log axis", c.x));
+      f.reject_unknown_keys();
+      e_.figures.push_back(c);
+    }
+  }
+
+  void read_case_figures() {
+    const auto m = root_.optional_map("case_figures");
+    if (!m) return;
+    const std::vector<std::string> kinds = e_.mode == ExperimentMode::Simulate
+                                               ? std::vector<std::string>{"map", "range"}
+                                               : std::vector<std::string>{"map", "coordination"};
+    e_.case_figures.kinds = name_list(*m, "kinds", true);
+    check_names(*m, "kinds", e_.case_figures.kinds, kinds, "case figure");
+    e_.case_figures.where = read_conditions(m->raw("where"), "case_figures.where");
+    m->reject_unknown_keys();
+  }
+
+  YamlMap root_;
+  Experiment& e_;
+};
+
+}  // namespace
+
+std::vector<KeySegment> parse_key_path(const std::string& path) {
+  if (path.empty()) throw std::invalid_argument("empty key path");
+  std::vector<KeySegment> segs;
+  size_t pos = 0;
+  while (true) {
+    const size_t dot = path.find('.', pos);
+    const std::string part = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    KeySegment seg;
+    const size_t lb = part.find('[');
+    seg.name = part.substr(0, lb);
+    if (seg.name.empty() || seg.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+      throw std::invalid_argument(fmt::format("'{}' is not a key path (SECTION.KEY, LIST[INDEX].KEY or LIST[*].KEY)", path));
+    if (lb != std::string::npos) {
+      if (part.back() != ']') throw std::invalid_argument(fmt::format("'{}': an index is written [N] or [*]", path));
+      const std::string idx = part.substr(lb + 1, part.size() - lb - 2);
+      if (idx == "*") {
+        seg.index = KeySegment::kAll;
+      } else {
+        if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos || idx.size() > 7)
+          throw std::invalid_argument(fmt::format("'{}': an index is written [N] or [*]", path));
+        seg.index = std::stoi(idx);
+      }
+    }
+    segs.push_back(seg);
+    if (dot == std::string::npos) break;
+    pos = dot + 1;
+  }
+  return segs;
+}
+
+Experiment load_experiment_from_string(const std::string& text, const std::string& name, const std::string& base_dir) {
+  Experiment e;
+  e.file = name;
+  e.text = text;
+  const YAML::Node root = parse_yaml_text(text, name);
+  ExperimentReader(root, e).read(base_dir);
+  return e;
+}
+
+Experiment load_experiment(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, 0, "", "cannot open experiment file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::filesystem::path p(file);
+  return load_experiment_from_string(ss.str(), file, p.has_parent_path() ? p.parent_path().string() : ".");
+}
+
+}  // namespace cti

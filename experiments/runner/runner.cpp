@@ -1,0 +1,928 @@
+#include "experiments/runner/runner.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "core/model/input_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/simulation/simulator.hpp"
+#include "core/model/yaml_fields.hpp"
+#include "experiments/figures/figures.hpp"
+#include "experiments/records/output_files.hpp"
+#include "experiments/runner/scenario_generator.hpp"
+#include "experiments/figures/simulation_figures.hpp"
+#include "core/planning/formulation.hpp"
+#include "formulations/builtin.hpp"
+
+namespace cti {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// FNV-1a, 64 bits: stable across runs, compilers and machines (unlike std::hash).
+class StableHash {
+ public:
+  StableHash& add(const std::string& s) {
+    for (unsigned char c : s) h_ = (h_ ^ c) * 1099511628211ull;
+    h_ = (h_ ^ 0x1f) * 1099511628211ull;  // field separator
+    return *this;
+  }
+  uint64_t value() const { return h_; }
+
+ private:
+  uint64_t h_ = 1469598103934665603ull;
+};
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Key paths written into YAML documents.
+
+// One value written into a document, and where it came from (for error messages).
+struct Override {
+  std::string key;
+  YAML::Node value;
+  std::string text;
+  std::string origin;  // "sweep.simulation.speed_scale" or "set.planner.k"
+  int line = 0;
+  std::vector<std::string> affects;  // scenario keys the value lands in
+};
+
+void set_path(YAML::Node node, const std::vector<KeySegment>& segs, size_t i, const YAML::Node& value,
+              const std::string& path) {
+  const KeySegment& seg = segs[i];
+  const bool last = i + 1 == segs.size();
+  const std::string here = [&] {
+    std::string s;
+    for (size_t j = 0; j <= i; ++j) s += (j ? "." : "") + segs[j].name;
+    return s;
+  }();
+  if (!node.IsMap()) throw std::invalid_argument(fmt::format("'{}' is not inside a mapping", here));
+  if (seg.index == KeySegment::kNone) {
+    if (last) {
+      node[seg.name] = YAML::Clone(value);
+      return;
+    }
+    YAML::Node child = node[seg.name];
+    if (!child || child.IsNull()) {
+      node[seg.name] = YAML::Node(YAML::NodeType::Map);
+      child = node[seg.name];
+    }
+    if (!child.IsMap()) throw std::invalid_argument(fmt::format("'{}' is not a mapping, so it has no key '{}'", here, segs[i + 1].name));
+    set_path(child, segs, i + 1, value, path);
+    return;
+  }
+  YAML::Node list = node[seg.name];
+  if (!list || !list.IsSequence()) throw std::invalid_argument(fmt::format("'{}' is not a list in the scenario", here));
+  auto apply = [&](size_t k) {
+    if (last) {
+      list[k] = YAML::Clone(value);
+    } else {
+      set_path(list[k], segs, i + 1, value, path);
+    }
+  };
+  if (seg.index == KeySegment::kAll) {
+    for (size_t k = 0; k < list.size(); ++k) apply(k);
+  } else {
+    if (static_cast<size_t>(seg.index) >= list.size())
+      throw std::invalid_argument(fmt::format("index {} is out of range: '{}' has {} entries", seg.index, here, list.size()));
+    apply(static_cast<size_t>(seg.index));
+  }
+}
+
+void set_path(YAML::Node doc, const std::vector<KeySegment>& segs, const YAML::Node& value, const std::string& path) {
+  set_path(doc, segs, 0, value, path);
+}
+
+bool text_is_number(const std::string& t, double* v = nullptr) {
+  if (t.empty()) return false;
+  char* end = nullptr;
+  const double x = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || !std::isfinite(x)) return false;
+  if (v) *v = x;
+  return true;
+}
+
+// Writes an override into a scenario document; `simulation.latency` also takes a number of
+// seconds (fixed latency) and measured:FACTOR.
+void apply_override(YAML::Node doc, const Override& o) {
+  if (o.key == "simulation.latency" && o.value.IsScalar()) {
+    const std::string t = o.value.Scalar();
+    double x = 0.0;
+    if (text_is_number(t, &x)) {
+      set_path(doc, parse_key_path("simulation.latency"), YAML::Node("fixed"), o.key);
+      set_path(doc, parse_key_path("simulation.latency_s"), o.value, o.key);
+      return;
+    }
+    if (t.rfind("measured:", 0) == 0) {
+      set_path(doc, parse_key_path("simulation.latency"), YAML::Node("measured"), o.key);
+      set_path(doc, parse_key_path("simulation.latency_factor"), YAML::Node(t.substr(9)), o.key);
+      return;
+    }
+  }
+  set_path(doc, parse_key_path(o.key), o.value, o.key);
+}
+
+// Does the scenario key of an error fall under an override's key path (`sibling`: or next to
+// it in the same mapping, as v_min is to v_max)?
+bool key_matches(const std::string& pattern, const std::string& key, bool sibling) {
+  std::vector<KeySegment> p, k;
+  try {
+    p = parse_key_path(pattern);
+    k = parse_key_path(key);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  if (sibling) {
+    if (p.size() < 2 || p.size() != k.size()) return false;
+    p.pop_back(), k.pop_back();
+  }
+  if (p.size() > k.size()) return false;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p[i].name != k[i].name) return false;
+    if (p[i].index == KeySegment::kAll || p[i].index == k[i].index) continue;
+    if (i + 1 == p.size() && p[i].index == KeySegment::kNone) continue;  // "vehicles" covers "vehicles[2]"
+    return false;
+  }
+  return true;
+}
+
+[[noreturn]] void rethrow_for_case(const Experiment& e, const ExperimentCase& c, const std::vector<Override>& overrides,
+                                   const InputError& err) {
+  for (const bool sibling : {false, true})
+    for (auto it = overrides.rbegin(); it != overrides.rend(); ++it)
+      for (const std::string& a : it->affects)
+        if (key_matches(a, err.key(), sibling))
+          throw InputError(e.file, it->line, it->origin,
+                           err.problem().rfind("unknown key", 0) == 0 ? err.problem()
+                                                                       : fmt::format("value {}: {}", it->text, err.problem()));
+  if (err.file() == e.file) throw err;
+  // Not caused by one value: name the case so the user can find it.
+  if (e.has_generator)
+    throw InputError(e.file, e.generator_line, "generator",
+                     fmt::format("{}{} (case {})", err.key().empty() || err.key() == "generator" ? "" : err.key() + ": ",
+                                 err.problem(), c.label()));
+  throw InputError(err.file(), err.line(), err.key(), fmt::format("{} (case {})", err.problem(), c.label()));
+}
+
+std::string fingerprint(const Experiment& e) {
+  StableHash h;
+  h.add("cti-experiment-v1").add(e.name).add(to_string(e.mode));
+  if (e.has_generator) {
+    h.add(yaml_flow_text(parse_yaml_text(e.text, e.file)["generator"]));
+  } else {
+    h.add(YAML::Dump(parse_yaml_text(e.scenario_text, e.scenario_file)));
+  }
+  for (const FixedValue& f : e.fixed) h.add(f.key).add(f.value.text);
+  return fmt::format("{:016x}", h.value());
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Cases.
+
+std::string ExperimentCase::value(const std::string& key) const {
+  if (key == "formulation") return formulation;
+  for (const auto& [k, v] : params)
+    if (k == key) return v.text;
+  return "";
+}
+
+std::string ExperimentCase::label() const {
+  std::string s = formulation;
+  for (const auto& [k, v] : params) s += fmt::format(", {}={}", k, v.text);
+  return s + fmt::format(", seed {}", mc_seed);
+}
+
+bool matches(const CaseCondition& cond, const ExperimentCase& c) {
+  for (const auto& [key, values] : cond.any_of)
+    if (std::find(values.begin(), values.end(), c.value(key)) == values.end()) return false;
+  return true;
+}
+
+std::vector<std::string> group_values(const Experiment& e, const ExperimentCase& c) {
+  std::vector<std::string> v;
+  for (const std::string& k : e.group_by) v.push_back(c.value(k));
+  return v;
+}
+
+std::vector<ExperimentCase> expand_cases(const Experiment& e) {
+  const std::string base_fingerprint = fingerprint(e);
+  const YAML::Node exp_root = parse_yaml_text(e.text, e.file);
+  bool user_seed = false;
+  for (const FixedValue& f : e.fixed) user_seed |= f.key == "simulation.seed";
+  for (const std::string& k : e.sweep_keys()) user_seed |= k == "simulation.seed";
+
+  // The grid: every combination of axis points (the first axis varies slowest).
+  std::vector<std::vector<size_t>> combos{{}};
+  for (const SweepAxis& a : e.sweep) {
+    std::vector<std::vector<size_t>> next;
+    for (const auto& c : combos)
+      for (size_t i = 0; i < a.points.size(); ++i) {
+        auto d = c;
+        d.push_back(i);
+        next.push_back(d);
+      }
+    combos = std::move(next);
+  }
+
+  std::vector<ExperimentCase> cases;
+  std::set<std::string> ids;
+  // Scenarios depend on the combination and the seed, not on the formulation: built once.
+  for (const auto& combo : combos) {
+    std::vector<std::pair<std::string, ParamValue>> params;
+    std::vector<Override> overrides;
+    for (const FixedValue& f : e.fixed)
+      overrides.push_back({f.key, f.value.node, f.value.text, "set." + f.key, f.line, {f.key}});
+    for (size_t a = 0; a < e.sweep.size(); ++a) {
+      const SweepAxis& axis = e.sweep[a];
+      std::string origin = "sweep.";
+      for (size_t j = 0; j < axis.keys.size(); ++j) origin += (j ? ", " : "") + axis.keys[j];
+      for (size_t j = 0; j < axis.keys.size(); ++j) {
+        const ParamValue& v = axis.points[combo[a]][j];
+        params.emplace_back(axis.keys[j], v);
+        overrides.push_back({axis.keys[j], v.node, v.text, origin, axis.line, {axis.keys[j]}});
+      }
+    }
+    for (Override& o : overrides)
+      if (o.key == "simulation.latency") o.affects = {"simulation.latency", "simulation.latency_s", "simulation.latency_factor"};
+
+    // One prototype per seed (its scenario), then the cases: formulation, then seed.
+    std::vector<ExperimentCase> protos;
+    for (size_t si = 0; si < e.seeds.size(); ++si) {
+      ExperimentCase proto;
+      proto.params = params;
+      proto.mc_seed = e.seeds[si];
+      proto.mc_index = si;
+      // The seed: experiment name, Monte Carlo seed and generator values only (common random
+      // numbers across formulations, planner and simulation settings).
+      StableHash sh;
+      sh.add("cti-seed-v1").add(e.name).add(std::to_string(proto.mc_seed));
+      for (const auto& [k, v] : params)
+        if (k.rfind("generator.", 0) == 0) sh.add(k).add(v.text);
+      proto.seed = static_cast<unsigned>(sh.value() % 1000000000ull);
+
+      // A seed whose cases are all excluded needs no scenario.
+      bool any = false;
+      for (const std::string& f : e.formulations) {
+        proto.formulation = f;
+        bool excluded = false;
+        for (const CaseCondition& x : e.exclude) excluded |= matches(x, proto);
+        any |= !excluded;
+      }
+      if (any) {
+        try {
+          YAML::Node doc;
+          if (e.has_generator) {
+            // The generator mapping with its swept values, read as strictly as the file itself.
+            const YAML::Node original = exp_root["generator"];
+            YAML::Node gen(YAML::NodeType::Map);
+            for (const auto& kv : original) gen[kv.first.Scalar()] = kv.second;
+            for (const Override& o : overrides)
+              if (o.key.rfind("generator.", 0) == 0) gen[o.key.substr(10)] = YAML::Clone(o.value);
+            const GeneratorParams gp = read_generator_params(YamlMap(gen, e.file, "generator"));
+            doc = generate_scenario_document(gp, proto.seed, fmt::format("{}-{}", e.name, proto.seed));
+          } else {
+            doc = parse_yaml_text(e.scenario_text, e.scenario_file);
+          }
+          if (!user_seed) set_path(doc, parse_key_path("simulation.seed"), YAML::Node(std::to_string(proto.seed)), "");
+          for (const Override& o : overrides) {
+            if (o.key.rfind("generator.", 0) == 0) continue;
+            try {
+              apply_override(doc, o);
+            } catch (const std::invalid_argument& ex) {
+              throw InputError(e.file, o.line, o.origin, fmt::format("value {}: {}", o.text, ex.what()));
+            }
+          }
+          proto.scenario = std::make_shared<const Scenario>(
+              scenario_from_yaml(doc, e.has_generator ? "<generated scenario>" : e.scenario_file));
+        } catch (const InputError& err) {
+          rethrow_for_case(e, proto, overrides, err);
+        }
+      }
+      protos.push_back(std::move(proto));
+    }
+
+    for (const std::string& f : e.formulations)
+      for (const ExperimentCase& proto : protos) {
+        if (!proto.scenario) continue;
+        ExperimentCase c = proto;
+        c.formulation = f;
+        bool excluded = false;
+        for (const CaseCondition& x : e.exclude) excluded |= matches(x, c);
+        if (excluded) continue;
+        StableHash h;
+        h.add("cti-case-v1").add(base_fingerprint).add(f);
+        for (const auto& [k, v] : params) h.add(k).add(v.text);
+        h.add(std::to_string(c.mc_seed));
+        c.id = fmt::format("{:016x}", h.value());
+        if (!ids.insert(c.id).second)
+          throw InputError(e.file, 0, "sweep", fmt::format("two cases have the same definition ({})", c.label()));
+        cases.push_back(std::move(c));
+      }
+  }
+  for (size_t i = 0; i < cases.size(); ++i) cases[i].index = i;
+  if (cases.empty())
+    throw InputError(e.file, e.formulations_line, "exclude", "every case of the grid is excluded: nothing to run");
+  return cases;
+}
+
+std::vector<size_t> representative_cases(const Experiment& e, const std::vector<ExperimentCase>& cases) {
+  std::vector<size_t> out;
+  if (e.case_figures.kinds.empty()) return out;
+  std::map<std::vector<std::string>, size_t> best;
+  std::vector<std::vector<std::string>> order;
+  for (const ExperimentCase& c : cases) {
+    bool selected = e.case_figures.where.empty();
+    for (const CaseCondition& w : e.case_figures.where) selected |= matches(w, c);
+    if (!selected) continue;
+    const auto g = group_values(e, c);
+    const auto it = best.find(g);
+    if (it == best.end()) {
+      best[g] = c.index;
+      order.push_back(g);
+    } else if (c.mc_index < cases[it->second].mc_index) {
+      it->second = c.index;
+    }
+  }
+  for (const auto& g : order) out.push_back(best[g]);
+  return out;
+}
+
+std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind) {
+  std::string slug;
+  for (size_t i = 0; i < e.group_by.size(); ++i) {
+    const std::string& k = e.group_by[i];
+    const std::string leaf = k.substr(k.find_last_of('.') == std::string::npos ? 0 : k.find_last_of('.') + 1);
+    std::string v = c.value(k);
+    for (char& ch : v)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '-';
+    slug += (slug.empty() ? "" : "_") + (k == "formulation" ? v : leaf + "-" + v);
+  }
+  if (slug.empty()) slug = "all";
+  return fmt::format("figures/case_{}_{}.svg", slug, kind);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Records.
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json param_json(const std::string& text) {
+  double v = 0.0;
+  if (text_is_number(text, &v)) return v;
+  return text;
+}
+
+double json_number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+
+std::string param_text(const nlohmann::json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_number_integer()) return std::to_string(j.get<long long>());
+  return j.dump();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
+
+}  // namespace
+
+std::string record_to_json_line(const CaseRecord& r) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : r.params) params[k] = param_json(v);
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const auto& [k, v] : r.metrics) metrics[k] = number_or_null(v);
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const auto& [id, m] : r.vehicles) {
+    nlohmann::json v = {{"id", id}};
+    for (const auto& [k, x] : m) v[k] = number_or_null(x);
+    vehicles.push_back(v);
+  }
+  nlohmann::json j = {{"case", r.id},
+                      {"index", r.index},
+                      {"formulation", r.formulation},
+                      {"params", params},
+                      {"mc_seed", r.mc_seed},
+                      {"seed", r.seed},
+                      {"status", r.ok ? "ok" : "failed"},
+                      {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
+                      {"metrics", metrics},
+                      {"vehicles", vehicles},
+                      {"notes", r.notes},
+                      {"wall_s", r.wall_s},
+                      {"finished", r.finished}};
+  // Replacement characters instead of an exception for a message that is not valid UTF-8.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+CaseRecord record_from_json(const std::string& line) {
+  const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object");
+  if (!j.contains("case") || !j["case"].is_string() || !j.contains("status"))
+    throw std::invalid_argument("not a case record (no 'case' or 'status')");
+  CaseRecord r;
+  r.id = j["case"].get<std::string>();
+  r.index = j.value("index", size_t{0});
+  r.formulation = j.value("formulation", std::string());
+  if (j.contains("params") && j["params"].is_object())
+    for (const auto& [k, v] : j["params"].items()) r.params.emplace_back(k, param_text(v));
+  r.mc_seed = j.value("mc_seed", 0);
+  r.seed = j.value("seed", 0u);
+  r.ok = j["status"] == "ok";
+  if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
+  r.notes = j.value("notes", std::string());
+  if (j.contains("metrics") && j["metrics"].is_object())
+    for (const auto& [k, v] : j["metrics"].items()) r.metrics[k] = json_number(v);
+  if (j.contains("vehicles") && j["vehicles"].is_array())
+    for (const auto& v : j["vehicles"]) {
+      std::map<std::string, double> m;
+      for (const auto& [k, x] : v.items())
+        if (k != "id") m[k] = json_number(x);
+      r.vehicles.emplace_back(v.value("id", std::string()), m);
+    }
+  r.wall_s = j.value("wall_s", 0.0);
+  r.finished = j.value("finished", std::string());
+  return r;
+}
+
+std::string results_csv_header(const Experiment& e) {
+  std::string h = "case,status,formulation";
+  for (const std::string& k : e.sweep_keys()) h += "," + csv_field(k);
+  h += ",mc_seed,seed,wall_s";
+  for (const MetricInfo& m : case_metrics(e.mode)) h += "," + m.name;
+  return h + ",error\n";
+}
+
+std::string record_to_csv_line(const Experiment& e, const CaseRecord& r) {
+  std::string line = fmt::format("{},{},{}", r.id, r.ok ? "ok" : "failed", csv_field(r.formulation));
+  for (const std::string& k : e.sweep_keys()) {
+    std::string v;
+    for (const auto& [pk, pv] : r.params)
+      if (pk == k) v = pv;
+    line += "," + csv_field(v);
+  }
+  line += fmt::format(",{},{},{:.3f}", r.mc_seed, r.seed, r.wall_s);
+  for (const MetricInfo& m : case_metrics(e.mode)) {
+    const auto it = r.metrics.find(m.name);
+    line += "," + (it == r.metrics.end() ? std::string() : csv_number(it->second));
+  }
+  return line + "," + csv_field(r.error) + "\n";
+}
+
+RunsFile read_runs_file(const std::string& path) {
+  RunsFile out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return out;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    ++line_no;
+    const size_t nl = text.find('\n', pos);
+    const bool last = nl == std::string::npos || nl + 1 == text.size();
+    const std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    if (nl == std::string::npos) {  // an interrupted write
+      out.partial_tail = true;
+      break;
+    }
+    if (!line.empty()) {
+      try {
+        out.records.push_back(record_from_json(line));
+      } catch (const std::invalid_argument& ex) {
+        if (last) {
+          out.partial_tail = true;
+          break;
+        }
+        throw InputError(path, line_no, "", fmt::format("not a case record ({}); the file is damaged", ex.what()));
+      }
+    }
+    pos = nl + 1;
+    out.valid_bytes = pos;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One case.
+
+namespace {
+
+void plan_metrics(const Scenario& s, const TeamPlan& plan, double wall_ms, CaseRecord& r) {
+  auto& m = r.metrics;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  int extended = 0;
+  for (const VehiclePlan& v : plan.vehicles) {
+    lo = std::min(lo, v.tot), hi = std::max(hi, v.tot);
+    extended += v.extended;
+    r.vehicles.push_back({v.id,
+                          {{"tot_s", v.tot},
+                           {"speed", v.speed},
+                           {"length", v.length},
+                           {"exposure", v.exposure},
+                           {"cost", v.cost},
+                           {"candidate", static_cast<double>(v.candidate)},
+                           {"extended", v.extended ? 1.0 : 0.0}}});
+  }
+  m["team_cost"] = plan.team_cost;
+  m["tot_s"] = plan.tot;
+  m["tot_spread_s"] = plan.vehicles.empty() ? kNaN : hi - lo;
+  m["plan_ms"] = plan.timing.total_ms > 0.0 ? plan.timing.total_ms : wall_ms;
+  m["graph_ms"] = plan.timing.graph_ms;
+  m["paths_ms"] = plan.timing.paths_ms;
+  m["coordination_ms"] = plan.timing.coordination_ms;
+  m["trajectory_ms"] = plan.timing.trajectory_ms;
+  m["communication_bytes"] = static_cast<double>(plan.communication_bytes);
+  m["solver_calls"] = plan.solver_calls;
+  m["extended_vehicles"] = extended;
+  m["vehicles"] = static_cast<double>(s.vehicles.size());
+  m["threats"] = static_cast<double>(s.known_threats().size());
+  r.notes = plan.notes;
+}
+
+void simulation_metrics(const SimulationResult& res, CaseRecord& r) {
+  auto& m = r.metrics;
+  double tot_error_max = 0.0, arrival_max = 0.0, exposure = 0.0, flown = 0.0;
+  double min_d = std::numeric_limits<double>::infinity();
+  int vehicles_hit = 0;
+  bool all = !res.vehicles.empty();
+  for (const VehicleMetrics& v : res.vehicles) {
+    all &= v.arrival_time.has_value();
+    if (v.arrival_time) {
+      tot_error_max = std::max(tot_error_max, v.tot_error);
+      arrival_max = std::max(arrival_max, *v.arrival_time);
+    }
+    exposure += v.exposure;
+    flown += v.flown_length;
+    min_d = std::min(min_d, v.min_threat_distance);
+    vehicles_hit += v.hits > 0;
+    r.vehicles.push_back({v.id,
+                          {{"arrival_time_s", v.arrival_time ? *v.arrival_time : kNaN},
+                           {"planned_tot_s", v.planned_tot},
+                           {"tot_error_s", v.arrival_time ? v.tot_error : kNaN},
+                           {"miss_distance", v.miss_distance},
+                           {"exposure", v.exposure},
+                           {"min_threat_distance", v.min_threat_distance},
+                           {"hits", static_cast<double>(v.hits)},
+                           {"flown_length", v.flown_length}}});
+  }
+  double lat_sum = 0.0, lat_max = 0.0;
+  for (const ReplanEvent& ev : res.replans) lat_sum += ev.latency_s, lat_max = std::max(lat_max, ev.latency_s);
+  m["tot_spread_s"] = all ? res.tot_spread : kNaN;
+  m["tot_error_max_s"] = all ? tot_error_max : kNaN;
+  m["arrival_max_s"] = all ? arrival_max : kNaN;
+  m["planned_tot_s"] = res.planned_tot;
+  m["final_planned_tot_s"] = res.final_planned_tot;
+  m["all_arrived"] = res.all_arrived() ? 1.0 : 0.0;
+  m["hits"] = res.total_hits;
+  m["vehicles_hit"] = vehicles_hit;
+  m["exposure"] = exposure;
+  m["min_threat_distance"] = std::isfinite(min_d) ? min_d : kNaN;
+  m["flown_length"] = flown;
+  m["replans"] = static_cast<double>(res.replans.size());
+  m["replan_failures"] = res.replan_failures;
+  m["planner_ms_initial"] = res.initial_planner_ms;
+  m["planner_ms_mean"] = res.planner_ms_mean;
+  m["planner_ms_max"] = res.planner_ms_max;
+  m["latency_s_mean"] = res.replans.empty() ? 0.0 : lat_sum / res.replans.size();
+  m["latency_s_max"] = lat_max;
+  m["communication_bytes"] = static_cast<double>(res.communication_bytes);
+  m["team_cost"] = res.plans.empty() ? kNaN : res.plans.front().plan.team_cost;
+  std::string notes;
+  for (const ReplanEvent& ev : res.replans)
+    if (ev.status != ReplanStatus::Ok) notes += (notes.empty() ? "" : "; ") + fmt::format("replan at {:.1f} s: {}", ev.requested_time, ev.message);
+  r.notes = notes;
+}
+
+// The centralized formulations solve with Ipopt, whose linear solver (MUMPS 5.5, Debian's
+// sequential build) keeps global state and crashes when two solves run at once. Their cases
+// run one at a time; every other formulation runs in parallel alongside them.
+bool needs_exclusive_solver(const std::string& formulation) { return formulation.rfind("centralized", 0) == 0; }
+std::mutex& exclusive_solver_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
+                    const std::vector<std::string>& figure_kinds) {
+  using clock = std::chrono::steady_clock;
+  CaseRecord r;
+  r.id = c.id;
+  r.index = c.index;
+  r.formulation = c.formulation;
+  for (const auto& [k, v] : c.params) r.params.emplace_back(k, v.text);
+  r.mc_seed = c.mc_seed;
+  r.seed = c.seed;
+  std::vector<std::pair<std::string, std::string>> figures;  // path, svg
+  const bool draw = !figures_out_dir.empty();
+  std::unique_lock<std::mutex> exclusive(exclusive_solver_mutex(), std::defer_lock);
+  if (needs_exclusive_solver(c.formulation)) exclusive.lock();
+  const auto t_run = clock::now();  // waiting for the solver is not the case's time
+  try {
+    const Scenario& s = *c.scenario;
+    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation);
+    if (e.mode == ExperimentMode::Plan) {
+      const TeamPlan plan = f->plan(s, PlanningState::initial(s));
+      plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      for (const std::string& kind : figure_kinds) {
+        if (!draw) break;
+        if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), plan_map_figure(s, plan));
+        if (kind == "coordination" && !plan.coordination.empty())
+          figures.emplace_back(case_figure_path(e, c, kind), coordination_figure(s, plan));
+      }
+    } else {
+      const SimulationResult res = simulate(s, *f, s.simulation);
+      simulation_metrics(res, r);
+      for (const std::string& kind : figure_kinds) {
+        if (!draw) break;
+        if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), simulation_map_figure(res));
+        if (kind == "range") figures.emplace_back(case_figure_path(e, c, kind), simulation_range_figure(res));
+      }
+    }
+    r.ok = true;
+  } catch (const PlanningError& ex) {
+    r.error = std::string("planning failed: ") + ex.what();
+  } catch (const InputError& ex) {
+    r.error = std::string("bad input: ") + ex.what();
+  } catch (const std::exception& ex) {
+    r.error = std::string("error: ") + ex.what();
+  }
+  if (!r.ok) r.metrics.clear(), r.vehicles.clear();
+  if (exclusive.owns_lock()) exclusive.unlock();
+  r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
+  for (const auto& [path, svg] : figures) write_file_atomic(figures_out_dir + "/" + path, svg);
+  r.finished = utc_now();
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The run.
+
+bool RunOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (out_dir.empty()) return fail("an output folder is required");
+  if (jobs < 0) return fail(fmt::format("jobs must be >= 1 (or 0 for the hardware concurrency), got {}", jobs));
+  if (resume && force) return fail("--resume finishes the run in the folder and --force replaces it: give one of them");
+  if (max_cases && *max_cases == 0) return fail("max-cases must be >= 1");
+  return true;
+}
+
+namespace {
+
+// An advisory lock on the output folder itself (no lock file is left behind), so two runs
+// cannot interleave their records.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open folder {}: {}", dir, std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(fmt::format("another `cti run` is writing {}", dir));
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// A file that lines are appended to, each with one write(2) and no buffering, so an
+// interruption can only ever cut the last line.
+class AppendFile {
+ public:
+  explicit AppendFile(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open {} for appending: {}", path, std::strerror(errno)));
+  }
+  ~AppendFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+  void append(const std::string& line) {
+    size_t off = 0;
+    while (off < line.size()) {
+      const ssize_t n = ::write(fd_, line.data() + off, line.size() - off);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
+      }
+      off += static_cast<size_t>(n);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>& cases, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  using clock = std::chrono::steady_clock;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("cti run", 0, "", why);
+  const auto t_start = clock::now();
+  RunOutcome out;
+  out.total = cases.size();
+  out.jobs = o.jobs > 0 ? o.jobs : std::max(1, tbb::info::default_concurrency());
+
+  ensure_directory(o.out_dir);
+  const FolderLock lock(o.out_dir);
+  const std::string runs_path = o.out_dir + "/runs.jsonl";
+  const std::string csv_path = o.out_dir + "/results.csv";
+  const std::string copy_path = o.out_dir + "/experiment.yaml";
+
+  std::error_code ec;
+  const bool has_runs = fs::exists(runs_path) && fs::file_size(runs_path, ec) > 0;
+  std::vector<CaseRecord> earlier;
+  if (has_runs && !o.resume && !o.force)
+    throw InputError(o.out_dir, 0, "--out",
+                     "holds the results of an earlier run (runs.jsonl): add --resume to finish it, or --force to "
+                     "replace it");
+  if (o.force) {
+    for (const char* name : {"runs.jsonl", "results.csv", "summary.md", "manifest.json", "experiment.yaml",
+                             "experiment.previous.yaml"})
+      fs::remove(o.out_dir + "/" + name, ec);
+    if (fs::is_directory(o.out_dir + "/figures"))
+      for (const auto& entry : fs::directory_iterator(o.out_dir + "/figures"))
+        if (entry.path().extension() == ".svg") fs::remove(entry.path(), ec);
+  }
+  if (o.resume && fs::exists(runs_path)) {
+    RunsFile rf = read_runs_file(runs_path);
+    if (rf.partial_tail) {
+      // Drop the cut line so that appending starts on a fresh line.
+      fs::resize_file(runs_path, rf.valid_bytes, ec);
+      if (ec) throw std::runtime_error(fmt::format("cannot truncate {}: {}", runs_path, ec.message()));
+      out.dropped_partial_line = true;
+    }
+    earlier = std::move(rf.records);
+    const std::string old_copy = read_text(copy_path);
+    if (!old_copy.empty() && old_copy != e.text) {
+      out.experiment_changed = true;
+      write_file_atomic(o.out_dir + "/experiment.previous.yaml", old_copy);
+    }
+  }
+  write_file_atomic(copy_path, e.text);
+
+  // What is recorded already: the first record of each case id.
+  std::unordered_map<std::string, size_t> case_of_id;
+  for (const ExperimentCase& c : cases) case_of_id[c.id] = c.index;
+  std::vector<std::optional<CaseRecord>> done(cases.size());
+  std::set<std::string> seen;
+  for (CaseRecord& r : earlier) {
+    if (!seen.insert(r.id).second) continue;
+    const auto it = case_of_id.find(r.id);
+    if (it == case_of_id.end()) {
+      ++out.orphans;
+      continue;
+    }
+    done[it->second] = std::move(r);
+    ++out.resumed;
+  }
+  // results.csv mirrors runs.jsonl: rebuilt from it, so a line cut in either file is repaired.
+  {
+    std::string csv = results_csv_header(e);
+    for (const auto& r : done)
+      if (r) csv += record_to_csv_line(e, *r);
+    write_file_atomic(csv_path, csv);
+  }
+
+  std::vector<size_t> pending;
+  for (const ExperimentCase& c : cases)
+    if (!done[c.index]) pending.push_back(c.index);
+  if (o.max_cases && pending.size() > *o.max_cases) pending.resize(*o.max_cases);
+
+  std::vector<bool> representative(cases.size(), false);
+  for (size_t i : representative_cases(e, cases)) representative[i] = true;
+  if (!e.case_figures.kinds.empty()) ensure_directory(o.out_dir + "/figures");
+
+  AppendFile runs_file(runs_path), csv_file(csv_path);
+  std::mutex mu;
+  size_t recorded = out.resumed, failed = 0;
+  for (const auto& r : done) failed += r && !r->ok;
+  if (o.on_start) o.on_start(pending.size(), recorded, cases.size());
+
+  std::atomic<size_t> next{0};
+  std::atomic<bool> abort{false};
+  std::exception_ptr first_error;
+  auto stopping = [&] { return abort.load() || (o.stop && o.stop->load()); };
+  auto worker = [&] {
+    while (!stopping()) {
+      const size_t k = next.fetch_add(1);
+      if (k >= pending.size()) return;
+      const ExperimentCase& c = cases[pending[k]];
+      try {
+        const bool draw = representative[c.index];
+        CaseRecord r = run_case(e, c, draw ? o.out_dir : "", draw ? e.case_figures.kinds : std::vector<std::string>{});
+        std::lock_guard<std::mutex> g(mu);
+        runs_file.append(record_to_json_line(r));
+        csv_file.append(record_to_csv_line(e, r));
+        ++recorded;
+        ++out.ran;
+        failed += !r.ok;
+        done[c.index] = std::move(r);
+        if (o.on_case_done) {
+          CaseProgress p;
+          p.done = recorded;
+          p.total = cases.size();
+          p.ran = out.ran;
+          p.to_run = pending.size();
+          p.failed = failed;
+          p.elapsed_s = std::chrono::duration<double>(clock::now() - t_start).count();
+          p.record = &*done[c.index];
+          o.on_case_done(p);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> g(mu);
+        if (!first_error) first_error = std::current_exception();
+        abort = true;
+      }
+    }
+  };
+  {
+    // More jobs than cores is allowed (e.g. for I/O-bound planners), so lift TBB's default cap.
+    tbb::global_control cap(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(out.jobs));
+    tbb::task_arena arena(out.jobs);
+    arena.execute([&] {
+      tbb::task_group g;
+      for (int w = 0; w < out.jobs; ++w) g.run(worker);
+      g.wait();
+    });
+  }
+  if (first_error) std::rethrow_exception(first_error);
+
+  out.stopped = out.ran < pending.size();
+  for (auto& r : done)
+    if (r) out.records.push_back(std::move(*r));
+  out.failed = 0;
+  for (const CaseRecord& r : out.records) out.failed += !r.ok;
+  out.wall_s = std::chrono::duration<double>(clock::now() - t_start).count();
+  return out;
+}
+
+}  // namespace cti

@@ -1,0 +1,138 @@
+#pragma once
+// Running an experiment: the grid of cases, their execution in parallel (oneTBB) and the
+// result files that make an interrupted run resumable.
+//
+// Output folder:
+//   runs.jsonl       one JSON object per finished case, appended (and flushed) as each finishes
+//   results.csv      the same rows as a table, one line per case
+//   experiment.yaml  a copy of the experiment file
+//   figures/         case figures (map, range, coordination) of each group's representative case
+// A case is identified by a stable hash of its definition (experiment name, mode, scenario or
+// generator, fixed values, formulation, swept values and Monte Carlo seed), so a resumed run
+// skips exactly the cases already recorded, and a case whose definition changed runs again.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/scenario.hpp"
+#include "experiments/runner/experiment.hpp"
+
+namespace cti {
+
+struct ExperimentCase {
+  size_t index = 0;            // position in the grid
+  std::string id;              // 16 hex digits
+  std::string formulation;
+  std::vector<std::pair<std::string, ParamValue>> params;  // swept key path -> value, sweep order
+  int mc_seed = 1;             // the Monte Carlo seed as listed in the file
+  size_t mc_index = 0;         // its position in the list
+  unsigned seed = 0;           // derived seed: generator and simulation noise
+  std::shared_ptr<const Scenario> scenario;
+
+  // The value text of "formulation" or of a swept key; "" if the key is neither.
+  std::string value(const std::string& key) const;
+  // "decoupled, simulation.speed_scale=3, seed 2", for messages and progress lines.
+  std::string label() const;
+};
+
+// Every case of the grid with its scenario built and validated (in case order). The first
+// invalid case is an InputError naming the experiment file, the line and key path of the value
+// that makes it invalid, and the problem. Nothing is written.
+std::vector<ExperimentCase> expand_cases(const Experiment& e);
+
+bool matches(const CaseCondition& c, const ExperimentCase& k);
+// The values of the experiment's group_by keys for a case.
+std::vector<std::string> group_values(const Experiment& e, const ExperimentCase& c);
+// Per group, the case whose figures are drawn: the first Monte Carlo seed of the group among
+// the cases that satisfy case_figures.where. Empty without case_figures.
+std::vector<size_t> representative_cases(const Experiment& e, const std::vector<ExperimentCase>& cases);
+// Path of a case figure relative to the output folder: figures/case_<group>_<kind>.svg.
+std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind);
+
+// A finished case, as recorded in runs.jsonl.
+struct CaseRecord {
+  std::string id;
+  size_t index = 0;
+  std::string formulation;
+  std::vector<std::pair<std::string, std::string>> params;  // key path -> value text
+  int mc_seed = 0;
+  unsigned seed = 0;
+  bool ok = false;
+  std::string error;   // why the case failed
+  std::string notes;   // the planner's notes
+  std::map<std::string, double> metrics;  // NaN: not available (e.g. TOT spread when a vehicle never arrived)
+  std::vector<std::pair<std::string, std::map<std::string, double>>> vehicles;  // per vehicle id
+  double wall_s = 0.0;
+  std::string finished;  // UTC, ISO 8601
+};
+
+std::string record_to_json_line(const CaseRecord& r);  // one line, ending in '\n'
+// Throws std::invalid_argument when the text is not a record.
+CaseRecord record_from_json(const std::string& line);
+std::string results_csv_header(const Experiment& e);
+std::string record_to_csv_line(const Experiment& e, const CaseRecord& r);
+
+// The records of a runs.jsonl file. A last line without its newline or that does not parse is
+// the trace of an interrupted write: it is reported (partial_tail) and not returned; a bad line
+// elsewhere is an InputError naming the file and line.
+struct RunsFile {
+  std::vector<CaseRecord> records;
+  size_t valid_bytes = 0;  // length of the file up to the end of the last good line
+  bool partial_tail = false;
+};
+RunsFile read_runs_file(const std::string& path);
+
+// Runs one case: builds its formulation, plans or simulates, and records metrics or the error.
+// When `figures_out_dir` is not empty, writes the case figures `figure_kinds` there
+// (atomically, before returning, so a recorded case always has its figures).
+CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir = "",
+                    const std::vector<std::string>& figure_kinds = {});
+
+struct CaseProgress {
+  size_t done = 0;      // cases of the experiment now recorded (earlier sessions included)
+  size_t total = 0;     // cases of the experiment
+  size_t ran = 0;       // cases finished in this session
+  size_t to_run = 0;    // cases this session set out to run
+  size_t failed = 0;    // failed cases among those recorded
+  double elapsed_s = 0.0;  // this session
+  const CaseRecord* record = nullptr;  // the case just finished
+};
+
+struct RunOptions {
+  std::string out_dir;
+  int jobs = 0;                      // 0: the hardware concurrency
+  bool resume = false;               // finish the run recorded in out_dir
+  bool force = false;                // replace the results in out_dir
+  std::optional<size_t> max_cases;   // run at most this many cases now
+  const std::atomic<bool>* stop = nullptr;  // set: start no further case
+  std::function<void(const CaseProgress&)> on_case_done;  // called one at a time
+  std::function<void(size_t to_run, size_t done, size_t total)> on_start;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct RunOutcome {
+  std::vector<CaseRecord> records;  // the recorded cases of the experiment, in case order
+  size_t total = 0;          // cases of the experiment
+  size_t resumed = 0;        // found recorded at the start
+  size_t ran = 0;            // run in this session
+  size_t failed = 0;         // failed among `records`
+  size_t orphans = 0;        // records in runs.jsonl that match no case of the experiment
+  bool dropped_partial_line = false;
+  bool experiment_changed = false;  // the copy in out_dir differed from the experiment file
+  bool stopped = false;      // the stop flag ended the session early
+  double wall_s = 0.0;
+  int jobs = 1;
+  bool complete() const { return records.size() == total; }
+};
+
+// Prepares out_dir (refusing to replace earlier results without force or resume), then runs
+// every case not yet recorded, appending each to runs.jsonl and results.csv as it finishes.
+// A case that fails is recorded with its error; only I/O failures stop the run (thrown).
+RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>& cases, const RunOptions& o);
+
+}  // namespace cti
