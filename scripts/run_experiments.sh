@@ -23,5 +23,5 @@ if [ ${#names[@]} -eq 0 ]; then
 fi
 for name in "${names[@]}"; do
   echo "== $name"
-  "$cti" run "experiments/$name.yaml" --out "results/$name" --jobs "$jobs" "$mode"
+  "$cti" run "experiments/configs/$name.yaml" --out "results/$name" --jobs "$jobs" "$mode"
 done
