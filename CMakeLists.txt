@@ -107,8 +107,8 @@ file(WRITE ${cti_config_in} [=[
 # What the public cti headers include; everything else stays inside the libraries.
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)
-find_dependency(Boost 1.74)
 if(NOT @CTI_SHARED_LIBS@)
+  find_dependency(Boost 1.74)
   set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
   find_dependency(CGAL)
   find_dependency(Ceres)

@@ -3,11 +3,13 @@ include(GoogleTest)
 # One executable per area so that a change rebuilds only its own tests.
 function(cti_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE cti::cli cti::formulations cti::core GTest::gtest GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE cti::cli cti::formulations cti::core Boost::boost GTest::gtest GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE CTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CTI_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_compile_options(${name} PRIVATE ${CTI_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
 
 cti_add_test(test_scenario test_scenario.cpp)
 cti_add_test(test_exposure test_exposure.cpp)

@@ -13,6 +13,7 @@
 
 #include "core/threats/exposure.hpp"
 #include "core/graph/road_graph.hpp"
+#include "core/graph/road_graph_boost.hpp"
 
 namespace cti {
 namespace {
@@ -134,8 +135,8 @@ size_t reachable_count(const RoadGraphBase& g, RoadVertexId s) {
 }
 
 bool has_direct_edge(const RoadGraph& rg, const VehicleAttachment& att) {
-  const auto [e, found] = boost::edge(att.start, att.target, rg.graph());
-  return found && rg.graph()[e].direct;
+  const auto [e, found] = boost::edge(att.start, att.target, boost_graph(rg));
+  return found && boost_graph(rg)[e].direct;
 }
 
 struct EdgeCounts {
@@ -143,7 +144,7 @@ struct EdgeCounts {
 };
 EdgeCounts count_shared_edges(const RoadGraph& rg) {
   EdgeCounts c;
-  const RoadGraphBase& g = rg.graph();
+  const RoadGraphBase& g = boost_graph(rg);
   for (auto [it, end] = boost::edges(g); it != end; ++it) {
     const RoadVertexId u = boost::source(*it, g), v = boost::target(*it, g);
     if (u >= rg.shared_vertex_count() || v >= rg.shared_vertex_count()) continue;
@@ -165,7 +166,7 @@ TEST_P(RandomSites, VoronoiVerticesAreEquidistantFromTheirThreeNearestThreats) {
   const std::vector<Threat> threats = random_threats(n, 1000u + n);
   SCOPED_TRACE(describe(threats));
   const RoadGraph rg = RoadGraph::build(kField, threats, test_cost());
-  const RoadGraphBase& g = rg.graph();
+  const RoadGraphBase& g = boost_graph(rg);
   ASSERT_EQ(rg.shared_vertex_count(), boost::num_vertices(g));
   ASSERT_EQ(rg.stats().voronoi_vertices, rg.shared_vertex_count());
   EXPECT_EQ(rg.stats().threats, static_cast<size_t>(n));
@@ -199,7 +200,7 @@ TEST_P(RandomSites, VoronoiEdgesLieOnBisectorsAndBorderEdgesOnTheBorder) {
   const std::vector<Threat> threats = random_threats(n, 2000u + n);
   SCOPED_TRACE(describe(threats));
   const RoadGraph rg = RoadGraph::build(kField, threats, test_cost());
-  const RoadGraphBase& g = rg.graph();
+  const RoadGraphBase& g = boost_graph(rg);
   double border_length = 0.0;
   for (auto [it, end] = boost::edges(g); it != end; ++it) {
     const Vec2& a = g[boost::source(*it, g)].position;
@@ -227,7 +228,7 @@ TEST_P(RandomSites, DegreesAreThoseOfAGenericDiagramAndTheSharedGraphIsConnected
   const std::vector<Threat> threats = random_threats(n, 3000u + n);
   SCOPED_TRACE(describe(threats));
   const RoadGraph rg = RoadGraph::build(kField, threats, test_cost());
-  const RoadGraphBase& g = rg.graph();
+  const RoadGraphBase& g = boost_graph(rg);
   for (RoadVertexId v = 0; v < rg.shared_vertex_count(); ++v) {
     const Vec2& p = g[v].position;
     SCOPED_TRACE("vertex " + std::to_string(v) + " at " + describe(p));
@@ -272,7 +273,7 @@ TEST(RoadGraph, InteriorVerticesMatchTheEmptyCircleOracle) {
   const RoadGraph rg = RoadGraph::build(kField, threats, test_cost());
   std::vector<Vec2> interior;
   for (RoadVertexId v = 0; v < rg.shared_vertex_count(); ++v)
-    if (!on_boundary(kField, rg.graph()[v].position)) interior.push_back(rg.graph()[v].position);
+    if (!on_boundary(kField, boost_graph(rg)[v].position)) interior.push_back(boost_graph(rg)[v].position);
   ASSERT_EQ(interior.size(), oracle.size());
   for (const Vec2& o : oracle) {
     double best = std::numeric_limits<double>::infinity();
@@ -287,16 +288,16 @@ TEST(RoadGraph, BuildIsReproducible) {
   const RoadGraph first = RoadGraph::build(kField, threats, test_cost());
   for (int other : {10, 500}) RoadGraph::build(kField, random_threats(other, 56u), test_cost());
   const RoadGraph again = RoadGraph::build(kField, threats, test_cost());
-  ASSERT_EQ(boost::num_vertices(first.graph()), boost::num_vertices(again.graph()));
-  ASSERT_EQ(boost::num_edges(first.graph()), boost::num_edges(again.graph()));
-  for (RoadVertexId v = 0; v < boost::num_vertices(first.graph()); ++v)
-    EXPECT_EQ(first.graph()[v].position, again.graph()[v].position) << "vertex " << v;
-  auto e1 = boost::edges(first.graph()).first;
-  auto e2 = boost::edges(again.graph()).first;
-  for (size_t k = 0; k < boost::num_edges(first.graph()); ++k, ++e1, ++e2) {
-    EXPECT_EQ(boost::source(*e1, first.graph()), boost::source(*e2, again.graph()));
-    EXPECT_EQ(boost::target(*e1, first.graph()), boost::target(*e2, again.graph()));
-    EXPECT_EQ(first.graph()[*e1].weight, again.graph()[*e2].weight);
+  ASSERT_EQ(boost::num_vertices(boost_graph(first)), boost::num_vertices(boost_graph(again)));
+  ASSERT_EQ(boost::num_edges(boost_graph(first)), boost::num_edges(boost_graph(again)));
+  for (RoadVertexId v = 0; v < boost::num_vertices(boost_graph(first)); ++v)
+    EXPECT_EQ(boost_graph(first)[v].position, boost_graph(again)[v].position) << "vertex " << v;
+  auto e1 = boost::edges(boost_graph(first)).first;
+  auto e2 = boost::edges(boost_graph(again)).first;
+  for (size_t k = 0; k < boost::num_edges(boost_graph(first)); ++k, ++e1, ++e2) {
+    EXPECT_EQ(boost::source(*e1, boost_graph(first)), boost::source(*e2, boost_graph(again)));
+    EXPECT_EQ(boost::target(*e1, boost_graph(first)), boost::target(*e2, boost_graph(again)));
+    EXPECT_EQ(boost_graph(first)[*e1].weight, boost_graph(again)[*e2].weight);
   }
 }
 
@@ -318,7 +319,7 @@ TEST(RoadGraph, EdgesCrossingALethalRadiusAreDroppedAndNoOthers) {
       return p < q ? std::make_pair(p, q) : std::make_pair(q, p);
     };
     std::set<std::pair<std::pair<double, double>, std::pair<double, double>>> kept;
-    const RoadGraphBase& g = rg.graph();
+    const RoadGraphBase& g = boost_graph(rg);
     for (auto [it, end] = boost::edges(g); it != end; ++it) {
       const Vec2& a = g[boost::source(*it, g)].position;
       const Vec2& b = g[boost::target(*it, g)].position;
@@ -328,7 +329,7 @@ TEST(RoadGraph, EdgesCrossingALethalRadiusAreDroppedAndNoOthers) {
       kept.insert(key(a, b));
     }
     size_t blocked = 0;
-    const RoadGraphBase& gf = full.graph();
+    const RoadGraphBase& gf = boost_graph(full);
     for (auto [it, end] = boost::edges(gf); it != end; ++it) {
       const Vec2& a = gf[boost::source(*it, gf)].position;
       const Vec2& b = gf[boost::target(*it, gf)].position;
@@ -355,7 +356,7 @@ TEST(RoadGraph, ALargerFartherLethalRadiusAlsoBlocks) {
       RoadGraph::build(kField, threats, test_cost(), RoadGraphOptions{false});
   SCOPED_TRACE(describe(threats));
   auto has_edge_through = [](const RoadGraph& rg, const Vec2& p) {
-    const RoadGraphBase& g = rg.graph();
+    const RoadGraphBase& g = boost_graph(rg);
     for (auto [it, end] = boost::edges(g); it != end; ++it)
       if (point_segment_distance(p, g[boost::source(*it, g)].position,
                                  g[boost::target(*it, g)].position) < 1e-9)
@@ -371,26 +372,26 @@ TEST(RoadGraph, ALargerFartherLethalRadiusAlsoBlocks) {
 
 TEST(RoadGraph, NoThreatsGivesAnEmptyGraphUntilAttach) {
   RoadGraph rg = RoadGraph::build(kField, {}, test_cost());
-  EXPECT_EQ(boost::num_vertices(rg.graph()), 0u);
-  EXPECT_EQ(boost::num_edges(rg.graph()), 0u);
+  EXPECT_EQ(boost::num_vertices(boost_graph(rg)), 0u);
+  EXPECT_EQ(boost::num_edges(boost_graph(rg)), 0u);
   EXPECT_EQ(rg.stats().threats, 0u);
   const VehicleAttachment att = rg.attach(0, Vec2(10, 10), Vec2(90, 80), 3);
-  EXPECT_EQ(boost::num_vertices(rg.graph()), 2u);
-  EXPECT_EQ(boost::num_edges(rg.graph()), 1u);
-  EXPECT_TRUE(connected(rg.graph(), att.start, att.target));
+  EXPECT_EQ(boost::num_vertices(boost_graph(rg)), 2u);
+  EXPECT_EQ(boost::num_edges(boost_graph(rg)), 1u);
+  EXPECT_TRUE(connected(boost_graph(rg), att.start, att.target));
   EXPECT_TRUE(has_direct_edge(rg, att));
-  EXPECT_EQ(rg.graph()[att.start].kind, VertexKind::Start);
-  EXPECT_EQ(rg.graph()[att.target].kind, VertexKind::Target);
-  EXPECT_EQ(rg.graph()[att.start].vehicle, 0);
+  EXPECT_EQ(boost_graph(rg)[att.start].kind, VertexKind::Start);
+  EXPECT_EQ(boost_graph(rg)[att.target].kind, VertexKind::Target);
+  EXPECT_EQ(boost_graph(rg)[att.start].vehicle, 0);
 }
 
 TEST(RoadGraph, OneThreatHasNoVoronoiEdges) {
   RoadGraph rg = RoadGraph::build(kField, {make_threat(50, 50, 5.0)}, test_cost());
-  EXPECT_EQ(boost::num_vertices(rg.graph()), 0u);
-  EXPECT_EQ(boost::num_edges(rg.graph()), 0u);
+  EXPECT_EQ(boost::num_vertices(boost_graph(rg)), 0u);
+  EXPECT_EQ(boost::num_edges(boost_graph(rg)), 0u);
   EXPECT_EQ(rg.stats().threats, 1u);
   const VehicleAttachment att = rg.attach(0, Vec2(10, 10), Vec2(90, 80), 3);
-  EXPECT_TRUE(connected(rg.graph(), att.start, att.target));
+  EXPECT_TRUE(connected(boost_graph(rg), att.start, att.target));
   EXPECT_TRUE(has_direct_edge(rg, att));
 }
 
@@ -400,7 +401,7 @@ TEST(RoadGraph, TwoThreatsGiveTheirBisectorClippedToTheField) {
     // Bisector of (30, 40) and (70, 60): the line 2x + y = 150, from (50, 50) along (1, -2).
     RoadGraph rg = RoadGraph::build(kField, {make_threat(30, 40), make_threat(70, 60)},
                                     test_cost(), RoadGraphOptions{join});
-    const RoadGraphBase& g = rg.graph();
+    const RoadGraphBase& g = boost_graph(rg);
     std::vector<RoadVertexId> crossings;
     for (RoadVertexId v = 0; v < rg.shared_vertex_count(); ++v) {
       EXPECT_TRUE(on_boundary(kField, g[v].position)) << describe(g[v].position);
@@ -441,7 +442,7 @@ TEST(RoadGraph, CollinearThreatsGiveParallelLines) {
     SCOPED_TRACE(cases[c].name + ": " + describe(cases[c].threats));
     for (bool join : {false, true}) {
       RoadGraph rg = RoadGraph::build(kField, cases[c].threats, test_cost(), RoadGraphOptions{join});
-      const RoadGraphBase& g = rg.graph();
+      const RoadGraphBase& g = boost_graph(rg);
       EXPECT_EQ(rg.stats().threats, 5u);
       EXPECT_EQ(rg.stats().voronoi_edges, expected_lines[c]);
       size_t lines = 0;
@@ -472,22 +473,22 @@ TEST(RoadGraph, DuplicateThreatsCollapse) {
   const RoadGraph b = RoadGraph::build(kField, doubled, test_cost());
   EXPECT_EQ(b.stats().threats, distinct.size());
   ASSERT_EQ(a.shared_vertex_count(), b.shared_vertex_count());
-  EXPECT_EQ(boost::num_edges(a.graph()), boost::num_edges(b.graph()));
+  EXPECT_EQ(boost::num_edges(boost_graph(a)), boost::num_edges(boost_graph(b)));
   // Same geometry (up to rounding: the insertion order differs).
   for (RoadVertexId v = 0; v < a.shared_vertex_count(); ++v) {
     double best = std::numeric_limits<double>::infinity();
     for (RoadVertexId w = 0; w < b.shared_vertex_count(); ++w)
-      best = std::min(best, (a.graph()[v].position - b.graph()[w].position).norm());
-    EXPECT_LT(best, 1e-9) << describe(a.graph()[v].position);
+      best = std::min(best, (boost_graph(a)[v].position - boost_graph(b)[w].position).norm());
+    EXPECT_LT(best, 1e-9) << describe(boost_graph(a)[v].position);
   }
 
   for (int copies : {2, 3}) {
     std::vector<Threat> same(copies, make_threat(50, 50, 2.0));
     RoadGraph one = RoadGraph::build(kField, same, test_cost());
     EXPECT_EQ(one.stats().threats, 1u);
-    EXPECT_EQ(boost::num_vertices(one.graph()), 0u);
+    EXPECT_EQ(boost::num_vertices(boost_graph(one)), 0u);
     const VehicleAttachment att = one.attach(0, Vec2(5, 5), Vec2(95, 95), 3);
-    EXPECT_TRUE(connected(one.graph(), att.start, att.target));
+    EXPECT_TRUE(connected(boost_graph(one), att.start, att.target));
     EXPECT_TRUE(has_direct_edge(one, att));
   }
   // Two distinct positions, each twice: one bisector.
@@ -504,7 +505,7 @@ TEST(RoadGraph, CocircularSitesShareOneVertex) {
   RoadGraph square = RoadGraph::build(
       kField, {make_threat(25, 25), make_threat(75, 25), make_threat(75, 75), make_threat(25, 75)},
       test_cost(), RoadGraphOptions{false});
-  const RoadGraphBase& g = square.graph();
+  const RoadGraphBase& g = boost_graph(square);
   ASSERT_EQ(square.shared_vertex_count(), 5u);
   size_t centre_count = 0;
   for (RoadVertexId v = 0; v < square.shared_vertex_count(); ++v) {
@@ -529,13 +530,13 @@ TEST(RoadGraph, CocircularSitesShareOneVertex) {
   SCOPED_TRACE(describe(hexagon));
   size_t interior = 0;
   for (RoadVertexId v = 0; v < hex.shared_vertex_count(); ++v) {
-    if (on_boundary(kField, hex.graph()[v].position)) continue;
+    if (on_boundary(kField, boost_graph(hex)[v].position)) continue;
     ++interior;
-    EXPECT_LT((hex.graph()[v].position - Vec2(50, 50)).norm(), 1e-9);
-    EXPECT_EQ(boost::out_degree(v, hex.graph()), 6u);
+    EXPECT_LT((boost_graph(hex)[v].position - Vec2(50, 50)).norm(), 1e-9);
+    EXPECT_EQ(boost::out_degree(v, boost_graph(hex)), 6u);
   }
   EXPECT_EQ(interior, 1u);
-  EXPECT_EQ(boost::num_edges(hex.graph()), 6u);
+  EXPECT_EQ(boost::num_edges(boost_graph(hex)), 6u);
 
   // 4 x 4 grid of sites: the 3 x 3 inner grid points are each one shared vertex.
   std::vector<Threat> lattice;
@@ -544,7 +545,7 @@ TEST(RoadGraph, CocircularSitesShareOneVertex) {
   RoadGraph grid = RoadGraph::build(kField, lattice, test_cost(), RoadGraphOptions{false});
   // 9 inner points + 12 border crossings; 12 inner + 12 border-reaching edges.
   EXPECT_EQ(grid.shared_vertex_count(), 21u);
-  EXPECT_EQ(boost::num_edges(grid.graph()), 24u);
+  EXPECT_EQ(boost::num_edges(boost_graph(grid)), 24u);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -560,7 +561,7 @@ TEST(RoadGraph, EdgePropertiesAreRecomputable) {
     rg.attach(0, Vec2(2, 3), Vec2(97, 95), 3);
     rg.attach(1, Vec2(98, 4), Vec2(3, 96), 4);
     const ThreatField field(threats, cost.distance_floor);
-    const RoadGraphBase& g = rg.graph();
+    const RoadGraphBase& g = boost_graph(rg);
     size_t direct = 0;
     for (auto [it, end] = boost::edges(g); it != end; ++it) {
       const Vec2& a = g[boost::source(*it, g)].position;
@@ -593,7 +594,7 @@ TEST(RoadGraph, AttachJoinsTheMNearestSharedVertices) {
       SCOPED_TRACE("m = " + std::to_string(m) + ", vehicle " + std::to_string(i) + " from " +
                    describe(s) + " to " + describe(t));
       const VehicleAttachment att = rg.attach(i, s, t, m);
-      const RoadGraphBase& g = rg.graph();
+      const RoadGraphBase& g = boost_graph(rg);
       for (const auto& [vid, p] : {std::make_pair(att.start, s), std::make_pair(att.target, t)}) {
         // Oracle: distances to every shared vertex, sorted.
         std::vector<std::pair<double, RoadVertexId>> order;
@@ -638,7 +639,7 @@ TEST(RoadGraph, AttachSkipsBlockedCandidatesWhileClearOnesExist) {
     SCOPED_TRACE("trial " + std::to_string(trial) + " from " + describe(s) + " to " +
                  describe(t));
     const VehicleAttachment att = rg.attach(0, s, t, m);
-    const RoadGraphBase& g = rg.graph();
+    const RoadGraphBase& g = boost_graph(rg);
     for (const auto& [vid, p] : {std::make_pair(att.start, s), std::make_pair(att.target, t)}) {
       std::vector<std::pair<double, RoadVertexId>> order;
       for (RoadVertexId v = 0; v < shared; ++v) order.emplace_back((g[v].position - p).norm(), v);
@@ -672,8 +673,8 @@ TEST(RoadGraph, AttachSkipsBlockedCandidatesWhileClearOnesExist) {
   RoadGraph rg = base;
   const Vec2 inside = big.position + Vec2(0.5 * big.lethal_radius, 0.0);
   const VehicleAttachment att = rg.attach(0, inside, Vec2(50, 50), m);
-  EXPECT_EQ(boost::out_degree(att.start, rg.graph()), static_cast<size_t>(m) + 1);
-  EXPECT_TRUE(connected(rg.graph(), att.start, att.target));
+  EXPECT_EQ(boost::out_degree(att.start, boost_graph(rg)), static_cast<size_t>(m) + 1);
+  EXPECT_TRUE(connected(boost_graph(rg), att.start, att.target));
 }
 
 TEST(RoadGraph, RejectsInvalidInput) {
@@ -687,7 +688,7 @@ TEST(RoadGraph, RejectsInvalidInput) {
   RoadGraph rg = RoadGraph::build(kField, random_threats(10, 1u), test_cost());
   EXPECT_THROW(rg.attach(0, Vec2(1, 1), Vec2(2, 2), -1), std::invalid_argument);
   EXPECT_THROW(rg.attach(-1, Vec2(1, 1), Vec2(2, 2), 3), std::invalid_argument);
-  EXPECT_THROW(rg.add_costed_edge(0, boost::num_vertices(rg.graph())), std::invalid_argument);
+  EXPECT_THROW(rg.add_costed_edge(0, boost::num_vertices(boost_graph(rg))), std::invalid_argument);
 }
 
 TEST(RoadGraph, CostModelFromScenario) {

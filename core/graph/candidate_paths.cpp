@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/graph/k_best_paths.hpp"
+
 namespace cti {
 
 RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
@@ -21,11 +23,11 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
     throw std::invalid_argument("candidate_paths: vehicle is not attached to the road graph");
   const VehicleAttachment& a = g.attachments()[vehicle];
   const auto usable = [&g, vehicle](RoadVertexId v) { return g.usable_by(v, vehicle); };
-  const std::vector<GraphPath> paths = k_best_paths(g.graph(), a.start, a.target, k, usable, stats);
+  const std::vector<GraphPath> paths = k_best_paths(boost_graph(g), a.start, a.target, k, usable, stats);
   // A path that crosses a lethal radius (only the direct fallback edge or a forced attachment
   // can) is a hit, however small the sampled exposure says it is: keep such paths only when
   // nothing else exists.
-  const RoadGraphBase& gb = g.graph();
+  const RoadGraphBase& gb = boost_graph(g);
   auto crosses_lethal = [&gb](const GraphPath& p) {
     for (size_t i = 1; i < p.vertices.size(); ++i) {
       double best_w = INFINITY, clearance = INFINITY;
@@ -48,7 +50,7 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
     const GraphPath& p = *pp;
     CandidatePath c;
     c.vertices = p.vertices;
-    for (RoadVertexId v : p.vertices) c.waypoints.push_back(g.graph()[v].position);
+    for (RoadVertexId v : p.vertices) c.waypoints.push_back(g.vertex(v).position);
     c.length = polyline_length(c.waypoints);
     c.exposure = polyline_exposure(g.threat_field(), c.waypoints, opts);
     c.cost = p.cost;

@@ -3,7 +3,7 @@
 // with the geometry and cost terms the coordination step needs.
 #include <vector>
 
-#include "core/graph/k_best_paths.hpp"
+#include "core/graph/graph_path.hpp"
 #include "core/graph/road_graph.hpp"
 #include "core/model/scenario.hpp"
 

@@ -2,23 +2,15 @@
 // k best loopless paths (Yen's algorithm) on the road graph, ranked by edge weight. Every
 // spur search is an A* search guided by the exact distance-to-target from one reverse
 // shortest-path tree: removing edges and vertices only lengthens distances, so the
-// heuristic stays admissible and consistent for every spur.
+// heuristic stays admissible and consistent for every spur. Works on the Boost.Graph
+// storage, so it is not installed; candidate_paths.hpp is the public entry.
 #include <functional>
 #include <vector>
 
-#include "core/graph/road_graph.hpp"
+#include "core/graph/graph_path.hpp"
+#include "core/graph/road_graph_boost.hpp"
 
 namespace cti {
-
-struct GraphPath {
-  std::vector<RoadVertexId> vertices;  // source first, target last
-  double cost = 0.0;                   // sum of edge weights
-};
-
-struct KBestStats {
-  size_t spur_searches = 0;
-  size_t vertices_expanded = 0;
-};
 
 // Returns up to k loopless paths from source to target in non-decreasing cost, ties broken
 // by the lexicographic order of their vertex sequences (deterministic). Fewer are returned

@@ -1,5 +1,7 @@
 #include "core/graph/road_graph.hpp"
 
+#include "core/graph/road_graph_boost.hpp"
+
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
@@ -461,11 +463,11 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     if (degree[id] == 0) continue;
     RoadVertex rv;
     rv.position = pool.positions[id];
-    vertex_of[id] = boost::add_vertex(rv, rg.g_);
+    vertex_of[id] = boost::add_vertex(rv, rg.g_->g);
   }
-  for (const KeptEdge& k : kept) boost::add_edge(vertex_of[k.u], vertex_of[k.v], k.e, rg.g_);
+  for (const KeptEdge& k : kept) boost::add_edge(vertex_of[k.u], vertex_of[k.v], k.e, rg.g_->g);
 
-  rg.shared_vertices_ = boost::num_vertices(rg.g_);
+  rg.shared_vertices_ = boost::num_vertices(rg.g_->g);
   rg.stats_.voronoi_vertices = rg.shared_vertices_;
   rg.stats_.voronoi_edges = kept_voronoi;
   rg.stats_.boundary_edges = kept_boundary;
@@ -475,18 +477,50 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   return rg;
 }
 
-RoadEdgeId RoadGraph::add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct) {
-  const size_t n = boost::num_vertices(g_);
+RoadGraph::RoadGraph() : g_(std::make_unique<RoadGraphStorage>()) {}
+RoadGraph::~RoadGraph() = default;
+RoadGraph::RoadGraph(RoadGraph&& other) noexcept = default;
+RoadGraph& RoadGraph::operator=(RoadGraph&& other) noexcept = default;
+RoadGraph::RoadGraph(const RoadGraph& other)
+    : g_(std::make_unique<RoadGraphStorage>(*other.g_)),
+      field_(other.field_),
+      threats_(other.threats_),
+      threat_field_(other.threat_field_),
+      cost_(other.cost_),
+      stats_(other.stats_),
+      attachments_(other.attachments_),
+      shared_vertices_(other.shared_vertices_) {}
+RoadGraph& RoadGraph::operator=(const RoadGraph& other) {
+  if (this != &other) *this = RoadGraph(other);
+  return *this;
+}
+
+const RoadGraphStorage& storage_of(const RoadGraph& g) { return *g.g_; }
+
+size_t RoadGraph::vertex_count() const { return boost::num_vertices(g_->g); }
+size_t RoadGraph::edge_count() const { return boost::num_edges(g_->g); }
+const RoadVertex& RoadGraph::vertex(RoadVertexId v) const { return g_->g[v]; }
+
+std::vector<RoadGraphEdge> RoadGraph::edges() const {
+  std::vector<RoadGraphEdge> out;
+  out.reserve(edge_count());
+  for (auto e : boost::make_iterator_range(boost::edges(g_->g)))
+    out.push_back({boost::source(e, g_->g), boost::target(e, g_->g), g_->g[e]});
+  return out;
+}
+
+void RoadGraph::add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct) {
+  const size_t n = boost::num_vertices(g_->g);
   if (u >= n || v >= n) {
     throw std::invalid_argument("RoadGraph::add_costed_edge: vertex " +
                                 std::to_string(u >= n ? u : v) + " does not exist (graph has " +
                                 std::to_string(n) + " vertices)");
   }
-  const Vec2& a = g_[u].position;
-  const Vec2& b = g_[v].position;
+  const Vec2& a = g_->g[u].position;
+  const Vec2& b = g_->g[v].position;
   const RoadEdge e = costed_edge(threat_field_, cost_, a, b, segment_clearance(threats_, a, b),
                                  direct);
-  return boost::add_edge(u, v, e, g_).first;
+  boost::add_edge(u, v, e, g_->g);
 }
 
 VehicleAttachment RoadGraph::attach(int vehicle, const Vec2& start, const Vec2& target, int m) {
@@ -505,7 +539,7 @@ VehicleAttachment RoadGraph::attach(int vehicle, const Vec2& start, const Vec2& 
     std::vector<std::pair<double, RoadVertexId>> order;
     order.reserve(shared_vertices_);
     for (RoadVertexId v = 0; v < shared_vertices_; ++v)
-      order.emplace_back((g_[v].position - p).squaredNorm(), v);
+      order.emplace_back((g_->g[v].position - p).squaredNorm(), v);
     std::sort(order.begin(), order.end());
     const size_t want = std::min(static_cast<size_t>(m), order.size());
     std::vector<RoadVertexId> chosen;
@@ -513,7 +547,7 @@ VehicleAttachment RoadGraph::attach(int vehicle, const Vec2& start, const Vec2& 
     const double own = segment_clearance(threats_, p, p, true);
     if (own >= 0.0) {
       for (size_t k = 0; k < order.size() && chosen.size() < want; ++k) {
-        const Vec2& q = g_[order[k].second].position;
+        const Vec2& q = g_->g[order[k].second].position;
         if (segment_clearance(threats_, p, q, true) >= 0.0) chosen.push_back(order[k].second);
       }
     }
@@ -529,10 +563,10 @@ VehicleAttachment RoadGraph::attach(int vehicle, const Vec2& start, const Vec2& 
   rv.vehicle = vehicle;
   rv.position = start;
   rv.kind = VertexKind::Start;
-  att.start = boost::add_vertex(rv, g_);
+  att.start = boost::add_vertex(rv, g_->g);
   rv.position = target;
   rv.kind = VertexKind::Target;
-  att.target = boost::add_vertex(rv, g_);
+  att.target = boost::add_vertex(rv, g_->g);
   for (RoadVertexId v : near_start) add_costed_edge(att.start, v);
   for (RoadVertexId v : near_target) add_costed_edge(att.target, v);
   add_costed_edge(att.start, att.target, true);

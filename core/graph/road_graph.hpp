@@ -1,9 +1,11 @@
 #pragma once
 // The road graph: the Voronoi diagram of the known threats clipped to the field (shared by
 // all vehicles), plus each vehicle's start and target joined to their m nearest graph
-// vertices and to each other by a direct edge. Carried on a Boost.Graph adjacency list.
-// CGAL stays inside road_graph.cpp.
-#include <boost/graph/adjacency_list.hpp>
+// vertices and to each other by a direct edge. Stored as a Boost.Graph adjacency list that
+// only the graph stage sees (road_graph_boost.hpp, not installed); CGAL stays inside
+// road_graph.cpp.
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,10 +31,16 @@ struct RoadEdge {
   bool direct = false;     // the start-target fallback edge
 };
 
-using RoadGraphBase = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS,
-                                            RoadVertex, RoadEdge>;
-using RoadVertexId = RoadGraphBase::vertex_descriptor;
-using RoadEdgeId = RoadGraphBase::edge_descriptor;
+using RoadVertexId = std::size_t;  // vertices are numbered 0 .. vertex_count() - 1
+
+// One edge with its end vertices, as listed by RoadGraph::edges().
+struct RoadGraphEdge {
+  RoadVertexId u = 0;
+  RoadVertexId v = 0;
+  RoadEdge edge;
+};
+
+struct RoadGraphStorage;  // the Boost.Graph adjacency list (road_graph_boost.hpp)
 
 // Per-edge cost terms, fixed for one graph.
 struct EdgeCostModel {
@@ -70,6 +78,13 @@ struct RoadGraphOptions {
 
 class RoadGraph {
  public:
+  RoadGraph();
+  ~RoadGraph();
+  RoadGraph(const RoadGraph& other);
+  RoadGraph(RoadGraph&& other) noexcept;
+  RoadGraph& operator=(const RoadGraph& other);
+  RoadGraph& operator=(RoadGraph&& other) noexcept;
+
   // Builds the threat-only part: Voronoi vertices inside the field, Voronoi edges, rays and
   // lines clipped to the field boundary. Works with no, one, two, collinear or duplicate
   // threats (the diagram may then have no vertices at all). Edges whose clearance is negative
@@ -83,7 +98,11 @@ class RoadGraph {
   // cross a lethal radius are skipped while others exist) and to each other directly.
   VehicleAttachment attach(int vehicle, const Vec2& start, const Vec2& target, int m);
 
-  const RoadGraphBase& graph() const { return g_; }
+  size_t vertex_count() const;
+  size_t edge_count() const;
+  const RoadVertex& vertex(RoadVertexId v) const;
+  // Every edge once, in the order they were added.
+  std::vector<RoadGraphEdge> edges() const;
   const Rect& field() const { return field_; }
   const ThreatField& threat_field() const { return threat_field_; }
   const EdgeCostModel& cost_model() const { return cost_; }
@@ -94,15 +113,16 @@ class RoadGraph {
 
   // True if vertex v may be used by vehicle i (shared vertices, or its own start/target).
   bool usable_by(RoadVertexId v, int vehicle) const {
-    const RoadVertex& rv = g_[v];
+    const RoadVertex& rv = vertex(v);
     return rv.kind == VertexKind::Voronoi || rv.vehicle == vehicle;
   }
 
   // Adds an edge with its length, exposure, weight and clearance computed.
-  RoadEdgeId add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct = false);
+  void add_costed_edge(RoadVertexId u, RoadVertexId v, bool direct = false);
 
  private:
-  RoadGraphBase g_;
+  friend const struct RoadGraphStorage& storage_of(const RoadGraph& g);
+  std::unique_ptr<RoadGraphStorage> g_;
   Rect field_;
   std::vector<Threat> threats_;
   ThreatField threat_field_;

@@ -61,11 +61,11 @@ void BM_KBest10(benchmark::State& state) {
   size_t found = 0;
   for (auto _ : state) {
     const auto paths =
-        cti::k_best_paths(road.graph(), c.vehicle.start, c.vehicle.target, 10, usable, &stats);
+        cti::k_best_paths(boost_graph(road), c.vehicle.start, c.vehicle.target, 10, usable, &stats);
     found = paths.size();
     benchmark::DoNotOptimize(paths.data());
   }
-  set_graph_counters(state, road.graph());
+  set_graph_counters(state, boost_graph(road));
   state.counters["paths"] = static_cast<double>(found);
   state.counters["spurs"] = static_cast<double>(stats.spur_searches);
   state.counters["expanded"] = static_cast<double>(stats.vertices_expanded);
@@ -79,11 +79,11 @@ void BM_Dijkstra(benchmark::State& state) {
   size_t hops = 0;
   for (auto _ : state) {
     const cti::GraphPath path =
-        cti::shortest_path(road.graph(), c.vehicle.start, c.vehicle.target, usable);
+        cti::shortest_path(boost_graph(road), c.vehicle.start, c.vehicle.target, usable);
     hops = path.vertices.size();
     benchmark::DoNotOptimize(path.cost);
   }
-  set_graph_counters(state, road.graph());
+  set_graph_counters(state, boost_graph(road));
   state.counters["path_vertices"] = static_cast<double>(hops);
 }
 BENCHMARK(BM_Dijkstra)->Arg(100)->Arg(2000)->Arg(10000)->Unit(benchmark::kMicrosecond);

@@ -33,8 +33,8 @@ void BM_RoadGraphBuild(benchmark::State& state) {
   size_t vertices = 0, edges = 0;
   for (auto _ : state) {
     const cti::RoadGraph rg = cti::RoadGraph::build(field, threats, cost);
-    vertices = boost::num_vertices(rg.graph());
-    edges = boost::num_edges(rg.graph());
+    vertices = rg.vertex_count();
+    edges = rg.edge_count();
     benchmark::DoNotOptimize(vertices);
   }
   state.counters["vertices"] = static_cast<double>(vertices);

@@ -59,7 +59,7 @@ int cmd_graph(const GraphArgs& a, CommandIo io) {
   const RoadGraph g = build_road_graph(s, s.known_threats(), start_positions(s));
   const RoadGraphStats& st = g.stats();
   fmt::print(io.out, "road graph: {} vertices ({} Voronoi), {} edges, from {} known threats, built in {:.2f} ms\n",
-             boost::num_vertices(g.graph()), st.voronoi_vertices, boost::num_edges(g.graph()),
+             g.vertex_count(), st.voronoi_vertices, g.edge_count(),
              st.threats, st.build_ms);
   if (!a.json_out.empty()) {
     write_file_atomic(a.json_out, graph_to_json(g, s).dump(1) + "\n");

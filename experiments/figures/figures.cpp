@@ -50,10 +50,10 @@ std::vector<Vec2> sample_trajectory(const Trajectory& t, int px_per_sample, doub
 std::string plan_map_figure(const Scenario& s, const TeamPlan& plan) {
   SvgCanvas c = map_canvas(s);
   if (plan.graph) {
-    const RoadGraphBase& g = plan.graph->graph();
-    for (auto e : boost::make_iterator_range(boost::edges(g))) {
-      if (g[e].direct) continue;
-      c.line(g[boost::source(e, g)].position, g[boost::target(e, g)].position, {"#b0b0b0", 0.6});
+    const RoadGraph& g = *plan.graph;
+    for (const RoadGraphEdge& e : g.edges()) {
+      if (e.edge.direct) continue;
+      c.line(g.vertex(e.u).position, g.vertex(e.v).position, {"#b0b0b0", 0.6});
     }
   }
   draw_threats(c, s);

@@ -14,14 +14,13 @@ nlohmann::json points_to_json(const std::vector<Vec2>& pts) {
 }
 
 nlohmann::json graph_to_json(const RoadGraph& rg, const Scenario& s) {
-  const RoadGraphBase& g = rg.graph();
   nlohmann::json vertices = nlohmann::json::array();
-  for (auto v : boost::make_iterator_range(boost::vertices(g))) vertices.push_back(to_json(g[v].position));
+  for (RoadVertexId v = 0; v < rg.vertex_count(); ++v) vertices.push_back(to_json(rg.vertex(v).position));
   nlohmann::json edges = nlohmann::json::array();
-  for (auto e : boost::make_iterator_range(boost::edges(g))) {
-    const RoadEdge& p = g[e];
-    edges.push_back({{"u", boost::source(e, g)},
-                     {"v", boost::target(e, g)},
+  for (const RoadGraphEdge& ge : rg.edges()) {
+    const RoadEdge& p = ge.edge;
+    edges.push_back({{"u", ge.u},
+                     {"v", ge.v},
                      {"length", p.length},
                      {"exposure", p.exposure},
                      {"weight", p.weight},
