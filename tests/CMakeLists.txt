@@ -13,6 +13,7 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 
 cti_add_test(test_scenario test_scenario.cpp)
 cti_add_test(test_exposure test_exposure.cpp)
+cti_add_test(test_flown_path test_flown_path.cpp)
 cti_add_test(test_road_graph test_road_graph.cpp)
 cti_add_test(test_k_best_paths test_k_best_paths.cpp)
 cti_add_test(test_solvers test_solvers.cpp)

@@ -1,0 +1,440 @@
+#include "core/trajectory/flown_path.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/threats/line_exposure.hpp"
+#include "core/trajectory/fillet_corner.hpp"
+#include "core/trajectory/trajectory_builder.hpp"
+
+namespace cti {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Gauss-Kronrod 7/15 on [-1, 1]: Kronrod nodes (non-negative half) and weights, and the
+// weights of the embedded Gauss rule on the odd nodes.
+constexpr std::array<double, 8> kXgk = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr std::array<double, 8> kWgk = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+constexpr std::array<double, 4> kWg = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+double intensity(const std::vector<Threat>& threats, const Vec2& p, double floor2) {
+  double sum = 0.0;
+  for (const Threat& t : threats) {
+    const double d2 = std::max((t.position - p).squaredNorm(), floor2);
+    sum += t.strength / (d2 * d2);
+  }
+  return sum;
+}
+
+Vec2 arc_point(const ArcSegment& a, double angle) {
+  return a.centre + a.radius * Vec2(std::cos(angle), std::sin(angle));
+}
+
+// integral over angles [u0, u1] of intensity(arc point) * R, with its error estimate.
+std::pair<double, double> gk15(const std::vector<Threat>& threats, const ArcSegment& a,
+                               double u0, double u1, double floor2) {
+  const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
+  double k = 0.0, g = 0.0;
+  for (size_t i = 0; i < 8; ++i) {
+    if (i == 7) {
+      const double f = intensity(threats, arc_point(a, mid), floor2);
+      k += kWgk[i] * f;
+      g += kWg[3] * f;
+      break;
+    }
+    const double f = intensity(threats, arc_point(a, mid - half * kXgk[i]), floor2) +
+                     intensity(threats, arc_point(a, mid + half * kXgk[i]), floor2);
+    k += kWgk[i] * f;
+    if (i % 2 == 1) g += kWg[i / 2] * f;
+  }
+  const double scale = std::abs(half) * a.radius;
+  return {k * scale, std::abs(k - g) * scale};
+}
+
+double adaptive_arc(const std::vector<Threat>& threats, const ArcSegment& a, double u0,
+                    double u1, double floor2, double tol, int depth) {
+  const auto [value, error] = gk15(threats, a, u0, u1, floor2);
+  if (error <= tol || depth >= 30) return value;
+  const double m = 0.5 * (u0 + u1);
+  return adaptive_arc(threats, a, u0, m, floor2, 0.5 * tol, depth + 1) +
+         adaptive_arc(threats, a, m, u1, floor2, 0.5 * tol, depth + 1);
+}
+
+// Angle of v measured from `start` in the arc's turning direction, in [0, 2 pi).
+double angle_along(const ArcSegment& a, const Vec2& v) {
+  double d = std::atan2(v.y(), v.x()) - a.start_angle;
+  if (a.sweep < 0.0) d = -d;
+  d = std::fmod(d, 2.0 * M_PI);
+  return d < 0.0 ? d + 2.0 * M_PI : d;
+}
+
+struct Clearance {
+  double value = kInf;
+  std::string threat;
+};
+
+void update_clearance(Clearance& c, const std::vector<Threat>& threats, const PathSegment& seg) {
+  for (const Threat& t : threats) {
+    const double d = distance_to_segment(t.position, seg) - t.lethal_radius;
+    if (d < c.value) c.value = d, c.threat = t.id;
+  }
+}
+
+// The layout of one attempt: the polyline after the start turn and its corners.
+struct Attempt {
+  bool ok = false;
+  std::vector<int> removable;  // waypoint indices whose removal may make it fit
+  std::string why;
+  std::vector<PathSegment> segments;
+  std::vector<double> lambda;
+  int reduced = 0;
+};
+
+Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R) {
+  Attempt at;
+  const size_t n = wps.size();
+  const auto interior = [n](int i) { return i >= 1 && static_cast<size_t>(i) + 1 < n; };
+  StartTurn st;
+  try {
+    st = plan_start_turn(wps[0], heading, wps[1], R);
+  } catch (const std::exception& e) {
+    if (interior(1)) at.removable.push_back(1);
+    at.why = fmt::format("no start turn of radius {:.6g} m reaches the next waypoint", R);
+    return at;
+  }
+  std::vector<Vec2> pts{st.turns ? st.tangent_point : wps[0]};
+  for (size_t i = 1; i < n; ++i) pts.push_back(wps[i]);
+  std::vector<double> len;
+  std::vector<Vec2> dir;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Vec2 d = pts[i + 1] - pts[i];
+    len.push_back(d.norm());
+    if (i == 0) {
+      const double h = st.turns ? segment_heading(st.arc, st.arc.radius * std::abs(st.arc.sweep)) : heading;
+      dir.emplace_back(std::cos(h), std::sin(h));
+    } else {
+      if (!(len.back() > 0.0)) {
+        at.removable = {static_cast<int>(i)};
+        at.why = "two waypoints coincide";
+        return at;
+      }
+      dir.push_back(d / len.back());
+    }
+  }
+  // Corners at pts[1 .. m], m = pts.size() - 2; corner c sits between segments c - 1 and c.
+  const size_t m = pts.size() - 2;
+  std::vector<FilletCorner> corners;
+  for (size_t c = 1; c <= m; ++c) {
+    corners.emplace_back(pts[c], dir[c - 1], dir[c], R);
+    if (corners.back().is_reversal()) {
+      at.removable = {static_cast<int>(c)};
+      at.why = fmt::format("the path reverses at waypoint {}", c);
+      return at;
+    }
+  }
+  auto d_star = [&](size_t c) {  // c: 1-based corner index
+    const FilletCorner& k = corners[c - 1];
+    return k.has_transition() ? k.tangent_distance(k.lambda_star()) : 0.0;
+  };
+  // Each segment scales its two corners' D* down together when they do not both fit.
+  std::vector<double> scale(len.size(), 1.0);
+  for (size_t j = 0; j < len.size(); ++j) {
+    const double need = (j >= 1 ? d_star(j) : 0.0) + (j + 1 <= m ? d_star(j + 1) : 0.0);
+    const double room = len[j];
+    if (need > room) scale[j] = need > 0.0 ? room / need : 1.0;
+  }
+  at.lambda.assign(m, 0.0);
+  int worst = -1;
+  double worst_ratio = kInf;
+  for (size_t c = 1; c <= m; ++c) {
+    const FilletCorner& k = corners[c - 1];
+    if (!k.has_transition()) continue;
+    const double target = d_star(c) * std::min(scale[c - 1], scale[c]);
+    const double ls = k.lambda_star();
+    if (k.tangent_distance(ls) <= target) {
+      at.lambda[c - 1] = ls;
+      continue;
+    }
+    ++at.reduced;
+    const double d0 = k.tangent_distance(0.0);
+    if (d0 > target) {
+      const double ratio = target / d0;
+      if (ratio < worst_ratio) worst_ratio = ratio, worst = static_cast<int>(c);
+      continue;
+    }
+    // D rises on [0, min(lambda*, pi/2 - beta/2)]: the largest lambda there with D <= target.
+    double lo = 0.0, hi = std::min(ls, 0.5 * M_PI - 0.5 * k.beta());
+    if (k.tangent_distance(hi) <= target) {
+      lo = hi;
+    } else {
+      for (int it = 0; it < 80; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (k.tangent_distance(mid) <= target ? lo : hi) = mid;
+      }
+    }
+    at.lambda[c - 1] = lo;
+  }
+  if (worst >= 0) {
+    for (int i : {worst, worst - 1, worst + 1})
+      if (interior(i)) at.removable.push_back(i);
+    at.why = fmt::format("no transition of radius {:.6g} m fits at waypoint {}", R, worst);
+    return at;
+  }
+  // Assemble: each line runs along its segment for the room the corners leave.
+  double size = 1.0;
+  for (const Vec2& p : pts) size = std::max(size, p.cwiseAbs().maxCoeff());
+  const double min_line = 1e-12 * size;
+  auto add_arc = [&at](const ArcSegment& a) {
+    if (a.radius * std::abs(a.sweep) > 0.0) at.segments.emplace_back(a);
+  };
+  Vec2 cursor = pts.front();
+  if (st.turns) {
+    add_arc(st.arc);
+    cursor = segment_end(st.arc);
+  }
+  for (size_t j = 0; j <= m; ++j) {
+    const double d_in = j == 0 ? 0.0 : corners[j - 1].tangent_distance(at.lambda[j - 1]);
+    const double d_out = j == m ? 0.0 : corners[j].tangent_distance(at.lambda[j]);
+    const double room = len[j] - d_in - d_out;
+    if (room > min_line) {
+      const Vec2 to = cursor + room * dir[j];
+      at.segments.emplace_back(LineSegment{cursor, to});
+      cursor = to;
+    }
+    if (j == m) break;
+    if (corners[j].has_transition()) {
+      for (const ArcSegment& a : corners[j].arcs(at.lambda[j])) add_arc(a);
+      cursor = segment_end(at.segments.back());
+    }
+  }
+  if (at.segments.empty()) at.segments.emplace_back(LineSegment{wps.front(), wps.back()});
+  at.ok = true;
+  return at;
+}
+
+double removal_cost(const std::vector<Vec2>& wps, int i, const std::vector<Threat>& threats,
+                    const FlownPathOptions& o) {
+  const Vec2 &a = wps[i - 1], &b = wps[i], &c = wps[i + 1];
+  const double dl = (c - a).norm() - (b - a).norm() - (c - b).norm();
+  const double de = line_exposure(threats, a, c, o.distance_floor) -
+                    line_exposure(threats, a, b, o.distance_floor) -
+                    line_exposure(threats, b, c, o.distance_floor);
+  return o.w_L * dl + o.w_T * de;
+}
+
+bool line_clear(const std::vector<Threat>& threats, const Vec2& a, const Vec2& b) {
+  for (const Threat& t : threats)
+    if (point_segment_distance(t.position, a, b) < t.lethal_radius) return false;
+  return true;
+}
+
+}  // namespace
+
+bool FlownPathOptions::IsValid(std::string* why) const {
+  auto fail = [why](std::string m) {
+    if (why != nullptr) *why = std::move(m);
+    return false;
+  };
+  if (!(radius > 0.0) || !std::isfinite(radius)) return fail(fmt::format("radius = {} m must be positive and finite", radius));
+  if (!(distance_floor > 0.0) || !std::isfinite(distance_floor)) return fail(fmt::format("distance_floor = {} m must be positive", distance_floor));
+  if (!(arc_rel_tol > 0.0 && arc_rel_tol < 1e-2)) return fail(fmt::format("arc_rel_tol = {} must be in (0, 0.01)", arc_rel_tol));
+  if (!(w_L >= 0.0) || !(w_T >= 0.0) || !std::isfinite(w_L) || !std::isfinite(w_T)) return fail("w_L and w_T must be finite and non-negative");
+  return true;
+}
+
+double distance_to_segment(const Vec2& p, const PathSegment& segment) {
+  if (const auto* l = std::get_if<LineSegment>(&segment)) return point_segment_distance(p, l->p0, l->p1);
+  const ArcSegment& a = std::get<ArcSegment>(segment);
+  const Vec2 v = p - a.centre;
+  if (std::abs(a.sweep) >= 2.0 * M_PI || angle_along(a, v) <= std::abs(a.sweep))
+    return std::abs(v.norm() - a.radius);
+  return std::min((p - segment_start(segment)).norm(), (p - segment_end(segment)).norm());
+}
+
+bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
+  if (!field.contains(segment_start(segment), tol) || !field.contains(segment_end(segment), tol)) return false;
+  const auto* a = std::get_if<ArcSegment>(&segment);
+  if (a == nullptr) return true;
+  for (int q = 0; q < 4; ++q) {
+    const Vec2 dirq(std::cos(0.5 * M_PI * q), std::sin(0.5 * M_PI * q));
+    if (std::abs(a->sweep) >= 2.0 * M_PI || angle_along(*a, dirq) <= std::abs(a->sweep))
+      if (!field.contains(a->centre + a->radius * dirq, tol)) return false;
+  }
+  return true;
+}
+
+double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, double floor,
+                    double rel_tol) {
+  if (threats.empty() || arc.sweep == 0.0) return 0.0;
+  const double floor2 = floor * floor;
+  // Pieces of at most pi/4, so the first estimate is already good; the tolerance is relative
+  // to a first full estimate, with an absolute floor for arcs far from every threat.
+  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(arc.sweep) / (0.25 * M_PI))));
+  const double du = arc.sweep / pieces;
+  double rough = 0.0;
+  for (int k = 0; k < pieces; ++k)
+    rough += gk15(threats, arc, arc.start_angle + k * du, arc.start_angle + (k + 1) * du, floor2).first;
+  const double tol = rel_tol * std::max(std::abs(rough), 1e-300) / pieces;
+  double total = 0.0;
+  for (int k = 0; k < pieces; ++k) {
+    double u0 = arc.start_angle + k * du, u1 = u0 + du;
+    if (u1 < u0) std::swap(u0, u1);
+    total += adaptive_arc(threats, arc, u0, u1, floor2, tol, 0);
+  }
+  return total;
+}
+
+double path_segment_exposure(const std::vector<Threat>& threats, const PathSegment& segment,
+                             double floor, double rel_tol) {
+  if (const auto* l = std::get_if<LineSegment>(&segment)) return line_exposure(threats, l->p0, l->p1, floor);
+  return arc_exposure(threats, std::get<ArcSegment>(segment), floor, rel_tol);
+}
+
+FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
+                           const std::vector<Threat>& threats, const Rect& field,
+                           const FlownPathOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("build_flown_path: " + why);
+  if (waypoints.size() < 2) throw std::invalid_argument("build_flown_path: a path needs a start and a target");
+  if (!std::isfinite(start_heading)) throw std::invalid_argument("build_flown_path: the start heading is not finite");
+  for (const Vec2& p : waypoints)
+    if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
+
+  FlownPath out;
+  std::vector<Vec2> wps{waypoints.front()};
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const bool last = i + 1 == waypoints.size();
+    if ((waypoints[i] - wps.back()).norm() > 0.0) wps.push_back(waypoints[i]);
+    else if (last && wps.size() > 1) wps.back() = waypoints[i];
+  }
+  if (wps.size() < 2) {
+    out.message = "the start is the target";
+    return out;
+  }
+  std::vector<std::string> notes;
+  Attempt at;
+  for (;;) {
+    at = lay_out(wps, start_heading, options.radius);
+    if (at.ok) break;
+    // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
+    // every lethal radius.
+    int best = -1;
+    bool best_clear = false;
+    double best_cost = kInf;
+    for (int i : at.removable) {
+      const bool clear = line_clear(threats, wps[i - 1], wps[i + 1]);
+      const double cost = removal_cost(wps, i, threats, options);
+      if ((clear && !best_clear) || (clear == best_clear && cost < best_cost))
+        best = i, best_clear = clear, best_cost = cost;
+    }
+    if (best < 0) {
+      out.message = at.why;
+      out.waypoints = wps;
+      return out;
+    }
+    notes.push_back(fmt::format("waypoint ({:.6g}, {:.6g}) removed: {}", wps[best].x(), wps[best].y(), at.why));
+    wps.erase(wps.begin() + best);
+    ++out.removed_waypoints;
+  }
+  out.flyable = true;
+  out.waypoints = std::move(wps);
+  out.segments = std::move(at.segments);
+  out.corner_lambda = std::move(at.lambda);
+  out.reduced_corners = at.reduced;
+  Clearance cl;
+  double scale = 1.0;
+  for (const Vec2& p : out.waypoints) scale = std::max(scale, p.cwiseAbs().maxCoeff());
+  for (const PathSegment& seg : out.segments) {
+    out.length += segment_length(seg);
+    out.exposure += path_segment_exposure(threats, seg, options.distance_floor, options.arc_rel_tol);
+    update_clearance(cl, threats, seg);
+    out.inside_field = out.inside_field && segment_inside(field, seg, 1e-9 * scale);
+  }
+  out.clearance = cl.value;
+  out.nearest_threat = cl.threat;
+  if (out.reduced_corners > 0)
+    notes.push_back(fmt::format("{} corner(s) flown with a shorter transition than length matching needs", out.reduced_corners));
+  if (!out.inside_field) notes.push_back("the flown path leaves the field");
+  if (out.clearance < 0.0)
+    notes.push_back(fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m", out.nearest_threat, -out.clearance));
+  for (const std::string& n : notes) out.message += (out.message.empty() ? "" : "; ") + n;
+  return out;
+}
+
+std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
+                                           const std::vector<Threat>& threats,
+                                           const Rect& field, const FlownPathOptions& options) {
+  if (!path.flyable) return std::nullopt;
+  const double R = options.radius;
+  std::optional<LoiterLoop> best;
+  for (size_t k = 0; k < path.segments.size(); ++k) {
+    const auto* l = std::get_if<LineSegment>(&path.segments[k]);
+    if (l == nullptr) continue;
+    const Vec2 d = l->p1 - l->p0;
+    if (!(d.norm() > 0.0)) continue;
+    const Vec2 u = d.normalized(), n(-u.y(), u.x());
+    for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) {
+      for (double side : {1.0, -1.0}) {
+        LoiterLoop c;
+        c.segment = static_cast<int>(k);
+        c.fraction = f;
+        c.side = side;
+        c.point = l->p0 + f * d;
+        c.centre = c.point + side * R * n;
+        c.radius = R;
+        c.length = 2.0 * M_PI * R;
+        const Vec2 r0 = c.point - c.centre;
+        const ArcSegment circle{c.centre, R, std::atan2(r0.y(), r0.x()), side * 2.0 * M_PI};
+        if (!segment_inside(field, circle, 0.0)) continue;
+        c.clearance = kInf;
+        for (const Threat& t : threats)
+          c.clearance = std::min(c.clearance, std::abs((t.position - c.centre).norm() - R) - t.lethal_radius);
+        if (c.clearance < 0.0) continue;
+        c.exposure = arc_exposure(threats, circle, options.distance_floor, options.arc_rel_tol);
+        if (!best || c.exposure < best->exposure) best = c;
+      }
+    }
+  }
+  return best;
+}
+
+std::vector<PathSegment> segments_with_loops(const FlownPath& path, const LoiterLoop& loop,
+                                             int loops) {
+  if (loops <= 0) return path.segments;
+  if (loop.segment < 0 || static_cast<size_t>(loop.segment) >= path.segments.size() ||
+      !std::holds_alternative<LineSegment>(path.segments[loop.segment]))
+    throw std::invalid_argument("segments_with_loops: the loop does not sit on a line of the path");
+  std::vector<PathSegment> out;
+  for (size_t k = 0; k < path.segments.size(); ++k) {
+    if (static_cast<int>(k) != loop.segment) {
+      out.push_back(path.segments[k]);
+      continue;
+    }
+    const LineSegment& l = std::get<LineSegment>(path.segments[k]);
+    if ((loop.point - l.p0).norm() > 0.0) out.emplace_back(LineSegment{l.p0, loop.point});
+    const Vec2 r0 = loop.point - loop.centre;
+    out.emplace_back(ArcSegment{loop.centre, loop.radius, std::atan2(r0.y(), r0.x()),
+                                loop.side * 2.0 * M_PI * loops});
+    if ((l.p1 - loop.point).norm() > 0.0) out.emplace_back(LineSegment{loop.point, l.p1});
+  }
+  return out;
+}
+
+}  // namespace cti

@@ -1,0 +1,98 @@
+#pragma once
+// What a vehicle really flies along a candidate path. The geometry is built once, at the
+// vehicle's largest turn radius R = v_max / psi_dot_max, and flown unchanged at any speed in
+// [v_min, v_max]: every arc then has a radius of at least v / psi_dot_max, so the turn rate
+// stays within its limit, and the flown length L and exposure E do not depend on the speed.
+// That makes each candidate's cost exactly a + b tau + c / tau^2 in the time-over-target,
+// and the trajectory the team coordinates on is the one the vehicle flies.
+//
+// Geometry: an initial turn of radius R that honours the start heading, then a straight line
+// and a three-arc transition at every corner. A corner takes its length-matched lambda*
+// where its segments have room for it; where they do not it takes the largest lambda below
+// lambda* that fits (down to the inscribed arc, lambda = 0). Where even that does not fit, a
+// waypoint is removed: among the waypoints next to the crowded segment, the one whose removal
+// costs least (w_L length + w_T exposure of the new straight segment, at the reference
+// speed), preferring removals whose new segment stays out of every lethal radius.
+//
+// The exposure is exact on the straight parts (closed form) and adaptive Gauss-Kronrod on the
+// arcs to a relative tolerance; the clearance is the exact distance of every arc and line to
+// every threat, minus its lethal radius.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/geometry.hpp"
+#include "core/model/scenario.hpp"
+#include "core/trajectory/trajectory.hpp"
+
+namespace cti {
+
+struct FlownPathOptions {
+  double radius = 0.0;           // m: the geometry's turn radius, v_max / psi_dot_max
+  double distance_floor = 1e-3;  // m: exposure integrand floor
+  double arc_rel_tol = 1e-9;     // relative tolerance of the arc quadrature
+  double w_L = 0.0, w_T = 1.0;   // cost of a waypoint removal: w_L length + w_T exposure
+
+  bool IsValid(std::string* why) const;
+};
+
+struct FlownPath {
+  bool flyable = false;             // false: no geometry (message says why)
+  std::vector<Vec2> waypoints;      // after removals: the start first, the target last
+  std::vector<PathSegment> segments;
+  std::vector<double> corner_lambda;  // per corner of waypoints[1 .. n-2]
+  double length = 0.0;              // m
+  double exposure = 0.0;            // integral of sum_j s_j / max(d_j, floor)^4 along it
+  double clearance = 0.0;           // min over threats of distance - lethal radius, m
+  std::string nearest_threat;       // id of the threat that sets the clearance
+  bool inside_field = true;
+  int removed_waypoints = 0;
+  int reduced_corners = 0;          // corners flown with lambda < lambda* (not length-matched)
+  std::string message;              // what had to give; empty when nothing did
+
+  // Flyable, clear of every lethal radius and inside the field.
+  bool safe() const { return flyable && clearance >= 0.0 && inside_field; }
+};
+
+// waypoints[0] is the start position, waypoints.back() the target. Throws
+// std::invalid_argument on fewer than two waypoints, non-finite values or invalid options.
+FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
+                           const std::vector<Threat>& threats, const Rect& field,
+                           const FlownPathOptions& options);
+
+// A loiter loop for lengthening a flown path: one full circle of the geometry's radius,
+// tangent to a straight part of the path, flown n times. It adds exactly 2 pi R n of length
+// and n times its own exposure, so every loop count is one more exact candidate piece.
+struct LoiterLoop {
+  int segment = -1;      // index into FlownPath::segments (a line)
+  double fraction = 0.0; // where along that line the loop leaves and rejoins it
+  double side = 1.0;     // +1: loops to the left (counter-clockwise), -1: to the right
+  Vec2 point = Vec2::Zero();
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;
+  double length = 0.0;    // 2 pi R
+  double exposure = 0.0;  // of one loop
+  double clearance = 0.0;
+};
+
+// The least exposed loop site on the path's straight parts that is clear of every lethal
+// radius and inside the field; none if there is no such site.
+std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
+                                           const std::vector<Threat>& threats,
+                                           const Rect& field, const FlownPathOptions& options);
+
+// The path's segments with the loop flown `loops` times (loops = 0: the path itself).
+std::vector<PathSegment> segments_with_loops(const FlownPath& path, const LoiterLoop& loop,
+                                             int loops);
+
+// Exposure and clearance of single segments, as build_flown_path computes them.
+double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, double floor,
+                    double rel_tol);
+double path_segment_exposure(const std::vector<Threat>& threats, const PathSegment& segment,
+                             double floor, double rel_tol);
+// Minimum distance from p to the segment (line or arc).
+double distance_to_segment(const Vec2& p, const PathSegment& segment);
+// True when the whole segment lies inside the rectangle (tolerance tol).
+bool segment_inside(const Rect& field, const PathSegment& segment, double tol);
+
+}  // namespace cti
