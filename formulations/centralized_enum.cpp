@@ -13,6 +13,8 @@
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/plan_check.hpp"
+#include "core/planning/team_coordination.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "formulations/centralized_common.hpp"
 
@@ -432,15 +434,10 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   const auto tt = std::chrono::steady_clock::now();
   plan.tot = search.theta;
   plan.feasible_tot = team_feasible_set(fs);
-  for (size_t i = 0; i < s.vehicles.size(); ++i) {
-    const CoordinationPiece& piece = fs[i].pieces()[search.pieces[i]];
-    plan.vehicles.push_back(
-        realise_vehicle_plan(s, static_cast<int>(i), state.vehicles[i], state.time,
-                             stage.candidates[i][piece.candidate], piece.candidate, search.theta,
-                             piece.extension ? piece.jog_segment : -1, piece.jog_side, threats));
-  }
+  plan.vehicles = realise_team(s, state, fs, search.pieces, search.theta);
   plan.timing.trajectory_ms = ms_since(tt);
   total_team_cost(plan);
+  flag_lethal_crossings(plan);
   plan.communication_bytes =
       centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);
   const std::string counts = fmt::format(
@@ -455,6 +452,7 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
   plan.coordination = std::move(fs);
   plan.timing.total_ms = ms_since(start);
+  enforce_plan_invariants(s, state, plan);
   return plan;
 }
 

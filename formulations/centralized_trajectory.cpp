@@ -11,6 +11,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/plan_check.hpp"
 #include "core/trajectory/trajectory_builder.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/decoupled.hpp"
@@ -609,18 +610,15 @@ struct RealisedPass {
 
 RealisedPass realise_pass(const Scenario& s, const PlanningState& state,
                           const std::vector<TrajectoryNlpVehicle>& vs, double theta,
-                          const ThreatField& threats) {
+                          const FlightEnvironment& env) {
   RealisedPass r;
   const double t0 = state.time;
   try {
-    for (size_t i = 0; i < s.vehicles.size(); ++i) {
-      CandidatePath path;
-      path.waypoints = vs[i].waypoints;
-      path.length = polyline_length(path.waypoints);
-      path.exposure = polyline_exposure(threats, path.waypoints, s.planner.exposure);
-      r.vehicles.push_back(realise_vehicle_plan(s, static_cast<int>(i), state.vehicles[i], t0, path,
-                                                -1, theta, -1, 1.0, threats));
-    }
+    // Each optimised path flown as the coordination flies candidates (flown_path.hpp): the
+    // speed is its flown length over theta - t0, so every vehicle arrives at theta exactly.
+    for (size_t i = 0; i < s.vehicles.size(); ++i)
+      r.vehicles.push_back(realise_waypoints(s, static_cast<int>(i), state.vehicles[i], t0,
+                                             vs[i].waypoints, theta, env));
   } catch (const std::exception& e) {
     r.reject = std::string("the optimised paths could not be flown: ") + e.what();
     return r;
@@ -657,7 +655,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   const auto start = std::chrono::steady_clock::now();
   // The starting point: the decoupled plan (its time counts towards this formulation's).
   TeamPlan base = DecoupledFormulation().plan(s, state);
-  const ThreatField& threats = base.graph->threat_field();
+  const FlightEnvironment env = flight_environment(s, state.known_threats);
   const double t0 = state.time;
 
   std::vector<TrajectoryNlpVehicle> vs;
@@ -745,7 +743,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
     nlp_ms += ms_since(tc);
 
     const auto tt = std::chrono::steady_clock::now();
-    RealisedPass r = realise_pass(s, state, vs, theta, threats);
+    RealisedPass r = realise_pass(s, state, vs, theta, env);
     if (r.reject.empty() && !(r.team_cost < best.team_cost))
       r.reject = fmt::format(
           "the continuous optimum costs {:.10g} under the scenario's exposure "
@@ -764,9 +762,10 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
     extra_change = 0.0;
     for (size_t i = 0; i < vs.size(); ++i) {
       const double poly = nlp.model_length(vs[i].waypoints);
-      const TrajectoryBuild tb = build_length_matched_trajectory(
-          vs[i].waypoints, state.vehicles[i].heading, vs[i].speed, s.vehicles[i].psi_dot_max, t0);
-      const double extra = tb.trajectory.length() - poly;
+      const FlownPath fp = flown_path_for(s.vehicles[i], state.vehicles[i], vs[i].waypoints,
+                                          cost_parameters(s, s.vehicles[i]), env);
+      if (!fp.flyable) continue;
+      const double extra = fp.length - poly;
       extra_change = std::max(extra_change, std::abs(extra - vs[i].extra_length) / (poly + extra));
       vs[i].extra_length = extra;
     }
@@ -800,7 +799,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
         100.0 * (base.team_cost - plan.team_cost) / std::abs(base.team_cost));
     if (!unmatched.empty())
       plan.notes +=
-          "; fillet length matching failed (speed set from the true length): " + unmatched;
+          "; flown paths that had to give (the length and exposure reported are the flown ones): " + unmatched;
     plan.timing = base.timing;
     plan.solver_calls = base.solver_calls;
     plan.solver_reports = base.solver_reports;
@@ -813,6 +812,8 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   plan.communication_bytes =
       centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);
   plan.timing.total_ms = ms_since(start);
+  flag_lethal_crossings(plan);
+  enforce_plan_invariants(s, state, plan);
   return plan;
 }
 

@@ -8,6 +8,8 @@
 
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/plan_check.hpp"
+#include "core/planning/team_coordination.hpp"
 
 namespace cti {
 
@@ -20,38 +22,14 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& state) const {
   const auto start = std::chrono::steady_clock::now();
   CandidateStage stage = build_candidate_stage(s, state);
-  const ThreatField& threats = stage.graph.threat_field();
 
   const auto tc = std::chrono::steady_clock::now();
-  auto build_all = [&](bool with_extension, double reference_tot) {
-    std::vector<CoordinationFunction> fs;
-    for (size_t i = 0; i < s.vehicles.size(); ++i)
-      fs.push_back(build_coordination_function(
-          static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-          cost_parameters(s, s.vehicles[i]), threats, s.planner.exposure, s.field,
-          CoordinationOptions{with_extension, true, reference_tot}));
-    return fs;
-  };
-  std::vector<CoordinationFunction> local = build_all(false, NAN);
+  TeamCoordination coordination = build_team_coordination(s, state, stage);
+  std::vector<CoordinationFunction>& local = coordination.functions;
   TeamPlan plan;
   plan.formulation = name();
-  if (team_feasible_set(local).empty()) {
-    std::vector<std::string> names;
-    for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
-    const std::string why = describe_infeasibility(local, names);
-    if (!s.planner.allow_extension) throw PlanningError(why);
-    // Lengthening a path opens every interval upwards, so a common TOT now exists; the
-    // earliest is the latest of the vehicles' earliest times, which a max-consensus round of
-    // one number per vehicle gives everyone.
-    double earliest = -INFINITY;
-    for (const CoordinationFunction& f : local) {
-      if (f.pieces().empty()) throw PlanningError(why);
-      earliest = std::max(earliest, f.feasible_set().front().lo);
-      plan.communication_bytes += sizeof(double);
-    }
-    local = build_all(true, earliest);
-    plan.notes = "extension pieces added: " + why.substr(0, why.find(" (set planner"));
-  }
+  plan.notes = coordination.notes;
+  plan.communication_bytes += coordination.consensus_bytes;
 
   // What crosses the network: each vehicle's pieces, once each on a broadcast medium. The
   // team optimum is computed from the decoded messages, exactly as a receiver would.
@@ -71,23 +49,17 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   const auto tt = std::chrono::steady_clock::now();
   plan.tot = tot.theta;
   plan.feasible_tot = tot.feasible_set;
-  for (size_t i = 0; i < s.vehicles.size(); ++i) {
-    const int pi = tot.active_pieces[i];
-    if (pi < 0) throw PlanningError(fmt::format("vehicle {} has no feasible piece at theta* = {:.6g} s", s.vehicles[i].id, tot.theta));
-    const CoordinationPiece& piece = local[i].pieces()[pi];
-    plan.vehicles.push_back(realise_vehicle_plan(
-        s, static_cast<int>(i), state.vehicles[i], state.time, stage.candidates[i][piece.candidate],
-        piece.candidate, tot.theta, piece.extension ? piece.jog_segment : -1, piece.jog_side,
-        threats));
-  }
+  plan.vehicles = realise_team(s, state, local, tot.active_pieces, tot.theta);
   plan.timing.trajectory_ms = ms_since(tt);
   total_team_cost(plan);
+  flag_lethal_crossings(plan);
   plan.timing.graph_ms = stage.graph_ms;
   plan.timing.paths_ms = stage.paths_ms;
   plan.candidates = std::move(stage.candidates);
   plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
   plan.coordination = std::move(local);
   plan.timing.total_ms = ms_since(start);
+  enforce_plan_invariants(s, state, plan);
   return plan;
 }
 

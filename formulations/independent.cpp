@@ -7,6 +7,8 @@
 
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/plan_check.hpp"
+#include <cmath>
 
 namespace cti {
 
@@ -16,25 +18,44 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
   TeamPlan plan;
   plan.formulation = name();
   const auto tt = std::chrono::steady_clock::now();
+  // Each vehicle alone: its cheapest safe flown candidate at its reference speed.
+  const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
+  CoordinationOptions o;
+  o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     const VehicleSpec& v = s.vehicles[i];
-    if (stage.candidates[i].empty())
-      throw PlanningError(fmt::format("vehicle {} has no candidate path", v.id));
+    const CostParameters w = cost_parameters(s, v);
+    std::vector<RejectedCandidate> rejected;
+    const CoordinationFunction f = build_coordination_function(
+        static_cast<int>(i), v, state.vehicles[i], state.time, stage.candidates[i], w, env, o, &rejected);
     const double speed = std::clamp(s.weights.v_ref_for(v), v.v_min, v.v_max);
-    plan.vehicles.push_back(realise_vehicle_plan_at_speed(s, static_cast<int>(i), state.vehicles[i],
-                                                          state.time, stage.candidates[i][0], 0,
-                                                          speed, stage.graph.threat_field()));
+    int best = -1;
+    double best_cost = INFINITY;
+    for (size_t k = 0; k < f.pieces().size(); ++k) {
+      const double c = path_cost(w, f.pieces()[k].length, f.pieces()[k].exposure, speed);
+      if (c < best_cost) best_cost = c, best = static_cast<int>(k);
+    }
+    if (best < 0) {
+      std::string why;
+      for (const RejectedCandidate& r : rejected) why += fmt::format("; candidate {}: {}", r.candidate, r.why);
+      throw PlanningError(fmt::format("vehicle {} has no candidate path it can fly safely{}", v.id, why));
+    }
+    plan.vehicles.push_back(realise_piece_at_speed(s, static_cast<int>(i), state.time, f.pieces()[best], speed));
   }
   const auto t_end = std::chrono::steady_clock::now();
   plan.timing.trajectory_ms = std::chrono::duration<double, std::milli>(t_end - tt).count();
   plan.tot = 0.0;
   for (const VehiclePlan& p : plan.vehicles) plan.tot = std::max(plan.tot, p.tot);
   total_team_cost(plan);
+  flag_lethal_crossings(plan);
   plan.timing.graph_ms = stage.graph_ms;
   plan.timing.paths_ms = stage.paths_ms;
   plan.candidates = std::move(stage.candidates);
   plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
   plan.timing.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  PlanCheckOptions check;
+  check.simultaneous = false;  // no coordination: each vehicle arrives when it arrives
+  enforce_plan_invariants(s, state, plan, check);
   return plan;
 }
 

@@ -68,7 +68,7 @@ TEST(TeamTot, ExactAndNloptAgreeWithoutFuel) {
   EXPECT_GT(solved, 100);
 }
 
-TEST(TeamTot, NloptMatchesDenseGridWithFuel) {
+TEST(TeamTot, ExactAndNloptMatchDenseGridWithFuel) {
   std::mt19937 rng(5);
   int solved = 0;
   for (int trial = 0; trial < 60; ++trial) {
@@ -77,8 +77,12 @@ TEST(TeamTot, NloptMatchesDenseGridWithFuel) {
     if (set.empty()) continue;
     ScalarMinimizerOptions o;
     o.algorithm = "LN_COBYLA";
-    const TotSolution nl = solve_team_tot(fs, TotMethod::Auto, o);
+    const TotSolution nl = solve_team_tot(fs, TotMethod::NLopt, o);
     ASSERT_EQ(nl.report.solver, "nlopt:LN_COBYLA");
+    // Auto is the closed-form solver: crossings of each vehicle's pieces, then the convex
+    // minimum of every cell.
+    const TotSolution ex = solve_team_tot(fs, TotMethod::Auto);
+    ASSERT_EQ(ex.report.solver, "exact");
     // Oracle: a dense grid over the feasible set, then golden-section search within one grid
     // step of its best point (the sum is unimodal at that scale), and every interval end.
     double best = std::numeric_limits<double>::infinity(), best_x = 0;
@@ -108,17 +112,14 @@ TEST(TeamTot, NloptMatchesDenseGridWithFuel) {
                                     << nl.theta << " / " << nl.team_cost);
     EXPECT_LE(nl.team_cost, best * (1 + 1e-9));
     EXPECT_NEAR(nl.team_cost, best, 1e-6 * std::abs(best));
+    // The exact solver is never worse than the refined grid, and its objective is the team
+    // cost at its theta.
+    EXPECT_LE(ex.team_cost, best * (1 + 1e-12)) << "exact " << ex.theta << " / " << ex.team_cost;
+    EXPECT_NEAR(ex.team_cost, best, 1e-9 * std::abs(best));
+    EXPECT_EQ(ex.team_cost, team_cost(fs, ex.theta));
     ++solved;
   }
   EXPECT_GT(solved, 20);
-}
-
-TEST(TeamTot, ExactSolverRejectsFuelPieces) {
-  std::mt19937 rng(1);
-  const auto fs = random_functions(rng, 2, 2, true);
-  if (!team_feasible_set(fs).empty()) {
-    EXPECT_THROW(solve_team_tot(fs, TotMethod::Exact), std::invalid_argument);
-  }
 }
 
 TEST(TeamTot, FeasibleSetIsIntersectionOfUnions) {
@@ -194,12 +195,15 @@ void expect_coordinated(const Scenario& s, const TeamPlan& plan) {
     SCOPED_TRACE(testing::Message() << s.name << " vehicle " << v.id << (v.extended ? " (jog)" : "") << " speed "
                                     << v.speed << " in [" << spec.v_min << ", " << spec.v_max << "], trajectory: "
                                     << v.trajectory_report.message);
-    EXPECT_NEAR(v.tot, plan.tot, 1e-6 * plan.tot);
-    EXPECT_GE(v.speed, spec.v_min * (1 - 1e-12));
-    EXPECT_LE(v.speed, spec.v_max * (1 + 1e-12));
+    EXPECT_NEAR(v.tot, plan.tot, 1e-9 * plan.tot);
+    EXPECT_GE(v.speed, spec.v_min);
+    EXPECT_LE(v.speed, spec.v_max);
     // The trajectory really is flown in the planned time.
-    EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-6 * plan.tot);
+    EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
   }
+  // The TOT solver's objective is the team cost of the trajectories flown.
+  ASSERT_FALSE(plan.solver_reports.empty());
+  EXPECT_NEAR(plan.solver_reports[0].objective, plan.team_cost, 1e-9 * std::abs(plan.team_cost));
   bool inside = false;
   for (const Interval& i : plan.feasible_tot) inside = inside || i.contains(plan.tot);
   EXPECT_TRUE(inside);
@@ -217,13 +221,19 @@ TEST(DecoupledPlan, EveryVehicleArrivesAtThetaStarWithinItsSpeedRange) {
   expect_coordinated(lab, DecoupledFormulation().plan(lab, PlanningState::initial(lab)));
 }
 
-TEST(DecoupledPlan, WithFuelTermUsesNloptAndStaysCoordinated) {
+TEST(DecoupledPlan, WithFuelTermStaysExactAndCoordinated) {
   Scenario s = random_scenario(4, 40, 3);
   s.weights.w_F = 0.5;
   const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
   ASSERT_FALSE(plan.solver_reports.empty());
-  EXPECT_EQ(plan.solver_reports[0].solver.rfind("nlopt:", 0), 0u);
+  EXPECT_EQ(plan.solver_reports[0].solver, "exact");
   expect_coordinated(s, plan);
+  // No TOT in the feasible set is cheaper (dense grid over it).
+  for (const Interval& iv : plan.feasible_tot)
+    for (int k = 0; k <= 2000; ++k) {
+      const double th = iv.lo + (iv.hi - iv.lo) * k / 2000.0;
+      EXPECT_GE(team_cost(plan.coordination, th), plan.team_cost * (1 - 1e-12)) << "theta " << th;
+    }
 }
 
 TEST(DecoupledPlan, CommunicationBytesAreTheMessagesSent) {
@@ -276,9 +286,17 @@ TEST(DecoupledPlan, ExtensionMakesAnInfeasibleMissionFeasible) {
   expect_coordinated(s, plan);
   EXPECT_TRUE(plan.vehicles[1].extended);
   EXPECT_FALSE(plan.vehicles[0].extended);
-  // The short trip was lengthened to be flown at v_min in theta*.
-  EXPECT_NEAR(plan.vehicles[1].speed, s.vehicles[1].v_min, 1e-12);
-  EXPECT_GT(plan.vehicles[1].waypoints.size(), plan.candidates[1][plan.vehicles[1].candidate].waypoints.size());
+  // The short trip is lengthened by whole loiter loops of radius v_max / psi_dot_max.
+  const VehiclePlan& v = plan.vehicles[1];
+  ASSERT_GT(v.loops, 0);
+  const CoordinationPiece& base = plan.coordination[1].pieces()[0];
+  const double R = s.vehicles[1].v_max / s.vehicles[1].psi_dot_max;
+  bool found = false;
+  for (const CoordinationPiece& p : plan.coordination[1].pieces())
+    if (!p.extension && p.candidate == v.candidate)
+      found = true, EXPECT_NEAR(v.length, p.length + 2.0 * M_PI * R * v.loops, 1e-9 * v.length);
+  EXPECT_TRUE(found);
+  (void)base;
 }
 
 TEST(DecoupledPlan, ReplanningMidMissionOffsetsTheTimes) {
@@ -301,8 +319,15 @@ TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
   const Scenario s = random_scenario(6, 40, 3);
   const TeamPlan plan = IndependentFormulation().plan(s, PlanningState::initial(s));
   for (const VehiclePlan& v : plan.vehicles) {
-    EXPECT_EQ(v.candidate, 0);
-    EXPECT_DOUBLE_EQ(v.speed, s.vehicles[v.vehicle].v_mid());
+    const VehicleSpec& spec = s.vehicles[v.vehicle];
+    EXPECT_DOUBLE_EQ(v.speed, spec.v_mid());
+    // Its cost is the lowest of its candidates' flown costs at that speed.
+    const FlightEnvironment env = flight_environment(s, s.known_threats());
+    const PlanningState st = PlanningState::initial(s);
+    for (const CandidatePath& c : plan.candidates[v.vehicle]) {
+      const FlownPath fp = flown_path_for(spec, st.vehicles[v.vehicle], c.waypoints, cost_parameters(s, spec), env);
+      if (fp.safe()) EXPECT_LE(v.cost, path_cost(cost_parameters(s, spec), fp.length, fp.exposure, v.speed) * (1 + 1e-12));
+    }
   }
 }
 

@@ -1,12 +1,13 @@
 #include "core/coordination/coordination_function.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 
-#include "core/trajectory/path_jog.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
 
 namespace cti {
 
@@ -70,79 +71,87 @@ CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v) {
   return {s.weights.w_L, s.weights.w_T, s.weights.w_F, s.weights.v_ref_for(v)};
 }
 
+FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
+                         std::vector<Vec2> waypoints, const CostParameters& cost,
+                         const FlightEnvironment& env) {
+  if (env.threats == nullptr) throw std::invalid_argument("flown_path_for: no threat list");
+  FlownPathOptions o;
+  o.radius = spec.v_max / spec.psi_dot_max;
+  o.distance_floor = env.distance_floor;
+  o.arc_rel_tol = env.arc_rel_tol;
+  o.w_L = cost.w_L;
+  o.w_T = cost.w_T;
+  if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
+  waypoints.front() = state.position;
+  return build_flown_path(waypoints, state.heading, *env.threats, env.field, o);
+}
+
 CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec& spec,
                                                  const VehicleState& state, double t0,
                                                  const std::vector<CandidatePath>& candidates,
                                                  const CostParameters& w,
-                                                 const ThreatField& threats,
-                                                 const ExposureOptions& exposure,
-                                                 const Rect& field,
-                                                 const CoordinationOptions& options) {
+                                                 const FlightEnvironment& env,
+                                                 const CoordinationOptions& options,
+                                                 std::vector<RejectedCandidate>* rejected) {
   std::vector<CoordinationPiece> pieces;
-  // The start turn is costed at the middle speed's radius; the trajectory step then fixes the
-  // speed so that the true flown length is covered in exactly the coordinated time.
-  // The flown length is the length of the trajectory the vehicle will really fly: start turn
-  // included and, where corners crowd a segment and length matching fails, what the fillets
-  // achieve. It depends on the speed through the turn radius, weakly, so the interval ends use
-  // the exact L(v_max) / v_max and L(v_min) / v_min (every TOT in between then has a speed in
-  // range) and the cost uses L at the middle speed.
-  auto flown = [&](const CandidatePath& cand, double v) {
-    if (!options.count_start_turn) return cand.length;
-    std::vector<Vec2> wp = cand.waypoints;
-    wp.front() = state.position;
-    return build_length_matched_trajectory(wp, state.heading, v, spec.psi_dot_max, t0)
-        .trajectory.length();
+  auto reject = [rejected](size_t ci, std::string why) {
+    if (rejected != nullptr) rejected->push_back({static_cast<int>(ci), std::move(why)});
   };
-  for (size_t ci = 0; ci < candidates.size(); ++ci) {
-    const CandidatePath& cand = candidates[ci];
-    if (cand.waypoints.size() < 2 || !(cand.length > 0.0)) continue;
-    const double L = flown(cand, spec.v_mid());
-    const double E = cand.exposure;
+  auto piece_for = [&](size_t ci, double L, double E) {
     CoordinationPiece p;
     p.candidate = static_cast<int>(ci);
     p.length = L;
     p.exposure = E;
-    // Normally L(v_max) / v_max < L(v_min) / v_min; where a larger turn radius forces longer
-    // transitions the order can flip. Every time between the two is still reachable
-    // (realise_vehicle_plan handles the jumps in L), so keep the interval they span.
-    const double t_fast = t0 + flown(cand, spec.v_max) / spec.v_max;
-    const double t_slow = t0 + flown(cand, spec.v_min) / spec.v_min;
-    p.tot_min = std::min(t_fast, t_slow);
-    p.tot_max = std::max(t_fast, t_slow);
+    p.tot_min = t0 + L / spec.v_max;
+    p.tot_max = t0 + L / spec.v_min;
     p.a = w.w_L * L;
     p.b = w.w_T * E * w.v_ref / L;
     p.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+    return p;
+  };
+  for (size_t ci = 0; ci < candidates.size(); ++ci) {
+    const CandidatePath& cand = candidates[ci];
+    if (cand.waypoints.size() < 2) {
+      reject(ci, "fewer than two waypoints");
+      continue;
+    }
+    auto fp = std::make_shared<const FlownPath>(flown_path_for(spec, state, cand.waypoints, w, env));
+    if (!fp->flyable) {
+      reject(ci, "cannot be flown: " + fp->message);
+      continue;
+    }
+    if (fp->clearance < 0.0 && !options.allow_lethal_crossing) {
+      reject(ci, fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m",
+                             fp->nearest_threat, -fp->clearance));
+      continue;
+    }
+    if (!(fp->length > 0.0)) {
+      reject(ci, "the flown path has no length");
+      continue;
+    }
+    CoordinationPiece p = piece_for(ci, fp->length, fp->exposure);
+    p.flown = fp;
     pieces.push_back(p);
 
     if (options.with_extension) {
-      const double L_slow = flown(cand, spec.v_min);
-      double extra = std::isfinite(options.extension_reference_tot)
-                         ? spec.v_min * (options.extension_reference_tot - t0) - L_slow
-                         : 0.0;
-      if (!(extra > 1e-3 * L_slow)) extra = 0.1 * L_slow;
-      std::vector<Vec2> wp = cand.waypoints;
-      wp.front() = state.position;
-      const JogChoice jog = best_jog(wp, extra, field, threats, exposure);
-      // Exposure added per metre of jog; a jog that happens to move away from threats is
-      // costed at zero rather than as a gain, so extension pieces never decrease.
-      const double best_rho = std::max(0.0, (jog.exposure - E) / extra);
-      const int best = jog.segment;
-      if (best >= 0) {
-        CoordinationPiece x;
-        x.candidate = static_cast<int>(ci);
+      FlownPathOptions lo;
+      lo.radius = spec.v_max / spec.psi_dot_max;
+      lo.distance_floor = env.distance_floor;
+      lo.arc_rel_tol = env.arc_rel_tol;
+      const std::optional<LoiterLoop> loop = best_loiter_loop(*fp, *env.threats, env.field, lo);
+      if (!loop) continue;
+      int loops = 1;
+      if (std::isfinite(options.extension_reference_tot)) {
+        const double need = spec.v_min * (options.extension_reference_tot - t0) - fp->length;
+        loops = std::max(1, static_cast<int>(std::ceil(need / loop->length)) + 1);
+      }
+      loops = std::min(loops, options.max_loops);
+      for (int n = 1; n <= loops; ++n) {
+        CoordinationPiece x = piece_for(ci, fp->length + n * loop->length, fp->exposure + n * loop->exposure);
         x.extension = true;
-        x.exposure = E;
-        x.jog_segment = best;
-        x.jog_side = jog.side;
-        x.jog_density = best_rho;
-        x.tot_min = p.tot_max;
-        // Flown at v_min, so the jog starts from the v_min length.
-        x.length = L_slow;
-        x.tot_max = std::numeric_limits<double>::infinity();
-        const double vm = spec.v_min;
-        x.a = w.w_T * (w.v_ref / vm) * (E - best_rho * x.length);
-        x.b = w.w_L * vm + w.w_T * w.v_ref * best_rho + w.w_F * vm * vm * vm / (w.v_ref * w.v_ref);
-        x.c = 0.0;
+        x.loops = n;
+        x.flown = fp;
+        x.loop = loop;
         pieces.push_back(x);
       }
     }

@@ -3,18 +3,22 @@
 // target as a function of the team's time-over-target theta, the minimum over its candidate
 // paths, +infinity where no candidate can make that time.
 //
-// Every piece has the closed form  phi(theta) = a + b tau + c / tau^2,  tau = theta - t0:
-//   a path flown at v = L / tau:      a = w_L L,  b = w_T E v_ref / L,  c = w_F L^3 / v_ref^2
-//   a path lengthened by a jog and flown at v_min (extension, tau >= L / v_min):
-//     a = w_T (v_ref / v_min)(E - rho L),  b = w_L v_min + w_T v_ref rho + w_F v_min^3 / v_ref^2,
-//     c = 0, where rho is the exposure per metre of the segment that carries the jog.
-// The two agree at tau = L / v_min, so extension continues its path's piece. These five
+// Each candidate is costed on the trajectory the vehicle will fly (flown_path.hpp): built once
+// at the vehicle's largest turn radius, so its length L and exposure E hold at every speed in
+// range, and every piece has the exact closed form
+//   phi(theta) = a + b tau + c / tau^2,  tau = theta - t0,  v = L / tau,
+//   a = w_L L,  b = w_T E v_ref / L,  c = w_F L^3 / v_ref^2,  tau in [L / v_max, L / v_min].
+// Extension (when no common TOT exists): the same path with a loiter loop flown n times,
+// L_n = L + 2 pi R n and E_n = E + n E_loop, one more exact piece per loop count. These five
 // numbers per piece (interval and a, b, c) are all that the vehicles need to exchange.
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/graph/candidate_paths.hpp"
+#include "core/trajectory/flown_path.hpp"
 #include "core/model/scenario.hpp"
 
 namespace cti {
@@ -36,12 +40,12 @@ struct CoordinationPiece {
   double a = 0.0, b = 0.0, c = 0.0;
   // Local to the vehicle (not transmitted).
   int candidate = -1;         // index into the vehicle's candidate paths
-  bool extension = false;
-  double length = 0.0;        // flown length L (path plus start turn)
-  double exposure = 0.0;      // E
-  int jog_segment = -1;       // for extension: waypoint index where the jog segment starts
-  double jog_side = 1.0;      // +1 left, -1 right of that segment
-  double jog_density = 0.0;   // rho
+  bool extension = false;     // loops > 0
+  int loops = 0;              // loiter loops flown (extension)
+  double length = 0.0;        // flown length L, loops included
+  double exposure = 0.0;      // flown exposure E, loops included
+  std::shared_ptr<const FlownPath> flown;  // the geometry (without loops)
+  std::optional<LoiterLoop> loop;          // where the loops are flown
 
   double cost(double theta, double t0) const {
     const double tau = theta - t0;
@@ -86,24 +90,45 @@ struct VehicleState {
 };
 
 struct CoordinationOptions {
-  bool with_extension = false;  // add the jog pieces
-  bool count_start_turn = true; // flown length includes the initial turn to the first leg
-  // The jog's exposure per metre is measured on a real jog sized for this TOT (the team's
-  // earliest common time, known from a min/max exchange of feasibility bounds), so the piece
-  // is exact there and linear in the extra length beyond. NaN: size it at 10% of the path.
+  bool with_extension = false;  // add the loiter-loop pieces
+  // Loops are added until the path can reach this TOT at v_min (the team's earliest common
+  // time, known from a max-consensus of one number per vehicle), plus one. NaN: one loop.
   double extension_reference_tot = std::numeric_limits<double>::quiet_NaN();
+  int max_loops = 64;
+  // Keep candidates whose flown path enters a known lethal radius (flagged in the plan);
+  // otherwise they are rejected.
+  bool allow_lethal_crossing = false;
 };
 
-// The coordination function of vehicle `vehicle` from its candidate paths. `threats` is the
-// field the candidates were costed in (for the jog segment's exposure density).
+// What flown paths are built against: the known threats, the field and the exposure floor.
+struct FlightEnvironment {
+  const std::vector<Threat>* threats = nullptr;
+  Rect field;
+  double distance_floor = 1e-3;
+  double arc_rel_tol = 1e-9;
+};
+
+// A candidate that has no piece, and why.
+struct RejectedCandidate {
+  int candidate = -1;
+  std::string why;
+};
+
+// The flown path of `waypoints` (waypoints[0] is replaced by the state's position) for a
+// vehicle: at R = v_max / psi_dot_max, waypoint removals weighed at the reference speed.
+FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
+                         std::vector<Vec2> waypoints, const CostParameters& cost,
+                         const FlightEnvironment& env);
+
+// The coordination function of vehicle `vehicle` from its candidate paths, each flown as
+// flown_path_for builds it. Candidates that cannot be flown safely are listed in `rejected`.
 CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec& spec,
                                                  const VehicleState& state, double t0,
                                                  const std::vector<CandidatePath>& candidates,
                                                  const CostParameters& cost,
-                                                 const ThreatField& threats,
-                                                 const ExposureOptions& exposure,
-                                                 const Rect& field,
-                                                 const CoordinationOptions& options);
+                                                 const FlightEnvironment& env,
+                                                 const CoordinationOptions& options,
+                                                 std::vector<RejectedCandidate>* rejected = nullptr);
 
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v);
 

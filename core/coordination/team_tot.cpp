@@ -69,6 +69,61 @@ double elapsed_ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Where two pieces of one vehicle cost the same inside [lo, hi]: the roots of
+// h(tau) = da + db tau + dc / tau^2. h' = db - 2 dc / tau^3 changes sign at most once, so h
+// has at most one root on each side of that point; bisection finds each to the last bit.
+void piece_crossings(const CoordinationPiece& p, const CoordinationPiece& q, double t0, double lo,
+                     double hi, std::vector<double>& out) {
+  const double da = p.a - q.a, db = p.b - q.b, dc = p.c - q.c;
+  auto h = [&](double theta) {
+    const double tau = theta - t0;
+    return da + db * tau + dc / (tau * tau);
+  };
+  std::vector<double> cuts{lo};
+  if (db != 0.0 && dc != 0.0 && (db > 0.0) == (dc > 0.0)) {
+    const double tc = t0 + std::cbrt(2.0 * dc / db);
+    if (tc > lo && tc < hi) cuts.push_back(tc);
+  }
+  cuts.push_back(hi);
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    double a = cuts[k], b = cuts[k + 1];
+    double ha = h(a), hb = h(b);
+    if (ha == 0.0) out.push_back(a);
+    if (!((ha < 0.0 && hb > 0.0) || (ha > 0.0 && hb < 0.0))) continue;
+    for (int it = 0; it < 200 && b - a > 0.0; ++it) {
+      const double m = 0.5 * (a + b);
+      if (m <= a || m >= b) break;
+      const double hm = h(m);
+      if ((hm < 0.0) == (ha < 0.0)) a = m, ha = hm;
+      else b = m;
+    }
+    out.push_back(a);
+    out.push_back(b);
+  }
+}
+
+// The minimum of the team cost on [lo, hi] when every vehicle's active piece is fixed there:
+// a sum of convex terms b tau + c / tau^2, so its derivative only increases; bisect it.
+double convex_minimiser(const std::vector<const CoordinationPiece*>& active,
+                        const std::vector<double>& t0, double lo, double hi) {
+  auto slope = [&](double theta) {
+    double d = 0.0;
+    for (size_t i = 0; i < active.size(); ++i) {
+      const double tau = theta - t0[i];
+      d += active[i]->b - 2.0 * active[i]->c / (tau * tau * tau);
+    }
+    return d;
+  };
+  if (slope(lo) >= 0.0) return lo;
+  if (slope(hi) <= 0.0) return hi;
+  for (int it = 0; it < 200; ++it) {
+    const double m = 0.5 * (lo + hi);
+    if (m <= lo || m >= hi) break;
+    (slope(m) < 0.0 ? lo : hi) = m;
+  }
+  return lo;
+}
+
 void fill_active(const std::vector<CoordinationFunction>& functions, TotSolution& s) {
   s.active_pieces.clear();
   for (const CoordinationFunction& f : functions) s.active_pieces.push_back(f.active_piece(s.theta));
@@ -87,7 +142,7 @@ TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, T
   bool monotone = true;
   for (const CoordinationFunction& f : functions)
     for (const CoordinationPiece& p : f.pieces()) monotone = monotone && p.c == 0.0 && p.b >= 0.0;
-  if (method == TotMethod::Auto) method = monotone ? TotMethod::Exact : TotMethod::NLopt;
+  if (method == TotMethod::Auto) method = TotMethod::Exact;
 
   // Breakpoints: every piece's interval ends inside the feasible set, and the set's own ends.
   std::vector<double> breaks;
@@ -114,15 +169,51 @@ TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, T
   };
 
   if (method == TotMethod::Exact) {
-    if (!monotone)
-      throw std::invalid_argument("the exact TOT solver needs non-decreasing pieces (w_F = 0)");
-    // Each phi_i is a minimum of non-decreasing pieces, so the sum only drops where a piece's
-    // interval begins: the optimum is one of those left ends.
+    // Add every point where one vehicle's cheapest piece can change (two of its pieces cost
+    // the same): between consecutive points every phi_i is then one fixed piece, their sum is
+    // convex, and its minimum has the closed-form slope condition solved below. With w_F = 0
+    // every piece increases and the minimum is always a left end, the paper's rule.
+    const size_t n_interval_breaks = breaks.size();
+    for (const CoordinationFunction& f : functions) {
+      const auto& ps = f.pieces();
+      for (size_t a = 0; a < ps.size(); ++a)
+        for (size_t b = a + 1; b < ps.size(); ++b) {
+          const double lo = std::max(ps[a].tot_min, ps[b].tot_min);
+          const double hi = std::min(ps[a].tot_max, ps[b].tot_max);
+          if (!(hi > lo)) continue;
+          std::vector<double> x;
+          piece_crossings(ps[a], ps[b], f.t0(), lo, std::isfinite(hi) ? hi : lo + 1e6 * (lo - f.t0() + 1.0), x);
+          for (double c : x)
+            for (const Interval& i : sol.feasible_set)
+              if (i.contains(c)) breaks.push_back(c);
+        }
+    }
+    std::sort(breaks.begin(), breaks.end());
+    breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
     for (double x : breaks) consider(x);
+    std::vector<double> t0;
+    for (const CoordinationFunction& f : functions) t0.push_back(f.t0());
+    int cells = 0;
+    for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+      const double lo = breaks[k], hi = breaks[k + 1];
+      bool inside = false;
+      for (const Interval& i : sol.feasible_set) inside = inside || (i.lo <= lo && hi <= i.hi);
+      if (!inside || !(hi > lo)) continue;
+      const double mid = 0.5 * (lo + hi);
+      std::vector<const CoordinationPiece*> active;
+      for (const CoordinationFunction& f : functions) {
+        const int p = f.active_piece(mid);
+        if (p >= 0) active.push_back(&f.pieces()[p]);
+      }
+      if (active.size() != functions.size()) continue;
+      ++cells;
+      if (!monotone) consider(convex_minimiser(active, t0, lo, hi));
+    }
     sol.report.solver = "exact";
     sol.report.status = SolverStatus::Converged;
-    sol.report.message = fmt::format("best of {} breakpoints", breaks.size());
-    sol.subintervals = static_cast<int>(breaks.size());
+    sol.report.message = fmt::format("{} breakpoints ({} where a vehicle's cheapest piece may change), {} convex cells",
+                                     breaks.size(), breaks.size() - std::min(breaks.size(), n_interval_breaks), cells);
+    sol.subintervals = cells;
   } else {
     for (double x : breaks) consider(x);
     // Between consecutive breakpoints the active piece sets are fixed: minimise there.

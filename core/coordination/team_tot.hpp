@@ -11,9 +11,10 @@
 namespace cti {
 
 enum class TotMethod {
-  Exact,  // every piece non-decreasing in theta (c = 0, i.e. w_F = 0): optimum at a left end
-  NLopt,  // any pieces: bounded NLopt solves between consecutive breakpoints
-  Auto,   // Exact when it applies, NLopt otherwise
+  Exact,  // closed form: breakpoints where a vehicle's cheapest piece may change, then the
+          // convex minimum of each cell (with w_F = 0: the best interval left end)
+  NLopt,  // bounded NLopt solves between interval ends (for comparison)
+  Auto,   // Exact
 };
 
 struct TotSolution {

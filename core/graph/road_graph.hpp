@@ -105,6 +105,7 @@ class RoadGraph {
   std::vector<RoadGraphEdge> edges() const;
   const Rect& field() const { return field_; }
   const ThreatField& threat_field() const { return threat_field_; }
+  const std::vector<Threat>& known_threats() const { return threats_; }
   const EdgeCostModel& cost_model() const { return cost_; }
   const RoadGraphStats& stats() const { return stats_; }
   const std::vector<VehicleAttachment>& attachments() const { return attachments_; }

@@ -64,7 +64,10 @@ struct PlannerOptions {
   int k = 10;                    // candidate paths per vehicle
   int m = 3;                     // nearest graph vertices joined to each start and target
   ExposureOptions exposure;
-  bool allow_extension = true;   // detour "jog" waypoints when no common TOT exists
+  bool allow_extension = true;   // loiter loops when no common TOT exists
+  // Plan even when a vehicle's only flown paths enter a known lethal radius (the plan and its
+  // table flag them); otherwise that is a planning error.
+  bool allow_lethal_crossing = false;
   bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
 };
 

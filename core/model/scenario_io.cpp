@@ -146,6 +146,7 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     s.planner.exposure.gl_rel_tol = p->number_or("gl_rel_tol", s.planner.exposure.gl_rel_tol);
     positive(*p, "gl_rel_tol", s.planner.exposure.gl_rel_tol);
     s.planner.allow_extension = p->boolean_or("allow_extension", s.planner.allow_extension);
+    s.planner.allow_lethal_crossing = p->boolean_or("allow_lethal_crossing", s.planner.allow_lethal_crossing);
     s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
     p->reject_unknown_keys();
   }

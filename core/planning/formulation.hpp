@@ -46,7 +46,10 @@ struct TeamPlan {
   std::shared_ptr<const RoadGraph> graph;
   std::vector<std::vector<CandidatePath>> candidates;
   std::vector<CoordinationFunction> coordination;
-  std::string notes;              // what had to give (extension used, clamped speeds, ...)
+  std::string notes;              // what had to give (extension used, waypoints removed, ...)
+  // Some vehicle's trajectory enters a known lethal radius: only with
+  // planner.allow_lethal_crossing, and named in the notes.
+  bool lethal_crossing = false;
 };
 
 class Formulation {

@@ -1,9 +1,11 @@
 #include "core/planning/vehicle_plan.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
-#include "core/trajectory/path_jog.hpp"
+#include "core/model/planning_error.hpp"
 
 namespace cti {
 
@@ -12,101 +14,92 @@ double path_cost(const CostParameters& w, double length, double exposure, double
   return w.w_L * length + w.w_T * exposure / r + w.w_F * length * r * r;
 }
 
+FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat>& known_threats) {
+  FlightEnvironment env;
+  env.threats = &known_threats;
+  env.field = s.field;
+  env.distance_floor = s.distance_floor();
+  return env;
+}
+
 namespace {
 
-// Builds the trajectory for turn radius v_geom / psi_dot_max and flies it at `speed`
-// (speed <= v_geom keeps the turn rate within its limit).
-VehiclePlan finish(const Scenario& s, int vehicle, const VehicleState& state, double t0,
-                   std::vector<Vec2> waypoints, int candidate, double speed, double v_geom,
-                   bool extended, const ThreatField& threats) {
+VehiclePlan fly(const Scenario& s, int vehicle, double t0, const CoordinationPiece& piece,
+                double speed) {
   const VehicleSpec& spec = s.vehicles[vehicle];
+  const FlownPath& fp = *piece.flown;
   VehiclePlan p;
   p.vehicle = vehicle;
   p.id = spec.id;
-  p.candidate = candidate;
-  p.extended = extended;
+  p.candidate = piece.candidate;
+  p.extended = piece.loops > 0;
+  p.loops = piece.loops;
   p.speed = speed;
-  p.waypoints = std::move(waypoints);
-  TrajectoryBuild tb = build_length_matched_trajectory(p.waypoints, state.heading, v_geom,
-                                                       spec.psi_dot_max, t0);
-  p.trajectory = speed == v_geom ? std::move(tb.trajectory)
-                                 : Trajectory(tb.trajectory.segments(), speed, t0);
-  p.trajectory_report = std::move(tb.report);
+  p.waypoints = fp.waypoints;
+  p.trajectory = Trajectory(piece.loops > 0 ? segments_with_loops(fp, *piece.loop, piece.loops) : fp.segments,
+                            speed, t0);
   p.length = p.trajectory.length();
   p.tot = t0 + p.length / speed;
-  p.exposure = polyline_exposure(threats, p.waypoints, s.planner.exposure);
+  p.exposure = piece.exposure;
+  p.clearance = std::min(fp.clearance, piece.loop ? piece.loop->clearance : fp.clearance);
+  p.nearest_threat = fp.nearest_threat;
+  p.lethal_crossing = p.clearance < 0.0;
   p.cost = path_cost(cost_parameters(s, spec), p.length, p.exposure, speed);
+  TrajectoryBuildReport& r = p.trajectory_report;
+  r.length_matched = fp.removed_waypoints == 0 && fp.reduced_corners == 0;
+  r.polyline_length = polyline_length(fp.waypoints);
+  r.target_length = p.length;
+  r.trajectory_length = p.length;
+  r.removed_waypoints = fp.removed_waypoints;
+  r.corner_lambda = fp.corner_lambda;
+  r.message = fp.message;
   return p;
 }
 
 }  // namespace
 
-VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleState& state,
-                                 double t0, const CandidatePath& path, int candidate,
-                                 double theta, int jog_segment, double jog_side,
-                                 const ThreatField& threats) {
+VehiclePlan realise_piece(const Scenario& s, int vehicle, double t0,
+                          const CoordinationPiece& piece, double theta) {
   const VehicleSpec& spec = s.vehicles[vehicle];
+  if (!piece.flown) throw std::invalid_argument("realise_piece: the piece carries no flown path");
   const double tau = theta - t0;
-  std::vector<Vec2> wp = path.waypoints;
-  wp.front() = state.position;
-  if (jog_segment >= 0) {
-    // Fly at v_min and lengthen the path until the trajectory is v_min tau long. The
-    // trajectory grows one for one with the jog except through the start turn: iterate.
-    const double want = spec.v_min * tau;
-    double extra = want - path.length;
-    std::vector<Vec2> jogged = wp;
-    for (int it = 0; it < 8; ++it) {
-      jogged = insert_jog(wp, jog_segment, jog_side, extra);
-      const TrajectoryBuild tb = build_length_matched_trajectory(jogged, state.heading, spec.v_min,
-                                                                 spec.psi_dot_max, t0);
-      const double err = want - tb.trajectory.length();
-      if (std::abs(err) <= 1e-12 * want) break;
-      extra += err;
-    }
-    return finish(s, vehicle, state, t0, jogged, candidate, spec.v_min, spec.v_min, true, threats);
-  }
-  // The trajectory's length L(v) depends on the speed through the turn radius: solve
-  // L(v) = v tau on [v_min, v_max]. A fixed point v <- L(v) / tau converges in a few steps when
-  // L depends on v weakly (the usual case); bisection takes over when it does not.
-  auto flown = [&](double v) {
-    return build_length_matched_trajectory(wp, state.heading, v, spec.psi_dot_max, t0)
-        .trajectory.length();
-  };
-  double v = std::clamp(path.length / tau, spec.v_min, spec.v_max);
-  bool solved = false;
-  for (int it = 0; it < 12 && !solved; ++it) {
-    const double next = std::clamp(flown(v) / tau, spec.v_min, spec.v_max);
-    solved = std::abs(next - v) <= 1e-13 * v;
-    v = next;
-  }
-  if (solved) return finish(s, vehicle, state, t0, wp, candidate, v, v, false, threats);
-
-  // L(v) jumps where a change of turn radius changes which corners fit: there may be no exact
-  // root. Bisect to the jump and take the geometry on its short side, L(v_geom) < v_geom tau;
-  // flying it a little slower, at L(v_geom) / tau, meets the TOT exactly with a turn rate
-  // below the limit (the radius was sized for the faster speed).
-  double lo = spec.v_min, hi = spec.v_max;
-  const double g_lo = flown(lo) - lo * tau;
-  const double g_hi = flown(hi) - hi * tau;
-  if (g_lo <= 0.0)  // too short even at v_min: arrives early at v_min
-    return finish(s, vehicle, state, t0, wp, candidate, lo, lo, false, threats);
-  if (g_hi >= 0.0)  // too long even at v_max: arrives late at v_max
-    return finish(s, vehicle, state, t0, wp, candidate, hi, hi, false, threats);
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (flown(mid) - mid * tau > 0.0 ? lo : hi) = mid;
-  }
-  const double speed = std::max(spec.v_min, flown(hi) / tau);
-  return finish(s, vehicle, state, t0, wp, candidate, speed, hi, false, threats);
+  double v = piece.length / tau;
+  // The piece's interval ends are L / v_max and L / v_min, so inside it v is in range up to
+  // rounding; anything more is a caller's error that must not be flown silently.
+  const double tol = 1e-12 * spec.v_max;
+  if (!(tau > 0.0) || v > spec.v_max + tol || v < spec.v_min - tol)
+    throw PlanningError(fmt::format(
+        "vehicle {}: flying {:.9g} m in {:.9g} s needs {:.9g} m/s, outside [{:.9g}, {:.9g}] m/s",
+        spec.id, piece.length, tau, v, spec.v_min, spec.v_max));
+  v = std::clamp(v, spec.v_min, spec.v_max);
+  return fly(s, vehicle, t0, piece, v);
 }
 
-VehiclePlan realise_vehicle_plan_at_speed(const Scenario& s, int vehicle,
-                                          const VehicleState& state, double t0,
-                                          const CandidatePath& path, int candidate, double speed,
-                                          const ThreatField& threats) {
-  std::vector<Vec2> wp = path.waypoints;
-  wp.front() = state.position;
-  return finish(s, vehicle, state, t0, wp, candidate, speed, speed, false, threats);
+VehiclePlan realise_piece_at_speed(const Scenario& s, int vehicle, double t0,
+                                   const CoordinationPiece& piece, double speed) {
+  const VehicleSpec& spec = s.vehicles[vehicle];
+  if (!piece.flown) throw std::invalid_argument("realise_piece_at_speed: the piece carries no flown path");
+  if (!(speed >= spec.v_min && speed <= spec.v_max))
+    throw PlanningError(fmt::format("vehicle {}: speed {:.9g} m/s is outside [{:.9g}, {:.9g}] m/s",
+                                    spec.id, speed, spec.v_min, spec.v_max));
+  return fly(s, vehicle, t0, piece, speed);
+}
+
+VehiclePlan realise_waypoints(const Scenario& s, int vehicle, const VehicleState& state,
+                              double t0, const std::vector<Vec2>& waypoints, double theta,
+                              const FlightEnvironment& env) {
+  const VehicleSpec& spec = s.vehicles[vehicle];
+  const CostParameters w = cost_parameters(s, spec);
+  auto fp = std::make_shared<const FlownPath>(flown_path_for(spec, state, waypoints, w, env));
+  if (!fp->flyable) throw PlanningError(fmt::format("vehicle {}: the path cannot be flown: {}", spec.id, fp->message));
+  if (fp->clearance < 0.0 && !s.planner.allow_lethal_crossing)
+    throw PlanningError(fmt::format("vehicle {}: the flown path enters the lethal radius of threat {} by {:.6g} m",
+                                    spec.id, fp->nearest_threat, -fp->clearance));
+  CoordinationPiece piece;
+  piece.length = fp->length;
+  piece.exposure = fp->exposure;
+  piece.flown = fp;
+  return realise_piece(s, vehicle, t0, piece, theta);
 }
 
 }  // namespace cti

@@ -1,12 +1,14 @@
 #pragma once
 // What a team planner hands each vehicle: its waypoints, speed and time-over-target, and the
-// length-matched trajectory that flies them.
+// trajectory that flies them: the very geometry its coordination function was costed on
+// (flown_path.hpp), flown at the one speed that covers its length in theta - t0.
 #include <string>
 #include <vector>
 
-#include "core/graph/candidate_paths.hpp"
 #include "core/coordination/coordination_function.hpp"
+#include "core/graph/candidate_paths.hpp"
 #include "core/model/scenario.hpp"
+#include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/trajectory.hpp"
 #include "core/trajectory/trajectory_builder.hpp"
 
@@ -16,34 +18,44 @@ struct VehiclePlan {
   int vehicle = -1;          // index into Scenario::vehicles
   std::string id;
   int candidate = -1;        // index into the vehicle's candidate paths (-1: not from the list)
-  bool extended = false;     // a jog waypoint lengthens the path
+  bool extended = false;     // loiter loops lengthen the path
+  int loops = 0;             // how many
   double speed = 0.0;        // m/s, constant along the plan
-  double tot = 0.0;          // absolute arrival time
-  double cost = 0.0;         // J(P, v) of the flown path
+  double tot = 0.0;          // absolute arrival time: t0 + length / speed
+  double cost = 0.0;         // J(P, v) of the flown trajectory
   double length = 0.0;       // flown length (trajectory)
-  double exposure = 0.0;     // spatial exposure of the waypoint path
-  std::vector<Vec2> waypoints;
+  double exposure = 0.0;     // exposure of the flown trajectory
+  double clearance = 0.0;    // min over known threats of distance - lethal radius, m
+  std::string nearest_threat;
+  bool lethal_crossing = false;  // clearance < 0, kept only with planner.allow_lethal_crossing
+  std::vector<Vec2> waypoints;   // the flown path's waypoints (after any removals)
   Trajectory trajectory;
-  TrajectoryBuildReport trajectory_report;
+  TrajectoryBuildReport trajectory_report;  // what the geometry had to give
 };
 
 // J(P, v) = w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2.
 double path_cost(const CostParameters& w, double length, double exposure, double speed);
 
-// Turns a chosen path and time-over-target into a flyable plan: the speed is fixed so that
-// the trajectory's true length (start turn included) is flown in exactly theta - t0. With
-// `jog_segment` >= 0 the vehicle flies at v_min and a detour waypoint on that segment (on side
-// `jog_side`, see path_jog.hpp) takes up the extra length instead. Speeds outside the vehicle's range are clamped, and the TOT then
-// reported is the one actually achieved.
-VehiclePlan realise_vehicle_plan(const Scenario& s, int vehicle, const VehicleState& state,
-                                 double t0, const CandidatePath& path, int candidate,
-                                 double theta, int jog_segment, double jog_side,
-                                 const ThreatField& threats);
+// Flies a coordination piece so that the vehicle arrives at exactly theta: speed
+// length / (theta - t0). Throws PlanningError when that speed is outside the vehicle's range
+// by more than rounding (the piece's interval does not contain theta).
+VehiclePlan realise_piece(const Scenario& s, int vehicle, double t0,
+                          const CoordinationPiece& piece, double theta);
 
-// The plan for flying `path` at a given speed (no coordination): the independent baseline.
-VehiclePlan realise_vehicle_plan_at_speed(const Scenario& s, int vehicle,
-                                          const VehicleState& state, double t0,
-                                          const CandidatePath& path, int candidate, double speed,
-                                          const ThreatField& threats);
+// The same for a flown path that no coordination function holds (the continuous joint
+// optimisation's waypoints): built as flown_path_for builds candidates. Throws PlanningError
+// when the path cannot be flown, leaves the field, enters a known lethal radius (unless
+// planner.allow_lethal_crossing) or needs a speed out of range.
+VehiclePlan realise_waypoints(const Scenario& s, int vehicle, const VehicleState& state,
+                              double t0, const std::vector<Vec2>& waypoints, double theta,
+                              const FlightEnvironment& env);
+
+// A flown path at a given speed (no coordination): the independent baseline.
+VehiclePlan realise_piece_at_speed(const Scenario& s, int vehicle, double t0,
+                                   const CoordinationPiece& piece, double speed);
+
+// The environment plans of this scenario are flown in: the known threats, the field, the
+// exposure floor (resolved as the road graph resolves it).
+FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat>& known_threats);
 
 }  // namespace cti

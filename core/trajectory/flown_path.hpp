@@ -45,13 +45,13 @@ struct FlownPath {
   double exposure = 0.0;            // integral of sum_j s_j / max(d_j, floor)^4 along it
   double clearance = 0.0;           // min over threats of distance - lethal radius, m
   std::string nearest_threat;       // id of the threat that sets the clearance
-  bool inside_field = true;
+  bool inside_field = true;         // informational: a turn at a field-border vertex may bulge out
   int removed_waypoints = 0;
   int reduced_corners = 0;          // corners flown with lambda < lambda* (not length-matched)
   std::string message;              // what had to give; empty when nothing did
 
-  // Flyable, clear of every lethal radius and inside the field.
-  bool safe() const { return flyable && clearance >= 0.0 && inside_field; }
+  // Flyable and clear of every known lethal radius.
+  bool safe() const { return flyable && clearance >= 0.0; }
 };
 
 // waypoints[0] is the start position, waypoints.back() the target. Throws

@@ -1,0 +1,80 @@
+#include "core/planning/team_coordination.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/coordination/team_tot.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/planning/vehicle_plan.hpp"
+
+namespace cti {
+
+TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
+                                         const CandidateStage& stage) {
+  const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
+  TeamCoordination tc;
+  auto build_all = [&](bool with_extension, double reference_tot) {
+    tc.functions.clear();
+    tc.rejected.assign(s.vehicles.size(), {});
+    CoordinationOptions o;
+    o.with_extension = with_extension;
+    o.extension_reference_tot = reference_tot;
+    o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
+    for (size_t i = 0; i < s.vehicles.size(); ++i)
+      tc.functions.push_back(build_coordination_function(
+          static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
+          cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]));
+  };
+  build_all(false, NAN);
+  std::string no_safe;
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    if (!tc.functions[i].pieces().empty()) continue;
+    std::string why;
+    for (const RejectedCandidate& r : tc.rejected[i])
+      why += fmt::format("{}candidate {}: {}", why.empty() ? "" : "; ", r.candidate, r.why);
+    no_safe += fmt::format("{}vehicle {} has no candidate path it can fly safely ({})",
+                           no_safe.empty() ? "" : "; ", s.vehicles[i].id,
+                           why.empty() ? "no candidate path at all" : why);
+  }
+  if (!no_safe.empty())
+    throw PlanningError(no_safe + (s.planner.allow_lethal_crossing
+                                       ? ""
+                                       : " (set planner.allow_lethal_crossing: true to plan through lethal radii, flagged)"));
+  if (!team_feasible_set(tc.functions).empty()) return tc;
+
+  std::vector<std::string> names;
+  for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
+  const std::string why = describe_infeasibility(tc.functions, names);
+  if (!s.planner.allow_extension) throw PlanningError(why);
+  // Loops open every vehicle's times upwards; the earliest common time is the latest of the
+  // vehicles' earliest times, which a max-consensus round of one number per vehicle gives.
+  double earliest = -INFINITY;
+  for (const CoordinationFunction& f : tc.functions) {
+    earliest = std::max(earliest, f.feasible_set().front().lo);
+    tc.consensus_bytes += sizeof(double);
+  }
+  build_all(true, earliest);
+  tc.extended = true;
+  tc.notes = "extension pieces added: " + why.substr(0, why.find(" (set planner"));
+  if (team_feasible_set(tc.functions).empty())
+    throw PlanningError(describe_infeasibility(tc.functions, names) +
+                        "; no loiter loop fits clear of the threats where it is needed");
+  return tc;
+}
+
+std::vector<VehiclePlan> realise_team(const Scenario& s, const PlanningState& state,
+                                      const std::vector<CoordinationFunction>& functions,
+                                      const std::vector<int>& pieces, double theta) {
+  std::vector<VehiclePlan> out;
+  for (size_t i = 0; i < functions.size(); ++i) {
+    const int p = pieces[i];
+    if (p < 0 || static_cast<size_t>(p) >= functions[i].pieces().size())
+      throw PlanningError(fmt::format("vehicle {} has no feasible piece at theta = {:.9g} s", s.vehicles[i].id, theta));
+    out.push_back(realise_piece(s, static_cast<int>(i), state.time, functions[i].pieces()[p], theta));
+  }
+  return out;
+}
+
+}  // namespace cti

@@ -1,0 +1,33 @@
+#pragma once
+// The coordination stage every coordinated formulation shares: each vehicle's coordination
+// function from its candidates' flown paths; when the team-feasible set is empty and the
+// scenario allows it, again with loiter-loop pieces sized by one max-consensus round.
+#include <string>
+#include <vector>
+
+#include "core/coordination/coordination_function.hpp"
+#include "core/planning/candidate_stage.hpp"
+#include "core/planning/formulation.hpp"
+
+namespace cti {
+
+struct TeamCoordination {
+  std::vector<CoordinationFunction> functions;
+  std::vector<std::vector<RejectedCandidate>> rejected;  // per vehicle
+  bool extended = false;        // loiter-loop pieces were added
+  size_t consensus_bytes = 0;   // the max-consensus round that sizes the loops
+  std::string notes;            // what had to give
+};
+
+// Throws PlanningError naming the vehicles: when a vehicle has no candidate that can be flown
+// clear of every known lethal radius (with the reasons; planner.allow_lethal_crossing keeps
+// such candidates), or when no common TOT exists and extension is off or cannot help.
+TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
+                                         const CandidateStage& stage);
+
+// Every vehicle's plan for the pieces chosen at theta (one index per vehicle).
+std::vector<VehiclePlan> realise_team(const Scenario& s, const PlanningState& state,
+                                      const std::vector<CoordinationFunction>& functions,
+                                      const std::vector<int>& pieces, double theta);
+
+}  // namespace cti
