@@ -154,12 +154,13 @@ int cmd_plan(const PlanArgs& a, CommandIo io) {
       fmt::print(io.out, "note: vehicle {} trajectory: {}\n", v.id, v.trajectory_report.message);
   if (!plan.notes.empty()) fmt::print(io.out, "note: {}\n", plan.notes);
 
+  // The figures folder first: a command that cannot write all its outputs writes none.
+  if (!a.figures_dir.empty()) ensure_directory(a.figures_dir);
   if (!a.json_out.empty()) {
     write_file_atomic(a.json_out, plan_to_json(plan).dump(1) + "\n");
     fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   if (!a.figures_dir.empty()) {
-    ensure_directory(a.figures_dir);
     const std::string map = a.figures_dir + "/map.svg";
     write_file_atomic(map, plan_map_figure(s, plan));
     fmt::print(io.out, "wrote {}\n", map);

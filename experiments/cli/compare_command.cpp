@@ -85,6 +85,12 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
 
   std::vector<CompareRow> rows;
   for (const std::string& n : names) rows.push_back(run_one(s, n));
+  // Every formulation failing is a failed command: the reasons go to stderr, nothing is written.
+  if (std::none_of(rows.begin(), rows.end(), [](const CompareRow& r) { return r.ok; })) {
+    for (const CompareRow& r : rows) fmt::print(io.err, "{}: {}\n", r.formulation, r.error);
+    fmt::print(io.err, "planning failed: every formulation failed\n");
+    return kExitNoPlan;
+  }
   double best = std::numeric_limits<double>::infinity();
   for (const CompareRow& r : rows)
     if (r.ok) best = std::min(best, r.team_cost);
@@ -128,12 +134,6 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
                                 {"rows", arr}};
     write_file_atomic(a.json_out, doc.dump(1) + "\n");
     fmt::print(io.out, "wrote {}\n", a.json_out);
-  }
-  const bool any_ok =
-      std::any_of(rows.begin(), rows.end(), [](const CompareRow& r) { return r.ok; });
-  if (!any_ok) {
-    fmt::print(io.err, "planning failed: every formulation failed\n");
-    return kExitNoPlan;
   }
   return kExitOk;
 }

@@ -1,6 +1,8 @@
 // The cti command line. CLI11 is confined to this file; the commands live in commands.cpp.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <iostream>
+#include <utility>
 
 #include "core/model/version.hpp"
 #include "experiments/cli/commands.hpp"
@@ -109,6 +111,19 @@ int main(int argc, char** argv) {
     action = [&] { return cmd_run(run_args, io); };
   });
 
+  // CLI11 reports an unknown first word only as "A subcommand is required": name it.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : std::as_const(app).get_subcommands(std::function<bool(const CLI::App*)>())) {
+      found = found || sub->check_name(argv[1]);
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!found) {
+      std::cerr << "error: unknown subcommand '" << argv[1] << "' (subcommands: " << known << ")\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

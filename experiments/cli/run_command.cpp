@@ -259,15 +259,17 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   } else {
     session.command = a.command_line;
   }
-  fmt::print(io.out, "{}: {} cases ({} mode, {} formulation{}, {} seed{}), results in {}\n", e.name, cases.size(),
-             to_string(e.mode), e.formulations.size(), e.formulations.size() == 1 ? "" : "s", e.seeds.size(),
-             e.seeds.size() == 1 ? "" : "s", a.out_dir);
-  io.out.flush();
-
   const InterruptGuard guard(a.interactive);
   Progress progress(io.err, a.interactive && ::isatty(STDERR_FILENO) != 0);
   o.stop = a.interactive ? &g_stop : nullptr;
-  o.on_start = [&](size_t to_run, size_t done, size_t total) { progress.start(to_run, done, total); };
+  // The header once the output folder is accepted: a refused run prints no results.
+  o.on_start = [&](size_t to_run, size_t done, size_t total) {
+    fmt::print(io.out, "{}: {} cases ({} mode, {} formulation{}, {} seed{}), results in {}\n", e.name, cases.size(),
+               to_string(e.mode), e.formulations.size(), e.formulations.size() == 1 ? "" : "s", e.seeds.size(),
+               e.seeds.size() == 1 ? "" : "s", a.out_dir);
+    io.out.flush();
+    progress.start(to_run, done, total);
+  };
   o.on_case_done = [&](const CaseProgress& p) { progress.case_done(p); };
   const RunOutcome out = run_experiment(e, cases, o);
   progress.finish();

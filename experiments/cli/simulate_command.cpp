@@ -292,8 +292,8 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   const std::string map = simulation_map_figure(r);
   const std::string range = simulation_range_figure(r);
 
+  ensure_directory(a.out_dir);  // before the summary: a failed command prints no results
   print_summary(r, a.scenario, io.out);
-  ensure_directory(a.out_dir);
   for (const auto& [name, content] : {std::pair<const char*, const std::string&>{"summary.json", summary},
                                       {"trajectory.csv", trajectory},
                                       {"events.csv", events},
