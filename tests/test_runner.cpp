@@ -320,6 +320,9 @@ struct BadFile {
   std::string key, problem;
 };
 
+// ctest and gtest show the case's name, not the struct's bytes.
+void PrintTo(const BadFile& b, std::ostream* os) { *os << b.name; }
+
 class RejectsMalformedExperiment : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(RejectsMalformedExperiment, BeforeAnythingRuns) {
