@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -417,32 +418,50 @@ TEST(MagiccLab, NoLatencyArrivesTogetherWithoutHitsAfterThreeReplans) {
   EXPECT_EQ(r.replans.size(), 3u);
   EXPECT_EQ(r.replan_failures, 0);
   ASSERT_TRUE(r.all_arrived());
+  // Measured: vehicle 3 arrives 0.083 s off its last plan's TOT, the others within 1e-3 s,
+  // so the spread is 0.083 s. Bound: 0.15 s, one and a half control periods (0.1 s at 10 Hz),
+  // a margin of 0.07 s over the measurement.
+  constexpr double kBound = 0.15;
   // The simulator's part: every vehicle over its target when its last plan said.
-  for (const VehicleMetrics& m : r.vehicles) EXPECT_LT(m.tot_error, 1.0) << "vehicle " << m.id;
+  for (const VehicleMetrics& m : r.vehicles) EXPECT_LT(m.tot_error, kBound) << "vehicle " << m.id;
   // The mission's: simultaneous arrival and no threat hit.
-  EXPECT_LT(r.tot_spread, 1.0);
+  EXPECT_LT(r.tot_spread, kBound);
   EXPECT_EQ(r.total_hits, 0);
 }
 
-// Not-all-arrived counts as an unbounded spread.
-double spread_or_inf(const SimulationResult& r) {
-  return std::isfinite(r.tot_spread) ? r.tot_spread : std::numeric_limits<double>::infinity();
-}
-
+// The paper: "the faster the nominal speed of the robots, the greater the degradation due to
+// computational latency"; at three times their speed the lab robots missed the simultaneous
+// arrival. Measured (no noise), TOT spread without latency -> with 10 s of latency:
+//   lab speed:   0.083 s -> 0.253 s  (+0.17 s)
+//   3x speed:    1.133 s -> 20.61 s  (+19.5 s)
+// Bounds: at lab speed the latency widens the spread by under 1 s (margin 0.8 s); at three
+// times the speed by over 10 s (half the measured widening), and without latency the spread
+// stays under 2 s (margin 0.9 s). Hits are not asserted: in this reconstruction the robots
+// enter three lethal circles at 3x even without latency (turns widen with speed at the same
+// heading rate) and two with it.
 TEST(MagiccLab, TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission) {
   const Scenario s = load_scenario(kMagicc);
   SimulationOptions o = s.simulation;
-  o.speed_scale = 3.0;
   o.position_noise_std = 0.0;
-  o.latency = LatencyModel::None;
-  const SimulationResult quick = simulate(s, *decoupled(), o);
-  o.latency = LatencyModel::Fixed;
-  o.latency_s = 10.0;
-  const SimulationResult slow = simulate(s, *decoupled(), o);
-  SCOPED_TRACE("no latency:\n" + describe(quick) + "10 s latency:\n" + describe(slow));
-  const bool more_hits = slow.total_hits > quick.total_hits;
-  const bool wider = spread_or_inf(slow) > spread_or_inf(quick) + 1.0;
-  EXPECT_TRUE(more_hits || wider);
+  // Spread without latency below `max_spread`; 10 s of latency widen it by more than
+  // `min_widening` and less than `max_widening`.
+  auto check = [&](double speed_scale, double max_spread, double min_widening, double max_widening) {
+    o.speed_scale = speed_scale;
+    o.latency = LatencyModel::None;
+    const SimulationResult quick = simulate(s, *decoupled(), o);
+    o.latency = LatencyModel::Fixed;
+    o.latency_s = 10.0;
+    const SimulationResult slow = simulate(s, *decoupled(), o);
+    SCOPED_TRACE("speed x" + std::to_string(speed_scale) + ", no latency:\n" + describe(quick) +
+                 "10 s latency:\n" + describe(slow));
+    ASSERT_TRUE(quick.all_arrived());
+    ASSERT_TRUE(slow.all_arrived());
+    EXPECT_LT(quick.tot_spread, max_spread);
+    EXPECT_GT(slow.tot_spread - quick.tot_spread, min_widening);
+    EXPECT_LT(slow.tot_spread - quick.tot_spread, max_widening);
+  };
+  check(1.0, 0.15, -1.0, 1.0);
+  check(3.0, 2.0, 10.0, std::numeric_limits<double>::infinity());
 }
 
 // A pop-up straight ahead of vehicle A, seen 2 m out: with no latency the replan steers
