@@ -163,22 +163,6 @@ vehicles:
   - {id: Far, start: [1, 18], heading_deg: 0, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 60, target: [19, 18]}
 )";
 
-// A pop-up threat ahead of vehicle A, seen 2 m out: `simulate` detects it and replans.
-const char* const kPopup = R"(name: popup
-field: {x_min: 0.0, y_min: 0.0, x_max: 10.0, y_max: 10.0}
-weights: {w_L: 1.0, w_T: 0.05, w_F: 0.0}
-planner: {k: 4, m: 3}
-threats:
-  - {id: K1, position: [4.5, 9.0], lethal_radius: 0.4}
-  - {id: K2, position: [5.5, 5.0], lethal_radius: 0.4}
-  - {id: P, position: [5.0, 7.0], lethal_radius: 0.4, popup: {detect: sensor}}
-vehicles:
-  - {id: A, start: [0.5, 7.0], heading_deg: 0, v_min: 1.0, v_max: 1.2, psi_dot_max_deg: 60,
-     sensor_range: 2.0, target: [7.0, 7.0], capture_radius: 0.2}
-  - {id: B, start: [0.5, 3.0], heading_deg: 0, v_min: 1.0, v_max: 1.2, psi_dot_max_deg: 60,
-     sensor_range: 2.0, target: [7.0, 3.0], capture_radius: 0.2}
-)";
-
 // A fresh folder per test under the build tree, named after the test.
 class Cli : public ::testing::Test {
  protected:
@@ -536,13 +520,15 @@ TEST_F(Cli, CompareRejectsUnknownOrRepeatedNamesAndFailsWhenNoFormulationPlans) 
 // simulate
 
 TEST_F(Cli, SimulateWritesItsFilesAndSummaryJson) {
-  const std::string scen = file("popup.yaml", kPopup);
+  // The MAGICC Lab mission: three pop-ups, detected by robots 2, 1 and 3 in turn.
+  const std::string scen = kScenarios + "/magicc_lab.yaml";
   const fs::path out = dir_ / "sim";
-  const Outcome r = cti({"simulate", scen, "--latency", "0.5", "--seed", "3", "--noise", "0.01", "--out", out.string()});
+  const Outcome r = cti({"simulate", scen, "--latency", "0.5", "--seed", "3", "--noise", "0.002", "--out", out.string()});
   ASSERT_EQ(r.rc, 0) << r;
   EXPECT_TRUE(r.err.empty()) << r;
-  EXPECT_TRUE(contains(r.out, "popup: decoupled closed loop, latency fixed 0.5 s")) << r;
-  EXPECT_TRUE(contains(r.out, "detected P (by vehicle A)")) << r;
+  EXPECT_TRUE(contains(r.out, "magicc_lab: decoupled closed loop, latency fixed 0.5 s, speed x1, noise 0.002 m, seed 3"))
+      << r;
+  EXPECT_TRUE(contains(r.out, "detected P1 (by vehicle 2)")) << r;
   EXPECT_TRUE(contains(r.out, "TOT spread")) << r;
   const std::set<std::string> files = {"summary.json", "trajectory.csv", "events.csv", "map.svg", "range.svg"};
   EXPECT_EQ(entries(out), files);
@@ -551,12 +537,12 @@ TEST_F(Cli, SimulateWritesItsFilesAndSummaryJson) {
   for (const char* key : {"scenario", "formulation", "latency", "seed", "planned_tot", "tot_spread_s", "all_arrived",
                           "replans", "hits", "vehicles", "detections", "replan_events", "plans"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["scenario"], "popup");
+  EXPECT_EQ(j["scenario"], "magicc_lab");
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["latency"]["model"], "fixed");
-  EXPECT_EQ(j["detections"].size(), 1u);
-  EXPECT_EQ(j["replans"], 1);
-  EXPECT_EQ(j["vehicles"].size(), 2u);
+  EXPECT_EQ(j["detections"].size(), 3u);
+  EXPECT_EQ(j["replans"], 3);
+  EXPECT_EQ(j["vehicles"].size(), 3u);
 }
 
 TEST_F(Cli, SimulateFailuresWriteNothing) {
