@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -487,11 +488,17 @@ SolverStatus status_of(Ipopt::ApplicationReturnStatus s, double violation,
   }
 }
 
+// Ipopt's linear solver (MUMPS 5.5, Debian's sequential build) keeps global state: two solves
+// at once crash or corrupt each other, so every solve of the process takes this lock.
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
 }  // namespace
 
 NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& options) {
-  const auto start = Clock::now();
-  auto elapsed_ms = [start] {
+  auto start = Clock::now();
+  auto elapsed_ms = [&start] {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   };
   NlpSolution solution;
@@ -519,6 +526,10 @@ NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& opti
   solution.x = data.x0;
   const bool hessian = data.hessian;
 
+  // Held until the application is destroyed (it is declared after the lock); the time reported
+  // is the solve's, not the wait's.
+  const std::lock_guard<std::mutex> one_solve_at_a_time(ipopt_mutex());
+  start = Clock::now();
   // Without a console journal Ipopt prints nothing at all (not even errors).
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
       new Ipopt::IpoptApplication(/*create_console_out=*/options.print_level > 0);

@@ -45,7 +45,8 @@ struct NlpSolution {
 //   anything else (Feasible_Point_Found, User_Requested_Stop, exceptions) -> Failed.
 // Never throws: inconsistent problem sizes, bad bounds or structure, and invalid options give
 // InvalidInput; an exception thrown by a problem callback stops Ipopt and gives Failed with
-// the exception's message appended. Not safe to call from several threads at once (MUMPS).
+// the exception's message appended. Safe to call from several threads: solves are serialised
+// by a process-wide lock (MUMPS is not thread-safe); report.time_ms excludes the wait.
 NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& options = {});
 
 }  // namespace cti

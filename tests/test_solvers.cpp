@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "solvers/ipopt_solver.hpp"
@@ -483,6 +484,33 @@ INSTANTIATE_TEST_SUITE_P(Ipopt, LineHessian, ::testing::Bool(),
                            return info.param ? std::string("ExactHessian")
                                              : std::string("LimitedMemory");
                          });
+
+// MUMPS 5.5 keeps global state: before the adapter serialised its solves, concurrent solves
+// from a runner's worker threads crashed or returned wrong points. Every thread's every
+// result must be the known optimum.
+TEST(Ipopt, ConcurrentSolvesFromThreadsAreEachCorrect) {
+  constexpr int kThreads = 4, kSolvesPerThread = 10;
+  std::vector<std::vector<NlpSolution>> results(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([t, &results] {
+      Hs071 problem;
+      problem.exact_hessian = t % 2 == 0;  // both Hessian modes at once
+      for (int k = 0; k < kSolvesPerThread; ++k) results[t].push_back(solve_with_ipopt(problem));
+    });
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    ASSERT_EQ(results[t].size(), static_cast<size_t>(kSolvesPerThread));
+    for (int k = 0; k < kSolvesPerThread; ++k) {
+      const NlpSolution& s = results[t][k];
+      SCOPED_TRACE(testing::Message() << "thread " << t << " solve " << k << ": "
+                                      << s.report.BriefReport());
+      ASSERT_EQ(s.report.status, SolverStatus::Converged);
+      EXPECT_NEAR(s.report.objective, kHs071Objective, 1e-6);
+      for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.x[i], kHs071Solution[i], 1e-6);
+    }
+  }
+}
 
 TEST(Ipopt, InfeasibleProblemIsNeverConverged) {
   InfeasibleProblem problem;

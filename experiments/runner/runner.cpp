@@ -639,15 +639,6 @@ void simulation_metrics(const SimulationResult& res, CaseRecord& r) {
   r.notes = notes;
 }
 
-// The centralized formulations solve with Ipopt, whose linear solver (MUMPS 5.5, Debian's
-// sequential build) keeps global state and crashes when two solves run at once. Their cases
-// run one at a time; every other formulation runs in parallel alongside them.
-bool needs_exclusive_solver(const std::string& formulation) { return formulation.rfind("centralized", 0) == 0; }
-std::mutex& exclusive_solver_mutex() {
-  static std::mutex m;
-  return m;
-}
-
 }  // namespace
 
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
@@ -662,9 +653,7 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   r.seed = c.seed;
   std::vector<std::pair<std::string, std::string>> figures;  // path, svg
   const bool draw = !figures_out_dir.empty();
-  std::unique_lock<std::mutex> exclusive(exclusive_solver_mutex(), std::defer_lock);
-  if (needs_exclusive_solver(c.formulation)) exclusive.lock();
-  const auto t_run = clock::now();  // waiting for the solver is not the case's time
+  const auto t_run = clock::now();
   try {
     const Scenario& s = *c.scenario;
     const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation);
@@ -695,7 +684,6 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
     r.error = std::string("error: ") + ex.what();
   }
   if (!r.ok) r.metrics.clear(), r.vehicles.clear();
-  if (exclusive.owns_lock()) exclusive.unlock();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
   for (const auto& [path, svg] : figures) write_file_atomic(figures_out_dir + "/" + path, svg);
   r.finished = utc_now();
