@@ -14,16 +14,23 @@ const FormulationRegistry& builtin_formulations() {
     FormulationRegistry r;
     r.add("decoupled",
           "coordination functions: each vehicle sends phi_i(theta), the team minimises their sum",
-          [] { return std::make_unique<DecoupledFormulation>(); });
+          DecoupledOptions::declarations(), [](const OptionValues& v) {
+            return std::make_unique<DecoupledFormulation>(DecoupledOptions::from(v));
+          });
     r.add("independent",
-          "no coordination: each vehicle flies its cheapest path at its reference speed",
-          [] { return std::make_unique<IndependentFormulation>(); });
+          "no coordination: each vehicle flies its cheapest path at its reference speed", {},
+          [](const OptionValues&) { return std::make_unique<IndependentFormulation>(); });
     r.add("centralized-enum",
           "one planner, every combination of candidate paths, Ipopt for the TOT and speeds",
-          [] { return std::make_unique<CentralizedEnumFormulation>(); });
+          CentralizedEnumOptions::declarations(), [](const OptionValues& v) {
+            return std::make_unique<CentralizedEnumFormulation>(CentralizedEnumOptions::from(v));
+          });
     r.add("centralized-trajectory",
           "one planner, Ipopt over all waypoints, speeds and the TOT, from the decoupled plan",
-          [] { return std::make_unique<CentralizedTrajectoryFormulation>(); });
+          CentralizedTrajectoryOptions::declarations(), [](const OptionValues& v) {
+            return std::make_unique<CentralizedTrajectoryFormulation>(
+                CentralizedTrajectoryOptions::from(v));
+          });
     return r;
   }();
   return registry;

@@ -1,25 +1,14 @@
 #pragma once
-// What the two centralized formulations share: the coordination pieces built exactly as the
-// decoupled method builds them (so that every formulation flies the same lengths), and the
-// byte count of a one-planner exchange.
+// What the two centralized formulations share: the byte count of a one-planner exchange and
+// the TOT spread (their coordination pieces are core/planning/coordination_stage.hpp's).
 #include <string>
 #include <vector>
 
 #include "core/coordination/coordination_function.hpp"
-#include "core/planning/candidate_stage.hpp"
+#include "core/planning/coordination_stage.hpp"
 #include "core/planning/formulation.hpp"
 
 namespace cti {
-
-// Every vehicle's coordination function from its candidates, built with the same options as
-// DecoupledFormulation: without extension first; when the team-feasible set is then empty and
-// the scenario allows extension, again with extension pieces sized at the earliest common
-// TOT. Throws PlanningError (naming the vehicles) when no common TOT exists and extension is
-// off or a vehicle has no candidate. `notes` receives what had to give (may be null).
-std::vector<CoordinationFunction> team_coordination_functions(const Scenario& s,
-                                                              const PlanningState& state,
-                                                              const CandidateStage& stage,
-                                                              std::string* notes);
 
 // Bytes a centralized planner exchanges (8 per double, 4 per int32; no headers counted):
 //   uplink, one message per vehicle to the planner:

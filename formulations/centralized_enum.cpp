@@ -22,10 +22,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 }  // namespace
 
 bool CentralizedEnumOptions::IsValid(std::string* why) const {
@@ -34,6 +30,29 @@ bool CentralizedEnumOptions::IsValid(std::string* why) const {
     return false;
   }
   return ipopt.IsValid(why);
+}
+
+std::vector<OptionDeclaration> CentralizedEnumOptions::declarations() {
+  const CentralizedEnumOptions d;
+  return {
+      OptionDeclaration::integer("max_combinations", d.max_combinations, 1, 1'000'000'000'000LL,
+                                 "a PlanningError when the candidates give more combinations"),
+      OptionDeclaration::boolean("branch_and_bound", d.branch_and_bound,
+                                 "prune combinations by exact per-vehicle lower bounds"),
+      OptionDeclaration::real("ipopt_tol", d.ipopt.tol, 1e-14, 1e-2,
+                              "Ipopt tol of each combination's solve (scaled NLP error)"),
+      OptionDeclaration::integer("ipopt_max_iter", d.ipopt.max_iter, 1, 100'000,
+                                 "Ipopt iteration limit of each combination's solve"),
+  };
+}
+
+CentralizedEnumOptions CentralizedEnumOptions::from(const OptionValues& values) {
+  CentralizedEnumOptions o;
+  o.max_combinations = values.integer("max_combinations");
+  o.branch_and_bound = values.boolean("branch_and_bound");
+  o.ipopt.tol = values.real("ipopt_tol");
+  o.ipopt.max_iter = static_cast<int>(values.integer("ipopt_max_iter"));
+  return o;
 }
 
 // --- One combination's NLP ------------------------------------------------------------------
@@ -440,7 +459,6 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
                              piece.extension ? piece.jog_segment : -1, piece.jog_side, threats));
   }
   plan.timing.trajectory_ms = ms_since(tt);
-  total_team_cost(plan);
   plan.communication_bytes =
       centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);
   const std::string counts = fmt::format(
@@ -449,12 +467,7 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
       search.combinations, search.interval_infeasible, search.bound_pruned, search.solved,
       search.failed, search.failed > 0 ? ", none of which could win" : "", search.team_cost);
   plan.notes = plan.notes.empty() ? counts : plan.notes + "; " + counts;
-  plan.timing.graph_ms = stage.graph_ms;
-  plan.timing.paths_ms = stage.paths_ms;
-  plan.candidates = std::move(stage.candidates);
-  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
-  plan.coordination = std::move(fs);
-  plan.timing.total_ms = ms_since(start);
+  finish_plan(plan, std::move(stage), std::move(fs), start);
   return plan;
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_values.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 
@@ -33,6 +34,11 @@ struct CentralizedEnumOptions {
   bool branch_and_bound = true;            // exact pruning by per-vehicle lower bounds
   IpoptOptions ipopt;                      // print_level 0: Ipopt prints nothing
   bool IsValid(std::string* why) const;
+
+  // Declared options (defaults from this struct): max_combinations, branch_and_bound,
+  // ipopt_tol, ipopt_max_iter.
+  static std::vector<OptionDeclaration> declarations();
+  static CentralizedEnumOptions from(const OptionValues& values);
 };
 
 // One vehicle's part of a combination (see the header comment).

@@ -29,10 +29,6 @@ constexpr int kMaxPanels = 16;              // per segment
 constexpr double kExtraLengthTol = 1e-9;    // relative change of d_i that ends the passes
 constexpr double kTotTol = 1e-9;            // relative to theta - t0: arrivals that count as equal
 
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 }  // namespace
 
 bool CentralizedTrajectoryOptions::IsValid(std::string* why) const {
@@ -53,6 +49,40 @@ bool CentralizedTrajectoryOptions::IsValid(std::string* why) const {
   if (max_passes < 1) return fail(fmt::format("max_passes = {} must be >= 1", max_passes));
   if (!(tol > 0.0) || !std::isfinite(tol)) return fail(fmt::format("tol = {} must be > 0", tol));
   return true;
+}
+
+std::vector<OptionDeclaration> CentralizedTrajectoryOptions::declarations() {
+  const CentralizedTrajectoryOptions d;
+  using D = OptionDeclaration;
+  return {
+      D::integer("quadrature_points", d.quadrature_points, 1, 64,
+                 "Gauss-Legendre points per panel of the exposure integral"),
+      D::integer("max_iterations", d.max_iterations, 1, 100'000, "Ipopt iteration limit per solve"),
+      D::integer("subdivisions", d.subdivisions, 0, 16,
+                 "waypoints added evenly on each segment of the starting paths"),
+      D::boolean("lethal_radius_constraints", d.lethal_radius_constraints,
+                 "keep-out rows |p - c| >= r for samples near threats with a lethal radius"),
+      D::real("keep_out_range", d.keep_out_range, 1.0, 1e6,
+              "first solve's keep-out rows: samples within this many lethal radii"),
+      D::real("move_limit", d.move_limit, 0.0, 1.0,
+              "trust region per solve as a fraction of the field's larger side (0: none)"),
+      D::integer("max_passes", d.max_passes, 1, 1000,
+                 "solves, refreshing extra lengths, keep-out rows and move limits between them"),
+      D::real("tol", d.tol, 1e-14, 1e-2, "Ipopt tol of each solve (exact Hessian)"),
+  };
+}
+
+CentralizedTrajectoryOptions CentralizedTrajectoryOptions::from(const OptionValues& values) {
+  CentralizedTrajectoryOptions o;
+  o.quadrature_points = static_cast<int>(values.integer("quadrature_points"));
+  o.max_iterations = static_cast<int>(values.integer("max_iterations"));
+  o.subdivisions = static_cast<int>(values.integer("subdivisions"));
+  o.lethal_radius_constraints = values.boolean("lethal_radius_constraints");
+  o.keep_out_range = values.real("keep_out_range");
+  o.move_limit = values.real("move_limit");
+  o.max_passes = static_cast<int>(values.integer("max_passes"));
+  o.tol = values.real("tol");
+  return o;
 }
 
 void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>& weights) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_values.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 
@@ -48,6 +49,10 @@ struct CentralizedTrajectoryOptions {
                         // keep-out rows and the move-limit boxes between them
   double tol = 1e-8;    // Ipopt tol (exact Hessian)
   bool IsValid(std::string* why) const;
+
+  // Every field above as a declared option of the same name (defaults from this struct).
+  static std::vector<OptionDeclaration> declarations();
+  static CentralizedTrajectoryOptions from(const OptionValues& values);
 };
 
 // Nodes and weights of the n-point Gauss-Legendre rule on [0, 1] (weights sum to 1).

@@ -7,15 +7,23 @@
 #include <cmath>
 
 #include "core/model/planning_error.hpp"
-#include "core/planning/candidate_stage.hpp"
+#include "core/planning/coordination_stage.hpp"
 
 namespace cti {
 
-namespace {
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+std::vector<OptionDeclaration> DecoupledOptions::declarations() {
+  const DecoupledOptions d;
+  return {OptionDeclaration::choice(
+      "tot_method", to_string(d.method), {"auto", "exact", "nlopt"},
+      "team TOT: exact (left ends, needs w_F = 0), nlopt (solves between breakpoints), auto")};
 }
-}  // namespace
+
+DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
+  DecoupledOptions o;
+  const std::string& m = values.choice("tot_method");
+  o.method = m == "exact" ? TotMethod::Exact : m == "nlopt" ? TotMethod::NLopt : TotMethod::Auto;
+  return o;
+}
 
 TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& state) const {
   const auto start = std::chrono::steady_clock::now();
@@ -23,35 +31,14 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   const ThreatField& threats = stage.graph.threat_field();
 
   const auto tc = std::chrono::steady_clock::now();
-  auto build_all = [&](bool with_extension, double reference_tot) {
-    std::vector<CoordinationFunction> fs;
-    for (size_t i = 0; i < s.vehicles.size(); ++i)
-      fs.push_back(build_coordination_function(
-          static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-          cost_parameters(s, s.vehicles[i]), threats, s.planner.exposure, s.field,
-          CoordinationOptions{with_extension, true, reference_tot}));
-    return fs;
-  };
-  std::vector<CoordinationFunction> local = build_all(false, NAN);
   TeamPlan plan;
   plan.formulation = name();
-  if (team_feasible_set(local).empty()) {
-    std::vector<std::string> names;
-    for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
-    const std::string why = describe_infeasibility(local, names);
-    if (!s.planner.allow_extension) throw PlanningError(why);
-    // Lengthening a path opens every interval upwards, so a common TOT now exists; the
-    // earliest is the latest of the vehicles' earliest times, which a max-consensus round of
-    // one number per vehicle gives everyone.
-    double earliest = -INFINITY;
-    for (const CoordinationFunction& f : local) {
-      if (f.pieces().empty()) throw PlanningError(why);
-      earliest = std::max(earliest, f.feasible_set().front().lo);
-      plan.communication_bytes += sizeof(double);
-    }
-    local = build_all(true, earliest);
-    plan.notes = "extension pieces added: " + why.substr(0, why.find(" (set planner"));
-  }
+  bool extended = false;
+  std::vector<CoordinationFunction> local =
+      team_coordination_functions(s, state, stage, &plan.notes, &extended);
+  // The earliest common TOT for the extension pieces: a max-consensus round of one number per
+  // vehicle.
+  if (extended) plan.communication_bytes += sizeof(double) * local.size();
 
   // What crosses the network: each vehicle's pieces, once each on a broadcast medium. The
   // team optimum is computed from the decoded messages, exactly as a receiver would.
@@ -81,13 +68,7 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
         threats));
   }
   plan.timing.trajectory_ms = ms_since(tt);
-  total_team_cost(plan);
-  plan.timing.graph_ms = stage.graph_ms;
-  plan.timing.paths_ms = stage.paths_ms;
-  plan.candidates = std::move(stage.candidates);
-  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
-  plan.coordination = std::move(local);
-  plan.timing.total_ms = ms_since(start);
+  finish_plan(plan, std::move(stage), std::move(local), start);
   return plan;
 }
 

@@ -4,6 +4,7 @@
 // each vehicle inverts it into its own path and speed.
 #include "core/coordination/team_tot.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_values.hpp"
 
 namespace cti {
 
@@ -16,6 +17,10 @@ struct DecoupledOptions {
     o.algorithm = "LN_COBYLA";
     return o;
   }();
+
+  // Declared options (defaults from this struct): tot_method.
+  static std::vector<OptionDeclaration> declarations();
+  static DecoupledOptions from(const OptionValues& values);
 };
 
 class DecoupledFormulation : public Formulation {

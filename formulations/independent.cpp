@@ -25,16 +25,10 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
                                                           state.time, stage.candidates[i][0], 0,
                                                           speed, stage.graph.threat_field()));
   }
-  const auto t_end = std::chrono::steady_clock::now();
-  plan.timing.trajectory_ms = std::chrono::duration<double, std::milli>(t_end - tt).count();
+  plan.timing.trajectory_ms = ms_since(tt);
   plan.tot = 0.0;
   for (const VehiclePlan& p : plan.vehicles) plan.tot = std::max(plan.tot, p.tot);
-  total_team_cost(plan);
-  plan.timing.graph_ms = stage.graph_ms;
-  plan.timing.paths_ms = stage.paths_ms;
-  plan.candidates = std::move(stage.candidates);
-  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
-  plan.timing.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  finish_plan(plan, std::move(stage), {}, start);
   return plan;
 }
 

@@ -9,10 +9,16 @@
 #include <random>
 #include <sstream>
 
+#include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "formulations/centralized_enum.hpp"
+#include "formulations/centralized_trajectory.hpp"
 #include "formulations/builtin.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/runner/experiment.hpp"
+#include "experiments/runner/runner.hpp"
 #include "formulations/decoupled.hpp"
 #include "formulations/independent.hpp"
 #include "test_support.hpp"
@@ -306,13 +312,95 @@ TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
   }
 }
 
-TEST(Registry, BuildsEveryRegisteredFormulationByName) {
+TEST(Registry, BuildsEveryRegisteredFormulationByNameWithValidDefaults) {
   const auto& reg = builtin_formulations();
-  for (const char* name : {"decoupled", "independent", "centralized-enum", "centralized-trajectory"}) {
-    ASSERT_TRUE(reg.contains(name)) << name;
-    EXPECT_EQ(reg.create(name)->name(), name);
+  for (const char* name : {"decoupled", "independent", "centralized-enum", "centralized-trajectory"})
+    EXPECT_TRUE(reg.contains(name)) << name;
+  for (const FormulationRegistry::Entry& e : reg.entries()) {
+    SCOPED_TRACE(e.name);
+    EXPECT_FALSE(e.summary.empty());
+    const std::unique_ptr<Formulation> f = reg.create(e.name);
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->name(), e.name);
+    EXPECT_EQ(e.make(reg.resolve(e.name, {}))->name(), e.name);
+    for (const OptionDeclaration& o : e.options) {
+      std::string why;
+      EXPECT_TRUE(o.IsValid(&why)) << o.name << ": " << why;
+      // The default survives its own text, so a file can restate it.
+      EXPECT_EQ(o.parse(option_value_text(o.default_value)), o.default_value) << o.name;
+    }
+    std::string why;
+    EXPECT_TRUE(reg.resolve(e.name, {}).IsValid(&why)) << why;
   }
-  EXPECT_THROW(reg.create("decoupeld"), std::invalid_argument);
+  try {
+    reg.create("decoupeld", {}, "--formulation");
+    ADD_FAILURE() << "no error for an unknown name";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "--formulation");
+    for (const FormulationRegistry::Entry& x : reg.entries())
+      EXPECT_NE(e.problem().find(x.name), std::string::npos) << e.problem();
+  }
+}
+
+// The declared defaults are the option structs' defaults, and settings reach the options.
+TEST(Registry, SettingsReachTheFormulationsOptions) {
+  const auto& reg = builtin_formulations();
+  const CentralizedEnumOptions d;
+  const CentralizedEnumOptions from_defaults = CentralizedEnumOptions::from(reg.resolve("centralized-enum", {}));
+  EXPECT_EQ(from_defaults.max_combinations, d.max_combinations);
+  EXPECT_EQ(from_defaults.branch_and_bound, d.branch_and_bound);
+  EXPECT_EQ(from_defaults.ipopt.tol, d.ipopt.tol);
+  EXPECT_EQ(from_defaults.ipopt.max_iter, d.ipopt.max_iter);
+  const std::vector<FormulationSetting> settings = {
+      {"centralized-enum", "max_combinations", "1000", "f.yaml", 3},
+      {"centralized-enum", "branch_and_bound", "false", "f.yaml", 4},
+      {"decoupled", "tot_method", "nlopt", "f.yaml", 6},
+      {"centralized-enum", "max_combinations", "7", "--set", 0},  // a later one wins
+  };
+  reg.validate(settings);
+  const CentralizedEnumOptions o = CentralizedEnumOptions::from(reg.resolve("centralized-enum", settings));
+  EXPECT_EQ(o.max_combinations, 7);
+  EXPECT_FALSE(o.branch_and_bound);
+  EXPECT_EQ(DecoupledOptions::from(reg.resolve("decoupled", settings)).method, TotMethod::NLopt);
+  const CentralizedTrajectoryOptions t = CentralizedTrajectoryOptions::from(reg.resolve("centralized-trajectory", {}));
+  EXPECT_EQ(t.quadrature_points, CentralizedTrajectoryOptions{}.quadrature_points);
+  EXPECT_EQ(t.tol, CentralizedTrajectoryOptions{}.tol);
+  // Too few combinations allowed for magicc_lab (10 x 10 x 10): a PlanningError.
+  const Scenario s = load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"));
+  EXPECT_THROW(reg.create("centralized-enum", settings)->plan(s, PlanningState::initial(s)), PlanningError);
+}
+
+TEST(Registry, BadSettingsNameTheFileLineKeyAndProblem) {
+  const auto& reg = builtin_formulations();
+  auto problem = [&](const FormulationSetting& s) -> InputError {
+    try {
+      reg.validate({s});
+    } catch (const InputError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no error for " << s.key() << " = " << s.value;
+    return InputError("", 0, "", "");
+  };
+  InputError e = problem({"centralized-enum", "max_combinations", "0", "s.yaml", 12});
+  EXPECT_EQ(e.file(), "s.yaml");
+  EXPECT_EQ(e.line(), 12);
+  EXPECT_EQ(e.key(), "formulation_options.centralized-enum.max_combinations");
+  EXPECT_NE(e.problem().find("outside the allowed range [1,"), std::string::npos) << e.problem();
+  e = problem({"centralized-enum", "max_combinations", "many", "s.yaml", 12});
+  EXPECT_NE(e.problem().find("expected an integer, got 'many'"), std::string::npos) << e.problem();
+  e = problem({"centralized-enum", "branch_and_bond", "true", "s.yaml", 13});
+  EXPECT_NE(e.problem().find("unknown option 'branch_and_bond'"), std::string::npos) << e.problem();
+  EXPECT_NE(e.problem().find("branch_and_bound"), std::string::npos) << e.problem();
+  e = problem({"decoupled", "tot_method", "fastest", "s.yaml", 14});
+  EXPECT_NE(e.problem().find("'fastest' is not one of auto, exact, nlopt"), std::string::npos) << e.problem();
+  e = problem({"independent", "k", "3", "s.yaml", 15});
+  EXPECT_NE(e.problem().find("has no options"), std::string::npos) << e.problem();
+  e = problem({"decoupeld", "tot_method", "auto", "s.yaml", 16});
+  EXPECT_EQ(e.line(), 16);
+  EXPECT_EQ(e.key(), "formulation_options.decoupeld");
+  EXPECT_NE(e.problem().find("unknown formulation 'decoupeld'"), std::string::npos) << e.problem();
+  e = problem({"centralized-trajectory", "keep_out_range", "inf", "s.yaml", 17});
+  EXPECT_NE(e.problem().find("must be finite"), std::string::npos) << e.problem();
 }
 
 TEST(PlanCommand, WritesJsonWithTheDocumentedKeysAndFigures) {
@@ -362,6 +450,93 @@ TEST(PlanCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(run_guarded({out, err}, [&] { return cmd_plan(a, {out, err}); }), kExitBadInput);
   EXPECT_FALSE(fs::exists(dir / "plan.json"));
   fs::remove_all(dir);
+}
+
+
+// formulation_options in a scenario file: kept as text with its line by the model layer,
+// checked by the registry; `cti validate` reports file, line, key and problem (exit 2).
+TEST(FormulationOptions, ScenarioFileSettingsAreCheckedWithTheirLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cti_fopt_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string base =
+      "field: {x_min: 0, y_min: 0, x_max: 10, y_max: 10}\n"
+      "vehicles:\n"
+      "  - {id: A, start: [1, 1], v_min: 1, v_max: 2, psi_dot_max: 0.3, target: [9, 9]}\n"
+      "formulation_options:\n"
+      "  decoupled: {tot_method: nlopt}\n"
+      "  centralized-enum:\n"
+      "    branch_and_bound: false\n";
+  const Scenario good = load_scenario_from_string(base, "good.yaml");
+  ASSERT_EQ(good.formulation_options.size(), 2u);
+  EXPECT_EQ(good.formulation_options[1].formulation, "centralized-enum");
+  EXPECT_EQ(good.formulation_options[1].option, "branch_and_bound");
+  EXPECT_EQ(good.formulation_options[1].value, "false");
+  EXPECT_EQ(good.formulation_options[1].line, 7);
+  EXPECT_NO_THROW(builtin_formulations().validate(good.formulation_options));
+
+  const fs::path bad = dir / "bad.yaml";
+  std::ofstream(bad) << base << "    max_combinations: -3\n";
+  std::ostringstream out, err;
+  EXPECT_EQ(run_guarded({out, err}, [&] { return cmd_validate(bad.string(), {out, err}); }), kExitBadInput);
+  EXPECT_NE(err.str().find("bad.yaml:8: formulation_options.centralized-enum.max_combinations"),
+            std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("-3 is outside the allowed range"), std::string::npos) << err.str();
+  EXPECT_EQ(out.str(), "");
+  std::ofstream(bad) << base << "    max_combinations: [1, 2]\n";
+  EXPECT_THROW(load_scenario(bad.string()), InputError);
+  fs::remove_all(dir);
+}
+
+// --set reaches the planner and wins over the file; a bad --set is bad input (exit 2).
+TEST(FormulationOptions, CommandLineOverridesReachThePlanner) {
+  std::ostringstream out, err;
+  PlanArgs a;
+  a.scenario = source_path("experiments/scenarios/magicc_lab.yaml");
+  a.formulation = "centralized-enum";
+  a.settings = {"centralized-enum.max_combinations=1000000", "centralized-enum.max_combinations=5"};
+  EXPECT_EQ(run_guarded({out, err}, [&] { return cmd_plan(a, {out, err}); }), kExitNoPlan);
+  EXPECT_NE(err.str().find("more than max_combinations = 5"), std::string::npos) << err.str();
+  for (const char* bad : {"centralized-enum.max_combinations=5x", "max_combinations=5",
+                          "centralized-enum.nope=1", "decoupeld.tot_method=exact"}) {
+    std::ostringstream o, e;
+    a.settings = {bad};
+    EXPECT_EQ(run_guarded({o, e}, [&] { return cmd_plan(a, {o, e}); }), kExitBadInput) << bad;
+    EXPECT_NE(e.str().find("--set"), std::string::npos) << e.str();
+  }
+  std::ostringstream o, e;
+  a.settings = {"centralized-enum.max_combinations=8000"};  // 20 x 20 x 20
+  EXPECT_EQ(run_guarded({o, e}, [&] { return cmd_plan(a, {o, e}); }), kExitOk) << e.str();
+}
+
+// An experiment's `set:` key paths write formulation options into every case's scenario.
+TEST(FormulationOptions, ExperimentKeyPathsSetThem) {
+  const std::string exp =
+      "name: fopt\nmode: plan\nscenario: " + source_path("experiments/scenarios/magicc_lab.yaml") +
+      "\nformulations: [centralized-enum]\n"
+      "set: {formulation_options.centralized-enum.max_combinations: 5}\n"
+      "sweep: {formulation_options.decoupled.tot_method: [exact, nlopt]}\n";
+  const std::vector<ExperimentCase> cases = expand_cases(load_experiment_from_string(exp, "fopt.yaml", "."));
+  ASSERT_EQ(cases.size(), 2u);
+  for (const ExperimentCase& c : cases) {
+    const OptionValues v = builtin_formulations().resolve("centralized-enum", c.scenario->formulation_options);
+    EXPECT_EQ(v.integer("max_combinations"), 5);
+  }
+  EXPECT_EQ(builtin_formulations().resolve("decoupled", cases[1].scenario->formulation_options).choice("tot_method"),
+            "nlopt");
+  const std::string bad =
+      "name: fopt\nmode: plan\nscenario: " + source_path("experiments/scenarios/magicc_lab.yaml") +
+      "\nformulations: [decoupled]\n"
+      "set: {formulation_options.decoupled.tot_method: fastest}\n";
+  try {
+    expand_cases(load_experiment_from_string(bad, "bad.yaml", "."));
+    ADD_FAILURE() << "no error for a bad option value";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(e.problem().find("'fastest' is not one of auto, exact, nlopt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/formulation_setting.hpp"
 #include "core/model/geometry.hpp"
 
 namespace cti {
@@ -95,6 +96,8 @@ struct Scenario {
   CostWeights weights;
   PlannerOptions planner;
   SimulationOptions simulation;
+  // `formulation_options: {NAME: {OPTION: value}}`, as given (FormulationRegistry checks them).
+  std::vector<FormulationSetting> formulation_options;
 
   // The distance floor in force (resolves the 0 = automatic default).
   double distance_floor() const {

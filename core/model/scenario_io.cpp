@@ -103,6 +103,33 @@ VehicleSpec read_vehicle(const YamlMap& v, size_t index) {
   return s;
 }
 
+// `formulation_options: {NAME: {OPTION: scalar}}` as text with its line; which names and
+// values are allowed is the planning layer's business.
+std::vector<FormulationSetting> read_formulation_options(const YamlMap& root) {
+  const YAML::Node section = root.raw("formulation_options");
+  const int section_line = root.line_of("formulation_options");
+  std::vector<FormulationSetting> out;
+  if (section.IsNull()) return out;
+  if (!section.IsMap())
+    throw InputError(root.file(), section_line, "formulation_options",
+                     "expected a mapping of formulation names to {option: value} mappings");
+  for (const auto& f : section) {
+    const std::string name = f.first.Scalar();
+    const std::string key = "formulation_options." + name;
+    if (!f.second.IsMap())
+      throw InputError(root.file(), f.first.Mark().line + 1, key,
+                       "expected a mapping of option names to values");
+    for (const auto& o : f.second) {
+      const std::string option = o.first.Scalar();
+      if (!o.second.IsScalar())
+        throw InputError(root.file(), o.first.Mark().line + 1, key + "." + option,
+                         "expected a single value (a number, true/false or a name)");
+      out.push_back({name, option, o.second.Scalar(), root.file(), o.first.Mark().line + 1});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file) {
@@ -174,6 +201,8 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     positive(*m, "speed_scale", o.speed_scale);
     m->reject_unknown_keys();
   }
+
+  if (root.has("formulation_options")) s.formulation_options = read_formulation_options(root);
 
   const auto threats = root.sequence_of_maps("threats", /*allow_missing=*/true);
   for (size_t i = 0; i < threats.size(); ++i) s.threats.push_back(read_threat(threats[i], i));

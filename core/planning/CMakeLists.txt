@@ -1,4 +1,4 @@
 cti_add_library(planning INSTALL
-  SOURCES formulation.cpp formulation_registry.cpp candidate_stage.cpp vehicle_plan.cpp
+  SOURCES formulation.cpp formulation_registry.cpp option_declaration.cpp option_values.cpp candidate_stage.cpp coordination_stage.cpp plan_failure.cpp vehicle_plan.cpp
   PUBLIC cti::coordination
   PRIVATE fmt::fmt)

@@ -1,6 +1,7 @@
 #include "core/planning/candidate_stage.hpp"
 
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 
 namespace cti {
@@ -25,6 +26,22 @@ CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& sta
 void total_team_cost(TeamPlan& plan) {
   plan.team_cost = 0.0;
   for (const VehiclePlan& v : plan.vehicles) plan.team_cost += v.cost;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+void finish_plan(TeamPlan& plan, CandidateStage&& stage,
+                 std::vector<CoordinationFunction> coordination,
+                 std::chrono::steady_clock::time_point start) {
+  total_team_cost(plan);
+  plan.timing.graph_ms = stage.graph_ms;
+  plan.timing.paths_ms = stage.paths_ms;
+  plan.candidates = std::move(stage.candidates);
+  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
+  plan.coordination = std::move(coordination);
+  plan.timing.total_ms = ms_since(start);
 }
 
 }  // namespace cti

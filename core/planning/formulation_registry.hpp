@@ -1,29 +1,51 @@
 #pragma once
 // Formulations by name: what `cti formulations` lists and what an experiment or scenario
-// names. The registry holds factories, so each plan gets a fresh planner.
+// names. Each entry declares its options (name, type, default, range, doc); the registry
+// resolves the values a user gave (FormulationSetting: scenario file, experiment, `--set`)
+// against them and hands them to the entry's factory, so each plan gets a fresh planner with
+// checked options.
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/model/formulation_setting.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_values.hpp"
 
 namespace cti {
 
 class FormulationRegistry {
  public:
-  using Factory = std::function<std::unique_ptr<Formulation>()>;
+  using Factory = std::function<std::unique_ptr<Formulation>(const OptionValues&)>;
   struct Entry {
     std::string name;
     std::string summary;
+    std::vector<OptionDeclaration> options;
     Factory make;
   };
 
-  void add(std::string name, std::string summary, Factory make);
-  // Throws std::invalid_argument naming the known formulations when `name` is not one.
-  std::unique_ptr<Formulation> create(const std::string& name) const;
+  // Throws std::invalid_argument for a name registered twice or an invalid declaration.
+  void add(std::string name, std::string summary, std::vector<OptionDeclaration> options,
+           Factory make);
   bool contains(const std::string& name) const;
   const std::vector<Entry>& entries() const { return entries_; }
+
+  // The entry called `name`; throws InputError(where, 0, "", ...) listing the known names when
+  // there is none (`where` says where the name came from, e.g. "--formulation").
+  const Entry& entry(const std::string& name, const std::string& where = "formulation") const;
+  // `name`'s defaults with every setting for it applied in order (a later one wins). Throws
+  // InputError at a setting's file, line and key for an unknown option or a bad value.
+  OptionValues resolve(const std::string& name, const std::vector<FormulationSetting>& settings,
+                       const std::string& where = "formulation") const;
+  // A planner `name` with the settings that name it (the others are ignored: a scenario may
+  // configure several formulations).
+  std::unique_ptr<Formulation> create(const std::string& name,
+                                      const std::vector<FormulationSetting>& settings = {},
+                                      const std::string& where = "formulation") const;
+  // Every setting names a registered formulation and one of its options, with a value it
+  // allows; throws InputError at the first one that does not.
+  void validate(const std::vector<FormulationSetting>& settings) const;
 
  private:
   std::vector<Entry> entries_;

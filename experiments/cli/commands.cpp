@@ -36,6 +36,7 @@ int run_guarded(CommandIo io, const std::function<int()>& body) {
 
 int cmd_validate(const std::string& scenario_file, CommandIo io) {
   const Scenario s = load_scenario(scenario_file);
+  builtin_formulations().validate(s.formulation_options);
   size_t popups = 0;
   for (const Threat& t : s.threats) popups += t.detection != Detection::Known;
   fmt::print(io.out, "{}: ok ({} vehicles, {} threats of which {} pop-up, field {:g} x {:g} m)\n",
@@ -115,19 +116,30 @@ int cmd_paths(const PathsArgs& a, CommandIo io) {
 namespace cti {
 
 int cmd_formulations(CommandIo io) {
-  for (const auto& e : builtin_formulations().entries())
+  for (const auto& e : builtin_formulations().entries()) {
     fmt::print(io.out, "{:<24} {}\n", e.name, e.summary);
+    for (const OptionDeclaration& o : e.options)
+      fmt::print(io.out, "    {:<26} {:<6} default {:<8} {:<24} {}\n", o.name, to_string(o.type),
+                 option_value_text(o.default_value), o.range_text(), o.doc);
+  }
+  fmt::print(io.out,
+             "\nSet an option in a scenario file (formulation_options: {{NAME: {{OPTION: value}}}})\n"
+             "or on the command line (--set NAME.OPTION=value).\n");
   return kExitOk;
+}
+
+std::vector<FormulationSetting> formulation_settings(const Scenario& s,
+                                                     const std::vector<std::string>& overrides) {
+  std::vector<FormulationSetting> settings = s.formulation_options;
+  for (const std::string& o : overrides) settings.push_back(parse_formulation_setting(o, "--set"));
+  builtin_formulations().validate(settings);
+  return settings;
 }
 
 int cmd_plan(const PlanArgs& a, CommandIo io) {
   const Scenario s = load_scenario(a.scenario);
-  std::unique_ptr<Formulation> f;
-  try {
-    f = builtin_formulations().create(a.formulation);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--formulation", 0, "", e.what());
-  }
+  const std::unique_ptr<Formulation> f =
+      builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const TeamPlan plan = f->plan(s, PlanningState::initial(s));
 
   fmt::print(io.out, "{} plan for {} ({} vehicles)\n", plan.formulation, s.name.empty() ? a.scenario : s.name,

@@ -5,6 +5,9 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "core/model/scenario.hpp"
 
 namespace cti {
 
@@ -40,10 +43,18 @@ struct PlanArgs {
   std::string formulation = "decoupled";
   std::string json_out;
   std::string figures_dir;
+  std::vector<std::string> settings;  // --set formulation.option=value, in order
 };
 int cmd_plan(const PlanArgs& a, CommandIo io);
 
+// Every formulation with its declared options (name, type, default, allowed values, doc).
 int cmd_formulations(CommandIo io);
+
+// The scenario's formulation_options followed by the `--set formulation.option=value`
+// overrides (a later one wins), every one checked against the registry (InputError naming
+// the file or --set, the line, the key and the problem).
+std::vector<FormulationSetting> formulation_settings(const Scenario& s,
+                                                     const std::vector<std::string>& overrides);
 
 // Runs `body` and turns the project's exceptions into messages and exit codes: InputError
 // -> kExitBadInput, PlanningError -> kExitNoPlan, anything else -> kExitFailure.

@@ -15,6 +15,7 @@
 #include "core/model/scenario_io.hpp"
 #include "experiments/records/output_files.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/plan_failure.hpp"
 #include "formulations/builtin.hpp"
 
 namespace cti {
@@ -32,11 +33,12 @@ struct CompareRow {
   std::string notes;
 };
 
-CompareRow run_one(const Scenario& s, const std::string& name) {
+CompareRow run_one(const Scenario& s, const std::string& name,
+                   const std::vector<FormulationSetting>& settings) {
   CompareRow row;
   row.formulation = name;
   try {
-    const std::unique_ptr<Formulation> f = builtin_formulations().create(name);
+    const std::unique_ptr<Formulation> f = builtin_formulations().create(name, settings);
     const TeamPlan plan = f->plan(s, PlanningState::initial(s));
     row.ok = true;
     row.team_cost = plan.team_cost;
@@ -48,12 +50,8 @@ CompareRow run_one(const Scenario& s, const std::string& name) {
     row.solver_calls = plan.solver_calls;
     row.communication_bytes = plan.communication_bytes;
     row.notes = plan.notes;
-  } catch (const PlanningError& e) {
-    row.error = std::string("planning failed: ") + e.what();
-  } catch (const InputError& e) {
-    row.error = std::string("bad input: ") + e.what();
-  } catch (const std::exception& e) {
-    row.error = std::string("error: ") + e.what();
+  } catch (...) {
+    row.error = plan_failure_message(std::current_exception());
   }
   return row;
 }
@@ -70,21 +68,16 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
   if (names.empty())
     names = {"decoupled", "centralized-enum", "centralized-trajectory", "independent"};
   // Every name is checked before any planning, so a typo costs nothing.
-  const FormulationRegistry& registry = builtin_formulations();
   for (size_t i = 0; i < names.size(); ++i) {
-    if (!registry.contains(names[i])) {
-      std::string known;
-      for (const auto& e : registry.entries()) known += (known.empty() ? "" : ", ") + e.name;
-      throw InputError("--formulations", 0, "",
-                       fmt::format("unknown formulation '{}' (known: {})", names[i], known));
-    }
+    builtin_formulations().entry(names[i], "--formulations");
     if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i)
       throw InputError("--formulations", 0, "",
                        fmt::format("formulation '{}' is listed twice", names[i]));
   }
 
   std::vector<CompareRow> rows;
-  for (const std::string& n : names) rows.push_back(run_one(s, n));
+  const std::vector<FormulationSetting> settings = formulation_settings(s, a.settings);
+  for (const std::string& n : names) rows.push_back(run_one(s, n, settings));
   double best = std::numeric_limits<double>::infinity();
   for (const CompareRow& r : rows)
     if (r.ok) best = std::min(best, r.team_cost);

@@ -11,6 +11,7 @@ struct CompareArgs {
   std::string scenario;
   std::vector<std::string> formulations;  // empty: decoupled, centralized-enum, centralized-trajectory, independent
   std::string json_out;
+  std::vector<std::string> settings;  // --set formulation.option=value, in order
 };
 int cmd_compare(const CompareArgs& a, CommandIo io);
 

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CommandIo io{std::cout, std::cerr};
   std::function<int()> action;
+  const char* kSetHelp =
+      "formulation option, repeatable: --set centralized-enum.max_combinations=100000 (see `cti formulations`)";
 
   std::string validate_file;
   auto* validate = app.add_subcommand("validate", "Check a scenario file; exit 0 if valid, 2 if not");
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--json", plan_args.json_out, "write the plan to this JSON file");
   plan->add_option("--figures", plan_args.figures_dir, "write SVG figures (map, coordination functions) here");
+  plan->add_option("--set", plan_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   plan->callback([&] { action = [&] { return cmd_plan(plan_args, io); }; });
 
   auto* formulations = app.add_subcommand("formulations", "List the team planners");
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   auto* sim_noise_opt = sim->add_option("--noise", sim_noise, "position noise standard deviation (m)");
   sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg")
       ->required();
+  sim->add_option("--set", sim_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   sim->callback([&] {
     if (sim_scale_opt->count()) sim_args.speed_scale = sim_speed_scale;
     if (sim_seed_opt->count()) sim_args.seed = sim_seed;
@@ -79,6 +83,7 @@ int main(int argc, char** argv) {
   cmp->add_option("SCENARIO", cmp_args.scenario, "scenario YAML file")->required();
   cmp->add_option("--formulations", cmp_list, "comma-separated formulation names (default: all)");
   cmp->add_option("--json", cmp_args.json_out, "write the comparison to this JSON file");
+  cmp->add_option("--set", cmp_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   cmp->callback([&] {
     std::string item;
     for (char ch : cmp_list + ",") {

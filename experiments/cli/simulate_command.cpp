@@ -264,12 +264,8 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
 int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
   const Scenario s = load_scenario(a.scenario);
-  std::unique_ptr<Formulation> f;
-  try {
-    f = builtin_formulations().create(a.formulation);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--formulation", 0, "", e.what());
-  }
+  const std::unique_ptr<Formulation> f =
+      builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   SimulationOptions o = s.simulation;
   apply_latency_option(a.latency, o);
   if (a.speed_scale) {

@@ -2,6 +2,7 @@
 // `cti simulate`: the closed-loop mission with pop-up threats and replanning.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "experiments/cli/commands.hpp"
 
@@ -15,6 +16,7 @@ struct SimulateArgs {
   std::optional<unsigned> seed;        // overrides simulation.seed
   std::optional<double> noise;         // overrides simulation.position_noise_std
   std::string out_dir;                 // required
+  std::vector<std::string> settings;   // --set formulation.option=value, in order
 };
 int cmd_simulate(const SimulateArgs& a, CommandIo io);
 

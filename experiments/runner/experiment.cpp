@@ -176,7 +176,8 @@ std::vector<std::string> name_list(const YamlMap& m, const std::string& key, boo
 
 // Where each key path may point: the scenario document's sections, or the generator.
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "threats", "vehicles", "generator"};
+  static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "threats", "vehicles", "generator",
+                                              "formulation_options"};
   return s;
 }
 
@@ -600,7 +601,7 @@ std::vector<KeySegment> parse_key_path(const std::string& path) {
     KeySegment seg;
     const size_t lb = part.find('[');
     seg.name = part.substr(0, lb);
-    if (seg.name.empty() || seg.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+    if (seg.name.empty() || seg.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
       throw std::invalid_argument(fmt::format("'{}' is not a key path (SECTION.KEY, LIST[INDEX].KEY or LIST[*].KEY)", path));
     if (lb != std::string::npos) {
       if (part.back() != ']') throw std::invalid_argument(fmt::format("'{}': an index is written [N] or [*]", path));

@@ -43,7 +43,9 @@
 // ("generator.threats"). Values are written into the scenario document before it is read, so
 // the scenario's own validation covers them; an unknown key path or a bad value is reported
 // at the experiment file's line for that key. `simulation.latency` also takes a number of
-// seconds (a fixed latency of that many seconds) or measured:FACTOR.
+// seconds (a fixed latency of that many seconds) or measured:FACTOR. Formulation options are
+// scenario keys too: `formulation_options.centralized-enum.max_combinations` (see
+// `cti formulations`).
 //
 // Seeds: every case gets a seed derived from the experiment name, its Monte Carlo seed and
 // its generator.* values (a stable hash), used as the generator's seed and as

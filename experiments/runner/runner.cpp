@@ -36,6 +36,7 @@
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/plan_failure.hpp"
 #include "formulations/builtin.hpp"
 
 namespace cti {
@@ -329,6 +330,7 @@ std::vector<ExperimentCase> expand_cases(const Experiment& e) {
           }
           proto.scenario = std::make_shared<const Scenario>(
               scenario_from_yaml(doc, e.has_generator ? "<generated scenario>" : e.scenario_file));
+          builtin_formulations().validate(proto.scenario->formulation_options);
         } catch (const InputError& err) {
           rethrow_for_case(e, proto, overrides, err);
         }
@@ -656,7 +658,7 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   const auto t_run = clock::now();
   try {
     const Scenario& s = *c.scenario;
-    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation);
+    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation, s.formulation_options);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
       plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
@@ -676,12 +678,8 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       }
     }
     r.ok = true;
-  } catch (const PlanningError& ex) {
-    r.error = std::string("planning failed: ") + ex.what();
-  } catch (const InputError& ex) {
-    r.error = std::string("bad input: ") + ex.what();
-  } catch (const std::exception& ex) {
-    r.error = std::string("error: ") + ex.what();
+  } catch (...) {
+    r.error = plan_failure_message(std::current_exception());
   }
   if (!r.ok) r.metrics.clear(), r.vehicles.clear();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
