@@ -378,7 +378,19 @@ void expect_trajectory_plan_sound(const Scenario& s, bool expect_improvement,
   }
   std::cout << s.name << ": decoupled " << d.team_cost << ", centralized-trajectory " << c.team_cost
             << (fell_back ? " (" + c.notes + ")" : std::string()) << "\n";
-  if (!fell_back) {
+  if (fell_back) {
+    // The fallback contract: exactly the decoupled plan (the same deterministic planner on the
+    // same state), relabelled.
+    EXPECT_EQ(c.team_cost, d.team_cost);
+    EXPECT_EQ(c.tot, d.tot);
+    ASSERT_EQ(c.vehicles.size(), d.vehicles.size());
+    for (size_t i = 0; i < c.vehicles.size(); ++i) {
+      EXPECT_EQ(c.vehicles[i].candidate, d.vehicles[i].candidate) << i;
+      EXPECT_EQ(c.vehicles[i].speed, d.vehicles[i].speed) << i;
+      EXPECT_EQ(c.vehicles[i].cost, d.vehicles[i].cost) << i;
+      EXPECT_EQ(c.vehicles[i].waypoints, d.vehicles[i].waypoints) << i;
+    }
+  } else {
     EXPECT_LT(c.team_cost, d.team_cost);
     // Equal TOTs: the speed fixing gives every vehicle the trajectory's true length over
     // theta - t0, so the arrivals agree to the fixed point's 1e-13 relative (1e-6 s here).
