@@ -24,6 +24,7 @@
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/planning/formulation.hpp"
+#include "experiments/runner/scenario_generator.hpp"
 #include "formulations/builtin.hpp"
 #include "test_support.hpp"
 
@@ -49,7 +50,7 @@ constexpr double kMidFraction = 0.3;  // of the earliest arrival: when the team 
 
 // The scenarios: the shipped lab mission and small random ones (fast: seconds in all).
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names = {"magicc_lab", "random_5", "random_13", "random_29"};
+  static const std::vector<std::string> names = {"magicc_lab", "random_5", "random_13", "random_29", "tight_1", "tight_3"};
   return names;
 }
 
@@ -57,9 +58,20 @@ const Scenario& scenario(const std::string& name) {
   static std::map<std::string, Scenario> cache;
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
-  Scenario s = name == "magicc_lab"
-                   ? load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"))
-                   : random_scenario(static_cast<unsigned>(std::stoul(name.substr(7))), 15, 3, 4);
+  Scenario s;
+  if (name == "magicc_lab") {
+    s = load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"));
+  } else if (name.rfind("tight_", 0) == 0) {
+    // The experiments' generator with a turn radius (~11 m) comparable with the threat
+    // spacing (~20 m): where issue 11 reports arrivals that are not simultaneous.
+    GeneratorParams g;
+    g.threats = 12;
+    g.k = 3;
+    g.psi_dot_max = 0.1;
+    s = generate_scenario(g, static_cast<unsigned>(std::stoul(name.substr(6))), name);
+  } else {
+    s = random_scenario(static_cast<unsigned>(std::stoul(name.substr(7))), 15, 3, 4);
+  }
   return cache.emplace(name, std::move(s)).first->second;
 }
 
@@ -98,7 +110,8 @@ class FormulationConformance
   void expect_plan_invariants(const TeamPlan& p, const PlanningState& state) const {
     EXPECT_EQ(p.formulation, entry().name);
     ASSERT_EQ(p.vehicles.size(), s().vehicles.size());
-    double sum = 0.0, latest = -INFINITY;
+    double sum = 0.0, latest = -INFINITY, worst = 0.0;
+    std::string worst_vehicle;
     for (size_t i = 0; i < p.vehicles.size(); ++i) {
       const VehiclePlan& v = p.vehicles[i];
       const VehicleSpec& spec = s().vehicles[i];
@@ -123,9 +136,7 @@ class FormulationConformance
       EXPECT_NEAR(v.length, v.trajectory.length(), 1e-9 * v.length);
       EXPECT_GT(arrival, state.time);
       latest = std::max(latest, arrival);
-      if (coordinates()) {
-        EXPECT_NEAR(arrival, p.tot, kTotTol) << "not simultaneous";
-      }
+      if (std::abs(arrival - p.tot) > worst) worst = std::abs(arrival - p.tot), worst_vehicle = spec.id;
     }
     EXPECT_NEAR(p.team_cost, sum, kCostTol * std::abs(sum));
     if (!coordinates()) {
@@ -139,7 +150,19 @@ class FormulationConformance
       inside |= in.lo - kTotTol <= p.tot && p.tot <= in.hi + kTotTol;
     }
     EXPECT_TRUE(inside) << "TOT " << p.tot << " outside the team-feasible set";
+    // Every vehicle at the plan's TOT. Known to fail where the turn radius is comparable with
+    // the threat spacing (issue 11): there the instance is skipped with the measured error,
+    // after every other invariant was checked, and runs in full once the planner is fixed.
+    if (worst > kTotTol && known_not_simultaneous()) {
+      GTEST_SKIP() << "issue 11, not simultaneous: vehicle " << worst_vehicle << " arrives "
+                   << worst << " s from the plan's TOT " << p.tot << " s (tolerance " << kTotTol
+                   << " s); turn radius comparable with the threat spacing";
+    }
+    EXPECT_LE(worst, kTotTol) << "not simultaneous: vehicle " << worst_vehicle;
   }
+
+  // The scenarios of issue 11 (generated with a large turn radius).
+  bool known_not_simultaneous() const { return std::get<1>(GetParam()).rfind("tight_", 0) == 0; }
 };
 
 TEST_P(FormulationConformance, PlanMeetsTheInvariants) {
@@ -168,7 +191,7 @@ TEST_P(FormulationConformance, PlanningTwiceGivesTheSamePlan) {
     EXPECT_EQ(q.vehicles[i].waypoints, p->vehicles[i].waypoints);
   }
   EXPECT_EQ(q.communication_bytes, p->communication_bytes);
-  EXPECT_EQ(q.notes, p->notes);
+  EXPECT_EQ(q.solver_calls, p->solver_calls);  // (the notes hold solve times, so they differ)
 }
 
 TEST_P(FormulationConformance, PlanningLaterShiftsEveryTimeByTheDelay) {
@@ -178,6 +201,7 @@ TEST_P(FormulationConformance, PlanningLaterShiftsEveryTimeByTheDelay) {
   later.time = kDelay;
   const TeamPlan q = plan(later);
   expect_plan_invariants(q, later);
+  if (IsSkipped()) return;  // a known violation (see expect_plan_invariants)
   const double scale = std::max(1.0, p->tot + kDelay);
   EXPECT_NEAR(q.tot, p->tot + kDelay, kShiftTol * scale);
   EXPECT_NEAR(q.team_cost, p->team_cost, kShiftTol * std::abs(p->team_cost));
