@@ -4,21 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/model/planning_error.hpp"
-#include "core/planning/candidate_stage.hpp"
-#include "core/coordination/team_tot.hpp"
-#include "core/planning/team_coordination.hpp"
-
 namespace cti {
-
-std::vector<CoordinationFunction> team_coordination_functions(const Scenario& s,
-                                                              const PlanningState& state,
-                                                              const CandidateStage& stage,
-                                                              std::string* notes) {
-  TeamCoordination tc = build_team_coordination(s, state, stage);
-  if (notes) *notes = tc.notes;
-  return std::move(tc.functions);
-}
 
 namespace {
 constexpr size_t kInt = sizeof(std::int32_t);

@@ -3,7 +3,7 @@
 // for each combination Ipopt solves for the common TOT and the speeds; the best wins.
 //
 // The pieces are the decoupled method's own, built by the same code with the same options
-// (team_coordination_functions): same flown lengths L (the trajectory's, start turn and
+// (build_team_coordination): same flown lengths L (the trajectory's, start turn and
 // fillets included), same exposures, same TOT intervals. Over the same candidates the two
 // methods therefore solve the same problem and must agree. A combination's NLP, in the
 // vehicles' terms u_i:
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_values.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 
@@ -33,6 +34,11 @@ struct CentralizedEnumOptions {
   bool branch_and_bound = true;            // exact pruning by per-vehicle lower bounds
   IpoptOptions ipopt;                      // print_level 0: Ipopt prints nothing
   bool IsValid(std::string* why) const;
+
+  // Declared options (defaults from this struct): max_combinations, branch_and_bound,
+  // ipopt_tol, ipopt_max_iter.
+  static std::vector<OptionDeclaration> declarations();
+  static CentralizedEnumOptions from(const OptionValues& values);
 };
 
 // One vehicle's part of a combination (see the header comment).

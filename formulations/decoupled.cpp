@@ -7,17 +7,24 @@
 #include <cmath>
 
 #include "core/model/planning_error.hpp"
-#include "core/planning/candidate_stage.hpp"
 #include "core/planning/plan_check.hpp"
 #include "core/planning/team_coordination.hpp"
 
 namespace cti {
 
-namespace {
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+std::vector<OptionDeclaration> DecoupledOptions::declarations() {
+  const DecoupledOptions d;
+  return {OptionDeclaration::choice(
+      "tot_method", to_string(d.method), {"auto", "exact", "nlopt"},
+      "team TOT: exact (left ends, needs w_F = 0), nlopt (solves between breakpoints), auto")};
 }
-}  // namespace
+
+DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
+  DecoupledOptions o;
+  const std::string& m = values.choice("tot_method");
+  o.method = m == "exact" ? TotMethod::Exact : m == "nlopt" ? TotMethod::NLopt : TotMethod::Auto;
+  return o;
+}
 
 TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& state) const {
   const auto start = std::chrono::steady_clock::now();
@@ -51,14 +58,7 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   plan.feasible_tot = tot.feasible_set;
   plan.vehicles = realise_team(s, state, local, tot.active_pieces, tot.theta);
   plan.timing.trajectory_ms = ms_since(tt);
-  total_team_cost(plan);
-  flag_lethal_crossings(plan);
-  plan.timing.graph_ms = stage.graph_ms;
-  plan.timing.paths_ms = stage.paths_ms;
-  plan.candidates = std::move(stage.candidates);
-  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
-  plan.coordination = std::move(local);
-  plan.timing.total_ms = ms_since(start);
+  finish_plan(plan, std::move(stage), std::move(local), start);
   enforce_plan_invariants(s, state, plan);
   return plan;
 }

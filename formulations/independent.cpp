@@ -42,17 +42,10 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
     }
     plan.vehicles.push_back(realise_piece_at_speed(s, static_cast<int>(i), state.time, f.pieces()[best], speed));
   }
-  const auto t_end = std::chrono::steady_clock::now();
-  plan.timing.trajectory_ms = std::chrono::duration<double, std::milli>(t_end - tt).count();
+  plan.timing.trajectory_ms = ms_since(tt);
   plan.tot = 0.0;
   for (const VehiclePlan& p : plan.vehicles) plan.tot = std::max(plan.tot, p.tot);
-  total_team_cost(plan);
-  flag_lethal_crossings(plan);
-  plan.timing.graph_ms = stage.graph_ms;
-  plan.timing.paths_ms = stage.paths_ms;
-  plan.candidates = std::move(stage.candidates);
-  plan.graph = std::make_shared<const RoadGraph>(std::move(stage.graph));
-  plan.timing.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  finish_plan(plan, std::move(stage), {}, start);
   PlanCheckOptions check;
   check.simultaneous = false;  // no coordination: each vehicle arrives when it arrives
   enforce_plan_invariants(s, state, plan, check);

@@ -132,32 +132,53 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     CoordinationPiece p = piece_for(ci, fp->length, fp->exposure);
     p.flown = fp;
     pieces.push_back(p);
+  }
+  CoordinationFunction f(vehicle, t0, std::move(pieces));
+  return options.with_extension
+             ? with_loiter_loops(f, spec, w, env, options.extension_reference_tot, options.max_loops)
+             : f;
+}
 
-    if (options.with_extension) {
-      FlownPathOptions lo;
-      lo.radius = spec.v_max / spec.psi_dot_max;
-      lo.distance_floor = env.distance_floor;
-      lo.arc_rel_tol = env.arc_rel_tol;
-      const std::optional<LoiterLoop> loop = best_loiter_loop(*fp, *env.threats, env.field, lo);
-      if (!loop) continue;
-      int loops = 1;
-      if (std::isfinite(options.extension_reference_tot)) {
-        const double need = spec.v_min * (options.extension_reference_tot - t0) - fp->length;
-        loops = std::max(1, static_cast<int>(std::ceil(need / loop->length)) + 1);
-      }
-      loops = std::min(loops, options.max_loops);
-      for (int n = 1; n <= loops; ++n) {
-        CoordinationPiece x = piece_for(ci, fp->length + n * loop->length, fp->exposure + n * loop->exposure);
-        x.extension = true;
-        x.loops = n;
-        x.flown = fp;
-        x.loop = loop;
-        pieces.push_back(x);
-      }
+CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const VehicleSpec& spec,
+                                       const CostParameters& w, const FlightEnvironment& env,
+                                       double reference_tot, int max_loops) {
+  const double t0 = f.t0();
+  std::vector<CoordinationPiece> pieces;
+  FlownPathOptions lo;
+  lo.radius = spec.v_max / spec.psi_dot_max;
+  lo.distance_floor = env.distance_floor;
+  lo.arc_rel_tol = env.arc_rel_tol;
+  for (const CoordinationPiece& p : f.pieces()) {
+    if (p.extension) continue;
+    pieces.push_back(p);
+    if (!p.flown) continue;
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo);
+    if (!loop) continue;
+    int loops = 1;
+    if (std::isfinite(reference_tot)) {
+      const double need = spec.v_min * (reference_tot - t0) - p.length;
+      loops = std::max(1, static_cast<int>(std::ceil(need / loop->length)) + 1);
+    }
+    loops = std::min(loops, max_loops);
+    for (int n = 1; n <= loops; ++n) {
+      CoordinationPiece x = p;
+      const double L = p.length + n * loop->length, E = p.exposure + n * loop->exposure;
+      x.length = L;
+      x.exposure = E;
+      x.tot_min = t0 + L / spec.v_max;
+      x.tot_max = t0 + L / spec.v_min;
+      x.a = w.w_L * L;
+      x.b = w.w_T * E * w.v_ref / L;
+      x.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+      x.extension = true;
+      x.loops = n;
+      x.loop = loop;
+      pieces.push_back(x);
     }
   }
-  return CoordinationFunction(vehicle, t0, std::move(pieces));
+  return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }
+
 
 // Wire format (little-endian as the host writes it; all vehicles are alike here):
 //   int32 vehicle, int32 piece count, float64 t0, then per piece 5 x float64

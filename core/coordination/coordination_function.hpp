@@ -130,6 +130,13 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
                                                  const CoordinationOptions& options,
                                                  std::vector<RejectedCandidate>* rejected = nullptr);
 
+// f's own pieces (extension pieces dropped) plus, for each, the same flown path with its least
+// exposed loiter loop flown n = 1 .. N times, N enough to reach reference_tot at v_min (plus
+// one; 1 when reference_tot is NaN), at most max_loops. No flown path is rebuilt.
+CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const VehicleSpec& spec,
+                                       const CostParameters& cost, const FlightEnvironment& env,
+                                       double reference_tot, int max_loops);
+
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v);
 
 // The message a vehicle sends: its index, t0 and the pieces' five numbers. decode() gives the

@@ -15,19 +15,13 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
                                          const CandidateStage& stage) {
   const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
   TeamCoordination tc;
-  auto build_all = [&](bool with_extension, double reference_tot) {
-    tc.functions.clear();
-    tc.rejected.assign(s.vehicles.size(), {});
-    CoordinationOptions o;
-    o.with_extension = with_extension;
-    o.extension_reference_tot = reference_tot;
-    o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
-    for (size_t i = 0; i < s.vehicles.size(); ++i)
-      tc.functions.push_back(build_coordination_function(
-          static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-          cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]));
-  };
-  build_all(false, NAN);
+  tc.rejected.assign(s.vehicles.size(), {});
+  CoordinationOptions o;
+  o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
+  for (size_t i = 0; i < s.vehicles.size(); ++i)
+    tc.functions.push_back(build_coordination_function(
+        static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
+        cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]));
   std::string no_safe;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     if (!tc.functions[i].pieces().empty()) continue;
@@ -42,22 +36,29 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     throw PlanningError(no_safe + (s.planner.allow_lethal_crossing
                                        ? ""
                                        : " (set planner.allow_lethal_crossing: true to plan through lethal radii, flagged)"));
-  if (!team_feasible_set(tc.functions).empty()) return tc;
-
+  const bool feasible = !team_feasible_set(tc.functions).empty();
   std::vector<std::string> names;
   for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
-  const std::string why = describe_infeasibility(tc.functions, names);
-  if (!s.planner.allow_extension) throw PlanningError(why);
-  // Loops open every vehicle's times upwards; the earliest common time is the latest of the
-  // vehicles' earliest times, which a max-consensus round of one number per vehicle gives.
+  if (!s.planner.allow_extension) {
+    if (!feasible) throw PlanningError(describe_infeasibility(tc.functions, names));
+    return tc;
+  }
+  // With extension allowed every vehicle also offers its paths with loiter loops: they open
+  // its times upwards (a common TOT then exists even where the plain paths have none) and may
+  // be cheaper than a longer path. The loops are counted up to the earliest common time, the
+  // latest of the vehicles' earliest times, which a max-consensus round of one number per
+  // vehicle gives everyone.
+  const std::string why = feasible ? std::string() : describe_infeasibility(tc.functions, names);
   double earliest = -INFINITY;
   for (const CoordinationFunction& f : tc.functions) {
     earliest = std::max(earliest, f.feasible_set().front().lo);
     tc.consensus_bytes += sizeof(double);
   }
-  build_all(true, earliest);
+  for (size_t i = 0; i < s.vehicles.size(); ++i)
+    tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
+                                        env, earliest, CoordinationOptions{}.max_loops);
   tc.extended = true;
-  tc.notes = "extension pieces added: " + why.substr(0, why.find(" (set planner"));
+  if (!feasible) tc.notes = "loiter loops needed: " + why.substr(0, why.find(" (set planner"));
   if (team_feasible_set(tc.functions).empty())
     throw PlanningError(describe_infeasibility(tc.functions, names) +
                         "; no loiter loop fits clear of the threats where it is needed");

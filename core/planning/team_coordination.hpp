@@ -1,7 +1,7 @@
 #pragma once
 // The coordination stage every coordinated formulation shares: each vehicle's coordination
-// function from its candidates' flown paths; when the team-feasible set is empty and the
-// scenario allows it, again with loiter-loop pieces sized by one max-consensus round.
+// function from its candidates' flown paths and, when the scenario allows extension, the
+// same paths with loiter loops (counted after one max-consensus round).
 #include <string>
 #include <vector>
 
@@ -14,7 +14,7 @@ namespace cti {
 struct TeamCoordination {
   std::vector<CoordinationFunction> functions;
   std::vector<std::vector<RejectedCandidate>> rejected;  // per vehicle
-  bool extended = false;        // loiter-loop pieces were added
+  bool extended = false;        // loiter-loop pieces were offered
   size_t consensus_bytes = 0;   // the max-consensus round that sizes the loops
   std::string notes;            // what had to give
 };

@@ -14,6 +14,7 @@
 
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/team_coordination.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "formulations/centralized_common.hpp"
@@ -111,7 +112,7 @@ const CoordinationCase& coordination_case(int vehicles, int k) {
     const cti::PlanningState st = cti::PlanningState::initial(s);
     const cti::CandidateStage stage = cti::build_candidate_stage(s, st);
     slot = std::make_unique<CoordinationCase>(
-        CoordinationCase{cti::team_coordination_functions(s, st, stage, nullptr), s.vehicles});
+        CoordinationCase{cti::build_team_coordination(s, st, stage).functions, s.vehicles});
   }
   return *slot;
 }

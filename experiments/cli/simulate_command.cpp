@@ -264,12 +264,8 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
 int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
   const Scenario s = load_scenario(a.scenario);
-  std::unique_ptr<Formulation> f;
-  try {
-    f = builtin_formulations().create(a.formulation);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--formulation", 0, "", e.what());
-  }
+  const std::unique_ptr<Formulation> f =
+      builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   SimulationOptions o = s.simulation;
   apply_latency_option(a.latency, o);
   if (a.speed_scale) {
@@ -292,8 +288,8 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   const std::string map = simulation_map_figure(r);
   const std::string range = simulation_range_figure(r);
 
+  ensure_directory(a.out_dir);  // before the summary: a failed command prints no results
   print_summary(r, a.scenario, io.out);
-  ensure_directory(a.out_dir);
   for (const auto& [name, content] : {std::pair<const char*, const std::string&>{"summary.json", summary},
                                       {"trajectory.csv", trajectory},
                                       {"events.csv", events},

@@ -36,6 +36,7 @@
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/plan_failure.hpp"
 #include "formulations/builtin.hpp"
 
 namespace cti {
@@ -329,6 +330,7 @@ std::vector<ExperimentCase> expand_cases(const Experiment& e) {
           }
           proto.scenario = std::make_shared<const Scenario>(
               scenario_from_yaml(doc, e.has_generator ? "<generated scenario>" : e.scenario_file));
+          builtin_formulations().validate(proto.scenario->formulation_options);
         } catch (const InputError& err) {
           rethrow_for_case(e, proto, overrides, err);
         }
@@ -639,15 +641,6 @@ void simulation_metrics(const SimulationResult& res, CaseRecord& r) {
   r.notes = notes;
 }
 
-// The centralized formulations solve with Ipopt, whose linear solver (MUMPS 5.5, Debian's
-// sequential build) keeps global state and crashes when two solves run at once. Their cases
-// run one at a time; every other formulation runs in parallel alongside them.
-bool needs_exclusive_solver(const std::string& formulation) { return formulation.rfind("centralized", 0) == 0; }
-std::mutex& exclusive_solver_mutex() {
-  static std::mutex m;
-  return m;
-}
-
 }  // namespace
 
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
@@ -662,12 +655,10 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   r.seed = c.seed;
   std::vector<std::pair<std::string, std::string>> figures;  // path, svg
   const bool draw = !figures_out_dir.empty();
-  std::unique_lock<std::mutex> exclusive(exclusive_solver_mutex(), std::defer_lock);
-  if (needs_exclusive_solver(c.formulation)) exclusive.lock();
-  const auto t_run = clock::now();  // waiting for the solver is not the case's time
+  const auto t_run = clock::now();
   try {
     const Scenario& s = *c.scenario;
-    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation);
+    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation, s.formulation_options);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
       plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
@@ -687,15 +678,10 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       }
     }
     r.ok = true;
-  } catch (const PlanningError& ex) {
-    r.error = std::string("planning failed: ") + ex.what();
-  } catch (const InputError& ex) {
-    r.error = std::string("bad input: ") + ex.what();
-  } catch (const std::exception& ex) {
-    r.error = std::string("error: ") + ex.what();
+  } catch (...) {
+    r.error = plan_failure_message(std::current_exception());
   }
   if (!r.ok) r.metrics.clear(), r.vehicles.clear();
-  if (exclusive.owns_lock()) exclusive.unlock();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
   for (const auto& [path, svg] : figures) write_file_atomic(figures_out_dir + "/" + path, svg);
   r.finished = utc_now();
