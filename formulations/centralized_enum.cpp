@@ -81,16 +81,12 @@ CombinationTerm combination_term(const CoordinationPiece& piece, double t0, doub
   t.c = piece.c;
   t.tau_lo = piece.tot_min - t0;
   t.tau_hi = piece.tot_max - t0;
-  if (piece.extension) {
-    t.jog = true;
-    t.v_min = v_min;
-    t.u_lo = v_min * t.tau_lo;
-    t.u_hi = kInf;
-  } else {
-    t.length = piece.length;
-    t.u_lo = piece.length / t.tau_hi;
-    t.u_hi = piece.length / t.tau_lo;
-  }
+  // Every piece, loiter loops included, is a flown path of fixed length (its loops are part
+  // of it), so every term is a fixed-length term.
+  (void)v_min;
+  t.length = piece.length;
+  t.u_lo = piece.length / t.tau_hi;
+  t.u_hi = piece.length / t.tau_lo;
   return t;
 }
 
@@ -437,7 +433,7 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
     for (size_t i = 0; i < pieces.size(); ++i) {
       const CoordinationPiece& p = fs[i].pieces()[pieces[i]];
       t += fmt::format("{}{}: candidate {}{}", t.empty() ? "" : ", ", s.vehicles[i].id, p.candidate,
-                       p.extension ? " (jog)" : "");
+                       p.extension ? fmt::format(" ({} loop{})", p.loops, p.loops == 1 ? "" : "s") : "");
     }
     return t;
   };

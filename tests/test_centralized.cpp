@@ -14,6 +14,7 @@
 
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/trajectory/flown_path.hpp"
 #include "core/planning/team_coordination.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/coordination/team_tot.hpp"
@@ -178,7 +179,7 @@ TEST(CentralizedEnum, SameOptimumAsDecoupledOnRandomInstances) {
     ++compared;
     // Exhaustive search (no bound) reaches the same optimum and solves every combination whose
     // intervals meet (on the smaller instances: it is k^N Ipopt solves).
-    if (cen.combinations > 25) continue;
+    if (cen.combinations > 400) continue;
     CentralizedEnumOptions exhaustive;
     exhaustive.branch_and_bound = false;
     const CombinationSearch all = search_combinations(fs, s.vehicles, exhaustive);
@@ -237,14 +238,12 @@ TEST(CombinationNlp, AnalyticDerivativesMatchFiniteDifferences) {
     for (int i = 0; i < n; ++i) {
       CoordinationPiece p;
       const double L = 50 + 100 * u(rng), vmin = 1.0, vmax = 1.3;
-      const bool jog = trial % 3 == 0 && i == 0;
       p.length = L;
       p.tot_min = 10 + L / vmax;
-      p.tot_max = jog ? kInf : 10 + L / vmin;
-      p.extension = jog;
+      p.tot_max = 10 + L / vmin;
       p.a = L * u(rng);
       p.b = u(rng);
-      p.c = (trial % 2 && !jog) ? 1e4 * u(rng) * L : 0.0;
+      p.c = trial % 2 ? 1e4 * u(rng) * L : 0.0;
       terms.push_back(combination_term(p, 10.0, vmin));
     }
     const CombinationNlp nlp(terms, 10.0);
@@ -359,9 +358,11 @@ void expect_trajectory_plan_sound(const Scenario& s, bool expect_improvement,
   EXPECT_LE(c.team_cost, d.team_cost * (1.0 + 1e-12));
   double recomputed = 0.0;
   for (const VehiclePlan& v : c.vehicles) {
-    const double e = polyline_exposure(ThreatField(st.known_threats, s.distance_floor()),
-                                       v.waypoints, s.planner.exposure);
-    EXPECT_NEAR(v.exposure, e, 1e-9 * e);
+    // The exposure reported is the flown trajectory's (at a tighter arc tolerance here).
+    double e = 0.0;
+    for (const PathSegment& seg : v.trajectory.segments())
+      e += path_segment_exposure(st.known_threats, seg, s.distance_floor(), 1e-12);
+    EXPECT_NEAR(v.exposure, e, 1e-7 * e);
     recomputed +=
         path_cost(cost_parameters(s, s.vehicles[v.vehicle]), v.trajectory.length(), e, v.speed);
     EXPECT_GE(v.speed, s.vehicles[v.vehicle].v_min);

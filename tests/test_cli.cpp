@@ -142,11 +142,12 @@ std::set<std::string> entries(const fs::path& dir) {
 // ---------------------------------------------------------------------------------------
 // Scenarios written for these tests
 
-// Two vehicles around one threat: valid, and quick to plan, simulate and compare.
+// Two vehicles past one threat (2 m clear of both straight lines): valid, and quick to plan,
+// simulate and compare.
 const char* const kTiny = R"(name: tiny
 field: {x_min: 0, y_min: 0, x_max: 10, y_max: 10}
 threats:
-  - {id: T1, position: [5, 5], lethal_radius: 0.5}
+  - {id: T1, position: [2, 5], lethal_radius: 0.5}
 vehicles:
   - {id: A, start: [1, 1], heading_deg: 45, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 30, target: [9, 9]}
   - {id: B, start: [1, 9], heading_deg: -45, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 30, target: [9, 2]}
@@ -302,7 +303,7 @@ TEST_P(CliBadScenario, EveryCommandRejectsItAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Scenario, CliBadScenario,
     ::testing::Values(
-        BadScenario{"malformed_yaml", "position: [5, 5],", "position: [5, 5,", 4, "", "malformed YAML"},
+        BadScenario{"malformed_yaml", "position: [2, 5],", "position: [2, 5,", 4, "", "malformed YAML"},
         BadScenario{"unknown_key", "lethal_radius: 0.5}", "lethal_radius: 0.5, strenght: 2}", 4,
                     "threats[0].strenght", "did you mean 'strength'"},
         BadScenario{"nan", "v_max: 1.5, psi_dot_max_deg: 30, target: [9, 9]",
@@ -310,7 +311,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"vmin_above_vmax", "v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 30, target: [9, 2]",
                     "v_min: 2.0, v_max: 1.5, psi_dot_max_deg: 30, target: [9, 2]", 7, "vehicles[1].v_min",
                     "must not exceed v_max"},
-        BadScenario{"start_inside_threat", "start: [1, 1]", "start: [5.2, 5.1]", 6, "vehicles[0].start",
+        BadScenario{"start_inside_threat", "start: [1, 1]", "start: [2.2, 5.1]", 6, "vehicles[0].start",
                     "inside the lethal radius of threat 'T1'"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) { return info.param.name; });
 

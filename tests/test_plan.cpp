@@ -247,7 +247,8 @@ TEST(DecoupledPlan, CommunicationBytesAreTheMessagesSent) {
   const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
   size_t expected = 0;
   for (const CoordinationFunction& f : plan.coordination) expected += encode_coordination_function(f).size();
-  if (plan.notes.find("extension") != std::string::npos) expected += 8 * s.vehicles.size();
+  // With extension allowed, one max-consensus double per vehicle counts the loiter loops.
+  if (s.planner.allow_extension) expected += 8 * s.vehicles.size();
   EXPECT_EQ(plan.communication_bytes, expected);
 }
 
@@ -328,7 +329,8 @@ TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
     const VehicleSpec& spec = s.vehicles[v.vehicle];
     EXPECT_DOUBLE_EQ(v.speed, spec.v_mid());
     // Its cost is the lowest of its candidates' flown costs at that speed.
-    const FlightEnvironment env = flight_environment(s, s.known_threats());
+    const std::vector<Threat> known = s.known_threats();
+    const FlightEnvironment env = flight_environment(s, known);
     const PlanningState st = PlanningState::initial(s);
     for (const CandidatePath& c : plan.candidates[v.vehicle]) {
       const FlownPath fp = flown_path_for(spec, st.vehicles[v.vehicle], c.waypoints, cost_parameters(s, spec), env);
@@ -531,7 +533,7 @@ TEST(FormulationOptions, CommandLineOverridesReachThePlanner) {
     EXPECT_NE(e.str().find("--set"), std::string::npos) << e.str();
   }
   std::ostringstream o, e;
-  a.settings = {"centralized-enum.max_combinations=8000"};  // 20 x 20 x 20
+  a.settings = {"centralized-enum.max_combinations=20000"};  // 20 x 37 x 21 with loiter loops
   EXPECT_EQ(run_guarded({o, e}, [&] { return cmd_plan(a, {o, e}); }), kExitOk) << e.str();
 }
 

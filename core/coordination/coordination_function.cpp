@@ -67,6 +67,59 @@ std::vector<Interval> CoordinationFunction::feasible_set() const {
   return merge_intervals(v);
 }
 
+namespace {
+
+CoordinationPiece extended_piece(const CoordinationPiece& p, const VehicleSpec& spec,
+                                 const CostParameters& w, double t0, const LoiterLoop& loop,
+                                 int loops) {
+  CoordinationPiece x = p;
+  const double L = p.length + loops * loop.length, E = p.exposure + loops * loop.exposure;
+  x.length = L;
+  x.exposure = E;
+  x.tot_min = t0 + L / spec.v_max;
+  x.tot_max = t0 + L / spec.v_min;
+  x.a = w.w_L * L;
+  x.b = w.w_T * E * w.v_ref / L;
+  x.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+  x.extension = true;
+  x.loops = loops;
+  x.loop = loop;
+  return x;
+}
+
+}  // namespace
+
+double earliest_looped_tot(const CoordinationFunction& f, const VehicleSpec& spec) {
+  double best = std::numeric_limits<double>::infinity();
+  const double R = spec.v_max / spec.psi_dot_max;
+  for (const CoordinationPiece& p : f.pieces())
+    if (!p.extension) best = std::min(best, f.t0() + (p.length + 2.0 * M_PI * R) / spec.v_max);
+  return best;
+}
+
+CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const VehicleSpec& spec,
+                                         const CostParameters& w, const FlightEnvironment& env,
+                                         double theta) {
+  const double t0 = f.t0(), tau = theta - t0;
+  const double R = spec.v_max / spec.psi_dot_max;
+  FlownPathOptions lo;
+  lo.radius = R;
+  lo.distance_floor = env.distance_floor;
+  lo.arc_rel_tol = env.arc_rel_tol;
+  std::vector<CoordinationPiece> pieces = f.pieces();
+  for (const CoordinationPiece& p : f.pieces()) {
+    if (p.extension || !p.flown || p.tot_max >= theta) continue;
+    // Slowest first: the radius that makes the length v_min tau.
+    const double r = (spec.v_min * tau - p.length) / (2.0 * M_PI);
+    const double radius = std::max(r, R);
+    if ((p.length + 2.0 * M_PI * radius) / tau > spec.v_max) continue;
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius);
+    if (!loop) continue;
+    pieces.push_back(extended_piece(p, spec, w, t0, *loop, 1));
+  }
+  return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
+}
+
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v) {
   return {s.weights.w_L, s.weights.w_T, s.weights.w_F, s.weights.v_ref_for(v)};
 }
@@ -160,21 +213,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
       loops = std::max(1, static_cast<int>(std::ceil(need / loop->length)) + 1);
     }
     loops = std::min(loops, max_loops);
-    for (int n = 1; n <= loops; ++n) {
-      CoordinationPiece x = p;
-      const double L = p.length + n * loop->length, E = p.exposure + n * loop->exposure;
-      x.length = L;
-      x.exposure = E;
-      x.tot_min = t0 + L / spec.v_max;
-      x.tot_max = t0 + L / spec.v_min;
-      x.a = w.w_L * L;
-      x.b = w.w_T * E * w.v_ref / L;
-      x.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
-      x.extension = true;
-      x.loops = n;
-      x.loop = loop;
-      pieces.push_back(x);
-    }
+    for (int n = 1; n <= loops; ++n) pieces.push_back(extended_piece(p, spec, w, t0, *loop, n));
   }
   return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }

@@ -137,6 +137,19 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
                                        const CostParameters& cost, const FlightEnvironment& env,
                                        double reference_tot, int max_loops);
 
+// One more extension piece per path of f, sized so that its interval reaches theta: the
+// path with one loiter loop whose radius (at least R = v_max / psi_dot_max) makes its length
+// v_min (theta - t0), or, when that needs a radius below R, one loop of radius R flown at
+// (L + 2 pi R) / (theta - t0). Exact pieces like the others; a path whose loop cannot reach
+// theta within the speed range, or has no clear site, gets none.
+CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const VehicleSpec& spec,
+                                         const CostParameters& cost, const FlightEnvironment& env,
+                                         double theta);
+
+// The earliest time a vehicle can make with some loop: t0 + (L + 2 pi R) / v_max for its
+// shortest flown path; every later time is then reachable by a loop of a larger radius.
+double earliest_looped_tot(const CoordinationFunction& f, const VehicleSpec& spec);
+
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v);
 
 // The message a vehicle sends: its index, t0 and the pieces' five numbers. decode() gives the

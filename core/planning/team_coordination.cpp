@@ -59,6 +59,26 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
                                         env, earliest, CoordinationOptions{}.max_loops);
   tc.extended = true;
   if (!feasible) tc.notes = "loiter loops needed: " + why.substr(0, why.find(" (set planner"));
+  if (team_feasible_set(tc.functions).empty()) {
+    // Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge; a
+    // loop of any larger radius reaches every time after each vehicle's earliest looped
+    // time. One more exchange (each vehicle's times and that bound) gives the earliest time
+    // all can make, and every path gets one loop sized to reach it.
+    std::vector<Interval> common{{-INFINITY, INFINITY}};
+    for (size_t i = 0; i < s.vehicles.size(); ++i) {
+      std::vector<Interval> own = tc.functions[i].feasible_set();
+      own.push_back({earliest_looped_tot(tc.functions[i], s.vehicles[i]), INFINITY});
+      own = merge_intervals(own);
+      tc.consensus_bytes += sizeof(double) * (1 + 2 * own.size());
+      common = intersect(common, own);
+    }
+    if (!common.empty()) {
+      const double theta = common.front().lo;
+      for (size_t i = 0; i < s.vehicles.size(); ++i)
+        tc.functions[i] = with_anchored_loops(tc.functions[i], s.vehicles[i],
+                                              cost_parameters(s, s.vehicles[i]), env, theta);
+    }
+  }
   if (team_feasible_set(tc.functions).empty())
     throw PlanningError(describe_infeasibility(tc.functions, names) +
                         "; no loiter loop fits clear of the threats where it is needed");

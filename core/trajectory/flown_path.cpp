@@ -107,13 +107,13 @@ struct Attempt {
   int reduced = 0;
 };
 
-Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R) {
+Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side) {
   Attempt at;
   const size_t n = wps.size();
   const auto interior = [n](int i) { return i >= 1 && static_cast<size_t>(i) + 1 < n; };
   StartTurn st;
   try {
-    st = plan_start_turn(wps[0], heading, wps[1], R);
+    st = plan_start_turn(wps[0], heading, wps[1], R, side);
   } catch (const std::exception& e) {
     if (interior(1)) at.removable.push_back(1);
     at.why = fmt::format("no start turn of radius {:.6g} m reaches the next waypoint", R);
@@ -307,16 +307,11 @@ double path_segment_exposure(const std::vector<Threat>& threats, const PathSegme
   return arc_exposure(threats, std::get<ArcSegment>(segment), floor, rel_tol);
 }
 
-FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
-                           const std::vector<Threat>& threats, const Rect& field,
-                           const FlownPathOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("build_flown_path: " + why);
-  if (waypoints.size() < 2) throw std::invalid_argument("build_flown_path: a path needs a start and a target");
-  if (!std::isfinite(start_heading)) throw std::invalid_argument("build_flown_path: the start heading is not finite");
-  for (const Vec2& p : waypoints)
-    if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
+namespace {
 
+FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start_heading,
+                                const std::vector<Threat>& threats, const Rect& field,
+                                const FlownPathOptions& options, int side) {
   FlownPath out;
   std::vector<Vec2> wps{waypoints.front()};
   for (size_t i = 1; i < waypoints.size(); ++i) {
@@ -331,7 +326,7 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
   std::vector<std::string> notes;
   Attempt at;
   for (;;) {
-    at = lay_out(wps, start_heading, options.radius);
+    at = lay_out(wps, start_heading, options.radius, side);
     if (at.ok) break;
     // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
     // every lethal radius.
@@ -378,11 +373,39 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
   return out;
 }
 
+}  // namespace
+
+FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
+                           const std::vector<Threat>& threats, const Rect& field,
+                           const FlownPathOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("build_flown_path: " + why);
+  if (waypoints.size() < 2) throw std::invalid_argument("build_flown_path: a path needs a start and a target");
+  if (!std::isfinite(start_heading)) throw std::invalid_argument("build_flown_path: the start heading is not finite");
+  for (const Vec2& p : waypoints)
+    if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
+  // The start turn goes the shorter way unless that way enters a lethal radius and the other
+  // does not (a vehicle replanning mid-mission may have to turn away from a threat).
+  FlownPath shorter = build_with_start_side(waypoints, start_heading, threats, field, options, 0);
+  if (shorter.safe() || !shorter.flyable || shorter.segments.empty() ||
+      !std::holds_alternative<ArcSegment>(shorter.segments.front()))
+    return shorter;
+  const int other = std::get<ArcSegment>(shorter.segments.front()).sweep > 0.0 ? -1 : 1;
+  FlownPath alternative = build_with_start_side(waypoints, start_heading, threats, field, options, other);
+  if (alternative.flyable && alternative.clearance > shorter.clearance) {
+    alternative.message += std::string(alternative.message.empty() ? "" : "; ") +
+                           "the start turn goes the longer way, clear of the threats";
+    return alternative;
+  }
+  return shorter;
+}
+
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
-                                           const Rect& field, const FlownPathOptions& options) {
+                                           const Rect& field, const FlownPathOptions& options,
+                                           double radius) {
   if (!path.flyable) return std::nullopt;
-  const double R = options.radius;
+  const double R = std::max(radius, options.radius);
   std::optional<LoiterLoop> best;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);

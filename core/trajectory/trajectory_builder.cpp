@@ -224,7 +224,8 @@ std::string corner_name(const std::vector<PathPoint>& wps, size_t corner) {
 
 // -----------------------------------------------------------------------------------------
 
-StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, double R) {
+StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, double R,
+                          int side) {
   if (!start.allFinite() || !next.allFinite() || !std::isfinite(heading))
     throw std::invalid_argument("plan_start_turn: start, heading and next must be finite");
   if (!(R > 0.0) || !std::isfinite(R))
@@ -243,6 +244,7 @@ StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, d
   const Vec2 n(-h.y(), h.x());
   double best_length = kInf;
   for (const double sigma : {1.0, -1.0}) {  // left first: it wins ties
+    if (side != 0 && sigma != side) continue;
     const Vec2 c = start + sigma * R * n;
     const Vec2 q = next - c;
     const double dq = q.norm();

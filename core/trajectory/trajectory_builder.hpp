@@ -27,7 +27,9 @@ struct StartTurn {
 };
 
 // Throws std::invalid_argument if next == start, R is not positive, or inputs are not finite.
-StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, double R);
+// side: 0 takes the shorter direction, +1 forces a left turn, -1 a right turn.
+StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, double R,
+                          int side = 0);
 // The start turn's extra length, for costing a path before coordination.
 double start_turn_extra_length(const Vec2& start, double heading, const Vec2& next, double R);
 
