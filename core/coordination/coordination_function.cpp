@@ -69,6 +69,12 @@ std::vector<Interval> CoordinationFunction::feasible_set() const {
 
 namespace {
 
+// A loop must not pass through the target's capture radius (twice it, for tracking error):
+// the vehicle would count as arrived there, before its time.
+KeepAway target_keep_away(const VehicleSpec& spec, const FlightEnvironment& env) {
+  return {spec.target, 2.0 * (spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius)};
+}
+
 CoordinationPiece extended_piece(const CoordinationPiece& p, const VehicleSpec& spec,
                                  const CostParameters& w, double t0, const LoiterLoop& loop,
                                  int loops) {
@@ -113,7 +119,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
     const double r = (spec.v_min * tau - p.length) / (2.0 * M_PI);
     const double radius = std::max(r, R);
     if ((p.length + 2.0 * M_PI * radius) / tau > spec.v_max) continue;
-    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius);
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius, target_keep_away(spec, env));
     if (!loop) continue;
     pieces.push_back(extended_piece(p, spec, w, t0, *loop, 1));
   }
@@ -205,7 +211,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
     if (p.extension) continue;
     pieces.push_back(p);
     if (!p.flown) continue;
-    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo);
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, 0.0, target_keep_away(spec, env));
     if (!loop) continue;
     int loops = 1;
     if (std::isfinite(reference_tot)) {

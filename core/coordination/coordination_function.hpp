@@ -106,6 +106,7 @@ struct FlightEnvironment {
   Rect field;
   double distance_floor = 1e-3;
   double arc_rel_tol = 1e-9;
+  double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
 };
 
 // A candidate that has no piece, and why.

@@ -102,6 +102,11 @@ struct Scenario {
   // `formulation_options: {NAME: {OPTION: value}}`, as given (FormulationRegistry checks them).
   std::vector<FormulationSetting> formulation_options;
 
+  // A vehicle's capture radius when its own is 0: 1% of the field's diagonal.
+  double default_capture_radius() const { return 0.01 * field.diagonal(); }
+  double capture_radius_of(const VehicleSpec& v) const {
+    return v.capture_radius > 0.0 ? v.capture_radius : default_capture_radius();
+  }
   // The distance floor in force (resolves the 0 = automatic default).
   double distance_floor() const {
     return planner.exposure.distance_floor > 0.0 ? planner.exposure.distance_floor

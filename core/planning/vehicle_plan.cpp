@@ -19,6 +19,7 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.threats = &known_threats;
   env.field = s.field;
   env.distance_floor = s.distance_floor();
+  env.default_capture_radius = s.default_capture_radius();
   return env;
 }
 

@@ -46,7 +46,7 @@ Scenario scale_speeds(const Scenario& s, double speed_scale) {
 }
 
 double capture_radius(const Scenario& s, const VehicleSpec& v) {
-  return v.capture_radius > 0.0 ? v.capture_radius : 0.01 * s.field.diagonal();
+  return s.capture_radius_of(v);
 }
 
 void check_simulation_options(const SimulationOptions& o) {

@@ -403,7 +403,7 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
                                            const Rect& field, const FlownPathOptions& options,
-                                           double radius) {
+                                           double radius, const KeepAway& keep_away) {
   if (!path.flyable) return std::nullopt;
   const double R = std::max(radius, options.radius);
   std::optional<LoiterLoop> best;
@@ -426,6 +426,8 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         const Vec2 r0 = c.point - c.centre;
         const ArcSegment circle{c.centre, R, std::atan2(r0.y(), r0.x()), side * 2.0 * M_PI};
         if (!segment_inside(field, circle, 0.0)) continue;
+        if (keep_away.radius > 0.0 &&
+            distance_to_segment(keep_away.centre, circle) < keep_away.radius) continue;
         c.clearance = kInf;
         for (const Threat& t : threats)
           c.clearance = std::min(c.clearance, std::abs((t.position - c.centre).norm() - R) - t.lethal_radius);

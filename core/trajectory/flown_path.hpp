@@ -78,10 +78,16 @@ struct LoiterLoop {
 // The least exposed loop site on the path's straight parts that is clear of every lethal
 // radius and inside the field; none if there is no such site. The loop's radius is
 // options.radius unless `radius` (>= options.radius) is given.
+// The loop also keeps `keep_away` (the target's capture radius: a loop through it would
+// arrive early) out of its circle.
+struct KeepAway {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;
+};
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
                                            const Rect& field, const FlownPathOptions& options,
-                                           double radius = 0.0);
+                                           double radius = 0.0, const KeepAway& keep_away = {});
 
 // The path's segments with the loop flown `loops` times (loops = 0: the path itself).
 std::vector<PathSegment> segments_with_loops(const FlownPath& path, const LoiterLoop& loop,
