@@ -11,6 +11,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/threats/gauss_legendre.hpp"
 #include "core/trajectory/trajectory_builder.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/decoupled.hpp"
@@ -20,7 +21,6 @@ namespace cti {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpeedMargin = 1e-8;       // relative, see bounds()
 constexpr double kTimeMoveLimit = 0.1;      // relative change of tau per solve with a move limit
 constexpr double kLengthSmoothing = 1e-3;   // eps / field size in sqrt(|d|^2 + eps^2)
@@ -53,35 +53,6 @@ bool CentralizedTrajectoryOptions::IsValid(std::string* why) const {
   if (max_passes < 1) return fail(fmt::format("max_passes = {} must be >= 1", max_passes));
   if (!(tol > 0.0) || !std::isfinite(tol)) return fail(fmt::format("tol = {} must be > 0", tol));
   return true;
-}
-
-void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>& weights) {
-  if (n < 1)
-    throw std::invalid_argument(fmt::format("gauss_legendre_unit: n = {} must be >= 1", n));
-  nodes.assign(n, 0.0);
-  weights.assign(n, 0.0);
-  // Newton on the Legendre polynomial P_n from the usual cosine guesses; symmetric pairs.
-  for (int i = 0; i < (n + 1) / 2; ++i) {
-    double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
-    double dp = 1.0;
-    for (int it = 0; it < 100; ++it) {
-      double p1 = 1.0, p2 = 0.0;
-      for (int j = 1; j <= n; ++j) {
-        const double p3 = p2;
-        p2 = p1;
-        p1 = ((2.0 * j - 1.0) * z * p2 - (j - 1.0) * p3) / j;
-      }
-      dp = n * (z * p1 - p2) / (z * z - 1.0);
-      const double step = p1 / dp;
-      z -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    const double w = 2.0 / ((1.0 - z * z) * dp * dp);
-    // On [0, 1]: t = (1 + x) / 2, weight halved.
-    nodes[i] = 0.5 * (1.0 - z);
-    nodes[n - 1 - i] = 0.5 * (1.0 + z);
-    weights[i] = weights[n - 1 - i] = 0.5 * w;
-  }
 }
 
 // --- The joint NLP --------------------------------------------------------------------------

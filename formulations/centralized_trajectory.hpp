@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/planning/formulation.hpp"
+#include "core/threats/gauss_legendre.hpp"  // gauss_legendre_unit, the rule of the fixed-point exposure
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 
@@ -49,9 +50,6 @@ struct CentralizedTrajectoryOptions {
   double tol = 1e-8;    // Ipopt tol (exact Hessian)
   bool IsValid(std::string* why) const;
 };
-
-// Nodes and weights of the n-point Gauss-Legendre rule on [0, 1] (weights sum to 1).
-void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>& weights);
 
 // |p - c_j| / r_j >= 1 at p = (1 - s) w[segment] + s w[segment + 1] of a vehicle's path.
 struct KeepOutRow {

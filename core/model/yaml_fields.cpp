@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "core/model/nearest_name.hpp"
+#include "core/model/number_text.hpp"
 
 namespace cti {
 
@@ -18,18 +22,6 @@ InputError::InputError(std::string file, int line, std::string key, std::string 
       line_(line) {}
 
 namespace {
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 const char* type_name(const YAML::Node& n) {
   switch (n.Type()) {
@@ -84,16 +76,22 @@ YAML::Node YamlMap::raw(const std::string& key) const {
 }
 
 namespace {
+// YAML's (and C's) spellings of infinity and NaN: numbers, but not ones a value may take.
+bool spells_non_finite(std::string t) {
+  if (!t.empty() && (t[0] == '+' || t[0] == '-')) t.erase(0, 1);
+  if (!t.empty() && t[0] == '.') t.erase(0, 1);
+  for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return t == "inf" || t == "infinity" || t == "nan";
+}
+
 double to_number(const YamlMap& m, const std::string& key, const YAML::Node& n) {
   if (!n.IsScalar()) m.fail(key, fmt::format("expected a number, got {}", type_name(n)));
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
+  const std::optional<double> v = parse_number(n.Scalar());
+  if (!v) {
+    if (spells_non_finite(n.Scalar())) m.fail(key, fmt::format("must be finite, got '{}'", n.Scalar()));
     m.fail(key, fmt::format("expected a number, got '{}'", n.Scalar()));
   }
-  if (!std::isfinite(v)) m.fail(key, fmt::format("must be finite, got '{}'", n.Scalar()));
-  return v;
+  return *v;
 }
 }  // namespace
 
@@ -153,19 +151,11 @@ Vec2 YamlMap::point(const std::string& key) const {
   Vec2 p;
   for (int i = 0; i < 2; ++i) {
     const YAML::Node c = n[i];
-    double v = 0.0;
-    bool ok = c.IsScalar();
-    if (ok) {
-      try {
-        v = c.as<double>();
-      } catch (const YAML::Exception&) {
-        ok = false;
-      }
-    }
-    if (!ok) fail(key, fmt::format("coordinate {} is not a number", i == 0 ? "x" : "y"));
-    if (!std::isfinite(v))
+    const std::optional<double> v = c.IsScalar() ? parse_number(c.Scalar()) : std::nullopt;
+    if (!v && c.IsScalar() && spells_non_finite(c.Scalar()))
       fail(key, fmt::format("coordinate {} must be finite, got '{}'", i == 0 ? "x" : "y", c.Scalar()));
-    p[i] = v;
+    if (!v) fail(key, fmt::format("coordinate {} is not a number", i == 0 ? "x" : "y"));
+    p[i] = *v;
   }
   return p;
 }
@@ -195,12 +185,8 @@ void YamlMap::reject_unknown_keys() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (used_.count(key)) continue;
-    std::string best;
-    size_t best_d = 3;  // suggest only close matches
-    for (const std::string& k : used_) {
-      const size_t d = edit_distance(key, k);
-      if (d < best_d) best_d = d, best = k;
-    }
+    // Suggest only close matches.
+    const std::string best = nearest_name(key, std::vector<std::string>(used_.begin(), used_.end()), 3);
     const int ln = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : line();
     throw InputError(file_, ln, key_path(key),
                      best.empty() ? "unknown key"

@@ -1,3 +1,3 @@
 cti_add_library(threats INSTALL
-  SOURCES exposure.cpp
+  SOURCES exposure.cpp gauss_legendre.cpp
   PUBLIC cti::model)

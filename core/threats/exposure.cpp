@@ -1,9 +1,11 @@
 #include "core/threats/exposure.hpp"
 
 #include <algorithm>
-#include <array>
+#include <vector>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/threats/gauss_legendre.hpp"
 
 namespace cti {
 
@@ -48,22 +50,24 @@ double segment_exposure_three_point(const ThreatField& field, const Vec2& a, con
 
 namespace {
 
-// 8-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr std::array<double, 4> kGlX = {0.1834346424956498, 0.5255324099163290,
-                                        0.7966664774136267, 0.9602898564975363};
-constexpr std::array<double, 4> kGlW = {0.3626837833783620, 0.3137066458778873,
-                                        0.2223810344533745, 0.1012285362903763};
+// The 8-point Gauss-Legendre rule on [0, 1], computed once.
+struct Rule8 {
+  std::vector<double> t, w;
+  Rule8() { gauss_legendre_unit(8, t, w); }
+};
+const Rule8& rule8() {
+  static const Rule8 r;
+  return r;
+}
 
 // Integral of the intensity along a + t (b - a), t in [t0, t1], times |b - a|.
 double gauss_legendre_8(const ThreatField& field, const Vec2& a, const Vec2& d, double L,
                         double t0, double t1) {
-  const double mid = 0.5 * (t0 + t1), half = 0.5 * (t1 - t0);
+  const Rule8& r = rule8();
+  const double h = t1 - t0;
   double sum = 0.0;
-  for (size_t i = 0; i < kGlX.size(); ++i) {
-    sum += kGlW[i] * (field.intensity(a + (mid - half * kGlX[i]) * d) +
-                      field.intensity(a + (mid + half * kGlX[i]) * d));
-  }
-  return sum * half * L;
+  for (size_t i = 0; i < r.t.size(); ++i) sum += r.w[i] * field.intensity(a + (t0 + h * r.t[i]) * d);
+  return sum * h * L;
 }
 
 // Bisects until the two halves agree with the whole to the local tolerance. `budget` caps the

@@ -31,7 +31,8 @@ double segment_exposure(const ThreatField& field, const Vec2& a, const Vec2& b,
 // The paper's rule: (L/3) * (f(1/6) + f(1/2) + f(5/6)).
 double segment_exposure_three_point(const ThreatField& field, const Vec2& a, const Vec2& b);
 
-// Adaptive Gauss-Legendre (7/15-point pairs, bisection) to a relative tolerance.
+// Adaptive 8-point Gauss-Legendre (bisection until the halves agree with the whole) to a
+// relative tolerance.
 double segment_exposure_gauss_legendre(const ThreatField& field, const Vec2& a, const Vec2& b,
                                        double rel_tol = 1e-10, int max_depth = 40);
 

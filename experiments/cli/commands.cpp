@@ -12,7 +12,9 @@
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "experiments/figures/figures.hpp"
-#include "experiments/records/json_output.hpp"
+#include "experiments/records/graph_json.hpp"
+#include "experiments/records/json_document.hpp"
+#include "experiments/records/plan_json.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
 #include "experiments/records/output_files.hpp"
@@ -44,6 +46,10 @@ int cmd_validate(const std::string& scenario_file, CommandIo io) {
   return kExitOk;
 }
 
+CommandIo text_io_for(CommandIo io, const std::string& json_out) {
+  return {json_out == kStandardOutput ? io.err : io.out, io.err};
+}
+
 namespace {
 
 std::vector<Vec2> start_positions(const Scenario& s) {
@@ -54,7 +60,8 @@ std::vector<Vec2> start_positions(const Scenario& s) {
 
 }  // namespace
 
-int cmd_graph(const GraphArgs& a, CommandIo io) {
+int cmd_graph(const GraphArgs& a, CommandIo std_io) {
+  const CommandIo io = text_io_for(std_io, a.json_out);
   const Scenario s = load_scenario(a.scenario);
   const RoadGraph g = build_road_graph(s, s.known_threats(), start_positions(s));
   const RoadGraphStats& st = g.stats();
@@ -62,13 +69,14 @@ int cmd_graph(const GraphArgs& a, CommandIo io) {
              boost::num_vertices(g.graph()), st.voronoi_vertices, boost::num_edges(g.graph()),
              st.threats, st.build_ms);
   if (!a.json_out.empty()) {
-    write_file_atomic(a.json_out, graph_to_json(g, s).dump(1) + "\n");
-    fmt::print(io.out, "wrote {}\n", a.json_out);
+    write_file_atomic(a.json_out, json_document_text(graph_to_json(g, s)), &std_io.out);
+    if (a.json_out != kStandardOutput) fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   return kExitOk;
 }
 
-int cmd_paths(const PathsArgs& a, CommandIo io) {
+int cmd_paths(const PathsArgs& a, CommandIo std_io) {
+  const CommandIo io = text_io_for(std_io, a.json_out);
   const Scenario s = load_scenario(a.scenario);
   const int k = a.k.value_or(s.planner.k);
   if (k < 1) throw InputError("--k", 0, "", fmt::format("k must be >= 1, got {}", k));
@@ -104,8 +112,8 @@ int cmd_paths(const PathsArgs& a, CommandIo io) {
     doc = {{"vehicle", v.id}, {"paths", arr}};
   }
   if (!a.json_out.empty()) {
-    write_file_atomic(a.json_out, doc.dump(1) + "\n");
-    fmt::print(io.out, "wrote {}\n", a.json_out);
+    write_file_atomic(a.json_out, json_document_text(doc), &std_io.out);
+    if (a.json_out != kStandardOutput) fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   return kExitOk;
 }
@@ -120,7 +128,8 @@ int cmd_formulations(CommandIo io) {
   return kExitOk;
 }
 
-int cmd_plan(const PlanArgs& a, CommandIo io) {
+int cmd_plan(const PlanArgs& a, CommandIo std_io) {
+  const CommandIo io = text_io_for(std_io, a.json_out);
   const Scenario s = load_scenario(a.scenario);
   std::unique_ptr<Formulation> f;
   try {
@@ -155,8 +164,8 @@ int cmd_plan(const PlanArgs& a, CommandIo io) {
   if (!plan.notes.empty()) fmt::print(io.out, "note: {}\n", plan.notes);
 
   if (!a.json_out.empty()) {
-    write_file_atomic(a.json_out, plan_to_json(plan).dump(1) + "\n");
-    fmt::print(io.out, "wrote {}\n", a.json_out);
+    write_file_atomic(a.json_out, json_document_text(nlohmann::json(plan)), &std_io.out);
+    if (a.json_out != kStandardOutput) fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   if (!a.figures_dir.empty()) {
     ensure_directory(a.figures_dir);

@@ -19,6 +19,10 @@ struct CommandIo {
   std::ostream& err;
 };
 
+// Where a command writes its human-readable text: to `err` when its JSON output goes to the
+// standard output (`--json -`), so that the standard output holds the JSON alone.
+CommandIo text_io_for(CommandIo io, const std::string& json_out);
+
 int cmd_validate(const std::string& scenario_file, CommandIo io);
 
 struct GraphArgs {

@@ -13,6 +13,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
+#include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -58,13 +59,13 @@ CompareRow run_one(const Scenario& s, const std::string& name) {
   return row;
 }
 
-nlohmann::json number_or_null(bool ok, double v) {
-  return ok && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+// Not available (null) for a formulation that failed.
+nlohmann::json number_or_null(bool ok, double v) { return ok ? number_to_json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
-int cmd_compare(const CompareArgs& a, CommandIo io) {
+int cmd_compare(const CompareArgs& a, CommandIo std_io) {
+  const CommandIo io = text_io_for(std_io, a.json_out);
   const Scenario s = load_scenario(a.scenario);
   std::vector<std::string> names = a.formulations;
   if (names.empty())
@@ -126,8 +127,8 @@ int cmd_compare(const CompareArgs& a, CommandIo io) {
     const nlohmann::json doc = {{"scenario", s.name.empty() ? a.scenario : s.name},
                                 {"scenario_file", a.scenario},
                                 {"rows", arr}};
-    write_file_atomic(a.json_out, doc.dump(1) + "\n");
-    fmt::print(io.out, "wrote {}\n", a.json_out);
+    write_file_atomic(a.json_out, json_document_text(doc), &std_io.out);
+    if (a.json_out != kStandardOutput) fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   const bool any_ok =
       std::any_of(rows.begin(), rows.end(), [](const CompareRow& r) { return r.ok; });

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
-#include <ctime>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -21,7 +20,9 @@
 #include "core/model/input_error.hpp"
 #include "core/model/version.hpp"
 #include "experiments/runner/experiment.hpp"
+#include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/timestamp.hpp"
 #include "experiments/report/report.hpp"
 #include "experiments/runner/runner.hpp"
 
@@ -29,15 +30,6 @@
 namespace cti {
 
 namespace {
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string host_name() {
   char buf[256] = {0};
@@ -225,7 +217,7 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                             {"complete", out.complete()},
                             {"orphan_records", out.orphans},
                             {"sessions", ss}};
-  return j.dump(1) + "\n";
+  return json_document_text(j);
 }
 
 }  // namespace

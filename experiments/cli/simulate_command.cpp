@@ -4,18 +4,19 @@
 #include <fmt/ostream.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "core/model/input_error.hpp"
+#include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
-#include "experiments/records/json_output.hpp"
+#include "experiments/records/csv.hpp"
+#include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/simulation_json.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -23,16 +24,6 @@
 namespace cti {
 
 namespace {
-
-// The whole string as a finite number, or nothing.
-std::optional<double> parse_number(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 // --latency none | measured[:FACTOR] | SECONDS (a fixed delay).
 void apply_latency_option(const std::string& text, SimulationOptions& o) {
@@ -64,104 +55,10 @@ void apply_latency_option(const std::string& text, SimulationOptions& o) {
   o.latency_s = *sec;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 std::string threat_list(const Scenario& s, const std::vector<int>& threats) {
   std::string ids;
   for (int j : threats) ids += (ids.empty() ? "" : ";") + s.threats[j].id;
   return ids;
-}
-
-nlohmann::json summary_json(const SimulationResult& r, const std::string& scenario_file) {
-  const Scenario& s = r.scenario;
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (const VehicleMetrics& m : r.vehicles)
-    vehicles.push_back({{"id", m.id},
-                        {"arrival_time", m.arrival_time ? nlohmann::json(*m.arrival_time) : nlohmann::json(nullptr)},
-                        {"miss_distance", m.arrival_time ? nlohmann::json(m.miss_distance) : nlohmann::json(nullptr)},
-                        {"exposure", m.exposure},
-                        {"min_threat_distance", number_or_null(m.min_threat_distance)},
-                        {"closest_threat", m.closest_threat},
-                        {"hits", m.hits},
-                        {"hit_threats", m.hit_threats},
-                        {"planned_tot", m.planned_tot},
-                        {"tot_error", number_or_null(m.tot_error)},
-                        {"flown_length", m.flown_length}});
-  nlohmann::json detections = nlohmann::json::array();
-  for (const DetectionEvent& d : r.detections)
-    detections.push_back({{"time", d.time},
-                          {"threat", s.threats[d.threat].id},
-                          {"by", d.vehicle < 0 ? std::string("schedule") : s.vehicles[d.vehicle].id},
-                          {"range", d.range}});
-  nlohmann::json replans = nlohmann::json::array();
-  for (const ReplanEvent& e : r.replans) {
-    nlohmann::json threats = nlohmann::json::array();
-    for (int j : e.threats) threats.push_back(s.threats[j].id);
-    replans.push_back({{"requested_time", e.requested_time},
-                       {"threats", threats},
-                       {"known_threats", e.known_threats},
-                       {"planner_ms", e.planner_ms},
-                       {"latency_s", e.latency_s},
-                       {"applied_time", number_or_null(e.applied_time)},
-                       {"status", to_string(e.status)},
-                       {"message", e.message},
-                       {"planned_tot", number_or_null(e.planned_tot)}});
-  }
-  nlohmann::json plans = nlohmann::json::array();
-  for (const PlanInForce& p : r.plans) {
-    nlohmann::json vs = nlohmann::json::array();
-    for (const VehiclePlan& v : p.plan.vehicles)
-      vs.push_back({{"id", v.id},
-                    {"speed", v.speed},
-                    {"tot", v.tot},
-                    {"length", v.length},
-                    {"extended", v.extended},
-                    {"waypoints", points_to_json(v.waypoints)}});
-    plans.push_back({{"requested_time", p.requested_time},
-                     {"applied_time", p.applied_time},
-                     {"tot", p.plan.tot},
-                     {"team_cost", p.plan.team_cost},
-                     {"communication_bytes", p.plan.communication_bytes},
-                     {"vehicles", vs}});
-  }
-  return {{"scenario", s.name},
-          {"scenario_file", scenario_file},
-          {"formulation", r.formulation},
-          {"latency", {{"model", to_string(r.options.latency)},
-                       {"latency_s", r.options.latency_s},
-                       {"factor", r.options.latency_factor}}},
-          {"speed_scale", r.options.speed_scale},
-          {"seed", r.options.seed},
-          {"position_noise_std", r.options.position_noise_std},
-          {"control_rate_hz", r.options.control_rate_hz},
-          {"time_limit", r.time_limit},
-          {"termination", to_string(r.termination)},
-          {"end_time", r.end_time},
-          {"planned_tot", r.planned_tot},
-          {"final_planned_tot", r.final_planned_tot},
-          {"tot_spread_s", number_or_null(r.tot_spread)},
-          {"all_arrived", r.all_arrived()},
-          {"replans", r.replans.size()},
-          {"replan_failures", r.replan_failures},
-          {"planner_ms_initial", r.initial_planner_ms},
-          {"planner_ms_mean", r.planner_ms_mean},
-          {"planner_ms_max", r.planner_ms_max},
-          {"communication_bytes", r.communication_bytes},
-          {"hits", r.total_hits},
-          {"vehicles", vehicles},
-          {"detections", detections},
-          {"replan_events", replans},
-          {"plans", plans}};
 }
 
 std::string trajectory_csv(const SimulationResult& r) {
@@ -286,7 +183,9 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
 
   const SimulationResult r = simulate(s, *f, o);
   // Everything is rendered before anything is written.
-  const std::string summary = summary_json(r, a.scenario).dump(1) + "\n";
+  nlohmann::json summary_doc = r;
+  summary_doc["scenario_file"] = a.scenario;
+  const std::string summary = json_document_text(summary_doc);
   const std::string trajectory = trajectory_csv(r);
   const std::string events = events_csv(r);
   const std::string map = simulation_map_figure(r);

@@ -7,12 +7,20 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 namespace cti {
 
-void write_file_atomic(const std::string& path, const std::string& content) {
+void write_file_atomic(const std::string& path, const std::string& content, std::ostream* standard_output) {
   namespace fs = std::filesystem;
+  if (path == kStandardOutput) {
+    std::ostream& out = standard_output ? *standard_output : std::cout;
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write to the standard output");
+    return;
+  }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!dir.empty()) ensure_directory(dir.string());

@@ -1,11 +1,17 @@
 #pragma once
 // Result files are written atomically (temporary file in the same folder, then rename), so an
 // interrupted or failed command never leaves a partial or corrupted file behind.
+#include <iosfwd>
 #include <string>
 
 namespace cti {
 
-void write_file_atomic(const std::string& path, const std::string& content);
+// The path that names the standard output: `--json -`.
+constexpr const char* kStandardOutput = "-";
+
+// Writes `content` to `path` atomically; `path` "-" writes it to `standard_output` (std::cout
+// when null) instead. Throws std::runtime_error naming the file when it cannot be written.
+void write_file_atomic(const std::string& path, const std::string& content, std::ostream* standard_output = nullptr);
 // Creates a folder (and its parents) or throws naming it.
 void ensure_directory(const std::string& path);
 

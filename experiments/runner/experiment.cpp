@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/model/nearest_name.hpp"
+#include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/yaml_fields.hpp"
 #include "experiments/runner/scenario_generator.hpp"
@@ -119,38 +121,13 @@ namespace {
 
 int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 // "unknown X 'name' (did you mean 'y'?; known: a, b, c)".
 std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known) {
-  std::string best, list;
-  size_t best_d = std::max<size_t>(3, name.size() / 3);
-  for (const std::string& k : known) {
-    list += (list.empty() ? "" : ", ") + k;
-    const size_t d = edit_distance(name, k);
-    if (d < best_d) best_d = d, best = k;
-  }
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  const std::string best = nearest_name(name, known, std::max<size_t>(3, name.size() / 3));
   return fmt::format("unknown {} '{}' ({}known: {})", what, name, best.empty() ? "" : "did you mean '" + best + "'? ",
                      list);
-}
-
-bool is_number(const std::string& text, double* value = nullptr) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
-  if (value) *value = v;
-  return true;
 }
 
 // Reads a list of names under `key`; element errors name "key[i]" at the element's line.
@@ -373,10 +350,10 @@ class ExperimentReader {
     if (!n.IsSequence() || n.size() == 0) root_.fail("seeds", "expected a number of seeds N (seeds 1..N) or a non-empty list of seeds");
     for (size_t i = 0; i < n.size(); ++i) {
       const std::string label = fmt::format("seeds[{}]", i);
-      double v = 0.0;
-      if (!n[i].IsScalar() || !is_number(n[i].Scalar(), &v) || v != std::floor(v) || v < 0 || v > 2e9)
+      const std::optional<double> v = n[i].IsScalar() ? parse_number(n[i].Scalar()) : std::nullopt;
+      if (!v || *v != std::floor(*v) || *v < 0 || *v > 2e9)
         fail_at(n[i], label, fmt::format("expected a non-negative integer, got '{}'", yaml_flow_text(n[i])));
-      const int s = static_cast<int>(v);
+      const int s = static_cast<int>(*v);
       if (std::find(e_.seeds.begin(), e_.seeds.end(), s) != e_.seeds.end())
         fail_at(n[i], label, fmt::format("seed {} is listed twice", s));
       e_.seeds.push_back(s);
@@ -500,8 +477,8 @@ class ExperimentReader {
   bool numeric_positive_key(const std::string& key) const {
     const std::vector<std::string> values = e_.key_values(key);
     for (const std::string& v : values) {
-      double x = 0.0;
-      if (!is_number(v, &x) || !(x > 0.0)) return false;
+      const std::optional<double> x = parse_number(v);
+      if (!x || !(*x > 0.0)) return false;
     }
     return !values.empty();
   }

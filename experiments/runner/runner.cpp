@@ -15,7 +15,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -27,12 +26,15 @@
 #include <unordered_map>
 
 #include "core/model/input_error.hpp"
+#include "core/model/number_text.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "core/model/yaml_fields.hpp"
 #include "experiments/figures/figures.hpp"
+#include "experiments/records/csv.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/timestamp.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
@@ -57,15 +59,6 @@ class StableHash {
  private:
   uint64_t h_ = 1469598103934665603ull;
 };
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Key paths written into YAML documents.
@@ -126,22 +119,12 @@ void set_path(YAML::Node doc, const std::vector<KeySegment>& segs, const YAML::N
   set_path(doc, segs, 0, value, path);
 }
 
-bool text_is_number(const std::string& t, double* v = nullptr) {
-  if (t.empty()) return false;
-  char* end = nullptr;
-  const double x = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || !std::isfinite(x)) return false;
-  if (v) *v = x;
-  return true;
-}
-
 // Writes an override into a scenario document; `simulation.latency` also takes a number of
 // seconds (fixed latency) and measured:FACTOR.
 void apply_override(YAML::Node doc, const Override& o) {
   if (o.key == "simulation.latency" && o.value.IsScalar()) {
     const std::string t = o.value.Scalar();
-    double x = 0.0;
-    if (text_is_number(t, &x)) {
+    if (parse_number(t)) {
       set_path(doc, parse_key_path("simulation.latency"), YAML::Node("fixed"), o.key);
       set_path(doc, parse_key_path("simulation.latency_s"), o.value, o.key);
       return;
@@ -401,93 +384,9 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 
 namespace {
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json param_json(const std::string& text) {
-  double v = 0.0;
-  if (text_is_number(text, &v)) return v;
-  return text;
-}
-
-double json_number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
-
-std::string param_text(const nlohmann::json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number_integer()) return std::to_string(j.get<long long>());
-  return j.dump();
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 
 }  // namespace
-
-std::string record_to_json_line(const CaseRecord& r) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : r.params) params[k] = param_json(v);
-  nlohmann::json metrics = nlohmann::json::object();
-  for (const auto& [k, v] : r.metrics) metrics[k] = number_or_null(v);
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (const auto& [id, m] : r.vehicles) {
-    nlohmann::json v = {{"id", id}};
-    for (const auto& [k, x] : m) v[k] = number_or_null(x);
-    vehicles.push_back(v);
-  }
-  nlohmann::json j = {{"case", r.id},
-                      {"index", r.index},
-                      {"formulation", r.formulation},
-                      {"params", params},
-                      {"mc_seed", r.mc_seed},
-                      {"seed", r.seed},
-                      {"status", r.ok ? "ok" : "failed"},
-                      {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
-                      {"metrics", metrics},
-                      {"vehicles", vehicles},
-                      {"notes", r.notes},
-                      {"wall_s", r.wall_s},
-                      {"finished", r.finished}};
-  // Replacement characters instead of an exception for a message that is not valid UTF-8.
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-}
-
-CaseRecord record_from_json(const std::string& line) {
-  const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object");
-  if (!j.contains("case") || !j["case"].is_string() || !j.contains("status"))
-    throw std::invalid_argument("not a case record (no 'case' or 'status')");
-  CaseRecord r;
-  r.id = j["case"].get<std::string>();
-  r.index = j.value("index", size_t{0});
-  r.formulation = j.value("formulation", std::string());
-  if (j.contains("params") && j["params"].is_object())
-    for (const auto& [k, v] : j["params"].items()) r.params.emplace_back(k, param_text(v));
-  r.mc_seed = j.value("mc_seed", 0);
-  r.seed = j.value("seed", 0u);
-  r.ok = j["status"] == "ok";
-  if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
-  r.notes = j.value("notes", std::string());
-  if (j.contains("metrics") && j["metrics"].is_object())
-    for (const auto& [k, v] : j["metrics"].items()) r.metrics[k] = json_number(v);
-  if (j.contains("vehicles") && j["vehicles"].is_array())
-    for (const auto& v : j["vehicles"]) {
-      std::map<std::string, double> m;
-      for (const auto& [k, x] : v.items())
-        if (k != "id") m[k] = json_number(x);
-      r.vehicles.emplace_back(v.value("id", std::string()), m);
-    }
-  r.wall_s = j.value("wall_s", 0.0);
-  r.finished = j.value("finished", std::string());
-  return r;
-}
 
 std::string results_csv_header(const Experiment& e) {
   std::string h = "case,status,formulation";

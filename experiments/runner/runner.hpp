@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "core/model/scenario.hpp"
+#include "experiments/records/run_record.hpp"
+#include "experiments/records/run_record_json.hpp"  // record_to_json_line, record_from_json
 #include "experiments/runner/experiment.hpp"
 
 namespace cti {
@@ -53,26 +55,6 @@ std::vector<size_t> representative_cases(const Experiment& e, const std::vector<
 // Path of a case figure relative to the output folder: figures/case_<group>_<kind>.svg.
 std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind);
 
-// A finished case, as recorded in runs.jsonl.
-struct CaseRecord {
-  std::string id;
-  size_t index = 0;
-  std::string formulation;
-  std::vector<std::pair<std::string, std::string>> params;  // key path -> value text
-  int mc_seed = 0;
-  unsigned seed = 0;
-  bool ok = false;
-  std::string error;   // why the case failed
-  std::string notes;   // the planner's notes
-  std::map<std::string, double> metrics;  // NaN: not available (e.g. TOT spread when a vehicle never arrived)
-  std::vector<std::pair<std::string, std::map<std::string, double>>> vehicles;  // per vehicle id
-  double wall_s = 0.0;
-  std::string finished;  // UTC, ISO 8601
-};
-
-std::string record_to_json_line(const CaseRecord& r);  // one line, ending in '\n'
-// Throws std::invalid_argument when the text is not a record.
-CaseRecord record_from_json(const std::string& line);
 std::string results_csv_header(const Experiment& e);
 std::string record_to_csv_line(const Experiment& e, const CaseRecord& r);
 

@@ -1,0 +1,26 @@
+#pragma once
+// A finished case of an experiment, as recorded in runs.jsonl.
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cti {
+
+struct CaseRecord {
+  std::string id;
+  size_t index = 0;
+  std::string formulation;
+  std::vector<std::pair<std::string, std::string>> params;  // key path -> value text
+  int mc_seed = 0;
+  unsigned seed = 0;
+  bool ok = false;
+  std::string error;   // why the case failed
+  std::string notes;   // the planner's notes
+  std::map<std::string, double> metrics;  // NaN: not available (e.g. TOT spread when a vehicle never arrived)
+  std::vector<std::pair<std::string, std::map<std::string, double>>> vehicles;  // per vehicle id
+  double wall_s = 0.0;
+  std::string finished;  // UTC, ISO 8601
+};
+
+}  // namespace cti

@@ -1,0 +1,246 @@
+// The result records: the one JSON encoding (schema version, cti version, infinite and
+// missing numbers), round trips of plans and case records, CSV quoting, the strict number
+// reading, name suggestions and writing to the standard output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "core/model/nearest_name.hpp"
+#include "core/model/number_text.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/model/version.hpp"
+#include "experiments/records/csv.hpp"
+#include "experiments/records/json_document.hpp"
+#include "experiments/records/output_files.hpp"
+#include "experiments/records/plan_json.hpp"
+#include "experiments/records/run_record_json.hpp"
+#include "experiments/records/timestamp.hpp"
+#include "formulations/builtin.hpp"
+
+namespace cti {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// --- Numbers in JSON ----------------------------------------------------------------------
+
+TEST(JsonNumbers, InfinitiesAreStringsAndNaNIsNull) {
+  EXPECT_EQ(number_to_json(kInf), nlohmann::json("inf"));
+  EXPECT_EQ(number_to_json(-kInf), nlohmann::json("-inf"));
+  EXPECT_TRUE(number_to_json(kNaN).is_null());
+  EXPECT_EQ(number_to_json(1.25), nlohmann::json(1.25));
+  EXPECT_EQ(number_from_json("inf"), kInf);
+  EXPECT_EQ(number_from_json("-inf"), -kInf);
+  EXPECT_TRUE(std::isnan(number_from_json(nullptr)));
+  EXPECT_EQ(number_from_json(3), 3.0);
+  EXPECT_THROW(number_from_json("infinity"), std::invalid_argument);
+  EXPECT_THROW(number_from_json(nlohmann::json::array()), std::invalid_argument);
+}
+
+TEST(JsonDocument, CarriesTheSchemaAndCtiVersionAndEncodesInfinitiesAnywhere) {
+  const nlohmann::json doc = {{"a", {{"b", nlohmann::json::array({1.0, kInf, -kInf, kNaN})}}}};
+  const std::string text = json_document_text(doc);
+  ASSERT_EQ(text.back(), '\n');
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j.at("schema_version"), kSchemaVersion);
+  EXPECT_EQ(j.at("cti_version"), cti_version());
+  EXPECT_EQ(j.at("cti_commit"), cti_git_commit());
+  const nlohmann::json& b = j["a"]["b"];
+  EXPECT_EQ(b[0], 1.0);
+  EXPECT_EQ(b[1], "inf");
+  EXPECT_EQ(b[2], "-inf");
+  EXPECT_TRUE(b[3].is_null());
+  // One line for runs.jsonl.
+  const std::string line = json_document_text(doc, -1);
+  EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1);
+  EXPECT_THROW(json_document_text(nlohmann::json::array()), std::invalid_argument);
+}
+
+// --- Plans --------------------------------------------------------------------------------
+
+TeamPlan magicc_plan() {
+  const Scenario s = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  return builtin_formulations().create("decoupled")->plan(s, PlanningState::initial(s));
+}
+
+TEST(PlanJson, RoundTripGivesBackThePlanIncludingAnUnboundedInterval) {
+  TeamPlan plan = magicc_plan();
+  ASSERT_FALSE(plan.vehicles.empty());
+  ASSERT_FALSE(plan.vehicles[0].trajectory.empty());
+  plan.feasible_tot.push_back({plan.tot + 100.0, kInf});  // an unbounded last interval
+  const std::string text = json_document_text(nlohmann::json(plan));
+  EXPECT_EQ(text.find("null"), std::string::npos) << "no number of a plan is missing";
+  const TeamPlan back = nlohmann::json::parse(text).get<TeamPlan>();
+
+  EXPECT_EQ(back.formulation, plan.formulation);
+  EXPECT_EQ(back.tot, plan.tot);
+  EXPECT_EQ(back.team_cost, plan.team_cost);
+  ASSERT_EQ(back.feasible_tot.size(), plan.feasible_tot.size());
+  for (size_t i = 0; i < plan.feasible_tot.size(); ++i) EXPECT_EQ(back.feasible_tot[i], plan.feasible_tot[i]);
+  EXPECT_EQ(back.feasible_tot.back().hi, kInf);
+  EXPECT_EQ(back.communication_bytes, plan.communication_bytes);
+  EXPECT_EQ(back.solver_calls, plan.solver_calls);
+  EXPECT_EQ(back.solver_reports.size(), plan.solver_reports.size());
+  EXPECT_EQ(back.notes, plan.notes);
+  EXPECT_EQ(back.timing.total_ms, plan.timing.total_ms);
+  ASSERT_EQ(back.vehicles.size(), plan.vehicles.size());
+  for (size_t i = 0; i < plan.vehicles.size(); ++i) {
+    const VehiclePlan &a = plan.vehicles[i], &b = back.vehicles[i];
+    EXPECT_EQ(b.vehicle, a.vehicle);
+    EXPECT_EQ(b.id, a.id);
+    EXPECT_EQ(b.candidate, a.candidate);
+    EXPECT_EQ(b.extended, a.extended);
+    EXPECT_EQ(b.speed, a.speed);
+    EXPECT_EQ(b.tot, a.tot);
+    EXPECT_EQ(b.cost, a.cost);
+    EXPECT_EQ(b.waypoints, a.waypoints);
+    EXPECT_EQ(b.trajectory.segments().size(), a.trajectory.segments().size());
+    EXPECT_EQ(b.trajectory.speed(), a.trajectory.speed());
+    EXPECT_EQ(b.trajectory.start_time(), a.trajectory.start_time());
+    // The length is recomputed from the segments read back.
+    EXPECT_NEAR(b.trajectory.length(), a.trajectory.length(), 1e-9 * a.trajectory.length());
+    EXPECT_EQ(b.trajectory_report.message, a.trajectory_report.message);
+    EXPECT_EQ(b.trajectory_report.length_matched, a.trajectory_report.length_matched);
+  }
+  // And the document of what was read back is the document written.
+  EXPECT_EQ(nlohmann::json(back), nlohmann::json::parse(nlohmann::json(plan).dump()));
+}
+
+TEST(PlanJson, RejectsAMalformedInterval) {
+  EXPECT_THROW(nlohmann::json::parse(R"([1, "infinite"])").get<Interval>(), std::invalid_argument);
+  EXPECT_THROW(nlohmann::json::parse(R"([1])").get<Interval>(), std::invalid_argument);
+}
+
+// --- Case records -------------------------------------------------------------------------
+
+TEST(RunRecordJson, RoundTripGivesBackTheRecordWithMissingAndInfiniteValues) {
+  CaseRecord r;
+  r.id = "0123456789abcdef";
+  r.index = 7;
+  r.formulation = "decoupled";
+  r.params = {{"simulation.speed_scale", "3"}, {"planner.k", "0.5"}, {"weights.w_T", "1e-3"},
+              {"simulation.latency", "fixed"}, {"x", "-12"}};
+  r.mc_seed = 4;
+  r.seed = 4000000000u;
+  r.ok = true;
+  r.notes = "a \"quoted\" note,\nover two lines";
+  r.metrics = {{"team_cost", 12.5}, {"tot_spread_s", kNaN}, {"min_threat_distance", kInf}};
+  r.vehicles = {{"V1", {{"tot_s", 10.0}, {"tot_error_s", kNaN}}}, {"V2", {{"tot_s", 11.0}, {"tot_error_s", 0.25}}}};
+  r.wall_s = 0.125;
+  r.finished = "2026-12-16T16:04:18Z";
+
+  const std::string line = record_to_json_line(r);
+  ASSERT_EQ(line.back(), '\n');
+  EXPECT_EQ(line.find('\n'), line.size() - 1);
+  const nlohmann::json j = nlohmann::json::parse(line);
+  EXPECT_EQ(j.at("schema_version"), kSchemaVersion);
+  EXPECT_EQ(j.at("cti_version"), cti_version());
+  EXPECT_EQ(j["params"]["simulation.speed_scale"], 3);  // numbers stay numbers
+  EXPECT_EQ(j["params"]["planner.k"], 0.5);
+  EXPECT_EQ(j["metrics"]["min_threat_distance"], "inf");
+  EXPECT_TRUE(j["metrics"]["tot_spread_s"].is_null());
+
+  const CaseRecord b = record_from_json(line);
+  EXPECT_EQ(b.id, r.id);
+  EXPECT_EQ(b.index, r.index);
+  EXPECT_EQ(b.formulation, r.formulation);
+  std::map<std::string, std::string> pa(r.params.begin(), r.params.end()), pb(b.params.begin(), b.params.end());
+  EXPECT_EQ(pb, pa) << "parameter texts survive the round trip";
+  EXPECT_EQ(b.mc_seed, r.mc_seed);
+  EXPECT_EQ(b.seed, r.seed);
+  EXPECT_EQ(b.ok, r.ok);
+  EXPECT_EQ(b.error, r.error);
+  EXPECT_EQ(b.notes, r.notes);
+  ASSERT_EQ(b.metrics.size(), r.metrics.size());
+  EXPECT_EQ(b.metrics.at("team_cost"), 12.5);
+  EXPECT_TRUE(std::isnan(b.metrics.at("tot_spread_s")));
+  EXPECT_EQ(b.metrics.at("min_threat_distance"), kInf);
+  ASSERT_EQ(b.vehicles.size(), 2u);
+  EXPECT_EQ(b.vehicles[0].first, "V1");
+  EXPECT_TRUE(std::isnan(b.vehicles[0].second.at("tot_error_s")));
+  EXPECT_EQ(b.vehicles[1].second.at("tot_error_s"), 0.25);
+  EXPECT_EQ(b.wall_s, r.wall_s);
+  EXPECT_EQ(b.finished, r.finished);
+
+  CaseRecord failed = r;
+  failed.ok = false;
+  failed.error = "planning failed: no common TOT";
+  const CaseRecord fb = record_from_json(record_to_json_line(failed));
+  EXPECT_FALSE(fb.ok);
+  EXPECT_EQ(fb.error, failed.error);
+}
+
+TEST(RunRecordJson, RejectsTextThatIsNoRecord) {
+  EXPECT_THROW(record_from_json("{\"case\": \"x\""), std::invalid_argument);
+  EXPECT_THROW(record_from_json("[1, 2]"), std::invalid_argument);
+  EXPECT_THROW(record_from_json(R"({"case": "x"})"), std::invalid_argument);
+  EXPECT_THROW(record_from_json(R"({"case": "x", "status": "ok", "metrics": {"a": "lots"}})"), std::invalid_argument);
+  EXPECT_THROW(record_from_json(R"({"case": "x", "status": "ok", "mc_seed": "one"})"), std::invalid_argument);
+}
+
+// --- CSV ----------------------------------------------------------------------------------
+
+TEST(CsvField, QuotesAsRfc4180Says) {
+  EXPECT_EQ(csv_field("plain text"), "plain text");
+  EXPECT_EQ(csv_field(""), "");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(csv_field("cr\rhere"), "\"cr\rhere\"");
+  EXPECT_EQ(csv_field("\""), "\"\"\"\"");
+}
+
+// --- Numbers as text ----------------------------------------------------------------------
+
+TEST(ParseNumber, ReadsTheWholeTextAsAFiniteNumberOrNothing) {
+  EXPECT_EQ(parse_number("1.5"), 1.5);
+  EXPECT_EQ(parse_number("-2e3"), -2000.0);
+  EXPECT_EQ(parse_number("+7"), 7.0);
+  EXPECT_EQ(parse_number("1e-400"), 0.0) << "an underflow is a (tiny) number";
+  for (const char* bad : {"", " 2", "2 ", "1.5m", "1,5", "abc", "nan", "NaN", "inf", "-inf", "infinity", "1e400",
+                          "-1e400", "0x10", "1e", "--1"})
+    EXPECT_FALSE(parse_number(bad).has_value()) << "'" << bad << "'";
+}
+
+// --- Name suggestions ---------------------------------------------------------------------
+
+TEST(NearestName, SuggestsOnlyCloseNames) {
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("same", "same"), 0u);
+  const std::vector<std::string> known = {"team_cost", "tot_s", "tot_spread_s"};
+  EXPECT_EQ(nearest_name("tot_sprad_s", known, 3), "tot_spread_s");
+  EXPECT_EQ(nearest_name("team_cots", known, 3), "team_cost");
+  EXPECT_EQ(nearest_name("completely_else", known, 3), "");
+  EXPECT_EQ(nearest_name("x", {}, 3), "");
+}
+
+// --- Time stamps and the standard output --------------------------------------------------
+
+TEST(UtcNow, IsIso8601InUtc) {
+  EXPECT_TRUE(std::regex_match(utc_now(), std::regex(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z)"))) << utc_now();
+}
+
+TEST(WriteFileAtomic, DashWritesToTheStandardOutputAndNoFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(CTI_BINARY_DIR) / "test_records_tmp";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path old = fs::current_path();
+  fs::current_path(dir);
+  std::ostringstream out;
+  write_file_atomic("-", "{\"a\": 1}\n", &out);
+  fs::current_path(old);
+  EXPECT_EQ(out.str(), "{\"a\": 1}\n");
+  EXPECT_TRUE(fs::is_empty(dir)) << "no file named '-' or temporary left";
+}
+
+}  // namespace
+}  // namespace cti
