@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,10 +13,12 @@
 #include <sstream>
 
 #include "core/model/input_error.hpp"
+#include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/report/report.hpp"
 #include "experiments/cli/run_command.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/runner/runner.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -121,6 +124,62 @@ nlohmann::json reproducible_part(nlohmann::json j, ExperimentMode mode) {
   for (const MetricInfo& m : case_metrics(mode))
     if (m.wall_time) j["metrics"].erase(m.name);
   return j;
+}
+
+TEST(MetricRegistry, EveryMetricIsDescribedComputableAndUnitConsistent) {
+  for (const ExperimentMode mode : {ExperimentMode::Plan, ExperimentMode::Simulate})
+    for (const MetricScope scope : {MetricScope::Team, MetricScope::Vehicle}) {
+      std::set<std::string> names;
+      for (const MetricInfo& m : metrics(mode, scope)) {
+        EXPECT_TRUE(names.insert(m.name).second) << "duplicate metric " << m.name;
+        EXPECT_EQ(m.scope, scope) << m.name;
+        EXPECT_FALSE(m.description.empty()) << m.name;
+        EXPECT_TRUE(static_cast<bool>(m.compute)) << m.name;
+        // Names carry their unit (results/README.md).
+        auto ends = [&](const std::string& suffix) {
+          return m.name.size() > suffix.size() && m.name.compare(m.name.size() - suffix.size(), suffix.size(), suffix) == 0;
+        };
+        if (ends("_ms")) {
+          EXPECT_EQ(m.unit, "ms") << m.name;
+        }
+        if (ends("_s") || m.name.find("_s_") != std::string::npos) {
+          EXPECT_EQ(m.unit, "s") << m.name;
+        }
+        if (ends("_bytes")) {
+          EXPECT_EQ(m.unit, "bytes") << m.name;
+        }
+        if (m.wall_time) {
+          EXPECT_EQ(m.unit, "ms") << m.name;
+        }
+      }
+      EXPECT_FALSE(names.empty());
+    }
+}
+
+TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
+  const Scenario s = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  const TeamPlan plan = builtin_formulations().create("decoupled")->plan(s, PlanningState::initial(s));
+  CaseRecord r;
+  record_plan_metrics(s, plan, 12.0, r);
+  ASSERT_EQ(r.metrics.size(), case_metrics(ExperimentMode::Plan).size());
+  EXPECT_EQ(r.metrics.at("team_cost"), plan.team_cost);
+  EXPECT_EQ(r.metrics.at("tot_s"), plan.tot);
+  EXPECT_EQ(r.metrics.at("vehicles"), static_cast<double>(s.vehicles.size()));
+  EXPECT_EQ(r.metrics.at("communication_bytes"), static_cast<double>(plan.communication_bytes));
+  double lo = plan.vehicles.front().tot, hi = lo, cost = 0.0;
+  for (const VehiclePlan& v : plan.vehicles) lo = std::min(lo, v.tot), hi = std::max(hi, v.tot), cost += v.cost;
+  EXPECT_EQ(r.metrics.at("tot_spread_s"), hi - lo);
+  EXPECT_NEAR(cost, r.metrics.at("team_cost"), 1e-9 * std::abs(cost));
+  ASSERT_EQ(r.vehicles.size(), plan.vehicles.size());
+  for (size_t i = 0; i < plan.vehicles.size(); ++i) {
+    EXPECT_EQ(r.vehicles[i].first, plan.vehicles[i].id);
+    EXPECT_EQ(r.vehicles[i].second.size(), vehicle_metrics(ExperimentMode::Plan).size());
+    EXPECT_EQ(r.vehicles[i].second.at("speed"), plan.vehicles[i].speed);
+    EXPECT_EQ(r.vehicles[i].second.at("tot_s"), plan.vehicles[i].tot);
+  }
+  EXPECT_EQ(find_metric(ExperimentMode::Plan, "tot_spread_s")->gloss(),
+            "spread of the vehicles' planned arrival times (s)");
+  EXPECT_EQ(find_metric(ExperimentMode::Plan, "no_such_metric"), nullptr);
 }
 
 TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {

@@ -581,7 +581,7 @@ Report build_report(const ReportInput& in) {
   auto gloss = [&](const std::string& m, const std::vector<MetricInfo>& infos) {
     if (!listed.insert(m).second) return;
     for (const MetricInfo& info : infos)
-      if (info.name == m) add(fmt::format("- `{}`: {}{}\n", m, info.description, info.wall_time ? " (wall time)" : ""));
+      if (info.name == m) add(fmt::format("- `{}`: {}{}\n", m, info.gloss(), info.wall_time ? " (wall time)" : ""));
   };
   for (const std::string& m : e.metrics) gloss(m, case_metrics(e.mode));
   if (e.versus) {

@@ -14,6 +14,7 @@
 #include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/yaml_fields.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -22,73 +23,6 @@ namespace cti {
 
 const char* to_string(ExperimentMode m) { return m == ExperimentMode::Plan ? "plan" : "simulate"; }
 const char* to_string(Statistic s) { return s == Statistic::MeanStd ? "mean_std" : "median_iqr"; }
-
-const std::vector<MetricInfo>& case_metrics(ExperimentMode mode) {
-  static const std::vector<MetricInfo> plan = {
-      {"team_cost", "sum of the vehicles' costs of the plan", false},
-      {"tot_s", "common time over target theta* (s)", false},
-      {"tot_spread_s", "spread of the vehicles' planned arrival times (s)", false},
-      {"plan_ms", "plan time, total (ms)", true},
-      {"graph_ms", "road graph (ms)", true},
-      {"paths_ms", "k-best candidate paths (ms)", true},
-      {"coordination_ms", "coordination functions and team TOT, or the joint solve (ms)", true},
-      {"trajectory_ms", "length-matched trajectories (ms)", true},
-      {"communication_bytes", "bytes the vehicles exchange", false},
-      {"solver_calls", "numerical solver calls", false},
-      {"extended_vehicles", "vehicles whose path needed a detour jog", false},
-      {"vehicles", "vehicles in the scenario", false},
-      {"threats", "known threats in the scenario", false},
-  };
-  static const std::vector<MetricInfo> simulate = {
-      {"tot_spread_s", "max - min arrival time (s); empty unless every vehicle arrived", false},
-      {"tot_error_max_s", "largest |arrival - planned TOT| (s)", false},
-      {"arrival_max_s", "last arrival (s)", false},
-      {"planned_tot_s", "TOT of the initial plan (s)", false},
-      {"final_planned_tot_s", "TOT of the last plan applied (s)", false},
-      {"all_arrived", "1 if every vehicle reached its target", false},
-      {"hits", "entries into a lethal radius, whole team", false},
-      {"vehicles_hit", "vehicles with at least one hit", false},
-      {"exposure", "time exposure of the flown paths, whole team", false},
-      {"min_threat_distance", "closest approach to any threat centre (m)", false},
-      {"flown_length", "flown length, whole team (m)", false},
-      {"replans", "replans triggered by pop-up detections", false},
-      {"replan_failures", "replans that produced no plan", false},
-      {"planner_ms_initial", "initial plan wall time (ms)", true},
-      {"planner_ms_mean", "replan wall time, mean (ms)", true},
-      {"planner_ms_max", "replan wall time, max (ms)", true},
-      {"latency_s_mean", "latency of the replans, mean (s)", false},
-      {"latency_s_max", "latency of the replans, max (s)", false},
-      {"communication_bytes", "bytes exchanged over every plan computed", false},
-      {"team_cost", "cost of the initial plan", false},
-  };
-  return mode == ExperimentMode::Plan ? plan : simulate;
-}
-
-const std::vector<MetricInfo>& vehicle_metrics(ExperimentMode mode) {
-  static const std::vector<MetricInfo> plan = {
-      {"tot_s", "planned arrival time (s)", false},   {"speed", "planned speed (m/s)", false},
-      {"length", "flown length of the plan (m)", false}, {"exposure", "spatial exposure of the path", false},
-      {"cost", "cost of the plan", false},            {"candidate", "index of the chosen candidate path", false},
-      {"extended", "1 if a detour jog lengthens the path", false},
-  };
-  static const std::vector<MetricInfo> simulate = {
-      {"arrival_time_s", "time over target (s); empty if it never arrived", false},
-      {"planned_tot_s", "TOT of the last plan it received (s)", false},
-      {"tot_error_s", "|arrival - planned TOT| (s)", false},
-      {"miss_distance", "closest approach to the target (m)", false},
-      {"exposure", "time exposure of the flown path", false},
-      {"min_threat_distance", "closest approach to any threat centre (m)", false},
-      {"hits", "entries into a lethal radius", false},
-      {"flown_length", "flown length (m)", false},
-  };
-  return mode == ExperimentMode::Plan ? plan : simulate;
-}
-
-const MetricInfo* find_metric(ExperimentMode mode, const std::string& name) {
-  for (const MetricInfo& m : case_metrics(mode))
-    if (m.name == name) return &m;
-  return nullptr;
-}
 
 std::string yaml_flow_text(const YAML::Node& node) {
   if (node.IsScalar()) return node.Scalar();

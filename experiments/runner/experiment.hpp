@@ -147,16 +147,6 @@ struct Experiment {
   std::vector<std::string> key_values(const std::string& key) const;
 };
 
-// The metrics a mode records, in table order.
-struct MetricInfo {
-  std::string name;
-  std::string description;
-  bool wall_time = false;  // depends on the machine's speed: not reproducible
-};
-const std::vector<MetricInfo>& case_metrics(ExperimentMode mode);
-const std::vector<MetricInfo>& vehicle_metrics(ExperimentMode mode);
-const MetricInfo* find_metric(ExperimentMode mode, const std::string& name);
-
 Experiment load_experiment(const std::string& file);
 // `base_dir` resolves a relative `scenario:` path.
 Experiment load_experiment_from_string(const std::string& text, const std::string& name,

@@ -18,7 +18,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -35,6 +34,7 @@
 #include "experiments/records/csv.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/timestamp.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
@@ -44,7 +44,6 @@ namespace cti {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // FNV-1a, 64 bits: stable across runs, compilers and machines (unlike std::hash).
 class StableHash {
@@ -452,90 +451,12 @@ RunsFile read_runs_file(const std::string& path) {
 
 namespace {
 
-void plan_metrics(const Scenario& s, const TeamPlan& plan, double wall_ms, CaseRecord& r) {
-  auto& m = r.metrics;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  int extended = 0;
-  for (const VehiclePlan& v : plan.vehicles) {
-    lo = std::min(lo, v.tot), hi = std::max(hi, v.tot);
-    extended += v.extended;
-    r.vehicles.push_back({v.id,
-                          {{"tot_s", v.tot},
-                           {"speed", v.speed},
-                           {"length", v.length},
-                           {"exposure", v.exposure},
-                           {"cost", v.cost},
-                           {"candidate", static_cast<double>(v.candidate)},
-                           {"extended", v.extended ? 1.0 : 0.0}}});
-  }
-  m["team_cost"] = plan.team_cost;
-  m["tot_s"] = plan.tot;
-  m["tot_spread_s"] = plan.vehicles.empty() ? kNaN : hi - lo;
-  m["plan_ms"] = plan.timing.total_ms > 0.0 ? plan.timing.total_ms : wall_ms;
-  m["graph_ms"] = plan.timing.graph_ms;
-  m["paths_ms"] = plan.timing.paths_ms;
-  m["coordination_ms"] = plan.timing.coordination_ms;
-  m["trajectory_ms"] = plan.timing.trajectory_ms;
-  m["communication_bytes"] = static_cast<double>(plan.communication_bytes);
-  m["solver_calls"] = plan.solver_calls;
-  m["extended_vehicles"] = extended;
-  m["vehicles"] = static_cast<double>(s.vehicles.size());
-  m["threats"] = static_cast<double>(s.known_threats().size());
-  r.notes = plan.notes;
-}
-
-void simulation_metrics(const SimulationResult& res, CaseRecord& r) {
-  auto& m = r.metrics;
-  double tot_error_max = 0.0, arrival_max = 0.0, exposure = 0.0, flown = 0.0;
-  double min_d = std::numeric_limits<double>::infinity();
-  int vehicles_hit = 0;
-  bool all = !res.vehicles.empty();
-  for (const VehicleMetrics& v : res.vehicles) {
-    all &= v.arrival_time.has_value();
-    if (v.arrival_time) {
-      tot_error_max = std::max(tot_error_max, v.tot_error);
-      arrival_max = std::max(arrival_max, *v.arrival_time);
-    }
-    exposure += v.exposure;
-    flown += v.flown_length;
-    min_d = std::min(min_d, v.min_threat_distance);
-    vehicles_hit += v.hits > 0;
-    r.vehicles.push_back({v.id,
-                          {{"arrival_time_s", v.arrival_time ? *v.arrival_time : kNaN},
-                           {"planned_tot_s", v.planned_tot},
-                           {"tot_error_s", v.arrival_time ? v.tot_error : kNaN},
-                           {"miss_distance", v.miss_distance},
-                           {"exposure", v.exposure},
-                           {"min_threat_distance", v.min_threat_distance},
-                           {"hits", static_cast<double>(v.hits)},
-                           {"flown_length", v.flown_length}}});
-  }
-  double lat_sum = 0.0, lat_max = 0.0;
-  for (const ReplanEvent& ev : res.replans) lat_sum += ev.latency_s, lat_max = std::max(lat_max, ev.latency_s);
-  m["tot_spread_s"] = all ? res.tot_spread : kNaN;
-  m["tot_error_max_s"] = all ? tot_error_max : kNaN;
-  m["arrival_max_s"] = all ? arrival_max : kNaN;
-  m["planned_tot_s"] = res.planned_tot;
-  m["final_planned_tot_s"] = res.final_planned_tot;
-  m["all_arrived"] = res.all_arrived() ? 1.0 : 0.0;
-  m["hits"] = res.total_hits;
-  m["vehicles_hit"] = vehicles_hit;
-  m["exposure"] = exposure;
-  m["min_threat_distance"] = std::isfinite(min_d) ? min_d : kNaN;
-  m["flown_length"] = flown;
-  m["replans"] = static_cast<double>(res.replans.size());
-  m["replan_failures"] = res.replan_failures;
-  m["planner_ms_initial"] = res.initial_planner_ms;
-  m["planner_ms_mean"] = res.planner_ms_mean;
-  m["planner_ms_max"] = res.planner_ms_max;
-  m["latency_s_mean"] = res.replans.empty() ? 0.0 : lat_sum / res.replans.size();
-  m["latency_s_max"] = lat_max;
-  m["communication_bytes"] = static_cast<double>(res.communication_bytes);
-  m["team_cost"] = res.plans.empty() ? kNaN : res.plans.front().plan.team_cost;
+// The planner's notes, and the replans that did not give a plan.
+std::string simulation_notes(const SimulationResult& res) {
   std::string notes;
   for (const ReplanEvent& ev : res.replans)
     if (ev.status != ReplanStatus::Ok) notes += (notes.empty() ? "" : "; ") + fmt::format("replan at {:.1f} s: {}", ev.requested_time, ev.message);
-  r.notes = notes;
+  return notes;
 }
 
 // The centralized formulations solve with Ipopt, whose linear solver (MUMPS 5.5, Debian's
@@ -569,7 +490,8 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
     const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
-      plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      record_plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      r.notes = plan.notes;
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
         if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), plan_map_figure(s, plan));
@@ -578,7 +500,8 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       }
     } else {
       const SimulationResult res = simulate(s, *f, s.simulation);
-      simulation_metrics(res, r);
+      record_simulation_metrics(res, r);
+      r.notes = simulation_notes(res);
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
         if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), simulation_map_figure(res));

@@ -22,6 +22,7 @@
 #include "experiments/records/run_record.hpp"
 #include "experiments/records/run_record_json.hpp"  // record_to_json_line, record_from_json
 #include "experiments/runner/experiment.hpp"
+#include "experiments/runner/metrics.hpp"
 
 namespace cti {
 
