@@ -19,6 +19,7 @@
 #include "experiments/report/report.hpp"
 #include "experiments/cli/run_command.hpp"
 #include "experiments/runner/metrics.hpp"
+#include "experiments/runner/scenario_generator.hpp"
 #include "experiments/runner/runner.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -124,6 +125,59 @@ nlohmann::json reproducible_part(nlohmann::json j, ExperimentMode mode) {
   for (const MetricInfo& m : case_metrics(mode))
     if (m.wall_time) j["metrics"].erase(m.name);
   return j;
+}
+
+TEST(RandomScenario, IsDeterministicClearOfThreatsAndItsDocumentReadsBackTheSame) {
+  RandomScenarioParams p;
+  p.threats = 40;
+  p.popups = 3;
+  p.vehicles = 4;
+  p.speed_spread = 0.2;
+  for (unsigned seed : {1u, 2u, 99u}) {
+    const Scenario s = random_scenario(p, seed, "r");
+    const Scenario again = random_scenario(p, seed, "r");
+    ASSERT_EQ(s.threats.size(), 43u);
+    ASSERT_EQ(s.vehicles.size(), 4u);
+    int popups = 0;
+    for (size_t j = 0; j < s.threats.size(); ++j) {
+      EXPECT_EQ(s.threats[j].position, again.threats[j].position);
+      EXPECT_TRUE(s.field.contains(s.threats[j].position));
+      popups += s.threats[j].detection == Detection::Sensor;
+    }
+    EXPECT_EQ(popups, 3);
+    const double clear = 2.0 * p.lethal_radius + 0.01 * 100.0;
+    for (const VehicleSpec& v : s.vehicles) {
+      for (const Threat& t : s.threats) {
+        EXPECT_GE((v.start - t.position).norm(), clear);
+        EXPECT_GE((v.target - t.position).norm(), clear);
+      }
+      EXPECT_LT(v.start.x(), 0.1 * p.width);
+      EXPECT_GT(v.target.x(), 0.9 * p.width);
+      EXPECT_GE(v.v_min, p.v_min * (1.0 - p.speed_spread));
+      EXPECT_LE(v.v_max, p.v_max * (1.0 + p.speed_spread));
+    }
+    EXPECT_NO_THROW(validate_scenario(s));
+    // The experiments' document of the same scenario reads back as the same scenario.
+    const Scenario doc = scenario_from_yaml(generate_scenario_document(p, seed, "r"), "<doc>");
+    ASSERT_EQ(doc.threats.size(), s.threats.size());
+    for (size_t j = 0; j < s.threats.size(); ++j) {
+      EXPECT_EQ(doc.threats[j].position, s.threats[j].position);
+      EXPECT_EQ(doc.threats[j].detection, s.threats[j].detection);
+    }
+    ASSERT_EQ(doc.vehicles.size(), s.vehicles.size());
+    for (size_t i = 0; i < s.vehicles.size(); ++i) {
+      EXPECT_EQ(doc.vehicles[i].start, s.vehicles[i].start);
+      EXPECT_EQ(doc.vehicles[i].target, s.vehicles[i].target);
+      EXPECT_EQ(doc.vehicles[i].start_heading, s.vehicles[i].start_heading);
+      EXPECT_EQ(doc.vehicles[i].v_min, s.vehicles[i].v_min);
+      EXPECT_EQ(doc.vehicles[i].sensor_range, s.vehicles[i].sensor_range);
+    }
+    EXPECT_EQ(doc.weights.w_T, s.weights.w_T);
+  }
+  p.straight = true;
+  for (const VehicleSpec& v : random_scenario(p, 5, "r").vehicles) EXPECT_EQ(v.start.y(), v.target.y());
+  p.lethal_radius = 60.0;  // no room left in the strips
+  EXPECT_THROW(random_scenario(p, 1, "r"), InputError);
 }
 
 TEST(MetricRegistry, EveryMetricIsDescribedComputableAndUnitConsistent) {

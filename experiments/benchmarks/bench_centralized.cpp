@@ -8,11 +8,11 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <utility>
 
 #include "core/model/planning_error.hpp"
+#include "core/model/random_scenario.hpp"
 #include "core/planning/candidate_stage.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/coordination/team_tot.hpp"
@@ -23,39 +23,20 @@
 
 namespace {
 
-// N vehicles crossing a 100 m x 100 m field west to east through 30 threats of random
-// strength; fixed seed, so every run plans the same missions.
+// N vehicles crossing a 100 m x 100 m field west to east through 30 threats (the one random
+// mission generator); fixed seed, so every run plans the same missions.
 const cti::Scenario& team_scenario(int vehicles, int k) {
   static std::map<std::pair<int, int>, std::unique_ptr<cti::Scenario>> cache;
   std::unique_ptr<cti::Scenario>& slot = cache[{vehicles, k}];
   if (!slot) {
-    std::mt19937 rng(7u);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    cti::Scenario s;
-    s.name = fmt::format("team-{}-k{}", vehicles, k);
-    s.field = {0, 0, 100, 100};
-    s.weights.w_L = 1.0;
-    s.weights.w_T = 200.0;
-    s.planner.k = k;
-    for (int i = 0; i < vehicles; ++i) {
-      cti::VehicleSpec v;
-      v.id = "V" + std::to_string(i);
-      v.start = cti::Vec2(3 + 4 * u(rng), 8 + 84 * (i + 0.5) / vehicles);
-      v.start_heading = 0.0;
-      v.target = cti::Vec2(93 + 4 * u(rng), 8 + 84 * u(rng));
-      v.v_min = 1.0;
-      v.v_max = 1.4;
-      v.psi_dot_max = 1.0;
-      s.vehicles.push_back(v);
-    }
-    while (s.threats.size() < 30) {
-      cti::Threat t;
-      t.id = "T" + std::to_string(s.threats.size());
-      t.position = cti::Vec2(15 + 70 * u(rng), 3 + 94 * u(rng));
-      t.strength = 0.5 + u(rng);
-      t.lethal_radius = 2.0;
-      s.threats.push_back(t);
-    }
+    cti::RandomScenarioParams p;
+    p.threats = 30;
+    p.vehicles = vehicles;
+    p.k = k;
+    p.v_min = 1.0, p.v_max = 1.4;
+    p.w_L = 1.0;
+    p.w_T = 200.0;
+    cti::Scenario s = cti::random_scenario(p, 7u, fmt::format("team-{}-k{}", vehicles, k));
     cti::validate_scenario(s);
     slot = std::make_unique<cti::Scenario>(std::move(s));
   }

@@ -3,46 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <random>
-#include <vector>
 
-#include "core/model/scenario_io.hpp"
+#include "core/model/input_error.hpp"
 
 namespace cti {
-
-bool GeneratorParams::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& w) {
-    if (why) *why = w;
-    return false;
-  };
-  if (!(width > 0.0) || !(height > 0.0)) return fail(fmt::format("field [{}, {}] must be positive", width, height));
-  if (threats < 0) return fail(fmt::format("threats must be >= 0, got {}", threats));
-  if (popups < 0) return fail(fmt::format("popups must be >= 0, got {}", popups));
-  if (vehicles < 1) return fail(fmt::format("vehicles must be >= 1, got {}", vehicles));
-  if (!(v_min > 0.0) || !(v_max >= v_min)) return fail(fmt::format("speed [{}, {}] must satisfy 0 < v_min <= v_max", v_min, v_max));
-  if (!(speed_spread >= 0.0 && speed_spread < 1.0)) return fail(fmt::format("speed_spread must be in [0, 1), got {}", speed_spread));
-  if (!(psi_dot_max > 0.0)) return fail(fmt::format("heading-rate limit must be > 0, got {}", psi_dot_max));
-  if (!(lethal_radius >= 0.0)) return fail(fmt::format("lethal_radius must be >= 0, got {}", lethal_radius));
-  if (!(strength > 0.0)) return fail(fmt::format("strength must be > 0, got {}", strength));
-  if (!(sensor_range >= 0.0)) return fail(fmt::format("sensor_range must be >= 0, got {}", sensor_range));
-  if (k < 1) return fail(fmt::format("k must be >= 1, got {}", k));
-  if (!(w_L >= 0.0)) return fail(fmt::format("w_L must be >= 0, got {}", w_L));
-  if (w_T && !(*w_T >= 0.0)) return fail(fmt::format("w_T must be >= 0, got {}", *w_T));
-  if (w_L + w_T_or_default() <= 0.0) return fail("at least one of w_L, w_T must be positive");
-  return true;
-}
-
-namespace {
-// Threats fill the middle band of the field; starts and targets lie in strips west and east of it.
-constexpr double kBandLo = 0.12, kBandHi = 0.88;
-}  // namespace
-
-double GeneratorParams::w_T_or_default() const {
-  if (w_T) return *w_T;
-  const double area = (kBandHi - kBandLo) * width * height;
-  const double a = std::sqrt(area / std::max(threats, 1));
-  return std::max(w_L, 1.0) * std::pow(a, 4) / 32.0;
-}
 
 GeneratorParams read_generator_params(const YamlMap& m) {
   GeneratorParams p;
@@ -117,65 +81,32 @@ YAML::Node point_node(const Vec2& p) {
 }  // namespace
 
 YAML::Node generate_scenario_document(const GeneratorParams& p, unsigned seed, const std::string& name) {
-  std::string why;
-  if (!p.IsValid(&why)) throw InputError("<generator>", 0, "generator", why);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double w = p.width, h = p.height;
-
-  std::vector<Vec2> threat_pos;
-  threat_pos.reserve(p.threats + p.popups);
-  for (int j = 0; j < p.threats + p.popups; ++j)
-    threat_pos.emplace_back(w * (kBandLo + (kBandHi - kBandLo) * u(rng)), h * (0.02 + 0.96 * u(rng)));
-
-  // Starts and targets keep a margin of one lethal radius (and 1% of the field) beyond the
-  // lethal radius of every threat. Only threats near the strips can interfere.
-  const double clear = 2.0 * p.lethal_radius + 0.01 * std::min(w, h);
-  auto is_clear = [&](const Vec2& q) {
-    for (const Vec2& t : threat_pos)
-      if ((q - t).norm() < clear) return false;
-    return true;
-  };
-  auto place = [&](double x_lo, double x_hi, const std::string& what, std::optional<double> y = std::nullopt) {
-    for (int attempt = 0; attempt < 1000; ++attempt) {
-      const Vec2 q(w * (x_lo + (x_hi - x_lo) * u(rng)), y ? *y : h * (0.05 + 0.9 * u(rng)));
-      if (is_clear(q)) return q;
-      if (y) break;
-    }
-    throw InputError("<generator>", 0, "generator",
-                     fmt::format("cannot place a {} clear of the threats (lethal_radius {:g} m is too large for "
-                                 "the field)", what, p.lethal_radius));
-  };
-
+  const Scenario s = random_scenario(p, seed, name);
   YAML::Node doc(YAML::NodeType::Map);
-  doc["name"] = name;
-  doc["description"] = fmt::format(
-      "generated: {} threats, {} pop-ups, {} vehicles in a {:g} m x {:g} m field, seed {}", p.threats, p.popups,
-      p.vehicles, w, h, seed);
+  doc["name"] = s.name;
+  doc["description"] = s.description;
   YAML::Node field(YAML::NodeType::Map);
-  field["x_min"] = "0";
-  field["y_min"] = "0";
-  field["x_max"] = num(w);
-  field["y_max"] = num(h);
+  field["x_min"] = num(s.field.x_min);
+  field["y_min"] = num(s.field.y_min);
+  field["x_max"] = num(s.field.x_max);
+  field["y_max"] = num(s.field.y_max);
   doc["field"] = field;
   YAML::Node weights(YAML::NodeType::Map);
-  weights["w_L"] = num(p.w_L);
-  weights["w_T"] = num(p.w_T_or_default());
+  weights["w_L"] = num(s.weights.w_L);
+  weights["w_T"] = num(s.weights.w_T);
   doc["weights"] = weights;
   YAML::Node planner(YAML::NodeType::Map);
-  planner["k"] = std::to_string(p.k);
+  planner["k"] = std::to_string(s.planner.k);
   doc["planner"] = planner;
 
-  const double sensor = p.sensor_range > 0.0 ? p.sensor_range : 4.5 * p.lethal_radius;
   YAML::Node threats(YAML::NodeType::Sequence);
-  for (int j = 0; j < p.threats + p.popups; ++j) {
+  for (const Threat& th : s.threats) {
     YAML::Node t(YAML::NodeType::Map);
-    const bool popup = j >= p.threats;
-    t["id"] = popup ? fmt::format("P{}", j - p.threats + 1) : fmt::format("T{}", j + 1);
-    t["position"] = point_node(threat_pos[j]);
-    t["strength"] = num(p.strength);
-    t["lethal_radius"] = num(p.lethal_radius);
-    if (popup) {
+    t["id"] = th.id;
+    t["position"] = point_node(th.position);
+    t["strength"] = num(th.strength);
+    t["lethal_radius"] = num(th.lethal_radius);
+    if (th.detection == Detection::Sensor) {
       YAML::Node pop(YAML::NodeType::Map);
       pop["detect"] = "sensor";
       t["popup"] = pop;
@@ -185,44 +116,20 @@ YAML::Node generate_scenario_document(const GeneratorParams& p, unsigned seed, c
   doc["threats"] = threats;
 
   YAML::Node vehicles(YAML::NodeType::Sequence);
-  for (int i = 0; i < p.vehicles; ++i) {
-    Vec2 start, target;
-    if (p.straight) {
-      // Level pairs: retry the height until both ends are clear.
-      for (int attempt = 0;; ++attempt) {
-        const double y = h * (0.05 + 0.9 * u(rng));
-        try {
-          start = place(0.05, 0.05, "start", y);
-          target = place(0.95, 0.95, "target", y);
-          break;
-        } catch (const InputError&) {
-          if (attempt > 1000) throw;
-        }
-      }
-    } else {
-      start = place(0.02, 0.08, "start");
-      target = place(0.92, 0.98, "target");
-    }
-    const double scale = 1.0 + p.speed_spread * (2.0 * u(rng) - 1.0);
-    const Vec2 d = target - start;
-    const double heading = std::atan2(d.y(), d.x()) + 0.8 * (u(rng) - 0.5);
+  for (const VehicleSpec& vs : s.vehicles) {
     YAML::Node v(YAML::NodeType::Map);
-    v["id"] = fmt::format("V{}", i + 1);
-    v["start"] = point_node(start);
-    v["heading"] = num(heading);
-    v["v_min"] = num(p.v_min * scale);
-    v["v_max"] = num(p.v_max * scale);
-    v["psi_dot_max"] = num(p.psi_dot_max);
-    v["sensor_range"] = num(sensor);
-    v["target"] = point_node(target);
+    v["id"] = vs.id;
+    v["start"] = point_node(vs.start);
+    v["heading"] = num(vs.start_heading);
+    v["v_min"] = num(vs.v_min);
+    v["v_max"] = num(vs.v_max);
+    v["psi_dot_max"] = num(vs.psi_dot_max);
+    v["sensor_range"] = num(vs.sensor_range);
+    v["target"] = point_node(vs.target);
     vehicles.push_back(v);
   }
   doc["vehicles"] = vehicles;
   return doc;
-}
-
-Scenario generate_scenario(const GeneratorParams& p, unsigned seed, const std::string& name) {
-  return scenario_from_yaml(generate_scenario_document(p, seed, name), "<generated " + name + ">");
 }
 
 }  // namespace cti
