@@ -15,6 +15,7 @@
 #include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/version.hpp"
+#include "experiments/cli/commands.hpp"
 #include "experiments/records/csv.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
@@ -240,6 +241,20 @@ TEST(WriteFileAtomic, DashWritesToTheStandardOutputAndNoFile) {
   fs::current_path(old);
   EXPECT_EQ(out.str(), "{\"a\": 1}\n");
   EXPECT_TRUE(fs::is_empty(dir)) << "no file named '-' or temporary left";
+}
+
+TEST(JsonToStdout, PlanJsonDashPutsOnlyTheJsonOnStdoutAndTheTextOnStderr) {
+  std::ostringstream out, err;
+  PlanArgs a;
+  a.scenario = std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml";
+  a.json_out = "-";
+  ASSERT_EQ(cmd_plan(a, CommandIo{out, err}), kExitOk) << err.str();
+  const nlohmann::json j = nlohmann::json::parse(out.str());  // throws if anything else is there
+  EXPECT_EQ(j.at("schema_version"), kSchemaVersion);
+  EXPECT_EQ(j.at("formulation"), "decoupled");
+  EXPECT_EQ(j.at("feasible_tot").back().at(1), "inf") << "magicc_lab's last feasible interval is open";
+  EXPECT_NE(err.str().find("theta* ="), std::string::npos) << err.str();
+  EXPECT_EQ(err.str().find("wrote"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "core/model/number_text.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/figures/svg.hpp"
 
@@ -188,11 +189,7 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
   const size_t xi = std::find(e.group_by.begin(), e.group_by.end(), spec.x) - e.group_by.begin();
   const std::vector<std::string> x_values = e.key_values(spec.x);
   bool numeric = true;
-  for (const std::string& v : x_values) {
-    char* end = nullptr;
-    std::strtod(v.c_str(), &end);
-    numeric &= !v.empty() && end == v.c_str() + v.size();
-  }
+  for (const std::string& v : x_values) numeric &= parse_number(v).has_value();
   struct Point {
     double x, y, lo, hi;
   };
@@ -208,7 +205,7 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
     }
     if (name.empty()) name = spec.y;
     const std::string& xv = g.values[xi];
-    double x = numeric ? std::strtod(xv.c_str(), nullptr)
+    double x = numeric ? *parse_number(xv)
                        : static_cast<double>(std::find(x_values.begin(), x_values.end(), xv) - x_values.begin());
     if (spec.log_x) x = std::log10(x);
     double y = st.center, lo = st.lo, hi = st.hi;
@@ -513,7 +510,7 @@ Report build_report(const ReportInput& in) {
       for (const std::string& m : gs.metrics) {
         std::vector<double> xs, ys;
         for (const Group* g : by_row[key]) {
-          xs.push_back(std::strtod(g->values[xi].c_str(), nullptr));
+          xs.push_back(parse_number(g->values[xi]).value_or(0.0));  // growth keys are checked numeric
           ys.push_back(metric_stat(*g, m, e.statistic).center);
         }
         size_t points = 0;
