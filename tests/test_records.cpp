@@ -184,6 +184,10 @@ TEST(RunRecordJson, RejectsTextThatIsNoRecord) {
   EXPECT_THROW(record_from_json(R"({"case": "x"})"), std::invalid_argument);
   EXPECT_THROW(record_from_json(R"({"case": "x", "status": "ok", "metrics": {"a": "lots"}})"), std::invalid_argument);
   EXPECT_THROW(record_from_json(R"({"case": "x", "status": "ok", "mc_seed": "one"})"), std::invalid_argument);
+  // A record of an earlier cti (no schema_version) is read; one of a newer schema is not.
+  EXPECT_EQ(record_from_json(R"({"case": "x", "status": "ok", "metrics": {"a": null}})").id, "x");
+  const std::string newer = R"({"case": "x", "status": "ok", "schema_version": )" + std::to_string(kSchemaVersion + 1) + "}";
+  EXPECT_THROW(record_from_json(newer), std::invalid_argument);
 }
 
 // --- CSV ----------------------------------------------------------------------------------

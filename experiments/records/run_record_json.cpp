@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "core/model/number_text.hpp"
 #include "experiments/records/json_document.hpp"
@@ -60,6 +61,11 @@ void from_json(const nlohmann::json& j, CaseRecord& r) {
   if (!j.is_object()) throw std::invalid_argument("not a JSON object");
   if (!j.contains("case") || !j["case"].is_string() || !j.contains("status"))
     throw std::invalid_argument("not a case record (no 'case' or 'status')");
+  // Records written before the schema was versioned have none; a newer layout is not guessed at.
+  if (j.contains("schema_version") &&
+      !(j["schema_version"].is_number_integer() && j["schema_version"].get<int>() <= kSchemaVersion))
+    throw std::invalid_argument("written by a newer cti (schema_version " + j["schema_version"].dump() +
+                                ", this cti reads up to " + std::to_string(kSchemaVersion) + ")");
   try {
     r = CaseRecord{};
     r.id = j["case"].get<std::string>();
