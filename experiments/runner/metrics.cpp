@@ -47,7 +47,7 @@ const std::vector<MetricInfo>& plan_team() {
            [](const MetricInput& in) { return plan(in).timing.coordination_ms; }, true),
       team("trajectory_ms", "ms", "length-matched trajectories",
            [](const MetricInput& in) { return plan(in).timing.trajectory_ms; }, true),
-      team("communication_bytes", "bytes", "bytes the vehicles exchange",
+      team("communication_bytes", "bytes", "what the vehicles exchange",
            [](const MetricInput& in) { return static_cast<double>(plan(in).communication_bytes); }),
       team("solver_calls", "", "numerical solver calls",
            [](const MetricInput& in) { return static_cast<double>(plan(in).solver_calls); }),
@@ -159,7 +159,7 @@ const std::vector<MetricInfo>& simulate_team() {
              for (const ReplanEvent& e : sim(in).replans) m = std::max(m, e.latency_s);
              return m;
            }),
-      team("communication_bytes", "bytes", "bytes exchanged over every plan computed",
+      team("communication_bytes", "bytes", "exchanged over every plan computed",
            [](const MetricInput& in) { return static_cast<double>(sim(in).communication_bytes); }),
       team("team_cost", "", "cost of the initial plan",
            [](const MetricInput& in) { return sim(in).plans.empty() ? kNaN : sim(in).plans.front().plan.team_cost; }),
