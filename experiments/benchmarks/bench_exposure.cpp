@@ -1,19 +1,19 @@
 // Exposure evaluation: one segment against a field of N threats, both rules.
 #include <benchmark/benchmark.h>
 
-#include <random>
-
+#include "core/model/random_scenario.hpp"
 #include "core/threats/exposure.hpp"
 
 namespace cti {
 namespace {
 
+// n threats of the random mission generator in a 100 m x 100 m field.
 ThreatField random_field(int n) {
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> u(0.0, 100.0);
-  std::vector<Threat> t(n);
-  for (Threat& x : t) x.position = Vec2(u(rng), u(rng));
-  return ThreatField(t, 0.1);
+  RandomScenarioParams p;
+  p.threats = n;
+  p.vehicles = 1;
+  p.lethal_radius = 0.0;
+  return ThreatField(random_scenario(p, 42u, "exposure").threats, 0.1);
 }
 
 void BM_ExposureThreePoint(benchmark::State& state) {

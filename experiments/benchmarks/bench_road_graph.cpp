@@ -3,25 +3,24 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "core/graph/road_graph.hpp"
+#include "core/model/random_scenario.hpp"
 
 namespace {
 
-// n threats uniform in a square of side 10 sqrt(n): one threat per 100 m^2.
+// n threats of the random mission generator in a square of side 10 sqrt(n): one threat per
+// 100 m^2 of the field (spread over its middle band, see random_scenario.hpp).
 std::vector<cti::Threat> uniform_threats(int n, cti::Rect* field) {
-  const double side = 10.0 * std::sqrt(static_cast<double>(n));
-  *field = cti::Rect{0.0, 0.0, side, side};
-  std::mt19937 rng(12345u);
-  std::uniform_real_distribution<double> u(0.0, side);
-  std::vector<cti::Threat> threats(n);
-  for (cti::Threat& t : threats) {
-    t.position = cti::Vec2(u(rng), u(rng));
-    t.lethal_radius = 1.0;
-  }
-  return threats;
+  cti::RandomScenarioParams p;
+  p.width = p.height = 10.0 * std::sqrt(static_cast<double>(n));
+  p.threats = n;
+  p.vehicles = 1;
+  p.lethal_radius = 1.0;
+  const cti::Scenario s = cti::random_scenario(p, 12345u, "road-graph");
+  *field = s.field;
+  return s.threats;
 }
 
 void BM_RoadGraphBuild(benchmark::State& state) {
