@@ -6,11 +6,11 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <random>
 #include <vector>
 
 #include "core/graph/k_best_paths.hpp"
 #include "core/graph/road_graph.hpp"
+#include "core/model/random_scenario.hpp"
 
 namespace {
 
@@ -19,22 +19,22 @@ struct KBestCase {
   cti::VehicleAttachment vehicle;
 };
 
-// n threats uniform in a square of side sqrt(n) / 2 (4 per m^2: the paper's 5 m field at
-// n = 100), lethal radius 5 cm; exposure dominates the cost. Built once per n.
+// n threats of the random mission generator in a square of side sqrt(n) / 2 (4 per m^2: the
+// paper's 5 m field at n = 100), lethal radius 5 cm; exposure dominates the cost. Built once
+// per n.
 const KBestCase& voronoi_case(int n) {
   static std::map<int, std::unique_ptr<KBestCase>> cache;
   std::unique_ptr<KBestCase>& slot = cache[n];
   if (!slot) {
-    const double side = 0.5 * std::sqrt(static_cast<double>(n));
-    const cti::Rect field{0.0, 0.0, side, side};
-    std::mt19937 rng(2024u);
-    std::uniform_real_distribution<double> u(0.0, side);
-    std::vector<cti::Threat> threats(static_cast<size_t>(n));
-    for (size_t j = 0; j < threats.size(); ++j) {
-      threats[j].id = "T" + std::to_string(j);
-      threats[j].position = cti::Vec2(u(rng), u(rng));
-      threats[j].lethal_radius = 0.05;
-    }
+    cti::RandomScenarioParams p;
+    p.width = p.height = 0.5 * std::sqrt(static_cast<double>(n));
+    p.threats = n;
+    p.vehicles = 1;
+    p.lethal_radius = 0.05;
+    const cti::Scenario s = cti::random_scenario(p, 2024u, "k-best");
+    const double side = p.width;
+    const cti::Rect field = s.field;
+    const std::vector<cti::Threat>& threats = s.threats;
     cti::EdgeCostModel cost;
     cost.w_T = 1.0;
     cost.w_L = 0.1;
