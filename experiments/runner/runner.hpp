@@ -4,7 +4,8 @@
 //
 // Output folder:
 //   runs.jsonl       one JSON object per finished case, appended (and flushed) as each finishes
-//   results.csv      the same rows as a table, one line per case
+//   results.csv      the same rows as a table, one record per case (RFC 4180: a field with a
+//                    comma, quote or line break is quoted)
 //   experiment.yaml  a copy of the experiment file
 //   figures/         case figures (map, range, coordination) of each group's representative case
 // A case is identified by a stable hash of its definition (experiment name, mode, scenario or
