@@ -45,3 +45,4 @@ cti_add_test(test_simulation test_simulation.cpp LABEL integration SLOW MagiccLa
 cti_add_test(test_centralized test_centralized.cpp LABEL unit SLOW CentralizedTrajectory.SubdivisionsAndMoveLimitKeepThePlanSound CentralizedEnum.SameOptimumAsDecoupledOnRandomInstances CentralizedTrajectory.NeverCostsMoreThanDecoupledOnRandomInstances)
 cti_add_test(test_runner test_runner.cpp LABEL integration)
 cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL integration)
+cti_add_test(test_records test_records.cpp LABEL unit)
