@@ -26,7 +26,7 @@
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/planning/formulation.hpp"
-#include "experiments/runner/scenario_generator.hpp"
+#include "core/model/random_scenario.hpp"
 #include "formulations/builtin.hpp"
 #include "test_support.hpp"
 
@@ -68,11 +68,11 @@ const Scenario& scenario(const std::string& name) {
     // The experiments' generator with a turn radius (v / psi_dot_max ~ 11.5 m) comparable
     // with the threat spacing (~29 m): where issue 11 reports arrivals that are not
     // simultaneous.
-    GeneratorParams g;
+    RandomScenarioParams g;
     g.threats = 12;
     g.k = 3;
     g.psi_dot_max = 0.1;
-    s = generate_scenario(g, static_cast<unsigned>(std::stoul(name.substr(6))), name);
+    s = cti::random_scenario(g, static_cast<unsigned>(std::stoul(name.substr(6))), name);
   } else {
     s = random_scenario(static_cast<unsigned>(std::stoul(name.substr(7))), 15, 3, 4);
   }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,10 +13,13 @@
 #include <sstream>
 
 #include "core/model/input_error.hpp"
+#include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/report/report.hpp"
 #include "experiments/cli/run_command.hpp"
+#include "experiments/runner/metrics.hpp"
+#include "experiments/runner/scenario_generator.hpp"
 #include "experiments/runner/runner.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -121,6 +125,115 @@ nlohmann::json reproducible_part(nlohmann::json j, ExperimentMode mode) {
   for (const MetricInfo& m : case_metrics(mode))
     if (m.wall_time) j["metrics"].erase(m.name);
   return j;
+}
+
+TEST(RandomScenario, IsDeterministicClearOfThreatsAndItsDocumentReadsBackTheSame) {
+  RandomScenarioParams p;
+  p.threats = 40;
+  p.popups = 3;
+  p.vehicles = 4;
+  p.speed_spread = 0.2;
+  for (unsigned seed : {1u, 2u, 99u}) {
+    const Scenario s = random_scenario(p, seed, "r");
+    const Scenario again = random_scenario(p, seed, "r");
+    ASSERT_EQ(s.threats.size(), 43u);
+    ASSERT_EQ(s.vehicles.size(), 4u);
+    int popups = 0;
+    for (size_t j = 0; j < s.threats.size(); ++j) {
+      EXPECT_EQ(s.threats[j].position, again.threats[j].position);
+      EXPECT_TRUE(s.field.contains(s.threats[j].position));
+      popups += s.threats[j].detection == Detection::Sensor;
+    }
+    EXPECT_EQ(popups, 3);
+    const double clear = 2.0 * p.lethal_radius + 0.01 * 100.0;
+    for (const VehicleSpec& v : s.vehicles) {
+      for (const Threat& t : s.threats) {
+        EXPECT_GE((v.start - t.position).norm(), clear);
+        EXPECT_GE((v.target - t.position).norm(), clear);
+      }
+      EXPECT_LT(v.start.x(), 0.1 * p.width);
+      EXPECT_GT(v.target.x(), 0.9 * p.width);
+      EXPECT_GE(v.v_min, p.v_min * (1.0 - p.speed_spread));
+      EXPECT_LE(v.v_max, p.v_max * (1.0 + p.speed_spread));
+    }
+    EXPECT_NO_THROW(validate_scenario(s));
+    // The experiments' document of the same scenario reads back as the same scenario.
+    const Scenario doc = scenario_from_yaml(generate_scenario_document(p, seed, "r"), "<doc>");
+    ASSERT_EQ(doc.threats.size(), s.threats.size());
+    for (size_t j = 0; j < s.threats.size(); ++j) {
+      EXPECT_EQ(doc.threats[j].position, s.threats[j].position);
+      EXPECT_EQ(doc.threats[j].detection, s.threats[j].detection);
+    }
+    ASSERT_EQ(doc.vehicles.size(), s.vehicles.size());
+    for (size_t i = 0; i < s.vehicles.size(); ++i) {
+      EXPECT_EQ(doc.vehicles[i].start, s.vehicles[i].start);
+      EXPECT_EQ(doc.vehicles[i].target, s.vehicles[i].target);
+      EXPECT_EQ(doc.vehicles[i].start_heading, s.vehicles[i].start_heading);
+      EXPECT_EQ(doc.vehicles[i].v_min, s.vehicles[i].v_min);
+      EXPECT_EQ(doc.vehicles[i].sensor_range, s.vehicles[i].sensor_range);
+    }
+    EXPECT_EQ(doc.weights.w_T, s.weights.w_T);
+  }
+  p.straight = true;
+  for (const VehicleSpec& v : random_scenario(p, 5, "r").vehicles) EXPECT_EQ(v.start.y(), v.target.y());
+  p.lethal_radius = 60.0;  // no room left in the strips
+  EXPECT_THROW(random_scenario(p, 1, "r"), InputError);
+}
+
+TEST(MetricRegistry, EveryMetricIsDescribedComputableAndUnitConsistent) {
+  for (const ExperimentMode mode : {ExperimentMode::Plan, ExperimentMode::Simulate})
+    for (const MetricScope scope : {MetricScope::Team, MetricScope::Vehicle}) {
+      std::set<std::string> names;
+      for (const MetricInfo& m : metrics(mode, scope)) {
+        EXPECT_TRUE(names.insert(m.name).second) << "duplicate metric " << m.name;
+        EXPECT_EQ(m.scope, scope) << m.name;
+        EXPECT_FALSE(m.description.empty()) << m.name;
+        EXPECT_TRUE(static_cast<bool>(m.compute)) << m.name;
+        // Names carry their unit (results/README.md).
+        auto ends = [&](const std::string& suffix) {
+          return m.name.size() > suffix.size() && m.name.compare(m.name.size() - suffix.size(), suffix.size(), suffix) == 0;
+        };
+        if (ends("_ms")) {
+          EXPECT_EQ(m.unit, "ms") << m.name;
+        }
+        if (ends("_s") || m.name.find("_s_") != std::string::npos) {
+          EXPECT_EQ(m.unit, "s") << m.name;
+        }
+        if (ends("_bytes")) {
+          EXPECT_EQ(m.unit, "bytes") << m.name;
+        }
+        if (m.wall_time) {
+          EXPECT_EQ(m.unit, "ms") << m.name;
+        }
+      }
+      EXPECT_FALSE(names.empty());
+    }
+}
+
+TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
+  const Scenario s = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  const TeamPlan plan = builtin_formulations().create("decoupled")->plan(s, PlanningState::initial(s));
+  CaseRecord r;
+  record_plan_metrics(s, plan, 12.0, r);
+  ASSERT_EQ(r.metrics.size(), case_metrics(ExperimentMode::Plan).size());
+  EXPECT_EQ(r.metrics.at("team_cost"), plan.team_cost);
+  EXPECT_EQ(r.metrics.at("tot_s"), plan.tot);
+  EXPECT_EQ(r.metrics.at("vehicles"), static_cast<double>(s.vehicles.size()));
+  EXPECT_EQ(r.metrics.at("communication_bytes"), static_cast<double>(plan.communication_bytes));
+  double lo = plan.vehicles.front().tot, hi = lo, cost = 0.0;
+  for (const VehiclePlan& v : plan.vehicles) lo = std::min(lo, v.tot), hi = std::max(hi, v.tot), cost += v.cost;
+  EXPECT_EQ(r.metrics.at("tot_spread_s"), hi - lo);
+  EXPECT_NEAR(cost, r.metrics.at("team_cost"), 1e-9 * std::abs(cost));
+  ASSERT_EQ(r.vehicles.size(), plan.vehicles.size());
+  for (size_t i = 0; i < plan.vehicles.size(); ++i) {
+    EXPECT_EQ(r.vehicles[i].first, plan.vehicles[i].id);
+    EXPECT_EQ(r.vehicles[i].second.size(), vehicle_metrics(ExperimentMode::Plan).size());
+    EXPECT_EQ(r.vehicles[i].second.at("speed"), plan.vehicles[i].speed);
+    EXPECT_EQ(r.vehicles[i].second.at("tot_s"), plan.vehicles[i].tot);
+  }
+  EXPECT_EQ(find_metric(ExperimentMode::Plan, "tot_spread_s")->gloss(),
+            "spread of the vehicles' planned arrival times (s)");
+  EXPECT_EQ(find_metric(ExperimentMode::Plan, "no_such_metric"), nullptr);
 }
 
 TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {

@@ -10,8 +10,11 @@
 #include <set>
 #include <sstream>
 
+#include "core/model/nearest_name.hpp"
+#include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/yaml_fields.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -20,73 +23,6 @@ namespace cti {
 
 const char* to_string(ExperimentMode m) { return m == ExperimentMode::Plan ? "plan" : "simulate"; }
 const char* to_string(Statistic s) { return s == Statistic::MeanStd ? "mean_std" : "median_iqr"; }
-
-const std::vector<MetricInfo>& case_metrics(ExperimentMode mode) {
-  static const std::vector<MetricInfo> plan = {
-      {"team_cost", "sum of the vehicles' costs of the plan", false},
-      {"tot_s", "common time over target theta* (s)", false},
-      {"tot_spread_s", "spread of the vehicles' planned arrival times (s)", false},
-      {"plan_ms", "plan time, total (ms)", true},
-      {"graph_ms", "road graph (ms)", true},
-      {"paths_ms", "k-best candidate paths (ms)", true},
-      {"coordination_ms", "coordination functions and team TOT, or the joint solve (ms)", true},
-      {"trajectory_ms", "length-matched trajectories (ms)", true},
-      {"communication_bytes", "bytes the vehicles exchange", false},
-      {"solver_calls", "numerical solver calls", false},
-      {"extended_vehicles", "vehicles whose path needed a detour jog", false},
-      {"vehicles", "vehicles in the scenario", false},
-      {"threats", "known threats in the scenario", false},
-  };
-  static const std::vector<MetricInfo> simulate = {
-      {"tot_spread_s", "max - min arrival time (s); empty unless every vehicle arrived", false},
-      {"tot_error_max_s", "largest |arrival - planned TOT| (s)", false},
-      {"arrival_max_s", "last arrival (s)", false},
-      {"planned_tot_s", "TOT of the initial plan (s)", false},
-      {"final_planned_tot_s", "TOT of the last plan applied (s)", false},
-      {"all_arrived", "1 if every vehicle reached its target", false},
-      {"hits", "entries into a lethal radius, whole team", false},
-      {"vehicles_hit", "vehicles with at least one hit", false},
-      {"exposure", "time exposure of the flown paths, whole team", false},
-      {"min_threat_distance", "closest approach to any threat centre (m)", false},
-      {"flown_length", "flown length, whole team (m)", false},
-      {"replans", "replans triggered by pop-up detections", false},
-      {"replan_failures", "replans that produced no plan", false},
-      {"planner_ms_initial", "initial plan wall time (ms)", true},
-      {"planner_ms_mean", "replan wall time, mean (ms)", true},
-      {"planner_ms_max", "replan wall time, max (ms)", true},
-      {"latency_s_mean", "latency of the replans, mean (s)", false},
-      {"latency_s_max", "latency of the replans, max (s)", false},
-      {"communication_bytes", "bytes exchanged over every plan computed", false},
-      {"team_cost", "cost of the initial plan", false},
-  };
-  return mode == ExperimentMode::Plan ? plan : simulate;
-}
-
-const std::vector<MetricInfo>& vehicle_metrics(ExperimentMode mode) {
-  static const std::vector<MetricInfo> plan = {
-      {"tot_s", "planned arrival time (s)", false},   {"speed", "planned speed (m/s)", false},
-      {"length", "flown length of the plan (m)", false}, {"exposure", "spatial exposure of the path", false},
-      {"cost", "cost of the plan", false},            {"candidate", "index of the chosen candidate path", false},
-      {"extended", "1 if a detour jog lengthens the path", false},
-  };
-  static const std::vector<MetricInfo> simulate = {
-      {"arrival_time_s", "time over target (s); empty if it never arrived", false},
-      {"planned_tot_s", "TOT of the last plan it received (s)", false},
-      {"tot_error_s", "|arrival - planned TOT| (s)", false},
-      {"miss_distance", "closest approach to the target (m)", false},
-      {"exposure", "time exposure of the flown path", false},
-      {"min_threat_distance", "closest approach to any threat centre (m)", false},
-      {"hits", "entries into a lethal radius", false},
-      {"flown_length", "flown length (m)", false},
-  };
-  return mode == ExperimentMode::Plan ? plan : simulate;
-}
-
-const MetricInfo* find_metric(ExperimentMode mode, const std::string& name) {
-  for (const MetricInfo& m : case_metrics(mode))
-    if (m.name == name) return &m;
-  return nullptr;
-}
 
 std::string yaml_flow_text(const YAML::Node& node) {
   if (node.IsScalar()) return node.Scalar();
@@ -119,38 +55,13 @@ namespace {
 
 int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 // "unknown X 'name' (did you mean 'y'?; known: a, b, c)".
 std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known) {
-  std::string best, list;
-  size_t best_d = std::max<size_t>(3, name.size() / 3);
-  for (const std::string& k : known) {
-    list += (list.empty() ? "" : ", ") + k;
-    const size_t d = edit_distance(name, k);
-    if (d < best_d) best_d = d, best = k;
-  }
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  const std::string best = nearest_name(name, known, std::max<size_t>(3, name.size() / 3));
   return fmt::format("unknown {} '{}' ({}known: {})", what, name, best.empty() ? "" : "did you mean '" + best + "'? ",
                      list);
-}
-
-bool is_number(const std::string& text, double* value = nullptr) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
-  if (value) *value = v;
-  return true;
 }
 
 // Reads a list of names under `key`; element errors name "key[i]" at the element's line.
@@ -374,10 +285,10 @@ class ExperimentReader {
     if (!n.IsSequence() || n.size() == 0) root_.fail("seeds", "expected a number of seeds N (seeds 1..N) or a non-empty list of seeds");
     for (size_t i = 0; i < n.size(); ++i) {
       const std::string label = fmt::format("seeds[{}]", i);
-      double v = 0.0;
-      if (!n[i].IsScalar() || !is_number(n[i].Scalar(), &v) || v != std::floor(v) || v < 0 || v > 2e9)
+      const std::optional<double> v = n[i].IsScalar() ? parse_number(n[i].Scalar()) : std::nullopt;
+      if (!v || *v != std::floor(*v) || *v < 0 || *v > 2e9)
         fail_at(n[i], label, fmt::format("expected a non-negative integer, got '{}'", yaml_flow_text(n[i])));
-      const int s = static_cast<int>(v);
+      const int s = static_cast<int>(*v);
       if (std::find(e_.seeds.begin(), e_.seeds.end(), s) != e_.seeds.end())
         fail_at(n[i], label, fmt::format("seed {} is listed twice", s));
       e_.seeds.push_back(s);
@@ -501,8 +412,8 @@ class ExperimentReader {
   bool numeric_positive_key(const std::string& key) const {
     const std::vector<std::string> values = e_.key_values(key);
     for (const std::string& v : values) {
-      double x = 0.0;
-      if (!is_number(v, &x) || !(x > 0.0)) return false;
+      const std::optional<double> x = parse_number(v);
+      if (!x || !(*x > 0.0)) return false;
     }
     return !values.empty();
   }

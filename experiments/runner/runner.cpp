@@ -15,11 +15,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -27,12 +25,16 @@
 #include <unordered_map>
 
 #include "core/model/input_error.hpp"
+#include "core/model/number_text.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "core/model/yaml_fields.hpp"
 #include "experiments/figures/figures.hpp"
+#include "experiments/records/csv.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/timestamp.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
@@ -43,7 +45,6 @@ namespace cti {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // FNV-1a, 64 bits: stable across runs, compilers and machines (unlike std::hash).
 class StableHash {
@@ -58,15 +59,6 @@ class StableHash {
  private:
   uint64_t h_ = 1469598103934665603ull;
 };
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Key paths written into YAML documents.
@@ -127,22 +119,12 @@ void set_path(YAML::Node doc, const std::vector<KeySegment>& segs, const YAML::N
   set_path(doc, segs, 0, value, path);
 }
 
-bool text_is_number(const std::string& t, double* v = nullptr) {
-  if (t.empty()) return false;
-  char* end = nullptr;
-  const double x = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || !std::isfinite(x)) return false;
-  if (v) *v = x;
-  return true;
-}
-
 // Writes an override into a scenario document; `simulation.latency` also takes a number of
 // seconds (fixed latency) and measured:FACTOR.
 void apply_override(YAML::Node doc, const Override& o) {
   if (o.key == "simulation.latency" && o.value.IsScalar()) {
     const std::string t = o.value.Scalar();
-    double x = 0.0;
-    if (text_is_number(t, &x)) {
+    if (parse_number(t)) {
       set_path(doc, parse_key_path("simulation.latency"), YAML::Node("fixed"), o.key);
       set_path(doc, parse_key_path("simulation.latency_s"), o.value, o.key);
       return;
@@ -403,93 +385,9 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 
 namespace {
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json param_json(const std::string& text) {
-  double v = 0.0;
-  if (text_is_number(text, &v)) return v;
-  return text;
-}
-
-double json_number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
-
-std::string param_text(const nlohmann::json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number_integer()) return std::to_string(j.get<long long>());
-  return j.dump();
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 
 }  // namespace
-
-std::string record_to_json_line(const CaseRecord& r) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : r.params) params[k] = param_json(v);
-  nlohmann::json metrics = nlohmann::json::object();
-  for (const auto& [k, v] : r.metrics) metrics[k] = number_or_null(v);
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (const auto& [id, m] : r.vehicles) {
-    nlohmann::json v = {{"id", id}};
-    for (const auto& [k, x] : m) v[k] = number_or_null(x);
-    vehicles.push_back(v);
-  }
-  nlohmann::json j = {{"case", r.id},
-                      {"index", r.index},
-                      {"formulation", r.formulation},
-                      {"params", params},
-                      {"mc_seed", r.mc_seed},
-                      {"seed", r.seed},
-                      {"status", r.ok ? "ok" : "failed"},
-                      {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
-                      {"metrics", metrics},
-                      {"vehicles", vehicles},
-                      {"notes", r.notes},
-                      {"wall_s", r.wall_s},
-                      {"finished", r.finished}};
-  // Replacement characters instead of an exception for a message that is not valid UTF-8.
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-}
-
-CaseRecord record_from_json(const std::string& line) {
-  const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object");
-  if (!j.contains("case") || !j["case"].is_string() || !j.contains("status"))
-    throw std::invalid_argument("not a case record (no 'case' or 'status')");
-  CaseRecord r;
-  r.id = j["case"].get<std::string>();
-  r.index = j.value("index", size_t{0});
-  r.formulation = j.value("formulation", std::string());
-  if (j.contains("params") && j["params"].is_object())
-    for (const auto& [k, v] : j["params"].items()) r.params.emplace_back(k, param_text(v));
-  r.mc_seed = j.value("mc_seed", 0);
-  r.seed = j.value("seed", 0u);
-  r.ok = j["status"] == "ok";
-  if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
-  r.notes = j.value("notes", std::string());
-  if (j.contains("metrics") && j["metrics"].is_object())
-    for (const auto& [k, v] : j["metrics"].items()) r.metrics[k] = json_number(v);
-  if (j.contains("vehicles") && j["vehicles"].is_array())
-    for (const auto& v : j["vehicles"]) {
-      std::map<std::string, double> m;
-      for (const auto& [k, x] : v.items())
-        if (k != "id") m[k] = json_number(x);
-      r.vehicles.emplace_back(v.value("id", std::string()), m);
-    }
-  r.wall_s = j.value("wall_s", 0.0);
-  r.finished = j.value("finished", std::string());
-  return r;
-}
 
 std::string results_csv_header(const Experiment& e) {
   std::string h = "case,status,formulation";
@@ -555,90 +453,12 @@ RunsFile read_runs_file(const std::string& path) {
 
 namespace {
 
-void plan_metrics(const Scenario& s, const TeamPlan& plan, double wall_ms, CaseRecord& r) {
-  auto& m = r.metrics;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  int extended = 0;
-  for (const VehiclePlan& v : plan.vehicles) {
-    lo = std::min(lo, v.tot), hi = std::max(hi, v.tot);
-    extended += v.extended;
-    r.vehicles.push_back({v.id,
-                          {{"tot_s", v.tot},
-                           {"speed", v.speed},
-                           {"length", v.length},
-                           {"exposure", v.exposure},
-                           {"cost", v.cost},
-                           {"candidate", static_cast<double>(v.candidate)},
-                           {"extended", v.extended ? 1.0 : 0.0}}});
-  }
-  m["team_cost"] = plan.team_cost;
-  m["tot_s"] = plan.tot;
-  m["tot_spread_s"] = plan.vehicles.empty() ? kNaN : hi - lo;
-  m["plan_ms"] = plan.timing.total_ms > 0.0 ? plan.timing.total_ms : wall_ms;
-  m["graph_ms"] = plan.timing.graph_ms;
-  m["paths_ms"] = plan.timing.paths_ms;
-  m["coordination_ms"] = plan.timing.coordination_ms;
-  m["trajectory_ms"] = plan.timing.trajectory_ms;
-  m["communication_bytes"] = static_cast<double>(plan.communication_bytes);
-  m["solver_calls"] = plan.solver_calls;
-  m["extended_vehicles"] = extended;
-  m["vehicles"] = static_cast<double>(s.vehicles.size());
-  m["threats"] = static_cast<double>(s.known_threats().size());
-  r.notes = plan.notes;
-}
-
-void simulation_metrics(const SimulationResult& res, CaseRecord& r) {
-  auto& m = r.metrics;
-  double tot_error_max = 0.0, arrival_max = 0.0, exposure = 0.0, flown = 0.0;
-  double min_d = std::numeric_limits<double>::infinity();
-  int vehicles_hit = 0;
-  bool all = !res.vehicles.empty();
-  for (const VehicleMetrics& v : res.vehicles) {
-    all &= v.arrival_time.has_value();
-    if (v.arrival_time) {
-      tot_error_max = std::max(tot_error_max, v.tot_error);
-      arrival_max = std::max(arrival_max, *v.arrival_time);
-    }
-    exposure += v.exposure;
-    flown += v.flown_length;
-    min_d = std::min(min_d, v.min_threat_distance);
-    vehicles_hit += v.hits > 0;
-    r.vehicles.push_back({v.id,
-                          {{"arrival_time_s", v.arrival_time ? *v.arrival_time : kNaN},
-                           {"planned_tot_s", v.planned_tot},
-                           {"tot_error_s", v.arrival_time ? v.tot_error : kNaN},
-                           {"miss_distance", v.miss_distance},
-                           {"exposure", v.exposure},
-                           {"min_threat_distance", v.min_threat_distance},
-                           {"hits", static_cast<double>(v.hits)},
-                           {"flown_length", v.flown_length}}});
-  }
-  double lat_sum = 0.0, lat_max = 0.0;
-  for (const ReplanEvent& ev : res.replans) lat_sum += ev.latency_s, lat_max = std::max(lat_max, ev.latency_s);
-  m["tot_spread_s"] = all ? res.tot_spread : kNaN;
-  m["tot_error_max_s"] = all ? tot_error_max : kNaN;
-  m["arrival_max_s"] = all ? arrival_max : kNaN;
-  m["planned_tot_s"] = res.planned_tot;
-  m["final_planned_tot_s"] = res.final_planned_tot;
-  m["all_arrived"] = res.all_arrived() ? 1.0 : 0.0;
-  m["hits"] = res.total_hits;
-  m["vehicles_hit"] = vehicles_hit;
-  m["exposure"] = exposure;
-  m["min_threat_distance"] = std::isfinite(min_d) ? min_d : kNaN;
-  m["flown_length"] = flown;
-  m["replans"] = static_cast<double>(res.replans.size());
-  m["replan_failures"] = res.replan_failures;
-  m["planner_ms_initial"] = res.initial_planner_ms;
-  m["planner_ms_mean"] = res.planner_ms_mean;
-  m["planner_ms_max"] = res.planner_ms_max;
-  m["latency_s_mean"] = res.replans.empty() ? 0.0 : lat_sum / res.replans.size();
-  m["latency_s_max"] = lat_max;
-  m["communication_bytes"] = static_cast<double>(res.communication_bytes);
-  m["team_cost"] = res.plans.empty() ? kNaN : res.plans.front().plan.team_cost;
+// The planner's notes, and the replans that did not give a plan.
+std::string simulation_notes(const SimulationResult& res) {
   std::string notes;
   for (const ReplanEvent& ev : res.replans)
     if (ev.status != ReplanStatus::Ok) notes += (notes.empty() ? "" : "; ") + fmt::format("replan at {:.1f} s: {}", ev.requested_time, ev.message);
-  r.notes = notes;
+  return notes;
 }
 
 }  // namespace
@@ -661,7 +481,8 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
     const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation, s.formulation_options);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
-      plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      record_plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      r.notes = plan.notes;
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
         if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), plan_map_figure(s, plan));
@@ -670,7 +491,8 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       }
     } else {
       const SimulationResult res = simulate(s, *f, s.simulation);
-      simulation_metrics(res, r);
+      record_simulation_metrics(res, r);
+      r.notes = simulation_notes(res);
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
         if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), simulation_map_figure(res));
