@@ -51,7 +51,7 @@ const std::vector<MetricInfo>& plan_team() {
            [](const MetricInput& in) { return static_cast<double>(plan(in).communication_bytes); }),
       team("solver_calls", "", "numerical solver calls",
            [](const MetricInput& in) { return static_cast<double>(plan(in).solver_calls); }),
-      team("extended_vehicles", "", "vehicles whose path needed a detour jog",
+      team("extended_vehicles", "", "vehicles whose path is lengthened by loiter loops",
            [](const MetricInput& in) {
              return static_cast<double>(std::count_if(plan(in).vehicles.begin(), plan(in).vehicles.end(),
                                                       [](const VehiclePlan& v) { return v.extended; }));
@@ -73,7 +73,7 @@ const std::vector<MetricInfo>& plan_vehicle() {
       vehicle("cost", "", "cost of the plan", [](const MetricInput& in) { return vplan(in).cost; }),
       vehicle("candidate", "", "index of the chosen candidate path",
               [](const MetricInput& in) { return static_cast<double>(vplan(in).candidate); }),
-      vehicle("extended", "", "1 if a detour jog lengthens the path",
+      vehicle("extended", "", "1 if loiter loops lengthen the path",
               [](const MetricInput& in) { return vplan(in).extended ? 1.0 : 0.0; }),
   };
   return m;
