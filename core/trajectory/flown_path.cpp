@@ -34,9 +34,15 @@ constexpr std::array<double, 4> kWg = {
     0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
     0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
-double intensity(const std::vector<Threat>& threats, const Vec2& p, double floor2) {
+// A threat as the integrand sees it.
+struct Source {
+  Vec2 position;
+  double strength;
+};
+
+double intensity(const std::vector<Source>& sources, const Vec2& p, double floor2) {
   double sum = 0.0;
-  for (const Threat& t : threats) {
+  for (const Source& t : sources) {
     const double d2 = std::max((t.position - p).squaredNorm(), floor2);
     sum += t.strength / (d2 * d2);
   }
@@ -48,7 +54,7 @@ Vec2 arc_point(const ArcSegment& a, double angle) {
 }
 
 // integral over angles [u0, u1] of intensity(arc point) * R, with its error estimate.
-std::pair<double, double> gk15(const std::vector<Threat>& threats, const ArcSegment& a,
+std::pair<double, double> gk15(const std::vector<Source>& threats, const ArcSegment& a,
                                double u0, double u1, double floor2) {
   const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
   double k = 0.0, g = 0.0;
@@ -68,7 +74,7 @@ std::pair<double, double> gk15(const std::vector<Threat>& threats, const ArcSegm
   return {k * scale, std::abs(k - g) * scale};
 }
 
-double adaptive_arc(const std::vector<Threat>& threats, const ArcSegment& a, double u0,
+double adaptive_arc(const std::vector<Source>& threats, const ArcSegment& a, double u0,
                     double u1, double floor2, double tol, int depth) {
   const auto [value, error] = gk15(threats, a, u0, u1, floor2);
   if (error <= tol || depth >= 30) return value;
@@ -280,10 +286,30 @@ bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
   return true;
 }
 
-double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, double floor,
+double arc_exposure(const std::vector<Threat>& all_threats, const ArcSegment& arc, double floor,
                     double rel_tol) {
-  if (threats.empty() || arc.sweep == 0.0) return 0.0;
+  if (all_threats.empty() || arc.sweep == 0.0) return 0.0;
   const double floor2 = floor * floor;
+  // Far threats are left out only within a certified share of the tolerance: threat j adds at
+  // most s_j l / d_j^4 (d_j a lower bound on its distance to the arc) and at least
+  // s_j l / D_j^4 (D_j = |q_j - c| + r), so dropping every threat whose upper bound is below
+  // eps * (sum of lower bounds) / N changes the result by less than eps of itself.
+  const double len = arc.radius * std::abs(arc.sweep);
+  std::vector<double> upper(all_threats.size());
+  double lower_sum = 0.0;
+  for (size_t j = 0; j < all_threats.size(); ++j) {
+    const Threat& t = all_threats[j];
+    const double dc = (t.position - arc.centre).norm();
+    const double d_lo = std::max(floor, std::abs(dc - arc.radius));
+    const double d_hi = std::max(floor, dc + arc.radius);
+    upper[j] = t.strength * len / (d_lo * d_lo * d_lo * d_lo);
+    lower_sum += t.strength * len / (d_hi * d_hi * d_hi * d_hi);
+  }
+  const double cut = 0.1 * rel_tol * lower_sum / static_cast<double>(all_threats.size());
+  std::vector<Source> threats;
+  for (size_t j = 0; j < all_threats.size(); ++j)
+    if (upper[j] > cut) threats.push_back({all_threats[j].position, all_threats[j].strength});
+  if (threats.empty()) return 0.0;
   // Pieces of at most pi/4, so the first estimate is already good; the tolerance is relative
   // to a first full estimate, with an absolute floor for arcs far from every threat.
   const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(arc.sweep) / (0.25 * M_PI))));
