@@ -407,7 +407,6 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   if (!options_.IsValid(&why)) throw InputError("centralized-enum options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
   CandidateStage stage = build_candidate_stage(s, state);
-  const ThreatField& threats = stage.graph.threat_field();
 
   const auto tc = std::chrono::steady_clock::now();
   // Every usable candidate gives a piece (extension can only add more), so k^N can be checked

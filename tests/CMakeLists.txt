@@ -47,3 +47,4 @@ cti_add_test(test_centralized test_centralized.cpp LABEL unit SLOW CentralizedTr
 cti_add_test(test_runner test_runner.cpp LABEL integration)
 cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL integration)
 cti_add_test(test_records test_records.cpp LABEL unit)
+cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)

@@ -16,6 +16,7 @@
 #include "formulations/centralized_trajectory.hpp"
 #include "formulations/builtin.hpp"
 #include "core/coordination/team_tot.hpp"
+#include "core/trajectory/flown_path.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/runner/runner.hpp"
@@ -334,7 +335,9 @@ TEST(IndependentPlan, EachVehicleFliesItsCheapestPathAtItsReferenceSpeed) {
     const PlanningState st = PlanningState::initial(s);
     for (const CandidatePath& c : plan.candidates[v.vehicle]) {
       const FlownPath fp = flown_path_for(spec, st.vehicles[v.vehicle], c.waypoints, cost_parameters(s, spec), env);
-      if (fp.safe()) EXPECT_LE(v.cost, path_cost(cost_parameters(s, spec), fp.length, fp.exposure, v.speed) * (1 + 1e-12));
+      if (fp.safe()) {
+        EXPECT_LE(v.cost, path_cost(cost_parameters(s, spec), fp.length, fp.exposure, v.speed) * (1 + 1e-12));
+      }
     }
   }
 }
@@ -563,6 +566,36 @@ TEST(FormulationOptions, ExperimentKeyPathsSetThem) {
     EXPECT_EQ(e.file(), "bad.yaml");
     EXPECT_EQ(e.line(), 5);
     EXPECT_NE(e.problem().find("'fastest' is not one of auto, exact, nlopt"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cti
+
+namespace cti {
+namespace {
+using testing_support::source_path;
+
+// planner.clearance_margin: every flown path stays that far outside every lethal radius
+// (measured on the trajectory), and a margin no path can keep is a planning error naming it.
+TEST(DecoupledPlan, ClearanceMarginIsKeptOnTheTrajectory) {
+  Scenario s = load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"));
+  s.planner.clearance_margin = 0.02;
+  const PlanningState st = PlanningState::initial(s);
+  const TeamPlan plan = DecoupledFormulation().plan(s, st);
+  for (const VehiclePlan& v : plan.vehicles) {
+    double clearance = INFINITY;
+    for (const PathSegment& seg : v.trajectory.segments())
+      for (const Threat& t : st.known_threats)
+        clearance = std::min(clearance, distance_to_segment(t.position, seg) - t.lethal_radius);
+    EXPECT_GE(clearance, 0.02) << "vehicle " << v.id;
+  }
+  s.planner.clearance_margin = 10.0;
+  try {
+    DecoupledFormulation().plan(s, st);
+    FAIL() << "planned with a 10 m margin in a 5 m field";
+  } catch (const PlanningError& e) {
+    EXPECT_NE(std::string(e.what()).find("clearance_margin"), std::string::npos) << e.what();
   }
 }
 

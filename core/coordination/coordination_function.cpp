@@ -112,6 +112,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
   lo.radius = R;
   lo.distance_floor = env.distance_floor;
   lo.arc_rel_tol = env.arc_rel_tol;
+  lo.clearance_margin = env.clearance_margin;
   std::vector<CoordinationPiece> pieces = f.pieces();
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension || !p.flown || p.tot_max >= theta) continue;
@@ -179,9 +180,13 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
       reject(ci, "cannot be flown: " + fp->message);
       continue;
     }
-    if (fp->clearance < 0.0 && !options.allow_lethal_crossing) {
-      reject(ci, fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m",
-                             fp->nearest_threat, -fp->clearance));
+    if (fp->clearance < env.clearance_margin && !options.allow_lethal_crossing) {
+      reject(ci, fp->clearance < 0.0
+                     ? fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m",
+                                   fp->nearest_threat, -fp->clearance)
+                     : fmt::format("the flown path passes {:.6g} m outside the lethal radius of threat {}, "
+                                   "less than planner.clearance_margin = {:.6g} m",
+                                   fp->clearance, fp->nearest_threat, env.clearance_margin));
       continue;
     }
     if (!(fp->length > 0.0)) {
@@ -207,6 +212,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
   lo.radius = spec.v_max / spec.psi_dot_max;
   lo.distance_floor = env.distance_floor;
   lo.arc_rel_tol = env.arc_rel_tol;
+  lo.clearance_margin = env.clearance_margin;
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension) continue;
     pieces.push_back(p);

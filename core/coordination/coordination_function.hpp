@@ -107,6 +107,7 @@ struct FlightEnvironment {
   double distance_floor = 1e-3;
   double arc_rel_tol = 1e-9;
   double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
+  double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
 };
 
 // A candidate that has no piece, and why.

@@ -69,6 +69,9 @@ struct PlannerOptions {
   // Plan even when a vehicle's only flown paths enter a known lethal radius (the plan and its
   // table flag them); otherwise that is a planning error.
   bool allow_lethal_crossing = false;
+  // m: a flown path must stay this far outside every known lethal radius (room for tracking
+  // error and measurement noise); 0 only forbids entering.
+  double clearance_margin = 0.0;
   bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
 };
 

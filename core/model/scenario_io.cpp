@@ -174,6 +174,8 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     positive(*p, "gl_rel_tol", s.planner.exposure.gl_rel_tol);
     s.planner.allow_extension = p->boolean_or("allow_extension", s.planner.allow_extension);
     s.planner.allow_lethal_crossing = p->boolean_or("allow_lethal_crossing", s.planner.allow_lethal_crossing);
+    s.planner.clearance_margin = p->number_or("clearance_margin", s.planner.clearance_margin);
+    non_negative(*p, "clearance_margin", s.planner.clearance_margin);
     s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
     p->reject_unknown_keys();
   }

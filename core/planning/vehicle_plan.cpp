@@ -20,6 +20,7 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.field = s.field;
   env.distance_floor = s.distance_floor();
   env.default_capture_radius = s.default_capture_radius();
+  env.clearance_margin = s.planner.clearance_margin;
   return env;
 }
 
@@ -93,7 +94,7 @@ VehiclePlan realise_waypoints(const Scenario& s, int vehicle, const VehicleState
   const CostParameters w = cost_parameters(s, spec);
   auto fp = std::make_shared<const FlownPath>(flown_path_for(spec, state, waypoints, w, env));
   if (!fp->flyable) throw PlanningError(fmt::format("vehicle {}: the path cannot be flown: {}", spec.id, fp->message));
-  if (fp->clearance < 0.0 && !s.planner.allow_lethal_crossing)
+  if (fp->clearance < env.clearance_margin && !s.planner.allow_lethal_crossing)
     throw PlanningError(fmt::format("vehicle {}: the flown path enters the lethal radius of threat {} by {:.6g} m",
                                     spec.id, fp->nearest_threat, -fp->clearance));
   CoordinationPiece piece;

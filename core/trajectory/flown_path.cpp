@@ -457,7 +457,7 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         c.clearance = kInf;
         for (const Threat& t : threats)
           c.clearance = std::min(c.clearance, std::abs((t.position - c.centre).norm() - R) - t.lethal_radius);
-        if (c.clearance < 0.0) continue;
+        if (c.clearance < options.clearance_margin) continue;
         c.exposure = arc_exposure(threats, circle, options.distance_floor, options.arc_rel_tol);
         if (!best || c.exposure < best->exposure) best = c;
       }

@@ -1,4 +1,4 @@
-# Run: cti run experiments/centralized_vs_decoupled.yaml --out results/centralized_vs_decoupled
+# Run: cti run experiments/configs/centralized_vs_decoupled.yaml --out results/centralized_vs_decoupled
 name: centralized_vs_decoupled
 description: >
   The decoupled method (each vehicle sends only its coordination function) against one

@@ -1,4 +1,4 @@
-# Run: cti run experiments/latency_vs_speed.yaml --out results/latency_vs_speed
+# Run: cti run experiments/configs/latency_vs_speed.yaml --out results/latency_vs_speed
 name: latency_vs_speed
 description: >
   The paper's latency finding: "the faster the nominal speed of the robots, the greater the
@@ -9,7 +9,7 @@ description: >
   paper's Matlab planner took 5 to 10 s). During a latency the robots hold their last
   commands. Ten Monte Carlo seeds of 5 mm position-measurement noise per setting; every
   setting sees the same ten noise seeds.
-scenario: scenarios/magicc_lab.yaml
+scenario: ../scenarios/magicc_lab.yaml
 mode: simulate
 formulations: [decoupled]
 set:

@@ -1,4 +1,4 @@
-# The paper's experiment. Run: cti run experiments/magicc_lab.yaml --out results/magicc_lab
+# The paper's experiment. Run: cti run experiments/configs/magicc_lab.yaml --out results/magicc_lab
 name: magicc_lab
 description: >
   The MAGICC Lab experiment of McLain, Beard et al.: three robots cross the 5 m x 5 m field of
@@ -8,7 +8,7 @@ description: >
   and a fixed 7.5 s, the middle of the paper's Matlab planner's 5 to 10 s. The case figures are
   the analogs of the paper's Figures 7 to 10 (map: planned waypoint paths thin, flown paths
   bold, stretches flown during planning latency dashed) and 11 (range to target).
-scenario: scenarios/magicc_lab.yaml
+scenario: ../scenarios/magicc_lab.yaml
 mode: simulate
 formulations: [decoupled]
 sweep:

@@ -1,0 +1,152 @@
+// "The plan is the flight", property-tested: random missions across the hard regimes (turn
+// radius from 0.02 to 1 times the threat spacing, tight and wide speed ranges, extension on
+// and off, w_F = 0 and > 0) are planned, and every plan is walked on its trajectory with
+// checks of its own (not plan_check's): continuity, turn radius, length = speed x time,
+// arrival at theta*, end at the target, distance to every threat, and the reported exposure
+// against an independent adaptive quadrature. A mission either plans and passes, or fails
+// with a PlanningError; the failing scenario's parameters are printed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <variant>
+
+#include "core/model/planning_error.hpp"
+#include "core/model/random_scenario.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/trajectory/flown_path.hpp"
+#include "formulations/decoupled.hpp"
+
+namespace cti {
+namespace {
+
+// Adaptive Simpson, the exposure oracle.
+template <class F>
+double simpson(F f, double a, double b, double fa, double fm, double fb, double whole, double tol, int depth) {
+  const double m = 0.5 * (a + b), flm = f(0.5 * (a + m)), frm = f(0.5 * (m + b));
+  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm), right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+  if (depth > 40 || std::abs(left + right - whole) <= 15.0 * tol) return left + right + (left + right - whole) / 15.0;
+  return simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth + 1) + simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth + 1);
+}
+
+double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>& th, double floor) {
+  auto f = [&](double s) {
+    const Vec2 p = segment_point(seg, s);
+    double v = 0.0;
+    for (const Threat& t : th) {
+      const double d2 = std::max((t.position - p).squaredNorm(), floor * floor);
+      v += t.strength / (d2 * d2);
+    }
+    return v;
+  };
+  const double L = segment_length(seg);
+  double rough = 0.0, total = 0.0;
+  const int n = 32;
+  for (int k = 0; k <= n; ++k) rough += f(L * k / n) * L / n;
+  for (int k = 0; k < n; ++k) {
+    const double a = L * k / n, b = L * (k + 1) / n, fa = f(a), fm = f(0.5 * (a + b)), fb = f(b);
+    total += simpson(f, a, b, fa, fm, fb, (b - a) / 6.0 * (fa + 4.0 * fm + fb), 1e-10 * std::max(rough, 1e-300) / n, 0);
+  }
+  return total;
+}
+
+struct Regime {
+  double radius_over_spacing;
+  double speed_ratio;  // v_max / v_min
+  bool extension;
+  double w_F;
+};
+
+std::string describe(const RandomScenarioParams& p, unsigned seed, const Regime& r) {
+  std::ostringstream o;
+  o << "seed " << seed << ": " << p.threats << " threats, " << p.vehicles << " vehicles, speeds [" << p.v_min << ", "
+    << p.v_max << "], psi_dot_max " << p.psi_dot_max << " (R / spacing " << r.radius_over_spacing << "), extension "
+    << (r.extension ? "on" : "off") << ", w_F " << r.w_F << ", k " << p.k;
+  return o.str();
+}
+
+TEST(PlanIsTheFlight, RandomMissionsAcrossTheHardRegimes) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int planned = 0, refused = 0, loops = 0;
+  const int trials = 48;
+  for (int trial = 0; trial < trials; ++trial) {
+    RandomScenarioParams p;
+    p.threats = 20 + trial % 5 * 6;
+    p.vehicles = 2 + trial % 3;
+    p.k = 4;
+    p.lethal_radius = 2.0;
+    const double spacing = std::sqrt(p.width * p.height / p.threats);
+    Regime r;
+    r.radius_over_spacing = std::pow(10.0, std::log10(0.02) + (0.0 - std::log10(0.02)) * u(rng));
+    r.speed_ratio = trial % 2 ? 1.001 : 1.5;
+    r.extension = trial % 4 < 2;
+    r.w_F = trial % 3 == 0 ? 0.3 : 0.0;
+    p.v_min = 1.0;
+    p.v_max = r.speed_ratio;
+    p.psi_dot_max = p.v_max / (r.radius_over_spacing * spacing);
+    const unsigned seed = 100 + trial;
+    Scenario s = random_scenario(p, seed, "property-" + std::to_string(trial));
+    s.planner.allow_extension = r.extension;
+    s.weights.w_F = r.w_F;
+    validate_scenario(s);
+    const std::string tag = describe(p, seed, r);
+    const PlanningState st = PlanningState::initial(s);
+    TeamPlan plan;
+    try {
+      plan = DecoupledFormulation().plan(s, st);
+    } catch (const PlanningError& e) {
+      ++refused;  // an honest refusal: exit 3 at the command line
+      std::cout << "refused (" << tag << "): " << std::string(e.what()).substr(0, 160) << "\n";
+      continue;
+    }
+    ++planned;
+    for (const VehiclePlan& v : plan.vehicles) {
+      const VehicleSpec& spec = s.vehicles[v.vehicle];
+      const std::vector<PathSegment>& segs = v.trajectory.segments();
+      SCOPED_TRACE(tag + ", vehicle " + v.id);
+      loops += v.loops;
+      ASSERT_FALSE(segs.empty());
+      EXPECT_GE(v.speed, spec.v_min);
+      EXPECT_LE(v.speed, spec.v_max);
+      double length = 0.0, exposure = 0.0, clearance = INFINITY;
+      for (size_t k = 0; k < segs.size(); ++k) {
+        length += segment_length(segs[k]);
+        exposure += segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
+        if (const auto* a = std::get_if<ArcSegment>(&segs[k])) {
+          EXPECT_GE(a->radius, v.speed / spec.psi_dot_max * (1 - 1e-12)) << "arc " << k;
+        }
+        if (k > 0) {
+          EXPECT_LT((segment_end(segs[k - 1]) - segment_start(segs[k])).norm(), 1e-9 * s.field.diagonal()) << "join " << k;
+          const double h0 = segment_heading(segs[k - 1], segment_length(segs[k - 1]));
+          const double h1 = segment_heading(segs[k], 0.0);
+          if (segment_length(segs[k - 1]) > 1e-6 && segment_length(segs[k]) > 1e-6) {
+            EXPECT_NEAR(wrap_angle(h1 - h0), 0.0, 1e-6) << "heading at join " << k;
+          }
+        }
+        for (int i = 0; i <= 200; ++i) {
+          const Vec2 q = segment_point(segs[k], segment_length(segs[k]) * i / 200.0);
+          for (const Threat& t : st.known_threats) clearance = std::min(clearance, (q - t.position).norm() - t.lethal_radius);
+        }
+      }
+      EXPECT_LT((segment_start(segs.front()) - spec.start).norm(), 1e-9 * s.field.diagonal());
+      EXPECT_NEAR(wrap_angle(segment_heading(segs.front(), 0.0) - spec.start_heading), 0.0, 1e-9);
+      EXPECT_LT((segment_end(segs.back()) - spec.target).norm(), 1e-9 * s.field.diagonal());
+      // length = speed x (theta* - t0): every vehicle arrives at theta*.
+      EXPECT_NEAR(length, v.speed * (plan.tot - st.time), 1e-9 * length);
+      EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
+      EXPECT_GE(clearance, 0.0) << "the trajectory enters a lethal radius";
+      EXPECT_NEAR(v.exposure, exposure, 1e-6 * exposure);
+    }
+  }
+  std::cout << planned << " of " << trials << " random missions planned (every plan passed the walk), " << refused
+            << " refused with a planning error; " << loops << " loiter loops flown\n";
+  // The sample must exercise both outcomes and the extension.
+  EXPECT_GT(planned, trials / 2);
+  EXPECT_GT(loops, 0);
+}
+
+}  // namespace
+}  // namespace cti
