@@ -432,7 +432,11 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            double radius, const KeepAway& keep_away) {
   if (!path.flyable) return std::nullopt;
   const double R = std::max(radius, options.radius);
+  // Sites are ranked by a cheap proxy (the integrand at four points of the circle times its
+  // length); only the chosen site's exposure is integrated, to the stated tolerance.
   std::optional<LoiterLoop> best;
+  double best_proxy = kInf;
+  const double floor2 = options.distance_floor * options.distance_floor;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);
     if (l == nullptr) continue;
@@ -458,10 +462,22 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         for (const Threat& t : threats)
           c.clearance = std::min(c.clearance, std::abs((t.position - c.centre).norm() - R) - t.lethal_radius);
         if (c.clearance < options.clearance_margin) continue;
-        c.exposure = arc_exposure(threats, circle, options.distance_floor, options.arc_rel_tol);
-        if (!best || c.exposure < best->exposure) best = c;
+        double proxy = 0.0;
+        for (int q = 0; q < 4; ++q) {
+          const Vec2 p = c.centre + R * Vec2(std::cos(0.5 * M_PI * q), std::sin(0.5 * M_PI * q));
+          for (const Threat& t : threats) {
+            const double d2 = std::max((t.position - p).squaredNorm(), floor2);
+            proxy += t.strength / (d2 * d2);
+          }
+        }
+        if (proxy < best_proxy) best_proxy = proxy, best = c;
       }
     }
+  }
+  if (best) {
+    const Vec2 r0 = best->point - best->centre;
+    best->exposure = arc_exposure(threats, ArcSegment{best->centre, R, std::atan2(r0.y(), r0.x()), best->side * 2.0 * M_PI},
+                                  options.distance_floor, options.arc_rel_tol);
   }
   return best;
 }

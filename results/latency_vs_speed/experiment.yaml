@@ -8,20 +8,17 @@ description: >
   models: none, this planner's own measured wall time, and fixed 5 s and 10 s delays (the
   paper's Matlab planner took 5 to 10 s). During a latency the robots hold their last
   commands. Ten Monte Carlo seeds of 5 mm position-measurement noise per setting; every
-  setting sees the same ten noise seeds. The planner keeps its flown paths 2 cm (four noise
-  deviations) outside every lethal radius, so that without latency the noise alone cannot
-  take a robot into one.
+  setting sees the same ten noise seeds.
 scenario: ../scenarios/magicc_lab.yaml
 mode: simulate
 formulations: [decoupled]
 set:
   simulation.position_noise_std: 0.005
-  planner.clearance_margin: 0.02
 sweep:
   simulation.speed_scale: [1, 3, 10]
   simulation.latency: [none, measured, 5, 10]
 seeds: 10
-metrics: [tot_spread_s, tot_error_max_s, hits, vehicles_hit, all_arrived, min_threat_distance, replans,
+metrics: [tot_spread_s, tot_error_max_s, hits, vehicles_hit, all_arrived, min_threat_distance, replans, replan_failures,
           planner_ms_mean, latency_s_mean]
 figures:
   - {name: tot_spread, title: "TOT spread against latency, per speed scale", x: simulation.latency, y: tot_spread_s}
