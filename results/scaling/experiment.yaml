@@ -6,12 +6,9 @@ description: >
   missions in a 10 km x 10 km field (UAVs at 20-26 m/s, 20 deg/s, each target level with its
   start so that no path needs a detour): 100 to 10,000 threats, 3 to 100 vehicles, k = 10, two
   seeds per size. The growth rate is the slope of a log-log fit. The grid is trimmed after
-  measuring: a case of 10,000 threats and 10 vehicles takes about three minutes on this
-  machine (the coordination stage dominates: it builds the flown-length trajectory of every
-  candidate path at both speed limits, and each length-matching fit solves for all of a
-  path's corners jointly), so 30 and 100 vehicles run only with 100 and 300 threats (100
-  vehicles only with 100) and there are two seeds per size, which keeps this experiment near
-  ten minutes on two cores.
+  measuring: the coordination stage dominates (every candidate's flown path is built once and
+  its exposure and clearance summed over every threat), so 30 and 100 vehicles run only with
+  100 and 300 threats (100 vehicles only with 100) and there are two seeds per size.
 generator: {field: [10000, 10000], threats: 100, vehicles: 3, speed: [20, 26], crossing: straight,
             psi_dot_max_deg: 20, lethal_radius: 10, k: 10}
 mode: plan
