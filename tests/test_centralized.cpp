@@ -16,6 +16,7 @@
 #include "core/planning/candidate_stage.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/planning/team_coordination.hpp"
+#include "core/model/random_scenario.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "experiments/cli/commands.hpp"
@@ -35,44 +36,34 @@ std::string magicc_path() {
   return std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml";
 }
 
-// A small random mission in a 20 m x 20 m field: threats of random strength, vehicles crossing
-// west to east. Starts and targets are kept clear of the threats so the scenario is valid.
-// With `short_first`, vehicle 0's target is close to its start, so that its TOT range misses
-// the others' and the decoupled method needs extension (jog) pieces.
+// A small random mission in a 20 m x 20 m field from the one generator: 6 to 11 threats,
+// vehicles crossing west to east. With `short_first`, vehicle 0's target is moved close to its
+// start (clear of the threats), so that its TOT range misses the others' and the decoupled
+// method needs loiter-loop pieces.
 Scenario small_scenario(unsigned seed, int vehicles, int k, double w_F = 0.0,
                         bool short_first = false) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Scenario s;
-  s.name = "small-" + std::to_string(seed);
-  s.field = {0, 0, 20, 20};
-  s.weights.w_L = 1.0;
-  s.weights.w_T = 2.0;
+  RandomScenarioParams p;
+  p.width = p.height = 20.0;
+  p.threats = 6 + static_cast<int>(seed % 6);
+  p.vehicles = vehicles;
+  p.k = k;
+  p.v_min = 1.05;
+  p.v_max = 1.45;
+  p.speed_spread = 0.05;
+  p.psi_dot_max = 2.0;
+  p.lethal_radius = 0.3;
+  p.w_L = 1.0;
+  p.w_T = 2.0;
+  Scenario s = random_scenario(p, seed, "small-" + std::to_string(seed));
   s.weights.w_F = w_F;
-  s.planner.k = k;
-  for (int i = 0; i < vehicles; ++i) {
-    VehicleSpec v;
-    v.id = "V" + std::to_string(i);
-    v.start = Vec2(1 + u(rng), 2 + 16 * u(rng));
-    v.start_heading = (u(rng) - 0.5) * 1.5;
-    v.target = Vec2(18 + u(rng), 2 + 16 * u(rng));
-    if (short_first && i == 0) v.target = Vec2(9 + u(rng), v.start.y());
-    v.v_min = 1.0 + 0.1 * u(rng);
-    v.v_max = v.v_min * (1.2 + 0.3 * u(rng));
-    v.psi_dot_max = 2.0;
-    s.vehicles.push_back(v);
-  }
-  const int n_threats = 6 + static_cast<int>(6 * u(rng));
-  while (static_cast<int>(s.threats.size()) < n_threats) {
-    Threat t;
-    t.id = "T" + std::to_string(s.threats.size());
-    t.position = Vec2(4 + 12 * u(rng), 1 + 18 * u(rng));
-    t.strength = 0.5 + 1.5 * u(rng);
-    t.lethal_radius = 0.3;
-    bool clear = true;
-    for (const VehicleSpec& v : s.vehicles)
-      clear = clear && (t.position - v.start).norm() > 1.5 && (t.position - v.target).norm() > 1.5;
-    if (clear) s.threats.push_back(t);
+  if (short_first) {
+    VehicleSpec& v = s.vehicles[0];
+    for (double x = 9.0; x < 15.0; x += 0.5) {
+      v.target = Vec2(x, v.start.y());
+      bool clear = true;
+      for (const Threat& t : s.threats) clear = clear && (t.position - v.target).norm() > 1.5;
+      if (clear) break;
+    }
   }
   validate_scenario(s);
   return s;
@@ -173,8 +164,14 @@ TEST(CentralizedEnum, SameOptimumAsDecoupledOnRandomInstances) {
     EXPECT_LT(cen.report.constraint_violation, 1e-8) << cen.report.BriefReport();
     EXPECT_LT(cen.relative_tot_residual, 1e-8);
     EXPECT_EQ(cen.combinations, cen.interval_infeasible + cen.bound_pruned + cen.solved);
-    // The combination found costs what the coordination functions say at its theta.
-    EXPECT_NEAR(team_cost(fs, cen.theta), cen.team_cost, 1e-6 * std::abs(cen.team_cost));
+    // The combination found costs what the coordination functions say at its theta (Ipopt
+    // meets the speed bounds to 1e-8, so an optimum at an interval end may sit that far
+    // outside it: project it back first).
+    double at = cen.theta;
+    for (const Interval& iv : team_feasible_set(fs))
+      if (at < iv.lo && iv.lo - at <= 1e-8 * at) at = iv.lo;
+      else if (at > iv.hi && at - iv.hi <= 1e-8 * at) at = iv.hi;
+    EXPECT_NEAR(team_cost(fs, at), cen.team_cost, 1e-6 * std::abs(cen.team_cost));
 
     ++compared;
     // Exhaustive search (no bound) reaches the same optimum and solves every combination whose

@@ -9,6 +9,7 @@
 #include "core/threats/exposure.hpp"
 #include "core/threats/line_exposure.hpp"
 #include "core/trajectory/flown_path.hpp"
+#include "test_support.hpp"
 
 namespace cti {
 namespace {
@@ -94,31 +95,6 @@ TEST(ArcExposure, MatchesDenseQuadrature) {
   }
 }
 
-// Adaptive Simpson to a relative tolerance (the oracle for peaked integrands).
-template <class F>
-double adaptive_simpson(F f, double a, double b, double fa, double fm, double fb, double whole,
-                        double tol, int depth) {
-  const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
-  const double flm = f(lm), frm = f(rm);
-  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
-  const double right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-  if (depth > 40 || std::abs(left + right - whole) <= 15.0 * tol)
-    return left + right + (left + right - whole) / 15.0;
-  return adaptive_simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth + 1) +
-         adaptive_simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth + 1);
-}
-template <class F>
-double integrate(F f, double a, double b, double abs_tol) {
-  // Start from 64 panels so that no narrow peak hides between the first samples.
-  double total = 0.0;
-  for (int k = 0; k < 64; ++k) {
-    const double x0 = a + (b - a) * k / 64.0, x1 = a + (b - a) * (k + 1) / 64.0;
-    const double f0 = f(x0), fm = f(0.5 * (x0 + x1)), f1 = f(x1);
-    total += adaptive_simpson(f, x0, x1, f0, fm, f1, (x1 - x0) / 6.0 * (f0 + 4.0 * fm + f1), abs_tol / 64.0, 0);
-  }
-  return total;
-}
-
 // A dense walk along the segments: the oracle for exposure and clearance.
 struct Walk {
   double exposure = 0.0, clearance = INFINITY;
@@ -138,7 +114,7 @@ Walk walk(const std::vector<PathSegment>& segs, const std::vector<Threat>& th, d
     };
     // Tolerance relative to a rough total so far: the oracle is ~1e-9 relative.
     const double rough = simpson(f, 0.0, L, 2000);
-    w.exposure += integrate(f, 0.0, L, 1e-10 * std::max(rough, 1e-300));
+    w.exposure += testing_support::integrate_adaptive(f, 0.0, L, 1e-10 * std::max(rough, 1e-300));
     for (int i = 0; i <= 4000; ++i) {
       const Vec2 p = segment_point(seg, L * i / 4000.0);
       for (const Threat& t : th) w.clearance = std::min(w.clearance, (t.position - p).norm() - t.lethal_radius);

@@ -18,18 +18,10 @@
 #include "core/model/scenario_io.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "formulations/decoupled.hpp"
+#include "test_support.hpp"
 
 namespace cti {
 namespace {
-
-// Adaptive Simpson, the exposure oracle.
-template <class F>
-double simpson(F f, double a, double b, double fa, double fm, double fb, double whole, double tol, int depth) {
-  const double m = 0.5 * (a + b), flm = f(0.5 * (a + m)), frm = f(0.5 * (m + b));
-  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm), right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-  if (depth > 40 || std::abs(left + right - whole) <= 15.0 * tol) return left + right + (left + right - whole) / 15.0;
-  return simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth + 1) + simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth + 1);
-}
 
 double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>& th, double floor) {
   auto f = [&](double s) {
@@ -42,14 +34,9 @@ double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>
     return v;
   };
   const double L = segment_length(seg);
-  double rough = 0.0, total = 0.0;
-  const int n = 32;
-  for (int k = 0; k <= n; ++k) rough += f(L * k / n) * L / n;
-  for (int k = 0; k < n; ++k) {
-    const double a = L * k / n, b = L * (k + 1) / n, fa = f(a), fm = f(0.5 * (a + b)), fb = f(b);
-    total += simpson(f, a, b, fa, fm, fb, (b - a) / 6.0 * (fa + 4.0 * fm + fb), 1e-10 * std::max(rough, 1e-300) / n, 0);
-  }
-  return total;
+  double rough = 0.0;
+  for (int k = 0; k <= 32; ++k) rough += f(L * k / 32) * L / 32;
+  return testing_support::integrate_adaptive(f, 0.0, L, 1e-10 * std::max(rough, 1e-300));
 }
 
 struct Regime {

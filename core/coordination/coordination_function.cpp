@@ -75,18 +75,23 @@ KeepAway target_keep_away(const VehicleSpec& spec, const FlightEnvironment& env)
   return {spec.target, 2.0 * (spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius)};
 }
 
+// The closed form of a flown path of length L and exposure E (see the header).
+void set_closed_form(CoordinationPiece& p, const VehicleSpec& spec, const CostParameters& w,
+                     double t0, double L, double E) {
+  p.length = L;
+  p.exposure = E;
+  p.tot_min = t0 + L / spec.v_max;
+  p.tot_max = t0 + L / spec.v_min;
+  p.a = w.w_L * L;
+  p.b = w.w_T * E * w.v_ref / L;
+  p.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+}
+
 CoordinationPiece extended_piece(const CoordinationPiece& p, const VehicleSpec& spec,
                                  const CostParameters& w, double t0, const LoiterLoop& loop,
                                  int loops) {
   CoordinationPiece x = p;
-  const double L = p.length + loops * loop.length, E = p.exposure + loops * loop.exposure;
-  x.length = L;
-  x.exposure = E;
-  x.tot_min = t0 + L / spec.v_max;
-  x.tot_max = t0 + L / spec.v_min;
-  x.a = w.w_L * L;
-  x.b = w.w_T * E * w.v_ref / L;
-  x.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+  set_closed_form(x, spec, w, t0, p.length + loops * loop.length, p.exposure + loops * loop.exposure);
   x.extension = true;
   x.loops = loops;
   x.loop = loop;
@@ -160,13 +165,7 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
   auto piece_for = [&](size_t ci, double L, double E) {
     CoordinationPiece p;
     p.candidate = static_cast<int>(ci);
-    p.length = L;
-    p.exposure = E;
-    p.tot_min = t0 + L / spec.v_max;
-    p.tot_max = t0 + L / spec.v_min;
-    p.a = w.w_L * L;
-    p.b = w.w_T * E * w.v_ref / L;
-    p.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
+    set_closed_form(p, spec, w, t0, L, E);
     return p;
   };
   for (size_t ci = 0; ci < candidates.size(); ++ci) {
