@@ -601,3 +601,34 @@ TEST(DecoupledPlan, ClearanceMarginIsKeptOnTheTrajectory) {
 
 }  // namespace
 }  // namespace cti
+
+namespace cti {
+namespace {
+
+// one_threat.yaml: with one threat the road graph is the direct edge only, through the threat.
+// That is a planning error naming the vehicles, unless planner.allow_lethal_crossing, which
+// plans and flags it in the plan, its vehicles and its notes.
+TEST(DecoupledPlan, ALethalCrossingIsAnErrorUnlessAllowedAndThenFlagged) {
+  Scenario s = load_scenario(testing_support::source_path("experiments/scenarios/degenerate/one_threat.yaml"));
+  const PlanningState st = PlanningState::initial(s);
+  try {
+    DecoupledFormulation().plan(s, st);
+    FAIL() << "planned through a lethal radius";
+  } catch (const PlanningError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("vehicle A"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("allow_lethal_crossing"), std::string::npos) << msg;
+  }
+  // Vehicle A alone (A and B have no common time that a loop clear of the threat can give).
+  s.vehicles.resize(1);
+  s.planner.allow_lethal_crossing = true;
+  const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
+  EXPECT_TRUE(plan.lethal_crossing);
+  EXPECT_NE(plan.notes.find("LETHAL CROSSING"), std::string::npos) << plan.notes;
+  int flagged = 0;
+  for (const VehiclePlan& v : plan.vehicles) flagged += v.lethal_crossing ? 1 : 0;
+  EXPECT_GT(flagged, 0);
+}
+
+}  // namespace
+}  // namespace cti

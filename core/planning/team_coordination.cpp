@@ -79,9 +79,11 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
                                               cost_parameters(s, s.vehicles[i]), env, theta);
     }
   }
-  if (team_feasible_set(tc.functions).empty())
-    throw PlanningError(describe_infeasibility(tc.functions, names) +
+  if (team_feasible_set(tc.functions).empty()) {
+    const std::string still = describe_infeasibility(tc.functions, names);
+    throw PlanningError(still.substr(0, still.find(" (set planner")) +
                         "; no loiter loop fits clear of the threats where it is needed");
+  }
   return tc;
 }
 

@@ -164,7 +164,8 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
              "speed", "TOT", "exposure", "cost");
   for (const VehiclePlan& v : plan.vehicles)
     fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
-               v.length, v.speed, v.tot, v.exposure, v.cost, v.extended ? fmt::format("  ({} loop{})", v.loops, v.loops == 1 ? "" : "s") : std::string());
+               v.length, v.speed, v.tot, v.exposure, v.cost, (v.extended ? fmt::format("  ({} loop{})", v.loops, v.loops == 1 ? "" : "s") : std::string()) +
+                   (v.lethal_crossing ? "  LETHAL CROSSING" : ""));
   fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
              plan.communication_bytes);
   fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, total {:.2f} ms\n",

@@ -109,11 +109,15 @@ void to_json(nlohmann::json& j, const VehiclePlan& v) {
        {"id", v.id},
        {"chosen_candidate", v.candidate},
        {"extended", v.extended},
+       {"loops", v.loops},
        {"speed", v.speed},
        {"tot", v.tot},
        {"cost", v.cost},
        {"length", v.length},
        {"exposure", v.exposure},
+       {"clearance", v.clearance},
+       {"nearest_threat", v.nearest_threat},
+       {"lethal_crossing", v.lethal_crossing},
        {"waypoints", points_to_json(v.waypoints)},
        {"trajectory", v.trajectory},
        {"trajectory_report",
@@ -135,6 +139,10 @@ void from_json(const nlohmann::json& j, VehiclePlan& v) {
   v.cost = number_from_json(j.at("cost"));
   v.length = number_from_json(j.at("length"));
   v.exposure = number_from_json(j.at("exposure"));
+  v.loops = j.value("loops", 0);  // the next four are not in files written before flown paths
+  v.clearance = j.contains("clearance") ? number_from_json(j.at("clearance")) : 0.0;
+  v.nearest_threat = j.value("nearest_threat", std::string());
+  v.lethal_crossing = j.value("lethal_crossing", false);
   v.waypoints = points_from_json(j.at("waypoints"));
   v.trajectory = j.at("trajectory").get<Trajectory>();
   const nlohmann::json& tr = j.at("trajectory_report");
@@ -152,6 +160,7 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
        {"tot", plan.tot},
        {"team_cost", plan.team_cost},
        {"feasible_tot", plan.feasible_tot},
+       {"lethal_crossing", plan.lethal_crossing},
        {"vehicles", plan.vehicles},
        {"timing_ms",
         {{"graph", plan.timing.graph_ms},
@@ -171,6 +180,7 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   plan.tot = number_from_json(j.at("tot"));
   plan.team_cost = number_from_json(j.at("team_cost"));
   plan.feasible_tot = j.at("feasible_tot").get<std::vector<Interval>>();
+  plan.lethal_crossing = j.value("lethal_crossing", false);
   plan.vehicles = j.at("vehicles").get<std::vector<VehiclePlan>>();
   const nlohmann::json& t = j.at("timing_ms");
   plan.timing.graph_ms = number_from_json(t.at("graph"));
