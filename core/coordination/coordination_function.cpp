@@ -125,7 +125,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
     const double r = (spec.v_min * tau - p.length) / (2.0 * M_PI);
     const double radius = std::max(r, R);
     if ((p.length + 2.0 * M_PI * radius) / tau > spec.v_max) continue;
-    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius, target_keep_away(spec, env));
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius, target_keep_away(spec, env), env.exposure_cache.get());
     if (!loop) continue;
     pieces.push_back(extended_piece(p, spec, w, t0, *loop, 1));
   }
@@ -148,7 +148,7 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
   o.w_T = cost.w_T;
   if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
   waypoints.front() = state.position;
-  return build_flown_path(waypoints, state.heading, *env.threats, env.field, o);
+  return build_flown_path(waypoints, state.heading, *env.threats, env.field, o, env.exposure_cache.get());
 }
 
 CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec& spec,
@@ -216,7 +216,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
     if (p.extension) continue;
     pieces.push_back(p);
     if (!p.flown) continue;
-    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, 0.0, target_keep_away(spec, env));
+    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, 0.0, target_keep_away(spec, env), env.exposure_cache.get());
     if (!loop) continue;
     int loops = 1;
     if (std::isfinite(reference_tot)) {

@@ -19,6 +19,7 @@
 
 #include "core/graph/candidate_paths.hpp"
 #include "core/trajectory/flown_path.hpp"
+#include "core/trajectory/segment_exposure_cache.hpp"
 #include "core/model/scenario.hpp"
 
 namespace cti {
@@ -108,6 +109,9 @@ struct FlightEnvironment {
   double arc_rel_tol = 1e-9;
   double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
   double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
+  // Exposure of segments already computed for these threats (optional; flight_environment
+  // makes one): candidates share most corners and lines.
+  std::shared_ptr<SegmentExposureCache> exposure_cache;
 };
 
 // A candidate that has no piece, and why.

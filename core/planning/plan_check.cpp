@@ -80,8 +80,9 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
         if (std::abs(dh) > o.heading_tol && !tiny)
           fail(i, fmt::format("its heading jumps by {:.3g} rad between segments {} and {}", dh, k - 1, k));
       }
+      const SegmentDistance distance(segs[k]);
       for (const Threat& th : state.known_threats) {
-        const double d = distance_to_segment(th.position, segs[k]) - th.lethal_radius;
+        const double d = distance(th.position) - th.lethal_radius;
         if (d < clearance) clearance = d, nearest = th.id;
       }
     }

@@ -8,8 +8,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/threats/arc_exposure.hpp"
 #include "core/threats/line_exposure.hpp"
+#include "core/threats/threat_grid.hpp"
 #include "core/trajectory/fillet_corner.hpp"
+#include "core/trajectory/segment_exposure_cache.hpp"
 #include "core/trajectory/trajectory_builder.hpp"
 
 namespace cti {
@@ -17,71 +20,6 @@ namespace cti {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Gauss-Kronrod 7/15 on [-1, 1]: Kronrod nodes (non-negative half) and weights, and the
-// weights of the embedded Gauss rule on the odd nodes.
-constexpr std::array<double, 8> kXgk = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kWgk = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> kWg = {
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-
-// A threat as the integrand sees it.
-struct Source {
-  Vec2 position;
-  double strength;
-};
-
-double intensity(const std::vector<Source>& sources, const Vec2& p, double floor2) {
-  double sum = 0.0;
-  for (const Source& t : sources) {
-    const double d2 = std::max((t.position - p).squaredNorm(), floor2);
-    sum += t.strength / (d2 * d2);
-  }
-  return sum;
-}
-
-Vec2 arc_point(const ArcSegment& a, double angle) {
-  return a.centre + a.radius * Vec2(std::cos(angle), std::sin(angle));
-}
-
-// integral over angles [u0, u1] of intensity(arc point) * R, with its error estimate.
-std::pair<double, double> gk15(const std::vector<Source>& threats, const ArcSegment& a,
-                               double u0, double u1, double floor2) {
-  const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
-  double k = 0.0, g = 0.0;
-  for (size_t i = 0; i < 8; ++i) {
-    if (i == 7) {
-      const double f = intensity(threats, arc_point(a, mid), floor2);
-      k += kWgk[i] * f;
-      g += kWg[3] * f;
-      break;
-    }
-    const double f = intensity(threats, arc_point(a, mid - half * kXgk[i]), floor2) +
-                     intensity(threats, arc_point(a, mid + half * kXgk[i]), floor2);
-    k += kWgk[i] * f;
-    if (i % 2 == 1) g += kWg[i / 2] * f;
-  }
-  const double scale = std::abs(half) * a.radius;
-  return {k * scale, std::abs(k - g) * scale};
-}
-
-double adaptive_arc(const std::vector<Source>& threats, const ArcSegment& a, double u0,
-                    double u1, double floor2, double tol, int depth) {
-  const auto [value, error] = gk15(threats, a, u0, u1, floor2);
-  if (error <= tol || depth >= 30) return value;
-  const double m = 0.5 * (u0 + u1);
-  return adaptive_arc(threats, a, u0, m, floor2, 0.5 * tol, depth + 1) +
-         adaptive_arc(threats, a, m, u1, floor2, 0.5 * tol, depth + 1);
-}
 
 // Angle of v measured from `start` in the arc's turning direction, in [0, 2 pi).
 double angle_along(const ArcSegment& a, const Vec2& v) {
@@ -96,11 +34,19 @@ struct Clearance {
   std::string threat;
 };
 
-void update_clearance(Clearance& c, const std::vector<Threat>& threats, const PathSegment& seg) {
-  for (const Threat& t : threats) {
-    const double d = distance_to_segment(t.position, seg) - t.lethal_radius;
-    if (d < c.value) c.value = d, c.threat = t.id;
-  }
+// Axis-aligned box holding the segment (an arc's whole circle: cheap and safe).
+std::pair<Vec2, Vec2> bounding_box(const PathSegment& seg) {
+  if (const auto* l = std::get_if<LineSegment>(&seg)) return {l->p0.cwiseMin(l->p1), l->p0.cwiseMax(l->p1)};
+  const ArcSegment& a = std::get<ArcSegment>(seg);
+  const Vec2 r = Vec2::Constant(a.radius);
+  return {a.centre - r, a.centre + r};
+}
+
+void update_clearance(Clearance& c, const ThreatGrid& grid, const PathSegment& seg) {
+  const auto [lo, hi] = bounding_box(seg);
+  const SegmentDistance distance(seg);
+  const ThreatGrid::Nearest n = grid.nearest(lo, hi, distance);
+  if (n.index >= 0 && n.value < c.value) c.value = n.value, c.threat = grid.threats()[n.index].id;
 }
 
 // The layout of one attempt: the polyline after the start turn and its corners.
@@ -235,20 +181,18 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
   return at;
 }
 
-double removal_cost(const std::vector<Vec2>& wps, int i, const std::vector<Threat>& threats,
+double removal_cost(const std::vector<Vec2>& wps, int i, SegmentExposureCache& cache,
                     const FlownPathOptions& o) {
   const Vec2 &a = wps[i - 1], &b = wps[i], &c = wps[i + 1];
   const double dl = (c - a).norm() - (b - a).norm() - (c - b).norm();
-  const double de = line_exposure(threats, a, c, o.distance_floor) -
-                    line_exposure(threats, a, b, o.distance_floor) -
-                    line_exposure(threats, b, c, o.distance_floor);
+  const double de = cache.segment(LineSegment{a, c}) - cache.segment(LineSegment{a, b}) -
+                    cache.segment(LineSegment{b, c});
   return o.w_L * dl + o.w_T * de;
 }
 
-bool line_clear(const std::vector<Threat>& threats, const Vec2& a, const Vec2& b) {
-  for (const Threat& t : threats)
-    if (point_segment_distance(t.position, a, b) < t.lethal_radius) return false;
-  return true;
+bool line_clear(const ThreatGrid& grid, const Vec2& a, const Vec2& b) {
+  const ThreatGrid::Nearest n = grid.nearest(a.cwiseMin(b), a.cwiseMax(b), [&](const Vec2& p) { return point_segment_distance(p, a, b); });
+  return !(n.value < 0.0);
 }
 
 }  // namespace
@@ -265,13 +209,36 @@ bool FlownPathOptions::IsValid(std::string* why) const {
   return true;
 }
 
+SegmentDistance::SegmentDistance(const PathSegment& segment) {
+  p0_ = segment_start(segment);
+  p1_ = segment_end(segment);
+  const auto* a = std::get_if<ArcSegment>(&segment);
+  if (a == nullptr) return;
+  line_ = false;
+  centre_ = a->centre;
+  radius_ = a->radius;
+  span_ = std::abs(a->sweep);
+  const double lo = a->sweep > 0.0 ? a->start_angle : a->start_angle + a->sweep;
+  e_lo_ = Vec2(std::cos(lo), std::sin(lo));
+  e_hi_ = Vec2(std::cos(lo + span_), std::sin(lo + span_));
+}
+
+double SegmentDistance::operator()(const Vec2& p) const {
+  if (line_) return point_segment_distance(p, p0_, p1_);
+  const Vec2 v = p - centre_;
+  auto cross = [](const Vec2& x, const Vec2& y) { return x.x() * y.y() - x.y() * y.x(); };
+  // Is the direction of v inside the span counter-clockwise from e_lo?
+  bool inside = span_ >= 2.0 * M_PI;
+  if (!inside) {
+    inside = span_ <= M_PI ? (cross(e_lo_, v) >= 0.0 && cross(v, e_hi_) >= 0.0)
+                           : !(cross(e_hi_, v) > 0.0 && cross(v, e_lo_) > 0.0);
+  }
+  if (inside) return std::abs(v.norm() - radius_);
+  return std::min((p - p0_).norm(), (p - p1_).norm());
+}
+
 double distance_to_segment(const Vec2& p, const PathSegment& segment) {
-  if (const auto* l = std::get_if<LineSegment>(&segment)) return point_segment_distance(p, l->p0, l->p1);
-  const ArcSegment& a = std::get<ArcSegment>(segment);
-  const Vec2 v = p - a.centre;
-  if (std::abs(a.sweep) >= 2.0 * M_PI || angle_along(a, v) <= std::abs(a.sweep))
-    return std::abs(v.norm() - a.radius);
-  return std::min((p - segment_start(segment)).norm(), (p - segment_end(segment)).norm());
+  return SegmentDistance(segment)(p);
 }
 
 bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
@@ -286,47 +253,11 @@ bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
   return true;
 }
 
-double arc_exposure(const std::vector<Threat>& all_threats, const ArcSegment& arc, double floor,
+double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, double floor,
                     double rel_tol) {
-  if (all_threats.empty() || arc.sweep == 0.0) return 0.0;
-  const double floor2 = floor * floor;
-  // Far threats are left out only within a certified share of the tolerance: threat j adds at
-  // most s_j l / d_j^4 (d_j a lower bound on its distance to the arc) and at least
-  // s_j l / D_j^4 (D_j = |q_j - c| + r), so dropping every threat whose upper bound is below
-  // eps * (sum of lower bounds) / N changes the result by less than eps of itself.
-  const double len = arc.radius * std::abs(arc.sweep);
-  std::vector<double> upper(all_threats.size());
-  double lower_sum = 0.0;
-  for (size_t j = 0; j < all_threats.size(); ++j) {
-    const Threat& t = all_threats[j];
-    const double dc = (t.position - arc.centre).norm();
-    const double d_lo = std::max(floor, std::abs(dc - arc.radius));
-    const double d_hi = std::max(floor, dc + arc.radius);
-    upper[j] = t.strength * len / (d_lo * d_lo * d_lo * d_lo);
-    lower_sum += t.strength * len / (d_hi * d_hi * d_hi * d_hi);
-  }
-  const double cut = 0.1 * rel_tol * lower_sum / static_cast<double>(all_threats.size());
-  std::vector<Source> threats;
-  for (size_t j = 0; j < all_threats.size(); ++j)
-    if (upper[j] > cut) threats.push_back({all_threats[j].position, all_threats[j].strength});
-  if (threats.empty()) return 0.0;
-  // Pieces of at most pi/4, so the first estimate is already good; the tolerance is relative
-  // to a first full estimate, with an absolute floor for arcs far from every threat.
-  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(arc.sweep) / (0.25 * M_PI))));
-  const double du = arc.sweep / pieces;
-  double rough = 0.0;
-  for (int k = 0; k < pieces; ++k)
-    rough += gk15(threats, arc, arc.start_angle + k * du, arc.start_angle + (k + 1) * du, floor2).first;
-  const double tol = rel_tol * std::max(std::abs(rough), 1e-300) / pieces;
-  double total = 0.0;
-  for (int k = 0; k < pieces; ++k) {
-    double u0 = arc.start_angle + k * du, u1 = u0 + du;
-    if (u1 < u0) std::swap(u0, u1);
-    total += adaptive_arc(threats, arc, u0, u1, floor2, tol, 0);
-  }
-  return total;
+  if (arc.sweep == 0.0) return 0.0;
+  return circular_arc_exposure(threats, arc.centre, arc.radius, arc.start_angle, arc.sweep, floor, rel_tol);
 }
-
 double path_segment_exposure(const std::vector<Threat>& threats, const PathSegment& segment,
                              double floor, double rel_tol) {
   if (const auto* l = std::get_if<LineSegment>(&segment)) return line_exposure(threats, l->p0, l->p1, floor);
@@ -337,7 +268,8 @@ namespace {
 
 FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start_heading,
                                 const std::vector<Threat>& threats, const Rect& field,
-                                const FlownPathOptions& options, int side) {
+                                const FlownPathOptions& options, int side,
+                                SegmentExposureCache& cache) {
   FlownPath out;
   std::vector<Vec2> wps{waypoints.front()};
   for (size_t i = 1; i < waypoints.size(); ++i) {
@@ -350,6 +282,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
     return out;
   }
   std::vector<std::string> notes;
+  const ThreatGrid& grid = cache.grid();
   Attempt at;
   for (;;) {
     at = lay_out(wps, start_heading, options.radius, side);
@@ -360,8 +293,8 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
     bool best_clear = false;
     double best_cost = kInf;
     for (int i : at.removable) {
-      const bool clear = line_clear(threats, wps[i - 1], wps[i + 1]);
-      const double cost = removal_cost(wps, i, threats, options);
+      const bool clear = line_clear(grid, wps[i - 1], wps[i + 1]);
+      const double cost = removal_cost(wps, i, cache, options);
       if ((clear && !best_clear) || (clear == best_clear && cost < best_cost))
         best = i, best_clear = clear, best_cost = cost;
     }
@@ -384,8 +317,8 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   for (const Vec2& p : out.waypoints) scale = std::max(scale, p.cwiseAbs().maxCoeff());
   for (const PathSegment& seg : out.segments) {
     out.length += segment_length(seg);
-    out.exposure += path_segment_exposure(threats, seg, options.distance_floor, options.arc_rel_tol);
-    update_clearance(cl, threats, seg);
+    out.exposure += cache.segment(seg);
+    update_clearance(cl, grid, seg);
     out.inside_field = out.inside_field && segment_inside(field, seg, 1e-9 * scale);
   }
   out.clearance = cl.value;
@@ -401,23 +334,39 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
 
 }  // namespace
 
+namespace {
+
+// The caller's cache, checked, or a fresh one.
+SegmentExposureCache& cache_for(SegmentExposureCache* given, std::optional<SegmentExposureCache>& own,
+                                const std::vector<Threat>& threats, const FlownPathOptions& o,
+                                const char* who) {
+  if (given == nullptr) return own.emplace(threats, o.distance_floor, o.arc_rel_tol);
+  if (!given->serves(threats, o.distance_floor, o.arc_rel_tol))
+    throw std::invalid_argument(fmt::format("{}: the exposure cache is for another threat list, floor or tolerance", who));
+  return *given;
+}
+
+}  // namespace
+
 FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
                            const std::vector<Threat>& threats, const Rect& field,
-                           const FlownPathOptions& options) {
+                           const FlownPathOptions& options, SegmentExposureCache* given_cache) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("build_flown_path: " + why);
+  std::optional<SegmentExposureCache> own;
+  SegmentExposureCache& cache = cache_for(given_cache, own, threats, options, "build_flown_path");
   if (waypoints.size() < 2) throw std::invalid_argument("build_flown_path: a path needs a start and a target");
   if (!std::isfinite(start_heading)) throw std::invalid_argument("build_flown_path: the start heading is not finite");
   for (const Vec2& p : waypoints)
     if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
   // The start turn goes the shorter way unless that way enters a lethal radius and the other
   // does not (a vehicle replanning mid-mission may have to turn away from a threat).
-  FlownPath shorter = build_with_start_side(waypoints, start_heading, threats, field, options, 0);
+  FlownPath shorter = build_with_start_side(waypoints, start_heading, threats, field, options, 0, cache);
   if (shorter.safe() || !shorter.flyable || shorter.segments.empty() ||
       !std::holds_alternative<ArcSegment>(shorter.segments.front()))
     return shorter;
   const int other = std::get<ArcSegment>(shorter.segments.front()).sweep > 0.0 ? -1 : 1;
-  FlownPath alternative = build_with_start_side(waypoints, start_heading, threats, field, options, other);
+  FlownPath alternative = build_with_start_side(waypoints, start_heading, threats, field, options, other, cache);
   if (alternative.flyable && alternative.clearance > shorter.clearance) {
     alternative.message += std::string(alternative.message.empty() ? "" : "; ") +
                            "the start turn goes the longer way, clear of the threats";
@@ -429,14 +378,16 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
                                            const Rect& field, const FlownPathOptions& options,
-                                           double radius, const KeepAway& keep_away) {
+                                           double radius, const KeepAway& keep_away,
+                                           SegmentExposureCache* given_cache) {
   if (!path.flyable) return std::nullopt;
+  std::optional<SegmentExposureCache> own;
+  SegmentExposureCache& cache = cache_for(given_cache, own, threats, options, "best_loiter_loop");
   const double R = std::max(radius, options.radius);
-  // Sites are ranked by a cheap proxy (the integrand at four points of the circle times its
-  // length); only the chosen site's exposure is integrated, to the stated tolerance.
+  // Every site's loop exposure is exact and cheap (a full turn has a closed form per
+  // threat), so sites are ranked by the exposure itself.
+  const ThreatGrid& grid = cache.grid();
   std::optional<LoiterLoop> best;
-  double best_proxy = kInf;
-  const double floor2 = options.distance_floor * options.distance_floor;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);
     if (l == nullptr) continue;
@@ -458,26 +409,16 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         if (!segment_inside(field, circle, 0.0)) continue;
         if (keep_away.radius > 0.0 &&
             distance_to_segment(keep_away.centre, circle) < keep_away.radius) continue;
-        c.clearance = kInf;
-        for (const Threat& t : threats)
-          c.clearance = std::min(c.clearance, std::abs((t.position - c.centre).norm() - R) - t.lethal_radius);
+        const Vec2 box = Vec2::Constant(R);
+        const ThreatGrid::Nearest near = grid.nearest(c.centre - box, c.centre + box, [&](const Vec2& p) {
+          return std::abs((p - c.centre).norm() - R);
+        });
+        c.clearance = near.value;
         if (c.clearance < options.clearance_margin) continue;
-        double proxy = 0.0;
-        for (int q = 0; q < 4; ++q) {
-          const Vec2 p = c.centre + R * Vec2(std::cos(0.5 * M_PI * q), std::sin(0.5 * M_PI * q));
-          for (const Threat& t : threats) {
-            const double d2 = std::max((t.position - p).squaredNorm(), floor2);
-            proxy += t.strength / (d2 * d2);
-          }
-        }
-        if (proxy < best_proxy) best_proxy = proxy, best = c;
+        c.exposure = cache.circle(c.centre, R);
+        if (!best || c.exposure < best->exposure) best = c;
       }
     }
-  }
-  if (best) {
-    const Vec2 r0 = best->point - best->centre;
-    best->exposure = arc_exposure(threats, ArcSegment{best->centre, R, std::atan2(r0.y(), r0.x()), best->side * 2.0 * M_PI},
-                                  options.distance_floor, options.arc_rel_tol);
   }
   return best;
 }

@@ -14,9 +14,10 @@
 // costs least (w_L length + w_T exposure of the new straight segment, at the reference
 // speed), preferring removals whose new segment stays out of every lethal radius.
 //
-// The exposure is exact on the straight parts (closed form) and adaptive Gauss-Kronrod on the
-// arcs to a relative tolerance; the clearance is the exact distance of every arc and line to
-// every threat, minus its lethal radius.
+// The exposure is in closed form per threat on lines and arcs (core/threats/line_exposure.hpp,
+// arc_exposure.hpp; an arc that grazes a threat falls back to adaptive quadrature to
+// arc_rel_tol); the clearance is the exact distance of every arc and line to the nearest
+// threat, minus its lethal radius.
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,9 +58,12 @@ struct FlownPath {
 
 // waypoints[0] is the start position, waypoints.back() the target. Throws
 // std::invalid_argument on fewer than two waypoints, non-finite values or invalid options.
+// `cache`, when given, must serve (threats, options.distance_floor, options.arc_rel_tol)
+// (std::invalid_argument otherwise); it only saves work, the result is the same.
+class SegmentExposureCache;
 FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
                            const std::vector<Threat>& threats, const Rect& field,
-                           const FlownPathOptions& options);
+                           const FlownPathOptions& options, SegmentExposureCache* cache = nullptr);
 
 // A loiter loop for lengthening a flown path: one full circle of the geometry's radius,
 // tangent to a straight part of the path, flown n times. It adds exactly 2 pi R n of length
@@ -88,7 +92,8 @@ struct KeepAway {
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
                                            const Rect& field, const FlownPathOptions& options,
-                                           double radius = 0.0, const KeepAway& keep_away = {});
+                                           double radius = 0.0, const KeepAway& keep_away = {},
+                                           SegmentExposureCache* cache = nullptr);
 
 // The path's segments with the loop flown `loops` times (loops = 0: the path itself).
 std::vector<PathSegment> segments_with_loops(const FlownPath& path, const LoiterLoop& loop,
@@ -101,6 +106,20 @@ double path_segment_exposure(const std::vector<Threat>& threats, const PathSegme
                              double floor, double rel_tol);
 // Minimum distance from p to the segment (line or arc).
 double distance_to_segment(const Vec2& p, const PathSegment& segment);
+// The same for many points against one segment: the arc's end directions are computed once,
+// and a point is placed against the arc's span by cross products, not angles.
+class SegmentDistance {
+ public:
+  explicit SegmentDistance(const PathSegment& segment);
+  double operator()(const Vec2& p) const;
+
+ private:
+  bool line_ = true;
+  Vec2 p0_ = Vec2::Zero(), p1_ = Vec2::Zero();  // line ends, or the arc's ends
+  Vec2 centre_ = Vec2::Zero();
+  double radius_ = 0.0, span_ = 0.0;            // span: |sweep|, counter-clockwise from e_lo_
+  Vec2 e_lo_ = Vec2::Zero(), e_hi_ = Vec2::Zero();
+};
 // True when the whole segment lies inside the rectangle (tolerance tol).
 bool segment_inside(const Rect& field, const PathSegment& segment, double tol);
 

@@ -1,0 +1,174 @@
+#include "core/threats/arc_exposure.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cti {
+
+namespace {
+
+// Gauss-Kronrod 7/15 on [-1, 1]: Kronrod nodes (non-negative half) and weights, and the
+// weights of the embedded Gauss rule on the odd nodes.
+constexpr std::array<double, 8> kXgk = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr std::array<double, 8> kWgk = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+constexpr std::array<double, 4> kWg = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+struct Source {
+  Vec2 position;
+  double strength;
+};
+
+struct Circle {
+  Vec2 centre;
+  double radius;
+};
+
+double intensity(const std::vector<Source>& sources, const Vec2& p, double floor2) {
+  double sum = 0.0;
+  for (const Source& t : sources) {
+    const double d2 = std::max((t.position - p).squaredNorm(), floor2);
+    sum += t.strength / (d2 * d2);
+  }
+  return sum;
+}
+
+Vec2 point(const Circle& c, double angle) {
+  return c.centre + c.radius * Vec2(std::cos(angle), std::sin(angle));
+}
+
+// integral over angles [u0, u1] of intensity * r, with its error estimate.
+std::pair<double, double> gk15(const std::vector<Source>& s, const Circle& c, double u0, double u1,
+                               double floor2) {
+  const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
+  double k = 0.0, g = 0.0;
+  for (size_t i = 0; i < 7; ++i) {
+    const double f = intensity(s, point(c, mid - half * kXgk[i]), floor2) +
+                     intensity(s, point(c, mid + half * kXgk[i]), floor2);
+    k += kWgk[i] * f;
+    if (i % 2 == 1) g += kWg[i / 2] * f;
+  }
+  const double f = intensity(s, point(c, mid), floor2);
+  k += kWgk[7] * f;
+  g += kWg[3] * f;
+  const double scale = std::abs(half) * c.radius;
+  return {k * scale, std::abs(k - g) * scale};
+}
+
+double adaptive(const std::vector<Source>& s, const Circle& c, double u0, double u1, double floor2,
+                double tol, int depth) {
+  const auto [value, error] = gk15(s, c, u0, u1, floor2);
+  if (error <= tol || depth >= 30) return value;
+  const double m = 0.5 * (u0 + u1);
+  return adaptive(s, c, u0, m, floor2, 0.5 * tol, depth + 1) +
+         adaptive(s, c, m, u1, floor2, 0.5 * tol, depth + 1);
+}
+
+// Quadrature of the sources over [lo, lo + span], span > 0, in pieces of at most pi/4, to an
+// absolute tolerance `tol` (or rel_tol of the first estimate if that is larger).
+double quadrature(const std::vector<Source>& s, const Circle& c, double lo, double span,
+                  double floor2, double tol, double rel_tol) {
+  if (s.empty() || !(span > 0.0)) return 0.0;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(span / (0.25 * M_PI))));
+  const double du = span / pieces;
+  double rough = 0.0;
+  for (int k = 0; k < pieces; ++k) rough += gk15(s, c, lo + k * du, lo + (k + 1) * du, floor2).first;
+  const double t = std::max(tol, rel_tol * rough) / pieces;
+  double total = 0.0;
+  for (int k = 0; k < pieces; ++k) total += adaptive(s, c, lo + k * du, lo + (k + 1) * du, floor2, t, 0);
+  return total;
+}
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+}  // namespace
+
+double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& centre,
+                             double radius, double start_angle, double sweep, double floor,
+                             double rel_tol) {
+  if (!(floor > 0.0)) throw std::invalid_argument("circular_arc_exposure: the distance floor must be positive");
+  if (!(radius > 0.0) || !std::isfinite(radius) || !std::isfinite(sweep) || !std::isfinite(start_angle))
+    throw std::invalid_argument("circular_arc_exposure: the arc needs a positive radius and finite angles");
+  if (threats.empty() || sweep == 0.0) return 0.0;
+  const double r = radius;
+  // Oriented counter-clockwise from lo over span = n full turns + rest.
+  const double lo = sweep > 0.0 ? start_angle : start_angle + sweep;
+  const double span = std::abs(sweep);
+  const double turns = std::floor(span / (2.0 * M_PI));
+  const double rest = span - 2.0 * M_PI * turns;
+  const Vec2 ea(std::cos(lo), std::sin(lo)), eb(std::cos(lo + rest), std::sin(lo + rest));
+  const double eps = std::numeric_limits<double>::epsilon();
+  std::vector<Source> hard;
+  double total = 0.0;
+  for (const Threat& th : threats) {
+    const Vec2 w = centre - th.position;
+    const double rho = w.norm();
+    const double gap = std::abs(rho - r);
+    if (gap < floor) {
+      hard.push_back({th.position, th.strength});
+      continue;
+    }
+    if (rho == 0.0) {  // the threat at the centre: constant distance r
+      total += th.strength * r * span / (r * r * r * r);
+      continue;
+    }
+    const double A = rho * rho + r * r, B = 2.0 * r * rho;
+    const double k = gap * (rho + r), t = gap / (rho + r);
+    const double k2 = k * k, c2 = 2.0 * A / (k2 * k);
+    double value = turns * M_PI * c2;
+    if (rest > 0.0) {
+      const Vec2 wh = w / rho;
+      // sin x = cross(w^, e); 1 + cos x = |w^ + e|^2 / 2 (no cancellation near x = pi, the
+      // point of the circle nearest the threat); A + B cos x = |w + r e|^2.
+      auto term = [&](const Vec2& e, double at_pi) {
+        const double s = cross(wh, e), one_plus_c = 0.5 * (wh + e).squaredNorm();
+        const double d2 = (w + r * e).squaredNorm();
+        const double h = one_plus_c > 0.0 ? std::atan2(t * s, one_plus_c) : at_pi;
+        return std::array<double, 2>{-B * s / (k2 * d2), c2 * h};
+      };
+      // The continuous antiderivative jumps by pi c2 against the principal one where the arc
+      // passes x = pi, i.e. the direction -w^ lies in [lo, lo + rest].
+      const Vec2 nw = -wh;
+      const bool crosses = rest <= M_PI ? (cross(ea, nw) >= 0.0 && cross(nw, eb) >= 0.0)
+                                        : !(cross(eb, nw) > 0.0 && cross(nw, ea) > 0.0);
+      const auto a = term(ea, crosses ? 0.5 * M_PI : -0.5 * M_PI);
+      const auto b = term(eb, crosses ? -0.5 * M_PI : 0.5 * M_PI);
+      const double part = (b[0] - a[0]) + (b[1] - a[1]) + (crosses ? M_PI * c2 : 0.0);
+      // Rounding in the terms is at most a few eps of their size; where that would be a
+      // visible share of the tolerance (the arc grazes the threat) integrate it instead.
+      const double err = 8.0 * eps * (std::abs(a[0]) + std::abs(a[1]) + std::abs(b[0]) + std::abs(b[1]) +
+                                      (crosses ? M_PI * c2 : 0.0));
+      if (err > 0.1 * rel_tol * std::abs(part)) {
+        hard.push_back({th.position, th.strength});
+        continue;
+      }
+      value += part;
+    }
+    total += th.strength * r * value;
+  }
+  if (!hard.empty()) {
+    const Circle c{centre, r};
+    const double floor2 = floor * floor;
+    total += quadrature(hard, c, lo, span, floor2, 0.5 * rel_tol * total, rel_tol);
+  }
+  return total;
+}
+
+double circle_exposure(const std::vector<Threat>& threats, const Vec2& centre, double radius,
+                       double floor, double rel_tol) {
+  return circular_arc_exposure(threats, centre, radius, 0.0, 2.0 * M_PI, floor, rel_tol);
+}
+
+}  // namespace cti

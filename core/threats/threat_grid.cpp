@@ -1,0 +1,45 @@
+#include "core/threats/threat_grid.hpp"
+
+namespace cti {
+
+ThreatGrid::ThreatGrid(const std::vector<Threat>& threats) : threats_(&threats) {
+  if (threats.empty()) return;
+  Vec2 lo = threats.front().position, hi = lo;
+  for (const Threat& t : threats) {
+    lo = lo.cwiseMin(t.position);
+    hi = hi.cwiseMax(t.position);
+    max_lethal_ = std::max(max_lethal_, t.lethal_radius);
+  }
+  const Vec2 span = hi - lo;
+  // About two threats per cell; a degenerate (collinear or single) set gets a square cell.
+  const double area = std::max(span.x(), 1e-9) * std::max(span.y(), 1e-9);
+  cell_ = std::sqrt(2.0 * area / static_cast<double>(threats.size()));
+  cell_ = std::max({cell_, 1e-6 * std::max(span.x(), span.y()), 1e-12});
+  const double max_cells = 4.0 * static_cast<double>(threats.size()) + 16.0;
+  while ((std::floor(span.x() / cell_) + 1.0) * (std::floor(span.y() / cell_) + 1.0) > max_cells) cell_ *= 2.0;
+  origin_ = lo;
+  nx_ = static_cast<int>(std::floor(span.x() / cell_)) + 1;
+  ny_ = static_cast<int>(std::floor(span.y() / cell_)) + 1;
+  std::vector<int> cell_of(threats.size());
+  start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
+  for (size_t k = 0; k < threats.size(); ++k) {
+    cell_of[k] = cell_y(threats[k].position.y()) * nx_ + cell_x(threats[k].position.x());
+    ++start_[cell_of[k] + 1];
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  order_.resize(threats.size());
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (size_t k = 0; k < threats.size(); ++k) order_[fill[cell_of[k]]++] = static_cast<int>(k);
+}
+
+int ThreatGrid::cell_x(double x) const {
+  const double i = std::floor((x - origin_.x()) / cell_);
+  return static_cast<int>(std::clamp(i, 0.0, static_cast<double>(nx_ - 1)));
+}
+
+int ThreatGrid::cell_y(double y) const {
+  const double j = std::floor((y - origin_.y()) / cell_);
+  return static_cast<int>(std::clamp(j, 0.0, static_cast<double>(ny_ - 1)));
+}
+
+}  // namespace cti

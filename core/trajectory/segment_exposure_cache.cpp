@@ -1,0 +1,75 @@
+#include "core/trajectory/segment_exposure_cache.hpp"
+
+#include <cstring>
+#include <limits>
+
+#include "core/threats/arc_exposure.hpp"
+#include "core/trajectory/flown_path.hpp"
+
+namespace cti {
+
+SegmentExposureCache::SegmentExposureCache(const std::vector<Threat>& threats, double floor,
+                                           double rel_tol)
+    : threats_(&threats), floor_(floor), rel_tol_(rel_tol), grid_(threats) {}
+
+bool SegmentExposureCache::serves(const std::vector<Threat>& threats, double floor,
+                                  double rel_tol) const {
+  return &threats == threats_ && floor == floor_ && rel_tol == rel_tol_;
+}
+
+std::size_t SegmentExposureCache::KeyHash::operator()(const Key& k) const {
+  std::size_t h = 1469598103934665603ULL;
+  for (double v : k) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    h ^= bits + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  }
+  return h;
+}
+
+template <class Compute>
+double SegmentExposureCache::lookup(const Key& key, Compute&& compute) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = values_.find(key);
+    if (it != values_.end()) {
+      ++hits_;
+      return it->second;
+    }
+  }
+  // Computed outside the lock; two threads racing on one key compute the same value.
+  const double value = compute();
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++misses_;
+  values_.emplace(key, value);
+  return value;
+}
+
+double SegmentExposureCache::segment(const PathSegment& seg) {
+  // The fifth entry tells lines (-inf) from arcs (their sweep); a circle has +inf for its
+  // start angle.
+  if (const auto* l = std::get_if<LineSegment>(&seg)) {
+    const Key key{l->p0.x(), l->p0.y(), l->p1.x(), l->p1.y(), -std::numeric_limits<double>::infinity()};
+    return lookup(key, [&] { return path_segment_exposure(*threats_, seg, floor_, rel_tol_); });
+  }
+  const ArcSegment& a = std::get<ArcSegment>(seg);
+  const Key key{a.centre.x(), a.centre.y(), a.radius, a.start_angle, a.sweep};
+  return lookup(key, [&] { return path_segment_exposure(*threats_, seg, floor_, rel_tol_); });
+}
+
+double SegmentExposureCache::circle(const Vec2& centre, double radius) {
+  const Key key{centre.x(), centre.y(), radius, std::numeric_limits<double>::infinity(), 2.0 * M_PI};
+  return lookup(key, [&] { return circle_exposure(*threats_, centre, radius, floor_, rel_tol_); });
+}
+
+std::size_t SegmentExposureCache::hits() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return hits_;
+}
+
+std::size_t SegmentExposureCache::misses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return misses_;
+}
+
+}  // namespace cti

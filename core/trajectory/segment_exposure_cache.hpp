@@ -1,0 +1,54 @@
+#pragma once
+// Exposure of flown-path segments against one threat list, remembered by exact geometry.
+// The candidates of a vehicle (and of vehicles with the same turn radius) share most of their
+// corners and lines bit for bit, so one plan computes each distinct segment once. The value
+// for a key is a deterministic function of it, so a hit returns exactly what a miss computes.
+// Safe to share between threads.
+#include <array>
+#include <cstddef>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "core/model/scenario.hpp"
+#include "core/threats/threat_grid.hpp"
+#include "core/trajectory/trajectory.hpp"
+
+namespace cti {
+
+class SegmentExposureCache {
+ public:
+  // The threat list must outlive the cache.
+  SegmentExposureCache(const std::vector<Threat>& threats, double floor, double rel_tol);
+
+  const std::vector<Threat>& threats() const { return *threats_; }
+  const ThreatGrid& grid() const { return grid_; }
+  double floor() const { return floor_; }
+  double rel_tol() const { return rel_tol_; }
+  // True when this cache computes what (threats, floor, rel_tol) asks for.
+  bool serves(const std::vector<Threat>& threats, double floor, double rel_tol) const;
+
+  double segment(const PathSegment& segment);
+  // One full turn of the circle.
+  double circle(const Vec2& centre, double radius);
+
+  std::size_t hits() const;
+  std::size_t misses() const;
+
+ private:
+  using Key = std::array<double, 5>;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+  template <class Compute>
+  double lookup(const Key& key, Compute&& compute);
+
+  const std::vector<Threat>* threats_;
+  double floor_, rel_tol_;
+  ThreatGrid grid_;
+  mutable std::mutex mutex_;
+  std::unordered_map<Key, double, KeyHash> values_;
+  std::size_t hits_ = 0, misses_ = 0;
+};
+
+}  // namespace cti
