@@ -14,15 +14,6 @@
 namespace cti {
 namespace {
 
-// Composite Simpson on [a, b] with n (even) panels.
-template <class F>
-double simpson(F f, double a, double b, int n) {
-  const double h = (b - a) / n;
-  double s = f(a) + f(b);
-  for (int i = 1; i < n; ++i) s += (i % 2 ? 4.0 : 2.0) * f(a + i * h);
-  return s * h / 3.0;
-}
-
 double clamped_integrand(double x, double h, double floor) {
   const double d2 = std::max(x * x + h * h, floor * floor);
   return 1.0 / (d2 * d2);
@@ -48,7 +39,7 @@ TEST(LineExposure, KernelMatchesDenseQuadratureAcrossRegimes) {
     std::sort(cuts.begin(), cuts.end());
     double oracle = 0.0;
     for (size_t i = 0; i + 1 < cuts.size(); ++i)
-      oracle += simpson([&](double x) { return clamped_integrand(x, h, floor); }, cuts[i], cuts[i + 1], 20000);
+      oracle += testing_support::integrate_simpson([&](double x) { return clamped_integrand(x, h, floor); }, cuts[i], cuts[i + 1], 20000);
     const double got = line_exposure_kernel(x0, x1, h, floor);
     EXPECT_NEAR(got, oracle, 1e-8 * oracle + 1e-300)
         << "trial " << trial << ": x0 = " << x0 << ", x1 = " << x1 << ", h = " << h << ", floor = " << floor;
@@ -80,16 +71,11 @@ TEST(ArcExposure, MatchesDenseQuadrature) {
     const double floor = 1e-2;
     auto f = [&](double ang) {
       const Vec2 p = arc.centre + arc.radius * Vec2(std::cos(ang), std::sin(ang));
-      double s = 0.0;
-      for (const Threat& t : th) {
-        const double d2 = std::max((t.position - p).squaredNorm(), floor * floor);
-        s += t.strength / (d2 * d2);
-      }
-      return s * arc.radius;
+      return testing_support::exposure_intensity(th, p, floor) * arc.radius;
     };
     const double lo = std::min(arc.start_angle, arc.start_angle + arc.sweep);
     const double hi = std::max(arc.start_angle, arc.start_angle + arc.sweep);
-    const double oracle = simpson(f, lo, hi, 200000);
+    const double oracle = testing_support::integrate_simpson(f, lo, hi, 200000);
     const double got = arc_exposure(th, arc, floor, 1e-9);
     EXPECT_NEAR(got, oracle, 1e-6 * oracle) << "trial " << trial;
   }
@@ -103,18 +89,7 @@ Walk walk(const std::vector<PathSegment>& segs, const std::vector<Threat>& th, d
   Walk w;
   for (const PathSegment& seg : segs) {
     const double L = segment_length(seg);
-    auto f = [&](double s) {
-      const Vec2 p = segment_point(seg, s);
-      double v = 0.0;
-      for (const Threat& t : th) {
-        const double d2 = std::max((t.position - p).squaredNorm(), floor * floor);
-        v += t.strength / (d2 * d2);
-      }
-      return v;
-    };
-    // Tolerance relative to a rough total so far: the oracle is ~1e-9 relative.
-    const double rough = simpson(f, 0.0, L, 2000);
-    w.exposure += testing_support::integrate_adaptive(f, 0.0, L, 1e-10 * std::max(rough, 1e-300));
+    w.exposure += testing_support::segment_exposure_oracle(seg, th, floor);
     for (int i = 0; i <= 4000; ++i) {
       const Vec2 p = segment_point(seg, L * i / 4000.0);
       for (const Threat& t : th) w.clearance = std::min(w.clearance, (t.position - p).norm() - t.lethal_radius);

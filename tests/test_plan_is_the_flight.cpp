@@ -23,22 +23,6 @@
 namespace cti {
 namespace {
 
-double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>& th, double floor) {
-  auto f = [&](double s) {
-    const Vec2 p = segment_point(seg, s);
-    double v = 0.0;
-    for (const Threat& t : th) {
-      const double d2 = std::max((t.position - p).squaredNorm(), floor * floor);
-      v += t.strength / (d2 * d2);
-    }
-    return v;
-  };
-  const double L = segment_length(seg);
-  double rough = 0.0;
-  for (int k = 0; k <= 32; ++k) rough += f(L * k / 32) * L / 32;
-  return testing_support::integrate_adaptive(f, 0.0, L, 1e-10 * std::max(rough, 1e-300));
-}
-
 struct Regime {
   double radius_over_spacing;
   double speed_ratio;  // v_max / v_min
@@ -101,7 +85,7 @@ TEST(PlanIsTheFlight, RandomMissionsAcrossTheHardRegimes) {
       double length = 0.0, exposure = 0.0, clearance = INFINITY;
       for (size_t k = 0; k < segs.size(); ++k) {
         length += segment_length(segs[k]);
-        exposure += segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
+        exposure += testing_support::segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
         if (const auto* a = std::get_if<ArcSegment>(&segs[k])) {
           EXPECT_GE(a->radius, v.speed / spec.psi_dot_max * (1 - 1e-12)) << "arc " << k;
         }
