@@ -34,6 +34,8 @@ set_tests_properties(layering PROPERTIES LABELS unit)
 
 cti_add_test(test_scenario test_scenario.cpp LABEL unit)
 cti_add_test(test_exposure test_exposure.cpp LABEL unit)
+cti_add_test(test_arc_exposure test_arc_exposure.cpp LABEL unit)
+cti_add_test(test_threat_grid test_threat_grid.cpp LABEL unit)
 cti_add_test(test_flown_path test_flown_path.cpp LABEL unit)
 cti_add_test(test_road_graph test_road_graph.cpp LABEL unit)
 cti_add_test(test_k_best_paths test_k_best_paths.cpp LABEL unit)

@@ -76,18 +76,40 @@ double adaptive(const std::vector<Source>& s, const Circle& c, double u0, double
          adaptive(s, c, m, u1, floor2, 0.5 * tol, depth + 1);
 }
 
-// Quadrature of the sources over [lo, lo + span], span > 0, in pieces of at most pi/4, to an
-// absolute tolerance `tol` (or rel_tol of the first estimate if that is larger).
+// Quadrature of the sources over [lo, lo + span], span > 0, to an absolute tolerance `tol`
+// (or rel_tol of the first estimate if that is larger). The interval is cut where the floor
+// starts or stops clamping a source's integrand (its derivative jumps there, which would
+// spoil the Gauss-Kronrod error estimate) and into pieces of at most pi/4.
 double quadrature(const std::vector<Source>& s, const Circle& c, double lo, double span,
                   double floor2, double tol, double rel_tol) {
   if (s.empty() || !(span > 0.0)) return 0.0;
-  const int pieces = std::max(1, static_cast<int>(std::ceil(span / (0.25 * M_PI))));
-  const double du = span / pieces;
+  std::vector<double> cuts{lo, lo + span};
+  for (const Source& src : s) {
+    const Vec2 w = c.centre - src.position;
+    const double rho = w.norm(), A = rho * rho + c.radius * c.radius, B = 2.0 * c.radius * rho;
+    if (!(B > 0.0)) continue;
+    const double cos_delta = (A - floor2) / B;  // |p - q|^2 = floor^2 at x = pi +- delta
+    if (!(cos_delta > -1.0 && cos_delta < 1.0)) continue;
+    const double delta = std::acos(cos_delta), phi = std::atan2(w.y(), w.x());
+    for (double base : {phi + M_PI - delta, phi + M_PI + delta}) {
+      double u = base + 2.0 * M_PI * std::ceil((lo - base) / (2.0 * M_PI));
+      for (; u < lo + span; u += 2.0 * M_PI)
+        if (u > lo) cuts.push_back(u);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<std::pair<double, double>> pieces;
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double a = cuts[i], b = cuts[i + 1];
+    if (!(b > a)) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a) / (0.25 * M_PI))));
+    for (int k = 0; k < n; ++k) pieces.emplace_back(a + (b - a) * k / n, a + (b - a) * (k + 1) / n);
+  }
   double rough = 0.0;
-  for (int k = 0; k < pieces; ++k) rough += gk15(s, c, lo + k * du, lo + (k + 1) * du, floor2).first;
-  const double t = std::max(tol, rel_tol * rough) / pieces;
+  for (const auto& [a, b] : pieces) rough += gk15(s, c, a, b, floor2).first;
+  const double t = std::max(tol, rel_tol * rough) / static_cast<double>(pieces.size());
   double total = 0.0;
-  for (int k = 0; k < pieces; ++k) total += adaptive(s, c, lo + k * du, lo + (k + 1) * du, floor2, t, 0);
+  for (const auto& [a, b] : pieces) total += adaptive(s, c, a, b, floor2, t, 0);
   return total;
 }
 
@@ -135,7 +157,9 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
       auto term = [&](const Vec2& e, double at_pi) {
         const double s = cross(wh, e), one_plus_c = 0.5 * (wh + e).squaredNorm();
         const double d2 = (w + r * e).squaredNorm();
-        const double h = one_plus_c > 0.0 ? std::atan2(t * s, one_plus_c) : at_pi;
+        // At x = pi exactly (s = 0, 1 + cos x = 0 or rounded just above it) the principal
+        // value is +-pi/2 by the side the crossing test counts.
+        const double h = (s == 0.0 && one_plus_c < 1.0) ? at_pi : std::atan2(t * s, one_plus_c);
         return std::array<double, 2>{-B * s / (k2 * d2), c2 * h};
       };
       // The continuous antiderivative jumps by pi c2 against the principal one where the arc

@@ -57,10 +57,11 @@ ThreatGrid::Nearest ThreatGrid::nearest(const Vec2& lo, const Vec2& hi, Distance
   };
   const int rings = std::max({i0, nx_ - 1 - i1, j0, ny_ - 1 - j1, 0});
   for (int r = 0; r <= rings; ++r) {
-    // Cells at Chebyshev distance exactly r from the index box, clipped to the grid.
+    // Ring 0 is the index box itself; ring r > 0 the cells at Chebyshev distance r from it,
+    // clipped to the grid.
     const int a0 = i0 - r, a1 = i1 + r, b0 = j0 - r, b1 = j1 + r;
     for (int j = std::max(b0, 0); j <= std::min(b1, ny_ - 1); ++j) {
-      if (j == b0 || j == b1) {
+      if (r == 0 || j == b0 || j == b1) {
         for (int i = std::max(a0, 0); i <= std::min(a1, nx_ - 1); ++i) visit(i, j);
       } else {
         if (a0 >= 0) visit(a0, j);
