@@ -160,7 +160,7 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
         // At x = pi exactly (s = 0, 1 + cos x = 0 or rounded just above it) the principal
         // value is +-pi/2 by the side the crossing test counts.
         const double h = (s == 0.0 && one_plus_c < 1.0) ? at_pi : std::atan2(t * s, one_plus_c);
-        return std::array<double, 2>{-B * s / (k2 * d2), c2 * h};
+        return std::array<double, 2>{-B * s / (k2 * d2), h};
       };
       // The continuous antiderivative jumps by pi c2 against the principal one where the arc
       // passes x = pi, i.e. the direction -w^ lies in [lo, lo + rest].
@@ -169,11 +169,11 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
                                         : !(cross(eb, nw) > 0.0 && cross(nw, ea) > 0.0);
       const auto a = term(ea, crosses ? 0.5 * M_PI : -0.5 * M_PI);
       const auto b = term(eb, crosses ? -0.5 * M_PI : 0.5 * M_PI);
-      const double part = (b[0] - a[0]) + (b[1] - a[1]) + (crosses ? M_PI * c2 : 0.0);
+      const double part = (b[0] - a[0]) + c2 * (b[1] - a[1]) + (crosses ? M_PI * c2 : 0.0);
       // Rounding in the terms is at most a few eps of their size; where that would be a
       // visible share of the tolerance (the arc grazes the threat) integrate it instead.
-      const double err = 8.0 * eps * (std::abs(a[0]) + std::abs(a[1]) + std::abs(b[0]) + std::abs(b[1]) +
-                                      (crosses ? M_PI * c2 : 0.0));
+      const double err = 8.0 * eps * (std::abs(a[0]) + std::abs(b[0]) +
+                                      c2 * (std::abs(a[1]) + std::abs(b[1]) + (crosses ? M_PI : 0.0)));
       if (err > 0.1 * rel_tol * std::abs(part)) {
         hard.push_back({th.position, th.strength});
         continue;
@@ -192,7 +192,26 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
 
 double circle_exposure(const std::vector<Threat>& threats, const Vec2& centre, double radius,
                        double floor, double rel_tol) {
-  return circular_arc_exposure(threats, centre, radius, 0.0, 2.0 * M_PI, floor, rel_tol);
+  if (!(floor > 0.0)) throw std::invalid_argument("circle_exposure: the distance floor must be positive");
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("circle_exposure: the circle needs a positive radius");
+  // Per threat 2 pi r A / k^3 with A = rho^2 + r^2, k = |rho^2 - r^2|: no root needed. Where
+  // k < floor (2 r + floor) the circle may come within the floor; those go the general way.
+  const double r2 = radius * radius, near = floor * (2.0 * radius + floor);
+  std::vector<Threat> hard;
+  double total = 0.0;
+  for (const Threat& t : threats) {
+    const double rho2 = (t.position - centre).squaredNorm();
+    const double k = std::abs(rho2 - r2);
+    if (k < near) {
+      hard.push_back(t);
+      continue;
+    }
+    total += t.strength * (rho2 + r2) / (k * k * k);
+  }
+  total *= 2.0 * M_PI * radius;
+  if (!hard.empty()) total += circular_arc_exposure(hard, centre, radius, 0.0, 2.0 * M_PI, floor, rel_tol);
+  return total;
 }
 
 }  // namespace cti

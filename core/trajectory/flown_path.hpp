@@ -31,7 +31,7 @@ namespace cti {
 struct FlownPathOptions {
   double radius = 0.0;           // m: the geometry's turn radius, v_max / psi_dot_max
   double distance_floor = 1e-3;  // m: exposure integrand floor
-  double arc_rel_tol = 1e-9;     // relative tolerance of the arc quadrature
+  double arc_rel_tol = 1e-9;     // relative tolerance where an arc grazing a threat is integrated numerically
   double w_L = 0.0, w_T = 1.0;   // cost of a waypoint removal: w_L length + w_T exposure
   double clearance_margin = 0.0; // m a loiter loop keeps outside every lethal radius
 
