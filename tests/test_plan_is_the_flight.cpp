@@ -38,6 +38,51 @@ std::string describe(const RandomScenarioParams& p, unsigned seed, const Regime&
   return o.str();
 }
 
+// Walks every vehicle's trajectory of `plan` with the test's own checks; returns the number
+// of loiter loops flown.
+int walk_plan(const Scenario& s, const PlanningState& st, const TeamPlan& plan, const std::string& tag) {
+  int loops = 0;
+  for (const VehiclePlan& v : plan.vehicles) {
+    const VehicleSpec& spec = s.vehicles[v.vehicle];
+    const std::vector<PathSegment>& segs = v.trajectory.segments();
+    SCOPED_TRACE(tag + ", vehicle " + v.id);
+    loops += v.loops;
+    EXPECT_FALSE(segs.empty());
+    if (segs.empty()) continue;
+    EXPECT_GE(v.speed, spec.v_min);
+    EXPECT_LE(v.speed, spec.v_max);
+    double length = 0.0, exposure = 0.0, clearance = INFINITY;
+    for (size_t k = 0; k < segs.size(); ++k) {
+      length += segment_length(segs[k]);
+      exposure += testing_support::segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
+      if (const auto* a = std::get_if<ArcSegment>(&segs[k])) {
+        EXPECT_GE(a->radius, v.speed / spec.psi_dot_max * (1 - 1e-12)) << "arc " << k;
+      }
+      if (k > 0) {
+        EXPECT_LT((segment_end(segs[k - 1]) - segment_start(segs[k])).norm(), 1e-9 * s.field.diagonal()) << "join " << k;
+        const double h0 = segment_heading(segs[k - 1], segment_length(segs[k - 1]));
+        const double h1 = segment_heading(segs[k], 0.0);
+        if (segment_length(segs[k - 1]) > 1e-6 && segment_length(segs[k]) > 1e-6) {
+          EXPECT_NEAR(wrap_angle(h1 - h0), 0.0, 1e-6) << "heading at join " << k;
+        }
+      }
+      for (int i = 0; i <= 200; ++i) {
+        const Vec2 q = segment_point(segs[k], segment_length(segs[k]) * i / 200.0);
+        for (const Threat& t : st.known_threats) clearance = std::min(clearance, (q - t.position).norm() - t.lethal_radius);
+      }
+    }
+    EXPECT_LT((segment_start(segs.front()) - spec.start).norm(), 1e-9 * s.field.diagonal());
+    EXPECT_NEAR(wrap_angle(segment_heading(segs.front(), 0.0) - spec.start_heading), 0.0, 1e-9);
+    EXPECT_LT((segment_end(segs.back()) - spec.target).norm(), 1e-9 * s.field.diagonal());
+    // length = speed x (theta* - t0): every vehicle arrives at theta*.
+    EXPECT_NEAR(length, v.speed * (plan.tot - st.time), 1e-9 * length);
+    EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
+    EXPECT_GE(clearance, 0.0) << "the trajectory enters a lethal radius";
+    EXPECT_NEAR(v.exposure, exposure, 1e-6 * exposure);
+  }
+  return loops;
+}
+
 TEST(PlanIsTheFlight, RandomMissionsAcrossTheHardRegimes) {
   std::mt19937 rng(2026);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -74,49 +119,47 @@ TEST(PlanIsTheFlight, RandomMissionsAcrossTheHardRegimes) {
       continue;
     }
     ++planned;
-    for (const VehiclePlan& v : plan.vehicles) {
-      const VehicleSpec& spec = s.vehicles[v.vehicle];
-      const std::vector<PathSegment>& segs = v.trajectory.segments();
-      SCOPED_TRACE(tag + ", vehicle " + v.id);
-      loops += v.loops;
-      ASSERT_FALSE(segs.empty());
-      EXPECT_GE(v.speed, spec.v_min);
-      EXPECT_LE(v.speed, spec.v_max);
-      double length = 0.0, exposure = 0.0, clearance = INFINITY;
-      for (size_t k = 0; k < segs.size(); ++k) {
-        length += segment_length(segs[k]);
-        exposure += testing_support::segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
-        if (const auto* a = std::get_if<ArcSegment>(&segs[k])) {
-          EXPECT_GE(a->radius, v.speed / spec.psi_dot_max * (1 - 1e-12)) << "arc " << k;
-        }
-        if (k > 0) {
-          EXPECT_LT((segment_end(segs[k - 1]) - segment_start(segs[k])).norm(), 1e-9 * s.field.diagonal()) << "join " << k;
-          const double h0 = segment_heading(segs[k - 1], segment_length(segs[k - 1]));
-          const double h1 = segment_heading(segs[k], 0.0);
-          if (segment_length(segs[k - 1]) > 1e-6 && segment_length(segs[k]) > 1e-6) {
-            EXPECT_NEAR(wrap_angle(h1 - h0), 0.0, 1e-6) << "heading at join " << k;
-          }
-        }
-        for (int i = 0; i <= 200; ++i) {
-          const Vec2 q = segment_point(segs[k], segment_length(segs[k]) * i / 200.0);
-          for (const Threat& t : st.known_threats) clearance = std::min(clearance, (q - t.position).norm() - t.lethal_radius);
-        }
-      }
-      EXPECT_LT((segment_start(segs.front()) - spec.start).norm(), 1e-9 * s.field.diagonal());
-      EXPECT_NEAR(wrap_angle(segment_heading(segs.front(), 0.0) - spec.start_heading), 0.0, 1e-9);
-      EXPECT_LT((segment_end(segs.back()) - spec.target).norm(), 1e-9 * s.field.diagonal());
-      // length = speed x (theta* - t0): every vehicle arrives at theta*.
-      EXPECT_NEAR(length, v.speed * (plan.tot - st.time), 1e-9 * length);
-      EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
-      EXPECT_GE(clearance, 0.0) << "the trajectory enters a lethal radius";
-      EXPECT_NEAR(v.exposure, exposure, 1e-6 * exposure);
-    }
+    loops += walk_plan(s, st, plan, tag);
   }
   std::cout << planned << " of " << trials << " random missions planned (every plan passed the walk), " << refused
             << " refused with a planning error; " << loops << " loiter loops flown\n";
   // The sample must exercise both outcomes and the extension.
   EXPECT_GT(planned, trials / 2);
   EXPECT_GT(loops, 0);
+}
+
+
+// The shipped scenarios, at their own speeds and at 3 and 10 times them (the turn radius grows
+// with the speed until it is comparable to the threat spacing): each plans and passes the walk
+// or is refused with a PlanningError.
+TEST(PlanIsTheFlight, ShippedScenariosAtOneThreeAndTenTimesTheirSpeed) {
+  const std::vector<std::string> files = {
+      "experiments/scenarios/magicc_lab.yaml", "experiments/scenarios/magicc_full_scale.yaml",
+      "experiments/scenarios/degenerate/collinear_threats.yaml", "experiments/scenarios/degenerate/duplicate_threats.yaml",
+      "experiments/scenarios/degenerate/no_threats.yaml", "experiments/scenarios/degenerate/one_threat.yaml",
+      "experiments/scenarios/degenerate/two_threats.yaml"};
+  int planned = 0, refused = 0;
+  for (const std::string& f : files) {
+    for (double scale : {1.0, 3.0, 10.0}) {
+      Scenario s = load_scenario(testing_support::source_path(f));
+      for (VehicleSpec& v : s.vehicles) v.v_min *= scale, v.v_max *= scale;
+      validate_scenario(s);
+      const std::string tag = f + " at " + std::to_string(scale) + "x speed";
+      const PlanningState st = PlanningState::initial(s);
+      TeamPlan plan;
+      try {
+        plan = DecoupledFormulation().plan(s, st);
+      } catch (const PlanningError& e) {
+        ++refused;
+        std::cout << "refused (" << tag << "): " << std::string(e.what()).substr(0, 200) << "\n";
+        continue;
+      }
+      ++planned;
+      walk_plan(s, st, plan, tag);
+    }
+  }
+  std::cout << planned << " shipped scenario x speed cases planned and walked, " << refused << " refused\n";
+  EXPECT_GE(planned, 10);
 }
 
 }  // namespace

@@ -82,7 +82,8 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
     throw PlanningError(still.substr(0, still.find(" (set planner")) +
-                        "; no loiter loop fits clear of the threats where it is needed");
+                        "; no loiter loop fits where it is needed (inside the field, outside every lethal "
+                        "radius by planner.clearance_margin and outside twice the target's capture radius)");
   }
   return tc;
 }
