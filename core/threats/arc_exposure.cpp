@@ -132,6 +132,30 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
   const double rest = span - 2.0 * M_PI * turns;
   const Vec2 ea(std::cos(lo), std::sin(lo)), eb(std::cos(lo + rest), std::sin(lo + rest));
   const double eps = std::numeric_limits<double>::epsilon();
+  // Short arcs against threats a few radii away: 8-point Gauss-Legendre in the angle, with
+  // the certified bound of Trefethen (ATAP, Thm 19.3): the integrand 1 / (A + B cos x)^2 is
+  // analytic in the Bernstein ellipse of parameter kRho around the arc, where its modulus is
+  // at most M = 1 / (A - B cosh b)^2 (b the ellipse's half height), so the error is at most
+  // h (64 / 15) M kRho^-16 / (kRho^2 - 1). A threat takes it when that bound is below 1e-2
+  // rel_tol of its value; the others take the closed form.
+  constexpr double kRho = 6.0;
+  constexpr std::array<double, 4> kGlx = {0.1834346424956498049394761, 0.5255324099163289858177390,
+                                          0.7966664774136267395915539, 0.9602898564975362316835609};
+  constexpr std::array<double, 4> kGlw = {0.3626837833783619829651504, 0.3137066458778872873379622,
+                                          0.2223810344533744705443560, 0.1012285362903762591525314};
+  const bool gauss = rest > 0.0 && rest <= 0.5 * M_PI;
+  const double h = 0.5 * rest, mid = lo + h;
+  const double cosh_b = std::cosh(0.5 * h * (kRho - 1.0 / kRho));
+  const double bound = h * (64.0 / 15.0) * std::pow(kRho, -16.0) / (kRho * kRho - 1.0);
+  std::array<Vec2, 8> nodes;
+  std::array<double, 8> weights;
+  for (int i = 0; i < 4; ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const double u = mid + (side == 0 ? -1.0 : 1.0) * h * kGlx[i];
+      nodes[2 * i + side] = centre + r * Vec2(std::cos(u), std::sin(u));
+      weights[2 * i + side] = h * kGlw[i];
+    }
+  }
   std::vector<Source> hard;
   double total = 0.0;
   for (const Threat& th : threats) {
@@ -150,6 +174,19 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
     const double k = gap * (rho + r), t = gap / (rho + r);
     const double k2 = k * k, c2 = 2.0 * A / (k2 * k);
     double value = turns * M_PI * c2;
+    if (gauss && A > cosh_b * B * (1.0 + 1e-6)) {
+      // No clamping here: every point of the circle is at least gap >= floor away.
+      double g = 0.0;
+      for (int i = 0; i < 8; ++i) {
+        const double d2 = (nodes[i] - th.position).squaredNorm();
+        g += weights[i] / (d2 * d2);
+      }
+      const double m = A - cosh_b * B;
+      if (bound / (m * m) <= 1e-2 * rel_tol * g) {
+        total += th.strength * r * (value + g);
+        continue;
+      }
+    }
     if (rest > 0.0) {
       const Vec2 wh = w / rho;
       // sin x = cross(w^, e); 1 + cos x = |w^ + e|^2 / 2 (no cancellation near x = pi, the
