@@ -60,30 +60,24 @@ CentralizedEnumOptions CentralizedEnumOptions::from(const OptionValues& values) 
 // --- One combination's NLP ------------------------------------------------------------------
 
 double CombinationTerm::cost(double u) const {
-  if (jog) return a + (b / v_min) * u;
   return a + b * length / u + c * u * u / (length * length);
 }
 
 double CombinationTerm::cost_derivative(double u) const {
-  if (jog) return b / v_min;
   return -b * length / (u * u) + 2.0 * c * u / (length * length);
 }
 
 double CombinationTerm::cost_second_derivative(double u) const {
-  if (jog) return 0.0;
   return 2.0 * b * length / (u * u * u) + 2.0 * c / (length * length);
 }
 
-CombinationTerm combination_term(const CoordinationPiece& piece, double t0, double v_min) {
+CombinationTerm combination_term(const CoordinationPiece& piece, double t0) {
   CombinationTerm t;
   t.a = piece.a;
   t.b = piece.b;
   t.c = piece.c;
   t.tau_lo = piece.tot_min - t0;
   t.tau_hi = piece.tot_max - t0;
-  // Every piece, loiter loops included, is a flown path of fixed length (its loops are part
-  // of it), so every term is a fixed-length term.
-  (void)v_min;
   t.length = piece.length;
   t.u_lo = piece.length / t.tau_hi;
   t.u_hi = piece.length / t.tau_lo;
@@ -98,19 +92,18 @@ CombinationNlp::CombinationNlp(std::vector<CombinationTerm> terms, double t0)
     const CombinationTerm& t = terms_[i];
     const bool ok =
         t.tau_lo > 0.0 && std::isfinite(t.tau_lo) && t.tau_hi >= t.tau_lo && std::isfinite(t.a) &&
-        std::isfinite(t.b) && std::isfinite(t.c) &&
-        (t.jog ? (t.v_min > 0.0 && std::isfinite(t.v_min))
-               : (t.length > 0.0 && std::isfinite(t.length) && std::isfinite(t.tau_hi)));
+        std::isfinite(t.b) && std::isfinite(t.c) && t.length > 0.0 && std::isfinite(t.length) &&
+        std::isfinite(t.tau_hi);
     if (!ok)
       throw std::invalid_argument(
-          fmt::format("CombinationNlp: term {} is malformed (tau in [{}, {}], L = {}, v_min = {})",
-                      i, t.tau_lo, t.tau_hi, t.length, t.v_min));
+          fmt::format("CombinationNlp: term {} is malformed (tau in [{}, {}], L = {})", i,
+                      t.tau_lo, t.tau_hi, t.length));
     time_scale_ = std::max(time_scale_, t.tau_lo);
   }
   cost_scale_ = 0.0;
   for (const CombinationTerm& t : terms_) {
-    u_scale_.push_back(t.jog ? t.u_lo : t.u_hi);
-    cost_scale_ += std::abs(t.cost(t.jog ? t.v_min * time_scale_ : t.length / time_scale_));
+    u_scale_.push_back(t.u_hi);
+    cost_scale_ += std::abs(t.cost(t.length / time_scale_));
   }
   if (!(cost_scale_ > 0.0) || !std::isfinite(cost_scale_)) cost_scale_ = 1.0;
 }
@@ -130,7 +123,7 @@ void CombinationNlp::bounds(Eigen::VectorXd& x_lo, Eigen::VectorXd& x_hi, Eigen:
   x_hi(0) = kInf;
   for (size_t i = 0; i < terms_.size(); ++i) {
     x_lo(1 + i) = terms_[i].u_lo / u_scale_[i];
-    x_hi(1 + i) = std::isfinite(terms_[i].u_hi) ? terms_[i].u_hi / u_scale_[i] : kInf;
+    x_hi(1 + i) = terms_[i].u_hi / u_scale_[i];
   }
   g_lo.setZero();
   g_hi.setZero();
@@ -149,8 +142,7 @@ void CombinationNlp::initial_point(Eigen::VectorXd& x0) const {
   x0(0) = tau / time_scale_;
   for (size_t i = 0; i < terms_.size(); ++i) {
     const CombinationTerm& t = terms_[i];
-    const double u = t.jog ? t.v_min * tau : t.length / tau;
-    x0(1 + i) = std::clamp(u, t.u_lo, t.u_hi) / u_scale_[i];
+    x0(1 + i) = std::clamp(t.length / tau, t.u_lo, t.u_hi) / u_scale_[i];
   }
 }
 
@@ -175,7 +167,7 @@ void CombinationNlp::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) c
   for (size_t i = 0; i < terms_.size(); ++i) {
     const CombinationTerm& t = terms_[i];
     const double ui = u(x, static_cast<int>(i));
-    g(i) = t.jog ? (ui - t.v_min * tau) / u_scale_[i] : (ui * tau - t.length) / t.length;
+    g(i) = (ui * tau - t.length) / t.length;
   }
 }
 
@@ -188,13 +180,8 @@ std::vector<std::pair<int, int>> CombinationNlp::jacobian_structure() const {
 void CombinationNlp::jacobian_values(const Eigen::VectorXd& x, Eigen::VectorXd& values) const {
   for (size_t i = 0; i < terms_.size(); ++i) {
     const CombinationTerm& t = terms_[i];
-    if (t.jog) {
-      values(2 * i) = -t.v_min * time_scale_ / u_scale_[i];
-      values(2 * i + 1) = 1.0;
-    } else {
-      values(2 * i) = u_scale_[i] * x(1 + i) * time_scale_ / t.length;
-      values(2 * i + 1) = u_scale_[i] * time_scale_ * x(0) / t.length;
-    }
+    values(2 * i) = u_scale_[i] * x(1 + i) * time_scale_ / t.length;
+    values(2 * i + 1) = u_scale_[i] * time_scale_ * x(0) / t.length;
   }
 }
 
@@ -210,7 +197,7 @@ void CombinationNlp::hessian_values(const Eigen::VectorXd& x, double obj_factor,
     const CombinationTerm& t = terms_[i];
     values(2 * i) = obj_factor * u_scale_[i] * u_scale_[i] *
                     t.cost_second_derivative(u(x, static_cast<int>(i))) / cost_scale_;
-    values(2 * i + 1) = t.jog ? 0.0 : lambda(i) * u_scale_[i] * time_scale_ / t.length;
+    values(2 * i + 1) = lambda(i) * u_scale_[i] * time_scale_ / t.length;
   }
 }
 
@@ -310,7 +297,7 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
     }
     std::vector<CombinationTerm> terms;
     for (size_t i = 0; i < n; ++i)
-      terms.push_back(combination_term(piece_of(i, chosen[i]), t0, specs[i].v_min));
+      terms.push_back(combination_term(piece_of(i, chosen[i]), t0));
     const CombinationNlp nlp(std::move(terms), t0);
     const NlpSolution sol = solve_with_ipopt(nlp, options.ipopt);
     ++out.solved;
@@ -334,8 +321,7 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
         const CombinationTerm& t = nlp.terms()[i];
         const double ui = nlp.u(sol.x, static_cast<int>(i));
         out.u.push_back(ui);
-        residual = std::max(residual, t.jog ? std::abs(ui - t.v_min * tau) / ui
-                                            : std::abs(ui * tau - t.length) / t.length);
+        residual = std::max(residual, std::abs(ui * tau - t.length) / t.length);
       }
       out.relative_tot_residual = residual;
     }

@@ -6,13 +6,13 @@
 // (build_team_coordination): same flown lengths L (the trajectory's, start turn and
 // fillets included), same exposures, same TOT intervals. Over the same candidates the two
 // methods therefore solve the same problem and must agree. A combination's NLP, in the
-// vehicles' terms u_i:
+// vehicles' speeds u_i:
 //   min over (theta, u_1..u_N) of sum_i J_i(u_i)
-//   s.t. a speed term:  u_i (theta - t0) = L_i,  J_i = a + b L / u + c u^2 / L^2
-//                       (= w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2 with u = v),
-//        u_i in [L_i / (tot_max - t0), L_i / (tot_min - t0)];
-//        a jog term (an extension piece: flown at v_min, the path lengthened to u metres):
-//          u_i = v_min (theta - t0),  J_i = a + (b / v_min) u,  u_i >= v_min (tot_min - t0).
+//   s.t. u_i (theta - t0) = L_i,  J_i = a + b L / u + c u^2 / L^2
+//        (= w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2 with u = v),
+//        u_i in [L_i / (tot_max - t0), L_i / (tot_min - t0)].
+// Every piece, loiter-loop pieces included, is a flown path of fixed length L (its loops are
+// part of it), so every vehicle's term has this one form.
 // The speed bounds are the piece's TOT interval in speed form, not [v_min, v_max]: the
 // decoupled interval ends use the flown length at v_max and at v_min (the turn radius grows
 // with speed) while the cost uses L at the middle speed, so [v_min, v_max] with L would give a
@@ -43,24 +43,22 @@ struct CentralizedEnumOptions {
 
 // One vehicle's part of a combination (see the header comment).
 struct CombinationTerm {
-  bool jog = false;
   double a = 0.0, b = 0.0, c = 0.0;
-  double length = 0.0;                // L of a speed term
-  double v_min = 0.0;                 // speed of a jog term
-  double u_lo = 0.0, u_hi = 0.0;      // bounds of u (u_hi = +inf for a jog term)
+  double length = 0.0;                // flown length L
+  double u_lo = 0.0, u_hi = 0.0;      // bounds of the speed u
   double tau_lo = 0.0, tau_hi = 0.0;  // the piece's TOT interval minus t0
 
   double cost(double u) const;  // J(u)
   double cost_derivative(double u) const;
   double cost_second_derivative(double u) const;
 };
-CombinationTerm combination_term(const CoordinationPiece& piece, double t0, double v_min);
+CombinationTerm combination_term(const CoordinationPiece& piece, double t0);
 
 // The joint NLP of one combination. Internally scaled so every variable is of order one:
 //   x[0] = (theta - t0) / T,  x[1 + i] = u_i / U_i,  objective / F,
-//   speed constraint (u_i tau - L_i) / L_i = 0, jog constraint (u_i - v_min tau) / U_i = 0,
-// with T the latest of the pieces' earliest times, U_i the upper speed bound (jog: the
-// lower length bound) and F the team cost at tau = T. Exact gradient, Jacobian and Hessian.
+//   constraint (u_i tau - L_i) / L_i = 0,
+// with T the latest of the pieces' earliest times, U_i the upper speed bound and F the team
+// cost at tau = T. Exact gradient, Jacobian and Hessian.
 class CombinationNlp : public NlpProblem {
  public:
   // Throws std::invalid_argument for an empty combination or a malformed term.
@@ -109,7 +107,7 @@ struct CombinationSearch {
   double theta = 0.0;
   double team_cost = 0.0;              // sum of the pieces' costs at theta (the NLP objective)
   std::vector<int> pieces;             // per vehicle, index into its function's pieces
-  std::vector<double> u;               // per vehicle, speed (jog term: flown length)
+  std::vector<double> u;               // per vehicle, speed
   SolverReport report;                 // the winning combination's Ipopt report
   double relative_tot_residual = 0.0;  // max_i of the winner's |u_i tau - L_i| / L_i
   long long combinations = 0;          // product of the piece counts

@@ -241,7 +241,7 @@ TEST(CombinationNlp, AnalyticDerivativesMatchFiniteDifferences) {
       p.a = L * u(rng);
       p.b = u(rng);
       p.c = trial % 2 ? 1e4 * u(rng) * L : 0.0;
-      terms.push_back(combination_term(p, 10.0, vmin));
+      terms.push_back(combination_term(p, 10.0));
     }
     const CombinationNlp nlp(terms, 10.0);
     Eigen::VectorXd x(nlp.num_variables());
@@ -261,7 +261,7 @@ TEST(CombinationNlp, InfeasibleCombinationIsReportedAsFailure) {
   a.length = 100.0, a.tot_min = 100.0 / 1.3, a.tot_max = 100.0 / 1.0;  // [76.9, 100] s
   b.length = 200.0, b.tot_min = 200.0 / 1.3, b.tot_max = 200.0 / 1.0;  // [153.8, 200] s
   a.b = b.b = 0.1;
-  const CombinationNlp nlp({combination_term(a, 0.0, 1.0), combination_term(b, 0.0, 1.0)}, 0.0);
+  const CombinationNlp nlp({combination_term(a, 0.0), combination_term(b, 0.0)}, 0.0);
   EXPECT_FALSE(nlp.intervals_intersect());
   const NlpSolution sol = solve_with_ipopt(nlp);
   EXPECT_FALSE(sol.report.ok()) << sol.report.BriefReport();
