@@ -12,6 +12,7 @@
 
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
+#include "core/planning/combination_limit_error.hpp"
 #include "core/planning/candidate_stage.hpp"
 #include "core/planning/plan_check.hpp"
 #include "core/planning/team_coordination.hpp"
@@ -221,7 +222,7 @@ double piece_minimum(const CoordinationPiece& p, double t0, double lo, double hi
   return p.cost(tau + t0, t0);
 }
 
-// The product of the counts; throws PlanningError naming k, N and k^N beyond the limit.
+// The product of the counts; throws CombinationLimitError naming k, N and k^N beyond the limit.
 long long checked_combinations(const std::vector<size_t>& counts, long long limit) {
   long double total = 1.0L;
   size_t k_max = 0;
@@ -229,12 +230,13 @@ long long checked_combinations(const std::vector<size_t>& counts, long long limi
   if (total > static_cast<long double>(limit)) {
     std::string list;
     for (size_t c : counts) list += (list.empty() ? "" : ", ") + std::to_string(c);
-    throw PlanningError(fmt::format(
+    throw CombinationLimitError(fmt::format(
         "centralized-enum: N = {} vehicles with up to k = {} candidate pieces each ({}) give "
         "{:.0Lf} combinations (k^N = {:.0Lf}), more than max_combinations = {}; lower planner.k "
         "or use the decoupled method",
         counts.size(), k_max, list, total,
-        std::pow(static_cast<long double>(k_max), static_cast<long double>(counts.size())), limit));
+        std::pow(static_cast<long double>(k_max), static_cast<long double>(counts.size())), limit),
+        static_cast<double>(total), static_cast<double>(limit));
   }
   return static_cast<long long>(total);
 }
@@ -365,6 +367,7 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
         }
       }
       chosen[d] = p;
+      ++out.nodes;
       visit(d + 1, l, h);
     }
     chosen[d] = -1;
@@ -395,24 +398,20 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   CandidateStage stage = build_candidate_stage(s, state);
 
   const auto tc = std::chrono::steady_clock::now();
-  // Every usable candidate gives a piece (extension can only add more), so k^N can be checked
-  // before the pieces are built.
-  {
-    std::vector<size_t> counts;
-    for (const std::vector<CandidatePath>& cs : stage.candidates)
-      counts.push_back(
-          static_cast<size_t>(std::count_if(cs.begin(), cs.end(), [](const CandidatePath& c) {
-            return c.waypoints.size() >= 2 && c.length > 0.0;
-          })));
-    checked_combinations(counts, options_.max_combinations);
-  }
+  // The limit is checked on the pieces (loiter-loop pieces included), not on the candidates:
+  // building them costs only what the decoupled method spends, and the error then gives the
+  // exact size of the search declined.
   TeamPlan plan;
   plan.formulation = name();
   TeamCoordination coordination = build_team_coordination(s, state, stage);
   plan.notes = coordination.notes;
   std::vector<CoordinationFunction> fs = std::move(coordination.functions);
+  const auto ts = std::chrono::steady_clock::now();
   const CombinationSearch search = search_combinations(fs, s.vehicles, options_);
+  plan.timing.search_ms = ms_since(ts);
   plan.solver_calls = static_cast<int>(search.solved);
+  plan.combination_search =
+      CombinationSearchCounts{static_cast<double>(search.combinations), search.solved, search.nodes};
   auto pieces_text = [&](const std::vector<int>& pieces) {
     std::string t;
     for (size_t i = 0; i < pieces.size(); ++i) {

@@ -30,7 +30,7 @@
 namespace cti {
 
 struct CentralizedEnumOptions {
-  long long max_combinations = 2'000'000;  // a clear PlanningError beyond this
+  long long max_combinations = 2'000'000;  // beyond this, a CombinationLimitError (no search)
   bool branch_and_bound = true;            // exact pruning by per-vehicle lower bounds
   IpoptOptions ipopt;                      // print_level 0: Ipopt prints nothing
   bool IsValid(std::string* why) const;
@@ -115,12 +115,15 @@ struct CombinationSearch {
   long long bound_pruned = 0;
   long long solved = 0;  // Ipopt calls
   long long failed = 0;  // of which did not converge
+  long long nodes = 0;   // tree nodes entered (a vehicle's piece chosen), leaves included
   // A failed solve whose combination could have beaten the winner (its lower bound is below
   // the winner's cost): its report. The planner must then not return a plan.
   bool failure_could_win = false;
   SolverReport worst_failure;
   std::vector<int> worst_failure_pieces;
 };
+// Throws CombinationLimitError, before any work, when the product of the piece counts exceeds
+// options.max_combinations.
 CombinationSearch search_combinations(const std::vector<CoordinationFunction>& functions,
                                       const std::vector<VehicleSpec>& specs,
                                       const CentralizedEnumOptions& options);

@@ -46,7 +46,9 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
     plan.communication_bytes += msg.size();
     received.push_back(decode_coordination_function(msg));
   }
+  const auto ts = std::chrono::steady_clock::now();
   const TotSolution tot = solve_team_tot(received, options_.method, options_.nlopt);
+  plan.timing.search_ms = ms_since(ts);
   plan.solver_reports.push_back(tot.report);
   plan.solver_calls = tot.subintervals;
   if (!tot.report.ok())

@@ -1,5 +1,6 @@
 // The centralized joint formulations (centralized-enum, centralized-trajectory) against the
 // decoupled method, their NLPs' derivatives and feasibility, and `cti compare`.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "core/model/planning_error.hpp"
+#include "core/planning/combination_limit_error.hpp"
 #include "core/planning/candidate_stage.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/planning/team_coordination.hpp"
@@ -301,12 +304,83 @@ TEST(CentralizedEnum, CombinationLimitGivesClearError) {
   o.max_combinations = 10;
   try {
     CentralizedEnumFormulation(o).plan(s, PlanningState::initial(s));
-    FAIL() << "expected a PlanningError";
-  } catch (const PlanningError& e) {
+    FAIL() << "expected a CombinationLimitError";
+  } catch (const CombinationLimitError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("N = 3"), std::string::npos) << msg;
     EXPECT_NE(msg.find("k^N"), std::string::npos) << msg;
     EXPECT_NE(msg.find("max_combinations = 10"), std::string::npos) << msg;
+    EXPECT_EQ(e.limit(), 10.0);
+    // The exact size of the search declined: the product of the pieces' counts, loiter-loop
+    // pieces included.
+    const PlanningState st = PlanningState::initial(s);
+    const TeamCoordination tc = build_team_coordination(s, st, build_candidate_stage(s, st));
+    double product = 1.0;
+    for (const CoordinationFunction& f : tc.functions) product *= static_cast<double>(f.pieces().size());
+    EXPECT_EQ(e.combinations(), product);
+    EXPECT_NE(msg.find(fmt::format("give {:.0f} combinations", product)), std::string::npos) << msg;
+  }
+}
+
+// Oracle for the search's node count: the prefixes (a piece for each of vehicles 0..d) whose
+// TOT intervals meet and leave every later vehicle a piece meeting them, counted by depth.
+void count_open_prefixes(const std::vector<CoordinationFunction>& fs, size_t d, double lo, double hi,
+                         std::vector<long long>& by_depth) {
+  for (const CoordinationPiece& p : fs[d].pieces()) {
+    const double l = std::max(lo, p.tot_min), h = std::min(hi, p.tot_max);
+    if (l > h) continue;
+    bool open = true;
+    for (size_t j = d + 1; j < fs.size() && open; ++j)
+      open = std::any_of(fs[j].pieces().begin(), fs[j].pieces().end(),
+                         [&](const CoordinationPiece& q) { return std::max(l, q.tot_min) <= std::min(h, q.tot_max); });
+    if (!open) continue;
+    ++by_depth[d];
+    if (d + 1 < fs.size()) count_open_prefixes(fs, d + 1, l, h, by_depth);
+  }
+}
+
+// The plan carries the search's own counts. The space is the product of the piece counts; each
+// evaluated combination is one Ipopt solve; the exhaustive search enters exactly the open
+// prefixes and solves every open complete combination, and branch and bound does no more.
+TEST(CentralizedEnum, PlanCarriesTheSearchCounts) {
+  for (const auto& [seed, vehicles, k] : {std::tuple{3u, 2, 3}, std::tuple{8u, 3, 2}}) {
+    const Scenario s = small_scenario(seed, vehicles, k);
+    SCOPED_TRACE(testing::Message() << "seed " << seed << ", N = " << vehicles << ", k = " << k);
+    const PlanningState st = PlanningState::initial(s);
+    CentralizedEnumOptions exhaustive;
+    exhaustive.branch_and_bound = false;
+    const TeamPlan all = CentralizedEnumFormulation(exhaustive).plan(s, st);
+    const TeamPlan bnb = CentralizedEnumFormulation().plan(s, st);
+    ASSERT_TRUE(all.combination_search.has_value());
+    ASSERT_TRUE(bnb.combination_search.has_value());
+    const CombinationSearchCounts &a = *all.combination_search, &b = *bnb.combination_search;
+
+    double product = 1.0;
+    for (const CoordinationFunction& f : all.coordination) product *= static_cast<double>(f.pieces().size());
+    EXPECT_EQ(a.combinations, product);
+    EXPECT_EQ(b.combinations, product);  // the same pieces
+    EXPECT_EQ(a.evaluated, all.solver_calls);
+    EXPECT_EQ(b.evaluated, bnb.solver_calls);
+
+    std::vector<long long> by_depth(all.coordination.size(), 0);
+    count_open_prefixes(all.coordination, 0, -kInf, kInf, by_depth);
+    long long nodes = 0;
+    for (long long n : by_depth) nodes += n;
+    EXPECT_EQ(a.nodes, nodes);
+    EXPECT_EQ(a.evaluated, by_depth.back());
+    EXPECT_LE(b.nodes, a.nodes);
+    EXPECT_LE(b.evaluated, a.evaluated);
+    EXPECT_GE(b.evaluated, 1);
+
+    for (const TeamPlan* p : {&all, &bnb}) {
+      EXPECT_TRUE(std::isfinite(p->timing.search_ms));
+      EXPECT_LE(p->timing.search_ms, p->timing.coordination_ms);
+    }
+    // The decoupled method searches no combinations; its team-level step is the TOT solve.
+    const TeamPlan d = DecoupledFormulation().plan(s, st);
+    EXPECT_FALSE(d.combination_search.has_value());
+    EXPECT_TRUE(std::isfinite(d.timing.search_ms));
+    EXPECT_LE(d.timing.search_ms, d.timing.coordination_ms);
   }
 }
 

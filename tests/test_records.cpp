@@ -91,6 +91,8 @@ TEST(PlanJson, RoundTripGivesBackThePlanIncludingAnUnboundedInterval) {
   EXPECT_EQ(back.solver_reports.size(), plan.solver_reports.size());
   EXPECT_EQ(back.notes, plan.notes);
   EXPECT_EQ(back.timing.total_ms, plan.timing.total_ms);
+  EXPECT_EQ(back.timing.search_ms, plan.timing.search_ms);
+  EXPECT_FALSE(back.combination_search.has_value());
   ASSERT_EQ(back.vehicles.size(), plan.vehicles.size());
   for (size_t i = 0; i < plan.vehicles.size(); ++i) {
     const VehiclePlan &a = plan.vehicles[i], &b = back.vehicles[i];
@@ -112,6 +114,27 @@ TEST(PlanJson, RoundTripGivesBackThePlanIncludingAnUnboundedInterval) {
   }
   // And the document of what was read back is the document written.
   EXPECT_EQ(nlohmann::json(back), nlohmann::json::parse(nlohmann::json(plan).dump()));
+}
+
+// A combination search's counts and time are kept; a plan written before them reads back
+// without them.
+TEST(PlanJson, CombinationSearchCountsRoundTrip) {
+  TeamPlan plan = magicc_plan();
+  plan.combination_search = CombinationSearchCounts{2.56e10, 37, 412};
+  plan.timing.search_ms = 3.25;
+  nlohmann::json doc = nlohmann::json(plan);
+  const TeamPlan back = doc.get<TeamPlan>();
+  ASSERT_TRUE(back.combination_search.has_value());
+  EXPECT_EQ(back.combination_search->combinations, 2.56e10);
+  EXPECT_EQ(back.combination_search->evaluated, 37);
+  EXPECT_EQ(back.combination_search->nodes, 412);
+  EXPECT_EQ(back.timing.search_ms, 3.25);
+
+  doc.erase("combination_search");
+  doc["timing_ms"].erase("search");
+  const TeamPlan old = doc.get<TeamPlan>();
+  EXPECT_FALSE(old.combination_search.has_value());
+  EXPECT_TRUE(std::isnan(old.timing.search_ms));
 }
 
 TEST(PlanJson, RejectsAMalformedInterval) {

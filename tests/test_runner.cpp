@@ -234,6 +234,22 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
   EXPECT_EQ(find_metric(ExperimentMode::Plan, "tot_spread_s")->gloss(),
             "spread of the vehicles' planned arrival times (s)");
   EXPECT_EQ(find_metric(ExperimentMode::Plan, "no_such_metric"), nullptr);
+  // The decoupled method's team-level step is its TOT solve; it searches no combinations.
+  EXPECT_EQ(r.metrics.at("search_ms"), plan.timing.search_ms);
+  EXPECT_TRUE(std::isnan(r.metrics.at("combinations")));
+  EXPECT_TRUE(std::isnan(r.metrics.at("combinations_evaluated")));
+  EXPECT_TRUE(std::isnan(r.metrics.at("search_nodes")));
+
+  // The joint search's own counts, as its plan reports them.
+  const TeamPlan joint = builtin_formulations().create("centralized-enum")->plan(s, PlanningState::initial(s));
+  ASSERT_TRUE(joint.combination_search.has_value());
+  CaseRecord j;
+  record_plan_metrics(s, joint, 12.0, j);
+  EXPECT_EQ(j.metrics.at("search_ms"), joint.timing.search_ms);
+  EXPECT_EQ(j.metrics.at("combinations"), joint.combination_search->combinations);
+  EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(joint.combination_search->evaluated));
+  EXPECT_EQ(j.metrics.at("search_nodes"), static_cast<double>(joint.combination_search->nodes));
+  EXPECT_GE(j.metrics.at("combinations"), j.metrics.at("combinations_evaluated"));
 }
 
 TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {

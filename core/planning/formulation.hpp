@@ -2,7 +2,9 @@
 // A team planner: from a scenario and the team's current state, a plan for every vehicle.
 // Implementations are found by name in a FormulationRegistry (formulations/builtin.hpp
 // lists the built-in ones).
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,18 @@ struct PlanTiming {
   double coordination_ms = 0.0;  // coordination functions and TOT (or the joint solve)
   double trajectory_ms = 0.0;
   double total_ms = 0.0;
+  // The team-level choice alone, within coordination_ms: the team TOT from the received
+  // coordination functions, or the search over combinations of pieces. Apart from the stages
+  // every coordinated formulation shares, so the cost of the choice itself shows. NaN: the
+  // formulation has no such step.
+  double search_ms = std::numeric_limits<double>::quiet_NaN();
+};
+
+// What a search over combinations of the vehicles' pieces (one piece per vehicle) did.
+struct CombinationSearchCounts {
+  double combinations = 0.0;  // the search space: the product of the vehicles' piece counts
+  long long evaluated = 0;    // combinations whose joint problem was solved
+  long long nodes = 0;        // search-tree nodes entered: partial and complete choices
 };
 
 struct TeamPlan {
@@ -42,6 +56,7 @@ struct TeamPlan {
   size_t communication_bytes = 0;
   int solver_calls = 0;
   std::vector<SolverReport> solver_reports;
+  std::optional<CombinationSearchCounts> combination_search;  // set by a combination search
   // Kept for figures and inspection.
   std::shared_ptr<const RoadGraph> graph;
   std::vector<std::vector<CandidatePath>> candidates;

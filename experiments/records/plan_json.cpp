@@ -167,11 +167,14 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
          {"paths", plan.timing.paths_ms},
          {"coordination", plan.timing.coordination_ms},
          {"trajectory", plan.timing.trajectory_ms},
+         {"search", number_to_json(plan.timing.search_ms)},
          {"total", plan.timing.total_ms}}},
        {"communication_bytes", plan.communication_bytes},
        {"solver_calls", plan.solver_calls},
        {"solver_reports", plan.solver_reports},
        {"notes", plan.notes}};
+  if (const auto& c = plan.combination_search)
+    j["combination_search"] = {{"combinations", c->combinations}, {"evaluated", c->evaluated}, {"nodes", c->nodes}};
 }
 
 void from_json(const nlohmann::json& j, TeamPlan& plan) {
@@ -188,6 +191,13 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   plan.timing.coordination_ms = number_from_json(t.at("coordination"));
   plan.timing.trajectory_ms = number_from_json(t.at("trajectory"));
   plan.timing.total_ms = number_from_json(t.at("total"));
+  // Plans written before these fields have neither.
+  if (t.contains("search")) plan.timing.search_ms = number_from_json(t.at("search"));
+  if (j.contains("combination_search")) {
+    const nlohmann::json& c = j.at("combination_search");
+    plan.combination_search = CombinationSearchCounts{number_from_json(c.at("combinations")),
+                                                      c.at("evaluated").get<long long>(), c.at("nodes").get<long long>()};
+  }
   plan.communication_bytes = j.at("communication_bytes").get<size_t>();
   plan.solver_calls = j.at("solver_calls").get<int>();
   plan.solver_reports = j.at("solver_reports").get<std::vector<SolverReport>>();

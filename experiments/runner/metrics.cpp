@@ -32,6 +32,13 @@ double tot_spread(const TeamPlan& p) {
   return hi - lo;
 }
 
+// A count of the plan's combination search; NaN for a formulation that does none.
+template <class T>
+double search_count(const MetricInput& in, T CombinationSearchCounts::*field) {
+  const auto& c = plan(in).combination_search;
+  return c ? static_cast<double>((*c).*field) : kNaN;
+}
+
 const std::vector<MetricInfo>& plan_team() {
   static const std::vector<MetricInfo> m = {
       team("team_cost", "", "sum of the vehicles' costs of the plan", [](const MetricInput& in) { return plan(in).team_cost; }),
@@ -51,6 +58,18 @@ const std::vector<MetricInfo>& plan_team() {
            [](const MetricInput& in) { return static_cast<double>(plan(in).communication_bytes); }),
       team("solver_calls", "", "numerical solver calls",
            [](const MetricInput& in) { return static_cast<double>(plan(in).solver_calls); }),
+      team("search_ms", "ms",
+           "the team-level choice alone: the team TOT from the coordination functions, or the search over "
+           "combinations of pieces",
+           [](const MetricInput& in) { return plan(in).timing.search_ms; }, true),
+      team("combinations", "",
+           "combinations of one piece per vehicle a joint search spans (the product of the piece counts, k^N for k "
+           "each); for a case not run, the number it would have needed",
+           [](const MetricInput& in) { return search_count(in, &CombinationSearchCounts::combinations); }),
+      team("combinations_evaluated", "", "combinations whose joint problem the search solved (one Ipopt solve each)",
+           [](const MetricInput& in) { return search_count(in, &CombinationSearchCounts::evaluated); }),
+      team("search_nodes", "", "search-tree nodes the joint search entered (one vehicle's piece chosen), leaves included",
+           [](const MetricInput& in) { return search_count(in, &CombinationSearchCounts::nodes); }),
       team("extended_vehicles", "", "vehicles whose path is lengthened by loiter loops",
            [](const MetricInput& in) {
              return static_cast<double>(std::count_if(plan(in).vehicles.begin(), plan(in).vehicles.end(),
