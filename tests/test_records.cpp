@@ -198,7 +198,22 @@ TEST(RunRecordJson, RoundTripGivesBackTheRecordWithMissingAndInfiniteValues) {
   failed.error = "planning failed: no common TOT";
   const CaseRecord fb = record_from_json(record_to_json_line(failed));
   EXPECT_FALSE(fb.ok);
+  EXPECT_FALSE(fb.not_run);
   EXPECT_EQ(fb.error, failed.error);
+
+  // A case the planner declined keeps its status and the size of the search it declined.
+  CaseRecord declined = failed;
+  declined.not_run = true;
+  declined.error = "not run: centralized-enum: ... more than max_combinations = 5";
+  declined.metrics = {{"combinations", 2.56e10}};
+  declined.vehicles.clear();
+  const std::string dline = record_to_json_line(declined);
+  EXPECT_EQ(nlohmann::json::parse(dline).at("status"), "not_run");
+  const CaseRecord db = record_from_json(dline);
+  EXPECT_FALSE(db.ok);
+  EXPECT_TRUE(db.not_run);
+  EXPECT_EQ(db.error, declined.error);
+  EXPECT_EQ(db.metrics.at("combinations"), 2.56e10);
 }
 
 TEST(RunRecordJson, RejectsTextThatIsNoRecord) {

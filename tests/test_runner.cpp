@@ -441,6 +441,63 @@ seeds: 2
   EXPECT_NE(r.out.find("2 failed"), std::string::npos) << r.out;
 }
 
+// A case whose search exceeds the planner's limit is recorded as not run, with the size of the
+// search it would have needed, and is neither a failure nor left out of the table.
+TEST(Runner, CasesBeyondTheSearchLimitAreRecordedAsNotRun) {
+  const fs::path dir = scratch("not_run");
+  write(dir / "exp.yaml", R"(name: limit
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled, centralized-enum]
+set: {formulation_options.centralized-enum.max_combinations: 4}
+sweep:
+  planner.k: [1, 3]
+seeds: 2
+metrics: [plan_ms, combinations]
+)");
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 8u);
+  size_t not_run = 0, searched = 0;
+  for (const auto& [id, j] : recs) {
+    SCOPED_TRACE(j.dump());
+    if (j["formulation"] != "centralized-enum") {
+      EXPECT_EQ(j["status"], "ok");
+      continue;
+    }
+    // The limit splits the cases: one candidate each (plus loiter-loop pieces where needed)
+    // gives few combinations, three give more.
+    const double combinations = j["metrics"]["combinations"].get<double>();
+    if (j["status"] == "not_run") {
+      ++not_run;
+      EXPECT_GT(combinations, 4.0);
+      EXPECT_EQ(j["metrics"].size(), 1u);  // the search's size, and nothing measured
+      EXPECT_EQ(j["error"].get<std::string>().rfind("not run: centralized-enum: ", 0), 0u);
+      EXPECT_NE(j["error"].get<std::string>().find("more than max_combinations = 4"), std::string::npos);
+      EXPECT_NE(j["error"].get<std::string>().find(fmt::format("give {:.0f} combinations", combinations)),
+                std::string::npos);
+    } else {
+      ++searched;
+      EXPECT_EQ(j["status"], "ok");
+      EXPECT_LE(combinations, 4.0);
+    }
+  }
+  EXPECT_GT(not_run, 0u);
+  EXPECT_GT(searched, 0u);
+  const std::string summary = read(dir / "out/summary.md");
+  EXPECT_NE(summary.find(fmt::format("0 failed, {} not run)", not_run)), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| cases | failed | not run |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(" (needs "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## Not run"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("## Failures"), std::string::npos) << summary;
+  EXPECT_NE(read(dir / "out/results.csv").find(",not_run,centralized-enum,"), std::string::npos);
+  EXPECT_NE(r.out.find(fmt::format("0 failed, {} not run", not_run)), std::string::npos) << r.out;
+  const nlohmann::json manifest = nlohmann::json::parse(read(dir / "out/manifest.json"));
+  EXPECT_EQ(manifest["not_run"], not_run);
+  EXPECT_EQ(manifest["failed"], 0);
+}
+
 // A malformed experiment: the message names file:line, the key and the problem, and nothing runs.
 struct BadFile {
   std::string name;

@@ -108,17 +108,18 @@ class Progress {
 
   void case_done(const CaseProgress& p) {
     std::lock_guard<std::mutex> g(mu_);
-    done_ = p.done, ran_ = p.ran, failed_ = p.failed;
+    done_ = p.done, ran_ = p.ran, failed_ = p.failed, not_run_ = p.not_run;
     const CaseRecord& r = *p.record;
     const std::string what = fmt::format("{}{}, seed {}", r.formulation, params_text(r), r.mc_seed);
     if (bar_) {
-      if (!r.ok) {
+      if (failed_case(r)) {
         fmt::print(err_, "\r\033[KFAILED {} ({}): {}\n", what, r.id, r.error);
       }
       draw_locked();
     } else {
-      fmt::print(err_, "[{:>{}}/{}] {:<6} {:>7.2f} s  {}{}  (elapsed {}, ETA {})\n", done_, digits(), total_,
-                 r.ok ? "ok" : "FAILED", r.wall_s, what, r.ok ? "" : ": " + r.error, clock_text(elapsed()), clock_text(eta()));
+      fmt::print(err_, "[{:>{}}/{}] {:<7} {:>7.2f} s  {}{}  (elapsed {}, ETA {})\n", done_, digits(), total_,
+                 r.ok ? "ok" : r.not_run ? "not run" : "FAILED", r.wall_s, what, r.ok ? "" : ": " + r.error,
+                 clock_text(elapsed()), clock_text(eta()));
     }
     err_.flush();
   }
@@ -153,9 +154,10 @@ class Progress {
     const int width = 30;
     const double frac = total_ ? static_cast<double>(done_) / total_ : 1.0;
     const int filled = static_cast<int>(std::floor(frac * width));
-    fmt::print(err_, "\r\033[K[{}{}] {}/{} ({:.0f}%){}  elapsed {}  ETA {}", std::string(filled, '#'),
+    fmt::print(err_, "\r\033[K[{}{}] {}/{} ({:.0f}%){}{}  elapsed {}  ETA {}", std::string(filled, '#'),
                std::string(width - filled, '.'), done_, total_, 100.0 * frac,
-               failed_ ? fmt::format("  {} failed", failed_) : std::string(), clock_text(elapsed()), clock_text(eta()));
+               failed_ ? fmt::format("  {} failed", failed_) : std::string(),
+               not_run_ ? fmt::format("  {} not run", not_run_) : std::string(), clock_text(elapsed()), clock_text(eta()));
     err_.flush();
   }
 
@@ -166,7 +168,7 @@ class Progress {
   std::condition_variable cv_;
   std::thread ticker_;
   bool finished_ = false;
-  size_t to_run_ = 0, done_ = 0, total_ = 0, ran_ = 0, failed_ = 0;
+  size_t to_run_ = 0, done_ = 0, total_ = 0, ran_ = 0, failed_ = 0, not_run_ = 0;
 };
 
 std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
@@ -214,6 +216,7 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                             {"cases", out.total},
                             {"recorded", out.records.size()},
                             {"failed", out.failed},
+                            {"not_run", out.not_run},
                             {"complete", out.complete()},
                             {"orphan_records", out.orphans},
                             {"sessions", ss}};
@@ -286,8 +289,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
     fmt::print(io.out, "note: the experiment file differs from the copy in {} (kept as experiment.previous.yaml); "
                        "cases whose definition changed were run again\n", a.out_dir);
   if (out.orphans) fmt::print(io.out, "note: {} records in runs.jsonl belong to no case of this experiment file\n", out.orphans);
-  fmt::print(io.out, "{} of {} cases recorded ({} run now in {:.1f} s with {} jobs), {} failed; wrote {}/summary.md\n",
-             out.records.size(), out.total, out.ran, out.wall_s, out.jobs, out.failed, a.out_dir);
+  fmt::print(io.out, "{} of {} cases recorded ({} run now in {:.1f} s with {} jobs), {} failed{}; wrote {}/summary.md\n",
+             out.records.size(), out.total, out.ran, out.wall_s, out.jobs, out.failed,
+             out.not_run ? fmt::format(", {} not run (beyond a search limit)", out.not_run) : std::string(), a.out_dir);
   if (!out.complete())
     fmt::print(io.out, "incomplete: finish with `cti run {} --out {} --resume`\n", a.experiment, a.out_dir);
   return a.interactive && g_stop ? kExitInterrupted : kExitOk;

@@ -48,7 +48,7 @@ void to_json(nlohmann::json& j, const CaseRecord& r) {
        {"params", params},
        {"mc_seed", r.mc_seed},
        {"seed", r.seed},
-       {"status", r.ok ? "ok" : "failed"},
+       {"status", r.ok ? "ok" : r.not_run ? "not_run" : "failed"},
        {"error", r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
        {"metrics", numbers_to_json(r.metrics)},
        {"vehicles", vehicles},
@@ -76,6 +76,7 @@ void from_json(const nlohmann::json& j, CaseRecord& r) {
     r.mc_seed = j.value("mc_seed", 0);
     r.seed = j.value("seed", 0u);
     r.ok = j["status"] == "ok";
+    r.not_run = j["status"] == "not_run";
     if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
     r.notes = j.value("notes", std::string());
     if (j.contains("metrics") && j["metrics"].is_object())

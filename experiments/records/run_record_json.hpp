@@ -2,7 +2,8 @@
 // Case records as JSON: one object per line of runs.jsonl (numbers follow json_document.hpp).
 //
 // {"case", "index", "formulation", "params": {key path: value}, "mc_seed", "seed",
-//  "status": "ok" | "failed", "error" (null when ok), "metrics": {name: value},
+//  "status": "ok" | "failed" | "not_run" (the planner declined: its search exceeds a limit
+//  it was given), "error" (null when ok), "metrics": {name: value},
 //  "vehicles": [{"id", name: value...}], "notes", "wall_s", "finished",
 //  "schema_version", "cti_version", "cti_commit"}
 // A parameter value is a JSON number when its text is the number's own JSON text ("3",

@@ -122,6 +122,7 @@ struct Group {
   std::vector<size_t> cases;        // case indices
   std::vector<const CaseRecord*> records;  // recorded ones
   std::vector<const CaseRecord*> ok;
+  std::vector<const CaseRecord*> not_run;  // declined by the planner (CaseRecord::not_run)
 };
 
 std::vector<Group> make_groups(const Experiment& e, const std::vector<ExperimentCase>& cases,
@@ -140,6 +141,7 @@ std::vector<Group> make_groups(const Experiment& e, const std::vector<Experiment
     if (const CaseRecord* r = by_case[c.index]) {
       g.records.push_back(r);
       if (r->ok) g.ok.push_back(r);
+      if (r->not_run) g.not_run.push_back(r);
     }
   }
   std::vector<Group> out;
@@ -156,6 +158,24 @@ GroupStat metric_stat(const Group& g, const std::string& m, Statistic s) {
   std::vector<double> v;
   for (const CaseRecord* r : g.ok) v.push_back(metric_of(*r, m));
   return group_stat(v, s);
+}
+
+// "5 (needs 1.2e+07 to 3.4e+09 combinations)": how many of the group's cases were not run and
+// the size of the searches they would have needed (the metrics such a record keeps).
+std::string not_run_cell(const Group& g) {
+  if (g.not_run.empty()) return "0";
+  std::map<std::string, std::pair<double, double>> range;
+  for (const CaseRecord* r : g.not_run)
+    for (const auto& [m, v] : r->metrics) {
+      if (!std::isfinite(v)) continue;
+      auto [it, fresh] = range.try_emplace(m, v, v);
+      if (!fresh) it->second = {std::min(it->second.first, v), std::max(it->second.second, v)};
+    }
+  std::string needs;
+  for (const auto& [m, lohi] : range)
+    needs += (needs.empty() ? "" : ", ") +
+             (lohi.first == lohi.second ? num(lohi.first) : num(lohi.first) + " to " + num(lohi.second)) + " " + m;
+  return needs.empty() ? std::to_string(g.not_run.size()) : fmt::format("{} (needs {})", g.not_run.size(), needs);
 }
 
 std::string stat_name(Statistic s) {
@@ -317,8 +337,8 @@ Report build_report(const ReportInput& in) {
   if (!out.complete())
     add(fmt::format("**Incomplete:** {} of {} cases are recorded. Finish with `cti run {} --out {} --resume`.\n\n",
                     out.records.size(), out.total, e.file, in.out_dir.empty() ? "DIR" : in.out_dir));
-  size_t failed = 0;
-  for (const CaseRecord& r : out.records) failed += !r.ok;
+  size_t failed = 0, not_run = 0;
+  for (const CaseRecord& r : out.records) failed += failed_case(r), not_run += r.not_run;
   double wall_total = 0.0;
   for (const RunSession& s : in.sessions) wall_total += s.wall_s;
   const RunSession last = in.sessions.empty() ? RunSession{} : in.sessions.back();
@@ -327,8 +347,9 @@ Report build_report(const ReportInput& in) {
   add(fmt::format("| scenario | {} |\n", e.has_generator ? "random, from `generator:` (see the experiment file)"
                                                           : "`" + e.scenario_file + "`"));
   add(fmt::format("| mode | {} |\n", to_string(e.mode)));
-  add(fmt::format("| cases | {} ({} recorded: {} ok, {} failed) |\n", out.total, out.records.size(),
-                  out.records.size() - failed, failed));
+  add(fmt::format("| cases | {} ({} recorded: {} ok, {} failed{}) |\n", out.total, out.records.size(),
+                  out.records.size() - failed - not_run, failed,
+                  not_run ? fmt::format(", {} not run", not_run) : std::string()));
   std::string seeds;
   if (e.seeds.size() > 6 && e.seeds.back() - e.seeds.front() + 1 == static_cast<int>(e.seeds.size()))
     seeds = fmt::format("{} to {}", e.seeds.front(), e.seeds.back());
@@ -382,17 +403,23 @@ Report build_report(const ReportInput& in) {
   };
   if (e.table_groups) {
     add(fmt::format("\n## Results by group\n\nEach cell: {} over the group's successful cases; (k/n) when only k of them "
-                    "have the value.\n\n",
-                    stat_name(e.statistic)));
+                    "have the value.{}\n\n",
+                    stat_name(e.statistic),
+                    not_run ? " Not run: cases the planner declined because their search exceeds the limit it was given, "
+                              "with the size of the searches they would have needed; they are not failures, and the "
+                              "cells leave them out."
+                            : ""));
     std::vector<std::string> cols{"cases", "failed"};
+    if (not_run) cols.push_back("not run");
     for (const std::string& m : e.metrics) cols.push_back(m);
     add(group_header(cols));
     for (const Group& g : groups) {
       std::string row = group_cells(g);
-      const size_t nfail = g.records.size() - g.ok.size();
+      const size_t nfail = g.records.size() - g.ok.size() - g.not_run.size();
       row += fmt::format(" {} | {} |", g.records.size() == g.cases.size() ? std::to_string(g.cases.size())
                                                                              : fmt::format("{}/{}", g.records.size(), g.cases.size()),
                          nfail);
+      if (not_run) row += " " + not_run_cell(g) + " |";
       for (const std::string& m : e.metrics) row += " " + stat_cell(metric_stat(g, m, e.statistic), e.statistic, g.ok.size()) + " |";
       add(row + "\n");
     }
@@ -557,7 +584,7 @@ Report build_report(const ReportInput& in) {
     std::vector<std::string> order;
     std::map<std::string, std::pair<size_t, const CaseRecord*>> by_error;
     for (const CaseRecord& r : out.records) {
-      if (r.ok) continue;
+      if (!failed_case(r)) continue;
       if (!by_error.count(r.error)) order.push_back(r.error);
       auto& slot = by_error[r.error];
       if (slot.first++ == 0) slot.second = &r;
@@ -570,6 +597,17 @@ Report build_report(const ReportInput& in) {
       std::string shown = err.size() > 300 ? err.substr(0, 300) + "..." : err;
       add(fmt::format("| {} | {} | `{}` {} |\n", md_escape(shown), count, first->id, md_escape(label)));
     }
+  }
+
+  // ---- not run
+  if (not_run > 0) {
+    const auto first = std::find_if(out.records.begin(), out.records.end(), [](const CaseRecord& r) { return r.not_run; });
+    std::string label = first->formulation;
+    for (const auto& [k, v] : first->params) label += fmt::format(", {}={}", k, v);
+    add(fmt::format("\n## Not run ({} of {} recorded cases)\n\nTheir planner declined them before searching: the search "
+                    "they need is larger than the limit the experiment gave it. The group table's `not run` column gives "
+                    "how large. The first, `{}` {}, seed {}: {}\n",
+                    not_run, out.records.size(), first->id, md_escape(label), first->mc_seed, md_escape(first->error)));
   }
 
   // ---- glossary

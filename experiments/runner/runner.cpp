@@ -37,6 +37,7 @@
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/figures/simulation_figures.hpp"
+#include "core/planning/combination_limit_error.hpp"
 #include "core/planning/formulation.hpp"
 #include "core/planning/plan_failure.hpp"
 #include "formulations/builtin.hpp"
@@ -398,7 +399,8 @@ std::string results_csv_header(const Experiment& e) {
 }
 
 std::string record_to_csv_line(const Experiment& e, const CaseRecord& r) {
-  std::string line = fmt::format("{},{},{}", r.id, r.ok ? "ok" : "failed", csv_field(r.formulation));
+  std::string line =
+      fmt::format("{},{},{}", r.id, r.ok ? "ok" : r.not_run ? "not_run" : "failed", csv_field(r.formulation));
   for (const std::string& k : e.sweep_keys()) {
     std::string v;
     for (const auto& [pk, pv] : r.params)
@@ -500,10 +502,16 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       }
     }
     r.ok = true;
+  } catch (const CombinationLimitError& ex) {
+    // Declined, not failed: what is recorded is how large the search would have been.
+    r.not_run = true;
+    r.error = std::string("not run: ") + ex.what();
+    r.metrics = {{"combinations", ex.combinations()}};
+    r.vehicles.clear();
   } catch (...) {
     r.error = plan_failure_message(std::current_exception());
   }
-  if (!r.ok) r.metrics.clear(), r.vehicles.clear();
+  if (!r.ok && !r.not_run) r.metrics.clear(), r.vehicles.clear();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
   for (const auto& [path, svg] : figures) write_file_atomic(figures_out_dir + "/" + path, svg);
   r.finished = utc_now();
@@ -671,8 +679,9 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
 
   AppendFile runs_file(runs_path), csv_file(csv_path);
   std::mutex mu;
-  size_t recorded = out.resumed, failed = 0;
-  for (const auto& r : done) failed += r && !r->ok;
+  size_t recorded = out.resumed, failed = 0, not_run = 0;
+  for (const auto& r : done)
+    if (r) failed += failed_case(*r), not_run += r->not_run;
   if (o.on_start) o.on_start(pending.size(), recorded, cases.size());
 
   std::atomic<size_t> next{0};
@@ -692,7 +701,8 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
         csv_file.append(record_to_csv_line(e, r));
         ++recorded;
         ++out.ran;
-        failed += !r.ok;
+        failed += failed_case(r);
+        not_run += r.not_run;
         done[c.index] = std::move(r);
         if (o.on_case_done) {
           CaseProgress p;
@@ -701,6 +711,7 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
           p.ran = out.ran;
           p.to_run = pending.size();
           p.failed = failed;
+          p.not_run = not_run;
           p.elapsed_s = std::chrono::duration<double>(clock::now() - t_start).count();
           p.record = &*done[c.index];
           o.on_case_done(p);
@@ -727,8 +738,8 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
   out.stopped = out.ran < pending.size();
   for (auto& r : done)
     if (r) out.records.push_back(std::move(*r));
-  out.failed = 0;
-  for (const CaseRecord& r : out.records) out.failed += !r.ok;
+  out.failed = out.not_run = 0;
+  for (const CaseRecord& r : out.records) out.failed += failed_case(r), out.not_run += r.not_run;
   out.wall_s = std::chrono::duration<double>(clock::now() - t_start).count();
   return out;
 }

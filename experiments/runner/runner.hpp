@@ -70,7 +70,12 @@ struct RunsFile {
 };
 RunsFile read_runs_file(const std::string& path);
 
+// A case that neither succeeded nor was declined by its planner.
+inline bool failed_case(const CaseRecord& r) { return !r.ok && !r.not_run; }
+
 // Runs one case: builds its formulation, plans or simulates, and records metrics or the error.
+// A CombinationLimitError (the planner declines a search beyond its limit) records the case as
+// not run, with the metric `combinations` set to the size of the search declined.
 // When `figures_out_dir` is not empty, writes the case figures `figure_kinds` there
 // (atomically, before returning, so a recorded case always has its figures).
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir = "",
@@ -82,6 +87,7 @@ struct CaseProgress {
   size_t ran = 0;       // cases finished in this session
   size_t to_run = 0;    // cases this session set out to run
   size_t failed = 0;    // failed cases among those recorded
+  size_t not_run = 0;   // cases the planner declined (CaseRecord::not_run) among those recorded
   double elapsed_s = 0.0;  // this session
   const CaseRecord* record = nullptr;  // the case just finished
 };
@@ -104,7 +110,8 @@ struct RunOutcome {
   size_t total = 0;          // cases of the experiment
   size_t resumed = 0;        // found recorded at the start
   size_t ran = 0;            // run in this session
-  size_t failed = 0;         // failed among `records`
+  size_t failed = 0;         // failed among `records` (not counting those not run)
+  size_t not_run = 0;        // declined by the planner among `records` (CaseRecord::not_run)
   size_t orphans = 0;        // records in runs.jsonl that match no case of the experiment
   bool dropped_partial_line = false;
   bool experiment_changed = false;  // the copy in out_dir differed from the experiment file
