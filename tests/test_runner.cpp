@@ -532,6 +532,13 @@ formulations: [decoupled]
 
 std::string with(const std::string& extra) { return std::string(kGood) + extra; }
 
+// `formulations:` as a block list: centralized-enum (line 5), then `more` (from line 6).
+std::string entries(const std::string& more) {
+  return "name: bad\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\nformulations:\n"
+         "  - centralized-enum\n" +
+         more;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Runner, RejectsMalformedExperiment,
     ::testing::Values(
@@ -562,7 +569,35 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"index_out_of_range", with("set:\n  vehicles[7].v_max: 2\n"), 6, "set.vehicles[7].v_max",
                 "index 7 is out of range"},
         BadFile{"figure_unknown_x", with("figures:\n  - {name: f, x: planner.m, y: team_cost}\n"), 6, "figures[0].x",
-                "unknown group_by key 'planner.m'"}),
+                "unknown group_by key 'planner.m'"},
+        BadFile{"entry_unknown_formulation", entries("  - {name: decoupld, label: d}\n"), 6, "formulations[1].name",
+                "unknown formulation 'decoupld' (did you mean 'decoupled'?"},
+        BadFile{"entry_unknown_key", entries("  - {name: centralized-enum, lable: e}\n"), 6, "formulations[1].lable",
+                "unknown key (did you mean 'label'?)"},
+        BadFile{"entry_unknown_option", entries("  - name: centralized-enum\n    set:\n      branch_and_bond: true\n"), 8,
+                "formulations[1].set.branch_and_bond", "unknown option 'branch_and_bond' (known: max_combinations"},
+        BadFile{"entry_bad_option_value", entries("  - {name: centralized-enum, set: {max_combinations: 0}}\n"), 6,
+                "formulations[1].set.max_combinations", "option 'max_combinations': 0 is outside the allowed range [1, "},
+        BadFile{"entry_option_not_a_value", entries("  - {name: centralized-enum, set: {max_combinations: [1, 2]}}\n"), 6,
+                "formulations[1].set.max_combinations", "expected a value"},
+        BadFile{"entry_set_not_a_mapping", entries("  - {name: centralized-enum, set: [branch_and_bound]}\n"), 6,
+                "formulations[1].set", "expected a mapping of centralized-enum's options to values"},
+        BadFile{"entry_same_label_twice", entries("  - {name: centralized-enum, set: {branch_and_bound: false}}\n"), 6,
+                "formulations[1]", "'centralized-enum' is listed twice (also formulations[0]); give each entry"},
+        BadFile{"entry_label_taken", entries("  - {name: decoupled, label: centralized-enum}\n"), 6, "formulations[1].label",
+                "'centralized-enum' is listed twice (also formulations[0])"},
+        BadFile{"entry_bad_label", entries("  - {name: decoupled, label: \"d d\"}\n"), 6, "formulations[1].label",
+                "'d d' must be a name made of letters, digits"},
+        BadFile{"entry_not_a_name", entries("  - [decoupled]\n"), 6, "formulations[1]",
+                "expected a formulation name or {name: NAME, label: LABEL, set: {OPTION: VALUE}}"},
+        BadFile{"entry_option_also_set",
+                entries("  - {name: centralized-enum, label: e, set: {max_combinations: 9}}\n"
+                        "set: {formulation_options.centralized-enum.max_combinations: 5}\n"),
+                6, "formulations[1].set.max_combinations",
+                "max_combinations is also given by set.formulation_options.centralized-enum.max_combinations (line 7)"},
+        BadFile{"versus_unknown_label",
+                entries("  - {name: decoupled, label: dec}\nversus: {baseline: decoupled, ratio: [plan_ms]}\n"), 7,
+                "versus.baseline", "unknown baseline formulation 'decoupled'"}),
     [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
 
 TEST(Runner, ScenarioFileExperimentReportsTheScenariosOwnErrors) {
@@ -633,6 +668,82 @@ seeds: 2
   EXPECT_EQ(cases.size(), 8u);  // 2 x 3 x 2 minus 2 x 2
   for (const ExperimentCase& c : cases)
     EXPECT_FALSE(c.formulation == "independent" && c.value("planner.k") != "3") << c.label();
+}
+
+// One formulation listed twice under labels of its own, with options of its own: the labels
+// are what cases, groups, exclude and versus see; the options reach only that entry's planner.
+TEST(Runner, FormulationEntriesCompareOneFormulationWithItself) {
+  const std::string text = R"(name: entries
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations:
+  - decoupled
+  - {name: centralized-enum, label: enum-exhaustive, set: {branch_and_bound: false}}
+  - name: centralized-enum
+    label: enum-tiny
+    set: {max_combinations: 1, ipopt_tol: 1e-9}
+seeds: 2
+exclude: {formulation: enum-tiny, planner.k: 3}
+sweep:
+  planner.k: [2, 3]
+versus: {baseline: enum-exhaustive, ratio: [plan_ms]}
+)";
+  const Experiment e = load_experiment_from_string(text, "entries.yaml", ".");
+  ASSERT_EQ(e.formulations.size(), 3u);
+  const FormulationEntry &plain = e.formulations[0], &exhaustive = e.formulations[1], &tiny = e.formulations[2];
+  EXPECT_TRUE(plain.plain());
+  EXPECT_EQ(plain.label, "decoupled");
+  EXPECT_EQ(plain.line, 5);
+  EXPECT_EQ(exhaustive.name, "centralized-enum");
+  EXPECT_EQ(exhaustive.label, "enum-exhaustive");
+  EXPECT_FALSE(exhaustive.plain());
+  ASSERT_EQ(exhaustive.settings.size(), 1u);
+  EXPECT_EQ(exhaustive.settings[0].formulation, "centralized-enum");
+  EXPECT_EQ(exhaustive.settings[0].option, "branch_and_bound");
+  EXPECT_EQ(exhaustive.settings[0].value, "false");
+  EXPECT_EQ(exhaustive.settings[0].file, "entries.yaml");
+  EXPECT_EQ(exhaustive.settings[0].line, 6);
+  ASSERT_EQ(tiny.settings.size(), 2u);
+  EXPECT_EQ(tiny.settings[1].option, "ipopt_tol");
+  EXPECT_EQ(tiny.settings[1].line, 9);
+  EXPECT_EQ(e.formulation_labels(), (std::vector<std::string>{"decoupled", "enum-exhaustive", "enum-tiny"}));
+  EXPECT_EQ(e.key_values("formulation"), e.formulation_labels());
+  ASSERT_TRUE(e.versus.has_value());
+  EXPECT_EQ(e.versus->baseline, "enum-exhaustive");
+
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  ASSERT_EQ(cases.size(), 2u * 2 + 2u * 2 + 1u * 2);  // enum-tiny only at k = 2
+  std::set<std::string> ids;
+  for (const ExperimentCase& c : cases) {
+    ids.insert(c.id);
+    EXPECT_EQ(c.formulation, e.formulations.at(c.formulation_index).label);
+    EXPECT_FALSE(c.formulation == "enum-tiny" && c.value("planner.k") == "3") << c.label();
+  }
+  EXPECT_EQ(ids.size(), cases.size());
+  // A bare name keeps the case id it had before entries had labels.
+  const std::vector<ExperimentCase> bare = expand_cases(load_experiment_from_string(
+      "name: entries\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\n"
+      "formulations: [decoupled]\nseeds: 2\nsweep:\n  planner.k: [2, 3]\n",
+      "entries.yaml", "."));
+  EXPECT_EQ(bare.front().id, cases.front().id);
+
+  // Each entry's options reach its own planner only.
+  for (const ExperimentCase& c : cases) {
+    if (c.value("planner.k") != "2" || c.mc_seed != 1) continue;
+    SCOPED_TRACE(c.label());
+    const CaseRecord r = run_case(e, c);
+    EXPECT_EQ(r.formulation, c.formulation);
+    if (c.formulation == "enum-tiny") {
+      EXPECT_TRUE(r.not_run) << r.error;
+      EXPECT_NE(r.error.find("more than max_combinations = 1;"), std::string::npos) << r.error;
+      continue;
+    }
+    ASSERT_TRUE(r.ok) << r.error;
+    if (c.formulation == "enum-exhaustive") {
+      EXPECT_NE(r.notes.find(" 0 pruned by bound"), std::string::npos) << r.notes;
+      EXPECT_GE(r.metrics.at("combinations_evaluated"), 1.0);
+    }
+  }
 }
 
 TEST(Runner, RunsFileDropsOnlyAPartialLastLine) {

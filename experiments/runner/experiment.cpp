@@ -39,8 +39,14 @@ std::vector<std::string> Experiment::sweep_keys() const {
   return keys;
 }
 
+std::vector<std::string> Experiment::formulation_labels() const {
+  std::vector<std::string> labels;
+  for (const FormulationEntry& f : formulations) labels.push_back(f.label);
+  return labels;
+}
+
 std::vector<std::string> Experiment::key_values(const std::string& key) const {
-  if (key == "formulation") return formulations;
+  if (key == "formulation") return formulation_labels();
   std::vector<std::string> values;
   for (const SweepAxis& a : sweep)
     for (size_t j = 0; j < a.keys.size(); ++j)
@@ -85,6 +91,8 @@ std::vector<std::string> name_list(const YamlMap& m, const std::string& key, boo
   return out;
 }
 
+constexpr const char* kLabelChars = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.";
+
 // Where each key path may point: the scenario document's sections, or the generator.
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "threats", "vehicles", "generator",
@@ -105,6 +113,7 @@ class ExperimentReader {
     read_formulations();
     read_fixed();
     read_sweep();
+    check_entry_settings();
     read_seeds();
     read_metrics();
     read_grouping();
@@ -158,16 +167,90 @@ class ExperimentReader {
   }
 
   void read_formulations() {
-    e_.formulations = name_list(root_, "formulations", true);
+    const YAML::Node n = root_.raw("formulations");
+    if (!n || n.IsNull()) root_.fail("formulations", "missing required key");
+    if (!n.IsSequence())
+      root_.fail("formulations", "expected a list, e.g. [decoupled, {name: centralized-enum, label: enum-bnb, "
+                                 "set: {branch_and_bound: true}}]");
     e_.formulations_line = root_.line_of("formulations");
-    if (e_.formulations.empty()) root_.fail("formulations", "at least one formulation is required");
+    if (n.size() == 0) root_.fail("formulations", "at least one formulation is required");
+    for (size_t i = 0; i < n.size(); ++i) e_.formulations.push_back(read_formulation_entry(n[i], i));
+  }
+
+  // A name, or {name, label, set}; the label must be unique, the options the formulation's own.
+  FormulationEntry read_formulation_entry(const YAML::Node& n, size_t i) const {
+    const std::string at = fmt::format("formulations[{}]", i);
+    const int line = node_line(n) ? node_line(n) : e_.formulations_line;
     const FormulationRegistry& reg = builtin_formulations();
     std::vector<std::string> known;
     for (const auto& entry : reg.entries()) known.push_back(entry.name);
-    const YAML::Node n = root_.raw("formulations");
+    FormulationEntry f;
+    f.line = line;
+    std::string label_key = at;  // where the label was given, for a clash
+    if (n.IsScalar() && !n.Scalar().empty()) {
+      f.name = f.label = n.Scalar();
+      if (!reg.contains(f.name)) throw InputError(e_.file, line, at, unknown_name("formulation", f.name, known));
+    } else if (n.IsMap()) {
+      const YamlMap m(n, e_.file, at);
+      f.name = m.string("name");
+      if (!reg.contains(f.name)) m.fail("name", unknown_name("formulation", f.name, known));
+      f.label = f.name;
+      if (const YAML::Node label = m.raw("label"); label && !label.IsNull()) {
+        f.label = m.string("label");
+        label_key = m.key_path("label");
+        if (f.label.empty() || f.label.find_first_not_of(kLabelChars) != std::string::npos)
+          m.fail("label", fmt::format("'{}' must be a name made of letters, digits, '_', '-' and '.'", f.label));
+      }
+      if (const YAML::Node set = m.raw("set"); set && !set.IsNull()) {
+        if (!set.IsMap() || set.size() == 0)
+          m.fail("set", fmt::format("expected a mapping of {}'s options to values, e.g. {{max_combinations: 100000}} "
+                                    "(`cti formulations` lists them)",
+                                    f.name));
+        for (const auto& kv : set) {
+          const std::string option = kv.first.Scalar();
+          const std::string key = m.key_path("set") + "." + option;
+          const int option_line = node_line(kv.first) ? node_line(kv.first) : line;
+          if (!kv.second.IsScalar())
+            throw InputError(e_.file, option_line, key, "expected a value (a number, a name or true/false)");
+          FormulationSetting s{f.name, option, kv.second.Scalar(), e_.file, option_line};
+          try {
+            reg.validate({s});
+          } catch (const InputError& err) {
+            throw InputError(e_.file, option_line, key, err.problem());
+          }
+          f.settings.push_back(std::move(s));
+        }
+      }
+      m.reject_unknown_keys();
+    } else {
+      throw InputError(e_.file, line, at,
+                       "expected a formulation name or {name: NAME, label: LABEL, set: {OPTION: VALUE}}");
+    }
+    for (size_t j = 0; j < e_.formulations.size(); ++j)
+      if (e_.formulations[j].label == f.label)
+        throw InputError(e_.file, line, label_key,
+                         fmt::format("'{}' is listed twice (also formulations[{}]){}", f.label, j,
+                                     f.label == f.name ? "; give each entry of the same formulation its own label" : ""));
+    return f;
+  }
+
+  // An entry's own option may not also come from `set:` or `sweep:` (one would silently win).
+  void check_entry_settings() const {
+    struct Given {
+      std::string key, where;
+      int line;
+    };
+    std::vector<Given> given;
+    for (const FixedValue& v : e_.fixed) given.push_back({v.key, "set." + v.key, v.line});
+    for (const SweepAxis& a : e_.sweep)
+      for (const std::string& k : a.keys) given.push_back({k, "sweep." + k, a.line});
     for (size_t i = 0; i < e_.formulations.size(); ++i)
-      if (!reg.contains(e_.formulations[i]))
-        fail_at(n[i], fmt::format("formulations[{}]", i), unknown_name("formulation", e_.formulations[i], known));
+      for (const FormulationSetting& s : e_.formulations[i].settings)
+        for (const Given& g : given)
+          if (g.key == s.key())
+            throw InputError(e_.file, s.line, fmt::format("formulations[{}].set.{}", i, s.option),
+                             fmt::format("{} is also given by {} (line {}); give it in one place", s.option, g.where,
+                                         g.line));
   }
 
   // Syntax and section of a key path; its leaf is checked when the scenario is read.
@@ -423,8 +506,9 @@ class ExperimentReader {
     if (!m) return;
     VersusSpec v;
     v.baseline = m->string("baseline");
-    if (std::find(e_.formulations.begin(), e_.formulations.end(), v.baseline) == e_.formulations.end())
-      m->fail("baseline", unknown_name("baseline formulation", v.baseline, e_.formulations) + " (must be one of 'formulations')");
+    const std::vector<std::string> labels = e_.formulation_labels();
+    if (std::find(labels.begin(), labels.end(), v.baseline) == labels.end())
+      m->fail("baseline", unknown_name("baseline formulation", v.baseline, labels) + " (must be one of 'formulations')");
     if (e_.formulations.size() < 2) m->fail("baseline", "a comparison needs at least two formulations");
     if (std::find(e_.group_by.begin(), e_.group_by.end(), "formulation") == e_.group_by.end())
       m->fail("baseline", "a comparison needs 'formulation' in group_by");

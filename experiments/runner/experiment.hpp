@@ -16,6 +16,9 @@
 //     {field: [100, 100], threats: 30, vehicles: 3, popups: 0, speed: [1.0, 1.3], ...}
 //   mode: simulate                    # simulate (closed loop) | plan (the team plan only)
 //   formulations: [decoupled, independent]
+//     # an entry is a name, or a formulation under a label of its own with option values of
+//     # its own (so that one formulation can be compared with itself):
+//     #   {name: centralized-enum, label: enum-exhaustive, set: {branch_and_bound: false}}
 //   set:                              # fixed values for every case, by key path
 //     simulation.position_noise_std: 0.005
 //   sweep:                            # a grid: every combination of the listed values
@@ -45,7 +48,10 @@
 // at the experiment file's line for that key. `simulation.latency` also takes a number of
 // seconds (a fixed latency of that many seconds) or measured:FACTOR. Formulation options are
 // scenario keys too: `formulation_options.centralized-enum.max_combinations` (see
-// `cti formulations`).
+// `cti formulations`); a formulation entry's own `set:` applies after them, to that entry
+// only, and may not name an option that `set:` or `sweep:` also gives for that formulation.
+// Everywhere else (tables, figures, `exclude`, `versus`, the records) a formulation is its
+// entry's label.
 //
 // Seeds: every case gets a seed derived from the experiment name, its Monte Carlo seed and
 // its generator.* values (a stable hash), used as the generator's seed and as
@@ -58,6 +64,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/model/formulation_setting.hpp"
 #include "core/model/input_error.hpp"
 
 namespace cti {
@@ -91,6 +98,17 @@ struct FixedValue {
 struct CaseCondition {
   std::vector<std::pair<std::string, std::vector<std::string>>> any_of;  // key -> value texts
   int line = 0;
+};
+
+// One entry of `formulations`.
+struct FormulationEntry {
+  std::string label;  // what the tables, figures, exclude, versus and records call it
+  std::string name;   // the registered formulation (the label when none is given)
+  std::vector<FormulationSetting> settings;  // its `set:`, after the scenario's own options
+  int line = 0;
+
+  // A bare name: no label of its own and no options.
+  bool plain() const { return label == name && settings.empty(); }
 };
 
 struct VersusSpec {
@@ -127,7 +145,7 @@ struct Experiment {
   bool has_generator = false;  // the scenario comes from `generator:`
   int generator_line = 0;
   ExperimentMode mode = ExperimentMode::Simulate;
-  std::vector<std::string> formulations;
+  std::vector<FormulationEntry> formulations;
   int formulations_line = 0;
   std::vector<FixedValue> fixed;
   std::vector<SweepAxis> sweep;
@@ -145,6 +163,8 @@ struct Experiment {
 
   // Every swept key path, in axis order.
   std::vector<std::string> sweep_keys() const;
+  // The formulations' labels, in the order they are listed.
+  std::vector<std::string> formulation_labels() const;
   // The values a group_by key takes, in the order they are listed ("formulation" included).
   std::vector<std::string> key_values(const std::string& key) const;
 };

@@ -281,8 +281,8 @@ std::vector<ExperimentCase> expand_cases(const Experiment& e) {
 
       // A seed whose cases are all excluded needs no scenario.
       bool any = false;
-      for (const std::string& f : e.formulations) {
-        proto.formulation = f;
+      for (const FormulationEntry& f : e.formulations) {
+        proto.formulation = f.label;
         bool excluded = false;
         for (const CaseCondition& x : e.exclude) excluded |= matches(x, proto);
         any |= !excluded;
@@ -321,16 +321,23 @@ std::vector<ExperimentCase> expand_cases(const Experiment& e) {
       protos.push_back(std::move(proto));
     }
 
-    for (const std::string& f : e.formulations)
+    for (size_t fi = 0; fi < e.formulations.size(); ++fi)
       for (const ExperimentCase& proto : protos) {
         if (!proto.scenario) continue;
+        const FormulationEntry& f = e.formulations[fi];
         ExperimentCase c = proto;
-        c.formulation = f;
+        c.formulation = f.label;
+        c.formulation_index = fi;
         bool excluded = false;
         for (const CaseCondition& x : e.exclude) excluded |= matches(x, c);
         if (excluded) continue;
         StableHash h;
-        h.add("cti-case-v1").add(base_fingerprint).add(f);
+        h.add("cti-case-v1").add(base_fingerprint).add(f.label);
+        // A bare name hashes as it always did, so that earlier records still match.
+        if (!f.plain()) {
+          h.add(f.name);
+          for (const FormulationSetting& s : f.settings) h.add(s.option).add(s.value);
+        }
         for (const auto& [k, v] : params) h.add(k).add(v.text);
         h.add(std::to_string(c.mc_seed));
         c.id = fmt::format("{:016x}", h.value());
@@ -480,7 +487,10 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   const auto t_run = clock::now();
   try {
     const Scenario& s = *c.scenario;
-    const std::unique_ptr<Formulation> f = builtin_formulations().create(c.formulation, s.formulation_options);
+    const FormulationEntry& entry = e.formulations.at(c.formulation_index);
+    std::vector<FormulationSetting> settings = s.formulation_options;
+    settings.insert(settings.end(), entry.settings.begin(), entry.settings.end());  // the entry's own win
+    const std::unique_ptr<Formulation> f = builtin_formulations().create(entry.name, settings);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
       record_plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);

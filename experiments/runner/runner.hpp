@@ -30,7 +30,8 @@ namespace cti {
 struct ExperimentCase {
   size_t index = 0;            // position in the grid
   std::string id;              // 16 hex digits
-  std::string formulation;
+  std::string formulation;     // its entry's label
+  size_t formulation_index = 0;  // its entry in Experiment::formulations
   std::vector<std::pair<std::string, ParamValue>> params;  // swept key path -> value, sweep order
   int mc_seed = 1;             // the Monte Carlo seed as listed in the file
   size_t mc_index = 0;         // its position in the list
