@@ -807,6 +807,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   }
   plan.notes += fmt::format("; {} Ipopt solve(s)", passes);
   plan.timing.coordination_ms += nlp_ms;
+  plan.timing.search_ms += nlp_ms;  // its team-level step: the warm start's TOT and the joint NLP
   plan.timing.trajectory_ms += realise_ms;
   plan.solver_calls += passes;
   for (const SolverReport& r : reports) plan.solver_reports.push_back(r);

@@ -32,10 +32,11 @@ struct PlanTiming {
   double coordination_ms = 0.0;  // coordination functions and TOT (or the joint solve)
   double trajectory_ms = 0.0;
   double total_ms = 0.0;
-  // The team-level choice alone, within coordination_ms: the team TOT from the received
-  // coordination functions, or the search over combinations of pieces. Apart from the stages
-  // every coordinated formulation shares, so the cost of the choice itself shows. NaN: the
-  // formulation has no such step.
+  // The team-level step alone, within coordination_ms: the team TOT from the received
+  // coordination functions (decoupled), the search over combinations of pieces
+  // (centralized-enum), the warm start's TOT and the joint NLP (centralized-trajectory).
+  // Apart from the stages every coordinated formulation shares, so the cost of the team-level
+  // step itself shows. NaN: the formulation has no such step.
   double search_ms = std::numeric_limits<double>::quiet_NaN();
 };
 

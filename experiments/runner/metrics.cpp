@@ -59,8 +59,8 @@ const std::vector<MetricInfo>& plan_team() {
       team("solver_calls", "", "numerical solver calls",
            [](const MetricInput& in) { return static_cast<double>(plan(in).solver_calls); }),
       team("search_ms", "ms",
-           "the team-level choice alone: the team TOT from the coordination functions, or the search over "
-           "combinations of pieces",
+           "the team-level step alone: the team TOT from the coordination functions, the search over "
+           "combinations of pieces, or the joint NLP",
            [](const MetricInput& in) { return plan(in).timing.search_ms; }, true),
       team("combinations", "",
            "combinations of one piece per vehicle a joint search spans (the product of the piece counts, k^N for k "
