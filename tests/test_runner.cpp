@@ -783,5 +783,60 @@ TEST(Report, GroupStatisticsAndGrowthSlope) {
   EXPECT_TRUE(std::isnan(loglog_slope({5, 5}, {1, 2})));
 }
 
+// Lines of method x k: with two series keys the first (the method) sets the dash pattern and
+// the second (k) the colour.
+TEST(Report, ChartsTellTheFirstSeriesKeyByDashAndTheRestByColour) {
+  const Experiment e = load_experiment_from_string(R"(name: chart
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled, {name: centralized-enum, label: enum-bnb}]
+sweep:
+  generator.vehicles: [2, 3]
+  planner.k: [2, 3]
+figures:
+  - {name: t, x: generator.vehicles, y: plan_ms, log_y: true}
+)",
+                                                   "chart.yaml", ".");
+  ASSERT_EQ(e.figures.size(), 1u);
+  EXPECT_EQ(e.figures[0].series, (std::vector<std::string>{"formulation", "planner.k"}));
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  RunOutcome out;
+  out.total = cases.size();
+  for (const ExperimentCase& c : cases) {
+    CaseRecord r;
+    r.id = c.id;
+    r.formulation = c.formulation;
+    r.ok = true;
+    r.metrics = {{"plan_ms", 1.0 + static_cast<double>(c.index)}};
+    out.records.push_back(r);
+  }
+  ReportInput in;
+  in.experiment = &e;
+  in.cases = &cases;
+  in.outcome = &out;
+  const Report rep = build_report(in);
+  ASSERT_EQ(rep.charts.size(), 1u);
+  const std::string& svg = rep.charts[0].second;
+  // (stroke, dash) of each line, in series order: decoupled k 2, k 3, enum-bnb k 2, k 3.
+  std::vector<std::pair<std::string, std::string>> lines;
+  auto attr = [](const std::string& el, const std::string& name) {
+    const size_t at = el.find(" " + name + "=\"");
+    if (at == std::string::npos) return std::string();
+    const size_t from = at + name.size() + 3;
+    return el.substr(from, el.find('"', from) - from);
+  };
+  for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) {
+    const std::string el = svg.substr(at, svg.find("/>", at) - at);
+    lines.emplace_back(attr(el, "stroke"), attr(el, "stroke-dasharray"));
+  }
+  ASSERT_EQ(lines.size(), 4u) << svg;
+  EXPECT_EQ(lines[0].first, lines[2].first);    // same k, same colour
+  EXPECT_NE(lines[0].second, lines[2].second);  // other method, other dash
+  EXPECT_NE(lines[0].first, lines[1].first);    // other k, other colour
+  EXPECT_EQ(lines[0].second, lines[1].second);  // same method, same dash
+  EXPECT_EQ(lines[0].second, "");               // the first method is drawn solid
+  EXPECT_NE(svg.find("enum-bnb, k 3"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cti

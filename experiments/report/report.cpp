@@ -215,13 +215,32 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
   };
   std::vector<std::string> series_names;
   std::map<std::string, std::vector<Point>> series;
+  // With two or more series keys the first sets a line's dash pattern and the others its
+  // colour, so that e.g. method x k lines stay apart with a palette of ten colours.
+  const bool dashed = spec.series.size() >= 2;
+  std::map<std::string, std::pair<size_t, size_t>> look;  // series -> (dash, colour)
+  std::vector<std::vector<std::string>> colour_keys;
   for (const Group& g : groups) {
     const GroupStat st = metric_stat(g, spec.y, e.statistic);
     if (st.n == 0) continue;
     std::string name;
-    for (const std::string& k : spec.series) {
+    std::vector<std::string> rest;
+    size_t dash = 0;
+    for (size_t si = 0; si < spec.series.size(); ++si) {
+      const std::string& k = spec.series[si];
       const size_t ki = std::find(e.group_by.begin(), e.group_by.end(), k) - e.group_by.begin();
       name += (name.empty() ? "" : ", ") + (k == "formulation" ? g.values[ki] : column_name(e, k) + " " + g.values[ki]);
+      if (si == 0) {
+        const std::vector<std::string> vs = e.key_values(k);
+        dash = std::find(vs.begin(), vs.end(), g.values[ki]) - vs.begin();
+      } else {
+        rest.push_back(g.values[ki]);
+      }
+    }
+    if (dashed && !look.count(name)) {
+      auto it = std::find(colour_keys.begin(), colour_keys.end(), rest);
+      if (it == colour_keys.end()) it = colour_keys.insert(colour_keys.end(), rest);
+      look[name] = {dash, static_cast<size_t>(it - colour_keys.begin())};
     }
     if (name.empty()) name = spec.y;
     const std::string& xv = g.values[xi];
@@ -283,14 +302,17 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
             10, "middle", "#666");
 
   const double dodge = numeric ? 0.0 : std::min(0.08, 0.5 / std::max<size_t>(1, series_names.size()));
+  static const char* dashes[] = {"", "7 4", "2 3", "9 3 2 3", "4 4 1 4 1 4"};
   for (size_t si = 0; si < series_names.size(); ++si) {
     std::vector<Point> pts = series[series_names[si]];
     std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
-    const std::string color = vehicle_color(si);
+    const auto [dash_i, colour_i] = dashed ? look[series_names[si]] : std::pair<size_t, size_t>{0, si};
+    const std::string color = vehicle_color(colour_i);
+    const std::string dash = dashes[dash_i % (sizeof dashes / sizeof dashes[0])];
     const double off = dodge * (si - 0.5 * (series_names.size() - 1));
     std::vector<Vec2> line;
     for (const Point& p : pts) line.emplace_back(p.x + off, p.y);
-    c.polyline(line, {color, 1.6, "none", 0.9});
+    c.polyline(line, {color, 1.6, "none", 0.9, dash});
     for (const Point& p : pts) {
       if (p.hi > p.lo) {
         c.line({p.x + off, p.lo}, {p.x + off, p.hi}, {color, 1.2});
@@ -304,8 +326,9 @@ std::string chart_svg(const Experiment& e, const ChartSpec& spec, const std::vec
     }
     const Vec2 lp = c.to_px({px1, py1});
     const double ly = lp.y() + 14 + 18 * si;
-    c.raw(fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"/>",
-                      lp.x() + 14, ly - 4, lp.x() + 36, ly - 4, color));
+    c.raw(fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>",
+                      lp.x() + 14, ly - 4, lp.x() + 36, ly - 4, color,
+                      dash.empty() ? std::string() : fmt::format(" stroke-dasharray=\"{}\"", dash)));
     c.text_px({lp.x() + 42, ly}, series_names[si], 11);
   }
   return c.str();
