@@ -498,6 +498,26 @@ metrics: [plan_ms, combinations]
   EXPECT_EQ(manifest["failed"], 0);
 }
 
+// An experiment whose wall times are the measurement can cap the cases run at once.
+TEST(Runner, MaxJobsCapsTheJobsAsked) {
+  const fs::path dir = scratch("max_jobs");
+  write(dir / "exp.yaml", "name: capped\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\n"
+                          "formulations: [decoupled]\nmax_jobs: 1\nseeds: 3\n");
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  ASSERT_TRUE(e.max_jobs.has_value());
+  EXPECT_EQ(*e.max_jobs, 1);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("with 1 jobs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: ran 1 case at a time, the experiment's max_jobs"), std::string::npos) << r.out;
+  const nlohmann::json manifest = nlohmann::json::parse(read(dir / "out/manifest.json"));
+  EXPECT_EQ(manifest["sessions"].back()["jobs"], 1);
+  // Asking for fewer is not capped, and says nothing.
+  const RunResult one = run(dir / "exp.yaml", dir / "out", 1, false, true);
+  ASSERT_EQ(one.rc, kExitOk) << one.err;
+  EXPECT_EQ(one.out.find("note: ran"), std::string::npos) << one.out;
+}
+
 // A malformed experiment: the message names file:line, the key and the problem, and nothing runs.
 struct BadFile {
   std::string name;
@@ -570,6 +590,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "index 7 is out of range"},
         BadFile{"figure_unknown_x", with("figures:\n  - {name: f, x: planner.m, y: team_cost}\n"), 6, "figures[0].x",
                 "unknown group_by key 'planner.m'"},
+        BadFile{"max_jobs_zero", with("max_jobs: 0\n"), 5, "max_jobs", "must be >= 1, got 0"},
+        BadFile{"max_jobs_not_a_number", with("max_jobs: all\n"), 5, "max_jobs", "expected a number, got 'all'"},
         BadFile{"entry_unknown_formulation", entries("  - {name: decoupld, label: d}\n"), 6, "formulations[1].name",
                 "unknown formulation 'decoupld' (did you mean 'decoupled'?"},
         BadFile{"entry_unknown_key", entries("  - {name: centralized-enum, lable: e}\n"), 6, "formulations[1].lable",

@@ -284,6 +284,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   in.out_dir = a.out_dir;
   write_report(in, a.out_dir);
 
+  if (out.jobs_capped)
+    fmt::print(io.out, "note: ran {} case{} at a time, the experiment's max_jobs (its wall times are measurements)\n",
+               out.jobs, out.jobs == 1 ? "" : "s");
   if (out.dropped_partial_line) fmt::print(io.out, "note: dropped a partly written last line of runs.jsonl (an interrupted run)\n");
   if (out.experiment_changed)
     fmt::print(io.out, "note: the experiment file differs from the copy in {} (kept as experiment.previous.yaml); "

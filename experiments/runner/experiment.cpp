@@ -115,6 +115,7 @@ class ExperimentReader {
     read_sweep();
     check_entry_settings();
     read_seeds();
+    read_max_jobs();
     read_metrics();
     read_grouping();
     read_exclude();
@@ -376,6 +377,16 @@ class ExperimentReader {
         fail_at(n[i], label, fmt::format("seed {} is listed twice", s));
       e_.seeds.push_back(s);
     }
+  }
+
+  void read_max_jobs() {
+    if (!root_.has("max_jobs")) {
+      root_.raw("max_jobs");  // known, so that a misspelling is told about it
+      return;
+    }
+    const int n = root_.integer("max_jobs");
+    if (n < 1) root_.fail("max_jobs", fmt::format("must be >= 1, got {}", n));
+    e_.max_jobs = n;
   }
 
   std::vector<std::string> metric_names(const std::vector<MetricInfo>& infos) const {

@@ -28,6 +28,10 @@
 //   exclude:                          # cases left out of the grid (e.g. unaffordable ones)
 //     - {formulation: centralized-enum, planner.k: 10, generator.vehicles: [5, 6]}
 //   seeds: 10                         # Monte Carlo seeds 1..10, or a list [3, 7, 11]
+//   max_jobs: 1                       # at most this many cases at once, whatever --jobs says:
+//                                     # for cases whose wall times are the measurement and
+//                                     # would contend (Ipopt solves one problem at a time in
+//                                     # the process, so parallel solves wait for each other)
 //   metrics: [tot_spread_s, hits]     # tabulated (every metric is recorded in runs.jsonl)
 //   group_by: [simulation.speed_scale, simulation.latency]   # default: the swept keys, and
 //                                     # formulation when there are several
@@ -151,6 +155,7 @@ struct Experiment {
   std::vector<SweepAxis> sweep;
   std::vector<CaseCondition> exclude;
   std::vector<int> seeds{1};
+  std::optional<int> max_jobs;
   std::vector<std::string> metrics;
   std::vector<std::string> group_by;
   Statistic statistic = Statistic::MeanStd;

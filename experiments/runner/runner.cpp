@@ -616,6 +616,10 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
   RunOutcome out;
   out.total = cases.size();
   out.jobs = o.jobs > 0 ? o.jobs : std::max(1, tbb::info::default_concurrency());
+  if (e.max_jobs && *e.max_jobs < out.jobs) {
+    out.jobs = *e.max_jobs;
+    out.jobs_capped = true;
+  }
 
   ensure_directory(o.out_dir);
   const FolderLock lock(o.out_dir);

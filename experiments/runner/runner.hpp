@@ -119,6 +119,7 @@ struct RunOutcome {
   bool stopped = false;      // the stop flag ended the session early
   double wall_s = 0.0;
   int jobs = 1;
+  bool jobs_capped = false;  // fewer jobs than asked: the experiment's max_jobs
   bool complete() const { return records.size() == total; }
 };
 
