@@ -234,6 +234,22 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
   EXPECT_EQ(find_metric(ExperimentMode::Plan, "tot_spread_s")->gloss(),
             "spread of the vehicles' planned arrival times (s)");
   EXPECT_EQ(find_metric(ExperimentMode::Plan, "no_such_metric"), nullptr);
+  // The decoupled method's team-level step is its TOT solve; it searches no combinations.
+  EXPECT_EQ(r.metrics.at("search_ms"), plan.timing.search_ms);
+  EXPECT_TRUE(std::isnan(r.metrics.at("combinations")));
+  EXPECT_TRUE(std::isnan(r.metrics.at("combinations_evaluated")));
+  EXPECT_TRUE(std::isnan(r.metrics.at("search_nodes")));
+
+  // The joint search's own counts, as its plan reports them.
+  const TeamPlan joint = builtin_formulations().create("centralized-enum")->plan(s, PlanningState::initial(s));
+  ASSERT_TRUE(joint.combination_search.has_value());
+  CaseRecord j;
+  record_plan_metrics(s, joint, 12.0, j);
+  EXPECT_EQ(j.metrics.at("search_ms"), joint.timing.search_ms);
+  EXPECT_EQ(j.metrics.at("combinations"), joint.combination_search->combinations);
+  EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(joint.combination_search->evaluated));
+  EXPECT_EQ(j.metrics.at("search_nodes"), static_cast<double>(joint.combination_search->nodes));
+  EXPECT_GE(j.metrics.at("combinations"), j.metrics.at("combinations_evaluated"));
 }
 
 TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {
@@ -425,6 +441,83 @@ seeds: 2
   EXPECT_NE(r.out.find("2 failed"), std::string::npos) << r.out;
 }
 
+// A case whose search exceeds the planner's limit is recorded as not run, with the size of the
+// search it would have needed, and is neither a failure nor left out of the table.
+TEST(Runner, CasesBeyondTheSearchLimitAreRecordedAsNotRun) {
+  const fs::path dir = scratch("not_run");
+  write(dir / "exp.yaml", R"(name: limit
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled, centralized-enum]
+set: {formulation_options.centralized-enum.max_combinations: 4}
+sweep:
+  planner.k: [1, 3]
+seeds: 2
+metrics: [plan_ms, combinations]
+)");
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 8u);
+  size_t not_run = 0, searched = 0;
+  for (const auto& [id, j] : recs) {
+    SCOPED_TRACE(j.dump());
+    if (j["formulation"] != "centralized-enum") {
+      EXPECT_EQ(j["status"], "ok");
+      continue;
+    }
+    // The limit splits the cases: one candidate each (plus loiter-loop pieces where needed)
+    // gives few combinations, three give more.
+    const double combinations = j["metrics"]["combinations"].get<double>();
+    if (j["status"] == "not_run") {
+      ++not_run;
+      EXPECT_GT(combinations, 4.0);
+      EXPECT_EQ(j["metrics"].size(), 1u);  // the search's size, and nothing measured
+      EXPECT_EQ(j["error"].get<std::string>().rfind("not run: centralized-enum: ", 0), 0u);
+      EXPECT_NE(j["error"].get<std::string>().find("more than max_combinations = 4"), std::string::npos);
+      EXPECT_NE(j["error"].get<std::string>().find(fmt::format("give {:.0f} combinations", combinations)),
+                std::string::npos);
+    } else {
+      ++searched;
+      EXPECT_EQ(j["status"], "ok");
+      EXPECT_LE(combinations, 4.0);
+    }
+  }
+  EXPECT_GT(not_run, 0u);
+  EXPECT_GT(searched, 0u);
+  const std::string summary = read(dir / "out/summary.md");
+  EXPECT_NE(summary.find(fmt::format("0 failed, {} not run)", not_run)), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| cases | failed | not run |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(" (needs "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## Not run"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("## Failures"), std::string::npos) << summary;
+  EXPECT_NE(read(dir / "out/results.csv").find(",not_run,centralized-enum,"), std::string::npos);
+  EXPECT_NE(r.out.find(fmt::format("0 failed, {} not run", not_run)), std::string::npos) << r.out;
+  const nlohmann::json manifest = nlohmann::json::parse(read(dir / "out/manifest.json"));
+  EXPECT_EQ(manifest["not_run"], not_run);
+  EXPECT_EQ(manifest["failed"], 0);
+}
+
+// An experiment whose wall times are the measurement can cap the cases run at once.
+TEST(Runner, MaxJobsCapsTheJobsAsked) {
+  const fs::path dir = scratch("max_jobs");
+  write(dir / "exp.yaml", "name: capped\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\n"
+                          "formulations: [decoupled]\nmax_jobs: 1\nseeds: 3\n");
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  ASSERT_TRUE(e.max_jobs.has_value());
+  EXPECT_EQ(*e.max_jobs, 1);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("with 1 jobs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: ran 1 case at a time, the experiment's max_jobs"), std::string::npos) << r.out;
+  const nlohmann::json manifest = nlohmann::json::parse(read(dir / "out/manifest.json"));
+  EXPECT_EQ(manifest["sessions"].back()["jobs"], 1);
+  // Asking for fewer is not capped, and says nothing.
+  const RunResult one = run(dir / "exp.yaml", dir / "out", 1, false, true);
+  ASSERT_EQ(one.rc, kExitOk) << one.err;
+  EXPECT_EQ(one.out.find("note: ran"), std::string::npos) << one.out;
+}
+
 // A malformed experiment: the message names file:line, the key and the problem, and nothing runs.
 struct BadFile {
   std::string name;
@@ -459,6 +552,13 @@ formulations: [decoupled]
 
 std::string with(const std::string& extra) { return std::string(kGood) + extra; }
 
+// `formulations:` as a block list: centralized-enum (line 5), then `more` (from line 6).
+std::string entries(const std::string& more) {
+  return "name: bad\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\nformulations:\n"
+         "  - centralized-enum\n" +
+         more;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Runner, RejectsMalformedExperiment,
     ::testing::Values(
@@ -489,7 +589,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"index_out_of_range", with("set:\n  vehicles[7].v_max: 2\n"), 6, "set.vehicles[7].v_max",
                 "index 7 is out of range"},
         BadFile{"figure_unknown_x", with("figures:\n  - {name: f, x: planner.m, y: team_cost}\n"), 6, "figures[0].x",
-                "unknown group_by key 'planner.m'"}),
+                "unknown group_by key 'planner.m'"},
+        BadFile{"max_jobs_zero", with("max_jobs: 0\n"), 5, "max_jobs", "must be >= 1, got 0"},
+        BadFile{"max_jobs_not_a_number", with("max_jobs: all\n"), 5, "max_jobs", "expected a number, got 'all'"},
+        BadFile{"entry_unknown_formulation", entries("  - {name: decoupld, label: d}\n"), 6, "formulations[1].name",
+                "unknown formulation 'decoupld' (did you mean 'decoupled'?"},
+        BadFile{"entry_unknown_key", entries("  - {name: centralized-enum, lable: e}\n"), 6, "formulations[1].lable",
+                "unknown key (did you mean 'label'?)"},
+        BadFile{"entry_unknown_option", entries("  - name: centralized-enum\n    set:\n      branch_and_bond: true\n"), 8,
+                "formulations[1].set.branch_and_bond", "unknown option 'branch_and_bond' (known: max_combinations"},
+        BadFile{"entry_bad_option_value", entries("  - {name: centralized-enum, set: {max_combinations: 0}}\n"), 6,
+                "formulations[1].set.max_combinations", "option 'max_combinations': 0 is outside the allowed range [1, "},
+        BadFile{"entry_option_not_a_value", entries("  - {name: centralized-enum, set: {max_combinations: [1, 2]}}\n"), 6,
+                "formulations[1].set.max_combinations", "expected a value"},
+        BadFile{"entry_set_not_a_mapping", entries("  - {name: centralized-enum, set: [branch_and_bound]}\n"), 6,
+                "formulations[1].set", "expected a mapping of centralized-enum's options to values"},
+        BadFile{"entry_same_label_twice", entries("  - {name: centralized-enum, set: {branch_and_bound: false}}\n"), 6,
+                "formulations[1]", "'centralized-enum' is listed twice (also formulations[0]); give each entry"},
+        BadFile{"entry_label_taken", entries("  - {name: decoupled, label: centralized-enum}\n"), 6, "formulations[1].label",
+                "'centralized-enum' is listed twice (also formulations[0])"},
+        BadFile{"entry_bad_label", entries("  - {name: decoupled, label: \"d d\"}\n"), 6, "formulations[1].label",
+                "'d d' must be a name made of letters, digits"},
+        BadFile{"entry_not_a_name", entries("  - [decoupled]\n"), 6, "formulations[1]",
+                "expected a formulation name or {name: NAME, label: LABEL, set: {OPTION: VALUE}}"},
+        BadFile{"entry_option_also_set",
+                entries("  - {name: centralized-enum, label: e, set: {max_combinations: 9}}\n"
+                        "set: {formulation_options.centralized-enum.max_combinations: 5}\n"),
+                6, "formulations[1].set.max_combinations",
+                "max_combinations is also given by set.formulation_options.centralized-enum.max_combinations (line 7)"},
+        BadFile{"versus_unknown_label",
+                entries("  - {name: decoupled, label: dec}\nversus: {baseline: decoupled, ratio: [plan_ms]}\n"), 7,
+                "versus.baseline", "unknown baseline formulation 'decoupled'"}),
     [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
 
 TEST(Runner, ScenarioFileExperimentReportsTheScenariosOwnErrors) {
@@ -562,6 +692,82 @@ seeds: 2
     EXPECT_FALSE(c.formulation == "independent" && c.value("planner.k") != "3") << c.label();
 }
 
+// One formulation listed twice under labels of its own, with options of its own: the labels
+// are what cases, groups, exclude and versus see; the options reach only that entry's planner.
+TEST(Runner, FormulationEntriesCompareOneFormulationWithItself) {
+  const std::string text = R"(name: entries
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations:
+  - decoupled
+  - {name: centralized-enum, label: enum-exhaustive, set: {branch_and_bound: false}}
+  - name: centralized-enum
+    label: enum-tiny
+    set: {max_combinations: 1, ipopt_tol: 1e-9}
+seeds: 2
+exclude: {formulation: enum-tiny, planner.k: 3}
+sweep:
+  planner.k: [2, 3]
+versus: {baseline: enum-exhaustive, ratio: [plan_ms]}
+)";
+  const Experiment e = load_experiment_from_string(text, "entries.yaml", ".");
+  ASSERT_EQ(e.formulations.size(), 3u);
+  const FormulationEntry &plain = e.formulations[0], &exhaustive = e.formulations[1], &tiny = e.formulations[2];
+  EXPECT_TRUE(plain.plain());
+  EXPECT_EQ(plain.label, "decoupled");
+  EXPECT_EQ(plain.line, 5);
+  EXPECT_EQ(exhaustive.name, "centralized-enum");
+  EXPECT_EQ(exhaustive.label, "enum-exhaustive");
+  EXPECT_FALSE(exhaustive.plain());
+  ASSERT_EQ(exhaustive.settings.size(), 1u);
+  EXPECT_EQ(exhaustive.settings[0].formulation, "centralized-enum");
+  EXPECT_EQ(exhaustive.settings[0].option, "branch_and_bound");
+  EXPECT_EQ(exhaustive.settings[0].value, "false");
+  EXPECT_EQ(exhaustive.settings[0].file, "entries.yaml");
+  EXPECT_EQ(exhaustive.settings[0].line, 6);
+  ASSERT_EQ(tiny.settings.size(), 2u);
+  EXPECT_EQ(tiny.settings[1].option, "ipopt_tol");
+  EXPECT_EQ(tiny.settings[1].line, 9);
+  EXPECT_EQ(e.formulation_labels(), (std::vector<std::string>{"decoupled", "enum-exhaustive", "enum-tiny"}));
+  EXPECT_EQ(e.key_values("formulation"), e.formulation_labels());
+  ASSERT_TRUE(e.versus.has_value());
+  EXPECT_EQ(e.versus->baseline, "enum-exhaustive");
+
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  ASSERT_EQ(cases.size(), 2u * 2 + 2u * 2 + 1u * 2);  // enum-tiny only at k = 2
+  std::set<std::string> ids;
+  for (const ExperimentCase& c : cases) {
+    ids.insert(c.id);
+    EXPECT_EQ(c.formulation, e.formulations.at(c.formulation_index).label);
+    EXPECT_FALSE(c.formulation == "enum-tiny" && c.value("planner.k") == "3") << c.label();
+  }
+  EXPECT_EQ(ids.size(), cases.size());
+  // A bare name keeps the case id it had before entries had labels.
+  const std::vector<ExperimentCase> bare = expand_cases(load_experiment_from_string(
+      "name: entries\ngenerator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}\nmode: plan\n"
+      "formulations: [decoupled]\nseeds: 2\nsweep:\n  planner.k: [2, 3]\n",
+      "entries.yaml", "."));
+  EXPECT_EQ(bare.front().id, cases.front().id);
+
+  // Each entry's options reach its own planner only.
+  for (const ExperimentCase& c : cases) {
+    if (c.value("planner.k") != "2" || c.mc_seed != 1) continue;
+    SCOPED_TRACE(c.label());
+    const CaseRecord r = run_case(e, c);
+    EXPECT_EQ(r.formulation, c.formulation);
+    if (c.formulation == "enum-tiny") {
+      EXPECT_TRUE(r.not_run) << r.error;
+      EXPECT_NE(r.error.find("more than max_combinations = 1;"), std::string::npos) << r.error;
+      continue;
+    }
+    ASSERT_TRUE(r.ok) << r.error;
+    if (c.formulation == "enum-exhaustive") {
+      EXPECT_NE(r.notes.find(" 0 pruned by bound"), std::string::npos) << r.notes;
+      EXPECT_GE(r.metrics.at("combinations_evaluated"), 1.0);
+    }
+  }
+}
+
 TEST(Runner, RunsFileDropsOnlyAPartialLastLine) {
   const fs::path dir = scratch("runs_file");
   CaseRecord r;
@@ -597,6 +803,61 @@ TEST(Report, GroupStatisticsAndGrowthSlope) {
   for (double v : x) y.push_back(3.0 * std::pow(v, 1.5));
   EXPECT_NEAR(loglog_slope(x, y), 1.5, 1e-12);
   EXPECT_TRUE(std::isnan(loglog_slope({5, 5}, {1, 2})));
+}
+
+// Lines of method x k: with two series keys the first (the method) sets the dash pattern and
+// the second (k) the colour.
+TEST(Report, ChartsTellTheFirstSeriesKeyByDashAndTheRestByColour) {
+  const Experiment e = load_experiment_from_string(R"(name: chart
+generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
+mode: plan
+formulations: [decoupled, {name: centralized-enum, label: enum-bnb}]
+sweep:
+  generator.vehicles: [2, 3]
+  planner.k: [2, 3]
+figures:
+  - {name: t, x: generator.vehicles, y: plan_ms, log_y: true}
+)",
+                                                   "chart.yaml", ".");
+  ASSERT_EQ(e.figures.size(), 1u);
+  EXPECT_EQ(e.figures[0].series, (std::vector<std::string>{"formulation", "planner.k"}));
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  RunOutcome out;
+  out.total = cases.size();
+  for (const ExperimentCase& c : cases) {
+    CaseRecord r;
+    r.id = c.id;
+    r.formulation = c.formulation;
+    r.ok = true;
+    r.metrics = {{"plan_ms", 1.0 + static_cast<double>(c.index)}};
+    out.records.push_back(r);
+  }
+  ReportInput in;
+  in.experiment = &e;
+  in.cases = &cases;
+  in.outcome = &out;
+  const Report rep = build_report(in);
+  ASSERT_EQ(rep.charts.size(), 1u);
+  const std::string& svg = rep.charts[0].second;
+  // (stroke, dash) of each line, in series order: decoupled k 2, k 3, enum-bnb k 2, k 3.
+  std::vector<std::pair<std::string, std::string>> lines;
+  auto attr = [](const std::string& el, const std::string& name) {
+    const size_t at = el.find(" " + name + "=\"");
+    if (at == std::string::npos) return std::string();
+    const size_t from = at + name.size() + 3;
+    return el.substr(from, el.find('"', from) - from);
+  };
+  for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) {
+    const std::string el = svg.substr(at, svg.find("/>", at) - at);
+    lines.emplace_back(attr(el, "stroke"), attr(el, "stroke-dasharray"));
+  }
+  ASSERT_EQ(lines.size(), 4u) << svg;
+  EXPECT_EQ(lines[0].first, lines[2].first);    // same k, same colour
+  EXPECT_NE(lines[0].second, lines[2].second);  // other method, other dash
+  EXPECT_NE(lines[0].first, lines[1].first);    // other k, other colour
+  EXPECT_EQ(lines[0].second, lines[1].second);  // same method, same dash
+  EXPECT_EQ(lines[0].second, "");               // the first method is drawn solid
+  EXPECT_NE(svg.find("enum-bnb, k 3"), std::string::npos);
 }
 
 }  // namespace
