@@ -35,7 +35,6 @@ struct CoordinationCase {
   Scenario scenario;
   PlanningState state;
   CandidateStage stage;            // road graph and every vehicle's k = 10 candidates
-  FlightEnvironment env;           // points into stage.graph's known threats
   double earliest_common = 0.0;    // max over vehicles of the earliest plain-path TOT
   std::vector<CoordinationFunction> plain, looped;  // the team's, without / with loops
 };
@@ -49,10 +48,13 @@ CoordinationOptions options(const CoordinationCase& c, bool loops) {
   return o;
 }
 
+// A fresh flight environment each call: its segment-exposure cache would otherwise remember
+// every segment from the previous iteration and time only lookups.
 CoordinationFunction function_of(const CoordinationCase& c, int i, bool loops) {
   const Scenario& s = c.scenario;
+  const FlightEnvironment env = flight_environment(s, c.stage.graph.known_threats());
   return build_coordination_function(i, s.vehicles[i], c.state.vehicles[i], c.state.time, c.stage.candidates[i],
-                                     cost_parameters(s, s.vehicles[i]), c.env, options(c, loops));
+                                     cost_parameters(s, s.vehicles[i]), env, options(c, loops));
 }
 
 // Built once per threat count; the seed is fixed so every run times the same mission.
@@ -75,7 +77,6 @@ const CoordinationCase& coordination_case(int threats) {
   validate_scenario(c->scenario);
   c->state = PlanningState::initial(c->scenario);
   c->stage = build_candidate_stage(c->scenario, c->state);
-  c->env = flight_environment(c->scenario, c->stage.graph.known_threats());
   const int n = static_cast<int>(c->scenario.vehicles.size());
   for (int i = 0; i < n; ++i) c->plain.push_back(function_of(*c, i, false));
   c->earliest_common = -INFINITY;
