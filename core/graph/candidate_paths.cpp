@@ -27,14 +27,19 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
   // A path that crosses a lethal radius (only the direct fallback edge or a forced attachment
   // can) is a hit, however small the sampled exposure says it is: keep such paths only when
   // nothing else exists.
+  // The edge a path takes between two vertices: the cheapest of any parallel ones, as the
+  // search did. Its exposure and clearance are already on the graph.
   const RoadGraphBase& gb = boost_graph(g);
-  auto crosses_lethal = [&gb](const GraphPath& p) {
+  auto edge_between = [&gb](RoadVertexId u, RoadVertexId v) {
+    const RoadEdge* best = nullptr;
+    for (auto e : boost::make_iterator_range(boost::out_edges(u, gb)))
+      if (boost::target(e, gb) == v && (best == nullptr || gb[e].weight < best->weight)) best = &gb[e];
+    return best;
+  };
+  auto crosses_lethal = [&](const GraphPath& p) {
     for (size_t i = 1; i < p.vertices.size(); ++i) {
-      double best_w = INFINITY, clearance = INFINITY;
-      for (auto e : boost::make_iterator_range(boost::out_edges(p.vertices[i - 1], gb)))
-        if (boost::target(e, gb) == p.vertices[i] && gb[e].weight < best_w)
-          best_w = gb[e].weight, clearance = gb[e].clearance;
-      if (clearance < 0.0) return true;
+      const RoadEdge* e = edge_between(p.vertices[i - 1], p.vertices[i]);
+      if (e != nullptr && e->clearance < 0.0) return true;
     }
     return false;
   };
@@ -45,14 +50,17 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
     for (const GraphPath& p : paths) kept.push_back(&p);
   std::vector<CandidatePath> out;
   out.reserve(kept.size());
-  const ExposureOptions& opts = g.cost_model().exposure;
   for (const GraphPath* pp : kept) {
     const GraphPath& p = *pp;
     CandidatePath c;
     c.vertices = p.vertices;
     for (RoadVertexId v : p.vertices) c.waypoints.push_back(g.vertex(v).position);
     c.length = polyline_length(c.waypoints);
-    c.exposure = polyline_exposure(g.threat_field(), c.waypoints, opts);
+    for (size_t i = 1; i < p.vertices.size(); ++i) {
+      const RoadEdge* e = edge_between(p.vertices[i - 1], p.vertices[i]);
+      if (e == nullptr) throw std::logic_error("candidate_paths: a path uses an edge the graph does not have");
+      c.exposure += e->exposure;
+    }
     c.cost = p.cost;
     out.push_back(std::move(c));
   }

@@ -1,5 +1,6 @@
 #include "core/planning/candidate_stage.hpp"
 
+#include "core/planning/per_vehicle.hpp"
 #include "core/planning/plan_check.hpp"
 
 #include <chrono>
@@ -17,8 +18,10 @@ CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& sta
   const auto t0 = clock::now();
   CandidateStage st{build_road_graph(s, state.known_threats, starts), {}, 0.0, 0.0};
   const auto t1 = clock::now();
-  for (size_t i = 0; i < s.vehicles.size(); ++i)
-    st.candidates.push_back(candidate_paths(st.graph, static_cast<int>(i), s.planner.k));
+  st.candidates.resize(s.vehicles.size());
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    st.candidates[i] = candidate_paths(st.graph, static_cast<int>(i), s.planner.k);
+  });
   const auto t2 = clock::now();
   st.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   st.paths_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -7,6 +7,7 @@
 
 #include "core/coordination/team_tot.hpp"
 #include "core/model/planning_error.hpp"
+#include "core/planning/per_vehicle.hpp"
 #include "core/planning/vehicle_plan.hpp"
 
 namespace cti {
@@ -18,10 +19,14 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   tc.rejected.assign(s.vehicles.size(), {});
   CoordinationOptions o;
   o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
-  for (size_t i = 0; i < s.vehicles.size(); ++i)
-    tc.functions.push_back(build_coordination_function(
+  // Vehicles in parallel; they share the exposure cache, whose values do not depend on who
+  // computed them first.
+  tc.functions.resize(s.vehicles.size());
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    tc.functions[i] = build_coordination_function(
         static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-        cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]));
+        cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]);
+  });
   std::string no_safe;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     if (!tc.functions[i].pieces().empty()) continue;
@@ -54,9 +59,10 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     earliest = std::max(earliest, f.feasible_set().front().lo);
     tc.consensus_bytes += sizeof(double);
   }
-  for (size_t i = 0; i < s.vehicles.size(); ++i)
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
     tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
                                         env, earliest, CoordinationOptions{}.max_loops);
+  });
   tc.extended = true;
   if (!feasible) tc.notes = "loiter loops needed: " + why.substr(0, why.find(" (set planner"));
   if (team_feasible_set(tc.functions).empty()) {
@@ -74,9 +80,10 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     }
     if (!common.empty()) {
       const double theta = common.front().lo;
-      for (size_t i = 0; i < s.vehicles.size(); ++i)
+      for_each_vehicle(s.vehicles.size(), [&](size_t i) {
         tc.functions[i] = with_anchored_loops(tc.functions[i], s.vehicles[i],
                                               cost_parameters(s, s.vehicles[i]), env, theta);
+      });
     }
   }
   if (team_feasible_set(tc.functions).empty()) {

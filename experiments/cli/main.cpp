@@ -1,5 +1,8 @@
 // The cti command line. CLI11 is confined to this file; the commands live in commands.cpp.
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <memory>
 #include <functional>
 #include <iostream>
 #include <utility>
@@ -15,6 +18,10 @@ int main(int argc, char** argv) {
   CLI::App app{"cti: cooperative target intercept planning, simulation and comparison"};
   app.set_version_flag("--version", std::string("cti ") + cti::cti_version() + " (" + cti::cti_git_commit() + ")");
   app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "threads for per-vehicle work and `run`'s cases together (0: every core); the plan does not depend on it")
+      ->check(CLI::Range(0, 4096));
   CommandIo io{std::cout, std::cerr};
   std::function<int()> action;
   const char* kSetHelp =
@@ -136,5 +143,8 @@ int main(int argc, char** argv) {
     // Usage errors are bad input; --help and --version are not errors.
     return rc == 0 ? 0 : kExitBadInput;
   }
+  std::unique_ptr<tbb::global_control> cap;
+  if (threads > 0)
+    cap = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
   return run_guarded(io, action);
 }

@@ -1,0 +1,23 @@
+#include "core/planning/per_vehicle.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <exception>
+#include <vector>
+
+namespace cti {
+
+void for_each_vehicle(std::size_t count, const std::function<void(std::size_t)>& work) {
+  std::vector<std::exception_ptr> errors(count);
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
+    try {
+      work(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace cti
