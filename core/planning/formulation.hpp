@@ -31,7 +31,8 @@ struct PlanTiming {
   double paths_ms = 0.0;
   double coordination_ms = 0.0;  // coordination functions and TOT (or the joint solve)
   double trajectory_ms = 0.0;
-  double total_ms = 0.0;
+  double check_ms = 0.0;  // the plan checked on its trajectories (enforce_plan_invariants)
+  double total_ms = 0.0;  // everything, the check included
   // The team-level step alone, within coordination_ms: the team TOT from the received
   // coordination functions (decoupled), the search over combinations of pieces
   // (centralized-enum), the warm start's TOT and the joint NLP (centralized-trajectory).

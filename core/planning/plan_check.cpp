@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <variant>
 
 #include "core/model/planning_error.hpp"
+#include "core/threats/threat_grid.hpp"
 #include "core/trajectory/flown_path.hpp"
 
 namespace cti {
@@ -29,6 +31,7 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
   if (plan.vehicles.size() != s.vehicles.size())
     fail(-1, fmt::format("{} vehicle plans for {} vehicles", plan.vehicles.size(), s.vehicles.size()));
   double cost = 0.0;
+  const ThreatGrid grid(state.known_threats);
   for (const VehiclePlan& vp : plan.vehicles) {
     const int i = vp.vehicle;
     cost += vp.cost;
@@ -80,11 +83,14 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
         if (std::abs(dh) > o.heading_tol && !tiny)
           fail(i, fmt::format("its heading jumps by {:.3g} rad between segments {} and {}", dh, k - 1, k));
       }
+      // The nearest threat, exactly, through the grid (tested against a brute force).
       const SegmentDistance distance(segs[k]);
-      for (const Threat& th : state.known_threats) {
-        const double d = distance(th.position) - th.lethal_radius;
-        if (d < clearance) clearance = d, nearest = th.id;
-      }
+      const Vec2 p0 = segment_start(segs[k]), p1 = segment_end(segs[k]);
+      Vec2 lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+      if (const auto* a = std::get_if<ArcSegment>(&segs[k]))
+        lo = a->centre - Vec2::Constant(a->radius), hi = a->centre + Vec2::Constant(a->radius);
+      const ThreatGrid::Nearest n = grid.nearest(lo, hi, distance);
+      if (n.index >= 0 && n.value < clearance) clearance = n.value, nearest = state.known_threats[n.index].id;
     }
     if (clearance < 0.0 && !(vp.lethal_crossing && s.planner.allow_lethal_crossing))
       fail(i, fmt::format("its trajectory enters the lethal radius of threat {} by {:.6g} m", nearest, -clearance));
@@ -106,9 +112,12 @@ void flag_lethal_crossings(TeamPlan& plan) {
                   ("LETHAL CROSSING (allowed by planner.allow_lethal_crossing): " + who);
 }
 
-void enforce_plan_invariants(const Scenario& s, const PlanningState& state, const TeamPlan& plan,
+void enforce_plan_invariants(const Scenario& s, const PlanningState& state, TeamPlan& plan,
                              const PlanCheckOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   const PlanCheck c = check_plan(s, state, plan, options);
+  plan.timing.check_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  plan.timing.total_ms += plan.timing.check_ms;
   if (!c.ok())
     throw PlanningError(fmt::format("{}: the plan is not what the vehicles would fly: {}", plan.formulation, c.summary(s)));
 }

@@ -41,8 +41,9 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
 // known lethal radius (only planner.allow_lethal_crossing lets such a plan through).
 void flag_lethal_crossings(TeamPlan& plan);
 
-// Throws PlanningError with the summary when check_plan finds a violation.
-void enforce_plan_invariants(const Scenario& s, const PlanningState& state, const TeamPlan& plan,
+// Throws PlanningError with the summary when check_plan finds a violation. Records the
+// check's time in plan.timing.check_ms and adds it to total_ms.
+void enforce_plan_invariants(const Scenario& s, const PlanningState& state, TeamPlan& plan,
                              const PlanCheckOptions& options = {});
 
 }  // namespace cti

@@ -168,9 +168,9 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
                    (v.lethal_crossing ? "  LETHAL CROSSING" : ""));
   fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
              plan.communication_bytes);
-  fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, total {:.2f} ms\n",
+  fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, check {:.2f} ms, total {:.2f} ms\n",
              plan.timing.graph_ms, plan.timing.paths_ms, plan.timing.coordination_ms,
-             plan.timing.trajectory_ms, plan.timing.total_ms);
+             plan.timing.trajectory_ms, plan.timing.check_ms, plan.timing.total_ms);
   for (const VehiclePlan& v : plan.vehicles)
     if (!v.trajectory_report.message.empty())
       fmt::print(io.out, "note: vehicle {} trajectory: {}\n", v.id, v.trajectory_report.message);

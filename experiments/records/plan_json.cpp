@@ -167,6 +167,7 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
          {"paths", plan.timing.paths_ms},
          {"coordination", plan.timing.coordination_ms},
          {"trajectory", plan.timing.trajectory_ms},
+         {"check", plan.timing.check_ms},
          {"search", number_to_json(plan.timing.search_ms)},
          {"total", plan.timing.total_ms}}},
        {"communication_bytes", plan.communication_bytes},
@@ -193,6 +194,7 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   plan.timing.total_ms = number_from_json(t.at("total"));
   // Plans written before these fields have neither.
   if (t.contains("search")) plan.timing.search_ms = number_from_json(t.at("search"));
+  if (t.contains("check")) plan.timing.check_ms = number_from_json(t.at("check"));
   if (j.contains("combination_search")) {
     const nlohmann::json& c = j.at("combination_search");
     plan.combination_search = CombinationSearchCounts{number_from_json(c.at("combinations")),
