@@ -8,10 +8,10 @@ namespace cti {
 
 namespace {
 
-// S(phi) = (phi - sin(2 phi) / 2) / phi^3: with phi = atan(h / x),
+// S(phi) = (phi - sin(2 phi) / 2) / phi^3: with phi = atan(q), q = h / x,
 // integral_x^inf dx / (x^2 + h^2)^2 = (1/2) (phi / h)^3 S(phi). The series is used for small
-// phi, where the plain formula cancels (S(0) = 2/3).
-double S(double phi) {
+// phi, where the plain formula cancels (S(0) = 2/3); otherwise sin(2 phi) = 2 q / (1 + q^2).
+double S(double phi, double q) {
   if (phi < 0.25) {
     // sum_{k>=1} (-1)^(k+1) 4^k phi^(2k-2) / (2k+1)!
     const double p2 = phi * phi;
@@ -22,7 +22,7 @@ double S(double phi) {
     }
     return sum;
   }
-  return (phi - 0.5 * std::sin(2.0 * phi)) / (phi * phi * phi);
+  return (phi - q / (1.0 + q * q)) / (phi * phi * phi);
 }
 
 // integral_x^inf dx / (x^2 + h^2)^2 for x >= 0, h > 0, stable for x >> h and for x = 0.
@@ -31,7 +31,7 @@ double tail(double x, double h) {
   const double q = h / x;
   const double phi = std::atan(q);
   const double r = (q > 0.0 ? phi / q : 1.0) / x;  // phi / h, also in the limit h -> 0
-  return 0.5 * r * r * r * S(phi);
+  return 0.5 * r * r * r * S(phi, q);
 }
 
 // integral_{x0}^{x1} dx / (x^2 + h^2)^2 for 0 <= x0 <= x1 (x1 may be +inf), h >= 0 with h > 0

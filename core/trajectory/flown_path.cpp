@@ -21,14 +21,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Angle of v measured from `start` in the arc's turning direction, in [0, 2 pi).
-double angle_along(const ArcSegment& a, const Vec2& v) {
-  double d = std::atan2(v.y(), v.x()) - a.start_angle;
-  if (a.sweep < 0.0) d = -d;
-  d = std::fmod(d, 2.0 * M_PI);
-  return d < 0.0 ? d + 2.0 * M_PI : d;
-}
-
 struct Clearance {
   double value = kInf;
   std::string threat;
@@ -223,17 +215,19 @@ SegmentDistance::SegmentDistance(const PathSegment& segment) {
   e_hi_ = Vec2(std::cos(lo + span_), std::sin(lo + span_));
 }
 
+bool SegmentDistance::spans_direction(const Vec2& v) const {
+  if (line_) return false;
+  if (span_ >= 2.0 * M_PI) return true;
+  auto cross = [](const Vec2& x, const Vec2& y) { return x.x() * y.y() - x.y() * y.x(); };
+  // Counter-clockwise from e_lo within span_.
+  return span_ <= M_PI ? (cross(e_lo_, v) >= 0.0 && cross(v, e_hi_) >= 0.0)
+                       : !(cross(e_hi_, v) > 0.0 && cross(v, e_lo_) > 0.0);
+}
+
 double SegmentDistance::operator()(const Vec2& p) const {
   if (line_) return point_segment_distance(p, p0_, p1_);
   const Vec2 v = p - centre_;
-  auto cross = [](const Vec2& x, const Vec2& y) { return x.x() * y.y() - x.y() * y.x(); };
-  // Is the direction of v inside the span counter-clockwise from e_lo?
-  bool inside = span_ >= 2.0 * M_PI;
-  if (!inside) {
-    inside = span_ <= M_PI ? (cross(e_lo_, v) >= 0.0 && cross(v, e_hi_) >= 0.0)
-                           : !(cross(e_hi_, v) > 0.0 && cross(v, e_lo_) > 0.0);
-  }
-  if (inside) return std::abs(v.norm() - radius_);
+  if (spans_direction(v)) return std::abs(v.norm() - radius_);
   return std::min((p - p0_).norm(), (p - p1_).norm());
 }
 
@@ -245,11 +239,11 @@ bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
   if (!field.contains(segment_start(segment), tol) || !field.contains(segment_end(segment), tol)) return false;
   const auto* a = std::get_if<ArcSegment>(&segment);
   if (a == nullptr) return true;
-  for (int q = 0; q < 4; ++q) {
-    const Vec2 dirq(std::cos(0.5 * M_PI * q), std::sin(0.5 * M_PI * q));
-    if (std::abs(a->sweep) >= 2.0 * M_PI || angle_along(*a, dirq) <= std::abs(a->sweep))
-      if (!field.contains(a->centre + a->radius * dirq, tol)) return false;
-  }
+  // Besides its ends, an arc reaches furthest out where it passes an axis direction.
+  const Vec2 axes[4] = {Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0), Vec2(0, -1)};
+  const SegmentDistance distance(segment);
+  for (const Vec2& d : axes)
+    if (distance.spans_direction(d) && !field.contains(a->centre + a->radius * d, tol)) return false;
   return true;
 }
 
@@ -267,7 +261,7 @@ double path_segment_exposure(const std::vector<Threat>& threats, const PathSegme
 namespace {
 
 FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start_heading,
-                                const std::vector<Threat>& threats, const Rect& field,
+                                const Rect& field,
                                 const FlownPathOptions& options, int side,
                                 SegmentExposureCache& cache) {
   FlownPath out;
@@ -361,12 +355,12 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
     if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
   // The start turn goes the shorter way unless that way enters a lethal radius and the other
   // does not (a vehicle replanning mid-mission may have to turn away from a threat).
-  FlownPath shorter = build_with_start_side(waypoints, start_heading, threats, field, options, 0, cache);
+  FlownPath shorter = build_with_start_side(waypoints, start_heading, field, options, 0, cache);
   if (shorter.safe() || !shorter.flyable || shorter.segments.empty() ||
       !std::holds_alternative<ArcSegment>(shorter.segments.front()))
     return shorter;
   const int other = std::get<ArcSegment>(shorter.segments.front()).sweep > 0.0 ? -1 : 1;
-  FlownPath alternative = build_with_start_side(waypoints, start_heading, threats, field, options, other, cache);
+  FlownPath alternative = build_with_start_side(waypoints, start_heading, field, options, other, cache);
   if (alternative.flyable && alternative.clearance > shorter.clearance) {
     alternative.message += std::string(alternative.message.empty() ? "" : "; ") +
                            "the start turn goes the longer way, clear of the threats";
@@ -404,11 +398,11 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         c.centre = c.point + side * R * n;
         c.radius = R;
         c.length = 2.0 * M_PI * R;
-        const Vec2 r0 = c.point - c.centre;
-        const ArcSegment circle{c.centre, R, std::atan2(r0.y(), r0.x()), side * 2.0 * M_PI};
-        if (!segment_inside(field, circle, 0.0)) continue;
+        // A full circle: inside the field when its box is, and its distance to a point is
+        // | |p - centre| - R |.
+        if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) continue;
         if (keep_away.radius > 0.0 &&
-            distance_to_segment(keep_away.centre, circle) < keep_away.radius) continue;
+            std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) continue;
         const Vec2 box = Vec2::Constant(R);
         const ThreatGrid::Nearest near = grid.nearest(c.centre - box, c.centre + box, [&](const Vec2& p) {
           return std::abs((p - c.centre).norm() - R);

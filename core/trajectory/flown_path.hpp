@@ -112,6 +112,8 @@ class SegmentDistance {
  public:
   explicit SegmentDistance(const PathSegment& segment);
   double operator()(const Vec2& p) const;
+  // For an arc: whether it passes the direction v from its centre (false for a line).
+  bool spans_direction(const Vec2& v) const;
 
  private:
   bool line_ = true;
