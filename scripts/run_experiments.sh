@@ -2,7 +2,7 @@
 # Regenerates results/: runs each experiment file and writes its summary.md, results.csv,
 # runs.jsonl and figures under results/NAME/.
 #
-#   bash scripts/run_experiments.sh                 # all four experiments, replacing old results
+#   bash scripts/run_experiments.sh                 # every experiment, replacing old results
 #   bash scripts/run_experiments.sh scaling         # only the named ones
 #   RESUME=1 bash scripts/run_experiments.sh        # finish interrupted runs instead of replacing
 #   JOBS=4 CTI=build-asan/experiments/cti bash scripts/run_experiments.sh
@@ -19,7 +19,7 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling large_mission)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
