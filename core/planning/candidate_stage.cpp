@@ -21,7 +21,7 @@ CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& sta
   st.candidates.resize(s.vehicles.size());
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
     st.candidates[i] = candidate_paths(st.graph, static_cast<int>(i), s.planner.k);
-  });
+  }, worth_parallel(s.vehicles.size(), state.known_threats.size()));
   const auto t2 = clock::now();
   st.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   st.paths_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -15,6 +15,7 @@ namespace cti {
 TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
                                          const CandidateStage& stage) {
   const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
+  const bool parallel = worth_parallel(s.vehicles.size(), stage.graph.known_threats().size());
   TeamCoordination tc;
   tc.rejected.assign(s.vehicles.size(), {});
   CoordinationOptions o;
@@ -26,7 +27,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     tc.functions[i] = build_coordination_function(
         static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
         cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]);
-  });
+  }, parallel);
   std::string no_safe;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     if (!tc.functions[i].pieces().empty()) continue;
@@ -62,7 +63,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
     tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
                                         env, earliest, CoordinationOptions{}.max_loops);
-  });
+  }, parallel);
   tc.extended = true;
   if (!feasible) tc.notes = "loiter loops needed: " + why.substr(0, why.find(" (set planner"));
   if (team_feasible_set(tc.functions).empty()) {
@@ -83,7 +84,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
       for_each_vehicle(s.vehicles.size(), [&](size_t i) {
         tc.functions[i] = with_anchored_loops(tc.functions[i], s.vehicles[i],
                                               cost_parameters(s, s.vehicles[i]), env, theta);
-      });
+      }, parallel);
     }
   }
   if (team_feasible_set(tc.functions).empty()) {

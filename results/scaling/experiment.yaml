@@ -5,10 +5,9 @@ description: >
   stage (road graph, k-best paths, coordination, trajectories) and in total, on random
   missions in a 10 km x 10 km field (UAVs at 20-26 m/s, 20 deg/s, each target level with its
   start so that no path needs a detour): 100 to 10,000 threats, 3 to 100 vehicles, k = 10, two
-  seeds per size. The growth rate is the slope of a log-log fit. The grid is trimmed after
-  measuring: the coordination stage dominates (every candidate's flown path is built once and
-  its exposure and clearance summed over every threat), so 30 and 100 vehicles run only with
-  100 and 300 threats (100 vehicles only with 100) and there are two seeds per size.
+  seeds per size, on every core (per-vehicle work runs in parallel; two cases at a time). The
+  growth rate is the slope of a log-log fit. check_ms is the plan checked on its trajectories,
+  part of plan_ms.
 generator: {field: [10000, 10000], threats: 100, vehicles: 3, speed: [20, 26], crossing: straight,
             psi_dot_max_deg: 20, lethal_radius: 10, k: 10}
 mode: plan
@@ -16,11 +15,8 @@ formulations: [decoupled]
 sweep:
   generator.threats: [100, 300, 1000, 3000, 10000]
   generator.vehicles: [3, 10, 30, 100]
-exclude:
-  - {generator.threats: [1000, 3000, 10000], generator.vehicles: [30, 100]}
-  - {generator.threats: 300, generator.vehicles: 100}
 seeds: 2
-metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms, communication_bytes, team_cost]
+metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms, check_ms, communication_bytes, team_cost]
 growth:
   - {x: generator.threats, metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms]}
   - {x: generator.vehicles, metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms]}
