@@ -3,4 +3,4 @@
 cti_add_library(graph INSTALL INTERNAL_HEADERS road_graph_boost.hpp k_best_paths.hpp
   SOURCES road_graph.cpp k_best_paths.cpp candidate_paths.cpp
   PUBLIC cti::threats
-  PRIVATE Boost::boost CGAL::CGAL fmt::fmt)
+  PRIVATE Boost::boost CGAL::CGAL fmt::fmt TBB::tbb)

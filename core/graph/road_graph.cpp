@@ -9,6 +9,8 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/hilbert_sort.h>
 #include <CGAL/property_map.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -448,9 +450,24 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
       clearance = segment_clearance(known_threats, a, b);
     }
     if (clearance < 0.0) continue;
-    kept.push_back({c.u, c.v, costed_edge(rg.threat_field_, cost, a, b, clearance, false)});
+    RoadEdge e;
+    e.clearance = clearance;
+    kept.push_back({c.u, c.v, e});
     ++(k < voronoi_candidates ? kept_voronoi : kept_boundary);
   }
+  // Costing an edge sums over every threat: the edges in parallel, each into its own slot
+  // (the same graph at any thread count). Small graphs stay on this thread, where starting
+  // the pool would cost more than the work.
+  auto cost_edges = [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      KeptEdge& k = kept[i];
+      k.e = costed_edge(rg.threat_field_, cost, pool.positions[k.u], pool.positions[k.v], k.e.clearance, false);
+    }
+  };
+  if (kept.size() * known_threats.size() >= 200000)
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, kept.size(), 64), cost_edges);
+  else
+    cost_edges(tbb::blocked_range<size_t>(0, kept.size()));
 
   // Only vertices that some edge reaches: an isolated vertex would waste an attach slot.
   std::vector<int> degree(pool.positions.size(), 0);
