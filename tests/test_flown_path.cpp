@@ -192,3 +192,58 @@ TEST(FlownPath, ReportsALethalCrossingItCannotAvoid) {
 
 }  // namespace
 }  // namespace cti
+
+namespace cti {
+namespace {
+
+// remaining_at_first_capture against a dense walk along random paths of lines and arcs with
+// continuous heading: the first sampled local minimum of the distance within the radius.
+TEST(FirstCapture, MatchesADenseWalkOnRandomPaths) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int passes = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<PathSegment> segs;
+    Vec2 p(10.0 * u(rng), 10.0 * u(rng));
+    double h = 2.0 * M_PI * u(rng);
+    for (int k = 0; k < 4; ++k) {
+      if (k % 2 == 0) {
+        const Vec2 q = p + (0.5 + 5.0 * u(rng)) * Vec2(std::cos(h), std::sin(h));
+        segs.emplace_back(LineSegment{p, q});
+        p = q;
+      } else {
+        const double R = 0.2 + 3.0 * u(rng), sweep = (u(rng) - 0.5) * 3.0 * M_PI;
+        const double side = sweep > 0.0 ? 1.0 : -1.0;
+        const Vec2 c = p + side * R * Vec2(-std::sin(h), std::cos(h));
+        const ArcSegment arc{c, R, std::atan2(p.y() - c.y(), p.x() - c.x()), sweep};
+        segs.emplace_back(arc);
+        p = segment_end(arc);
+        h += sweep;
+      }
+    }
+    const Vec2 target(10.0 * u(rng), 10.0 * u(rng));
+    const double r = 0.3 + 3.0 * u(rng);
+    std::vector<double> at, dist;
+    for (const PathSegment& s : segs) {
+      const double L = segment_length(s), s0 = at.empty() ? 0.0 : at.back();
+      const int n = std::max(1, static_cast<int>(std::ceil(L / 4e-4)));
+      for (int i = at.empty() ? 0 : 1; i <= n; ++i) {
+        at.push_back(s0 + L * i / n);
+        dist.push_back((segment_point(s, L * i / n) - target).norm());
+      }
+    }
+    const double total = at.back();
+    double want = 0.0;
+    for (size_t i = 1; i + 1 < at.size(); ++i)
+      if (dist[i] <= r && dist[i] <= dist[i - 1] && dist[i] < dist[i + 1]) {
+        want = total - at[i];
+        ++passes;
+        break;
+      }
+    EXPECT_NEAR(remaining_at_first_capture(segs, target, r), want, 2e-3) << "trial " << trial;
+  }
+  EXPECT_GT(passes, 30);
+}
+
+}  // namespace
+}  // namespace cti

@@ -78,6 +78,21 @@ int walk_plan(const Scenario& s, const PlanningState& st, const TeamPlan& plan, 
     EXPECT_NEAR(length, v.speed * (plan.tot - st.time), 1e-9 * length);
     EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
     EXPECT_GE(clearance, 0.0) << "the trajectory enters a lethal radius";
+    // Arrival is the closest approach inside the target's capture radius: no sampled local
+    // minimum of the distance to the target within it may come before the end.
+    const double capture = s.capture_radius_of(spec), step = capture / 50.0;
+    double walked = 0.0, prev2 = INFINITY, prev = INFINITY, early = 0.0;
+    for (size_t k = 0; k < segs.size(); ++k) {
+      const double Lk = segment_length(segs[k]);
+      const int n = std::max(1, static_cast<int>(std::ceil(Lk / step)));
+      for (int i = k == 0 ? 0 : 1; i <= n; ++i) {
+        const double d = (segment_point(segs[k], Lk * i / n) - spec.target).norm();
+        if (prev <= capture && prev <= prev2 && prev < d && early == 0.0) early = length - (walked + Lk * (i - 1) / n);
+        prev2 = prev, prev = d;
+      }
+      walked += Lk;
+    }
+    EXPECT_LE(early, 2.0 * step) << "the trajectory passes within the capture radius " << early << " m before its end";
     EXPECT_NEAR(v.exposure, exposure, 1e-6 * exposure);
   }
   return loops;

@@ -192,6 +192,18 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
       reject(ci, "the flown path has no length");
       continue;
     }
+    // Arrival is the closest approach inside the target's capture radius: a path that passes
+    // by the target that close before its end would arrive early, whatever its speed.
+    const double capture = spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius;
+    if (capture > 0.0) {
+      const double early = remaining_at_first_capture(fp->segments, spec.target, capture);
+      if (early > 1e-9 * fp->length) {
+        reject(ci, fmt::format("the flown path passes within the target's capture radius ({:.6g} m) {:.6g} m before "
+                               "its end, so the vehicle would count as arrived early",
+                               capture, early));
+        continue;
+      }
+    }
     CoordinationPiece p = piece_for(ci, fp->length, fp->exposure);
     p.flown = fp;
     pieces.push_back(p);

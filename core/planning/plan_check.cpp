@@ -92,6 +92,11 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
       const ThreatGrid::Nearest n = grid.nearest(lo, hi, distance);
       if (n.index >= 0 && n.value < clearance) clearance = n.value, nearest = state.known_threats[n.index].id;
     }
+    const double capture = s.capture_radius_of(spec);
+    const double early = remaining_at_first_capture(segs, spec.target, capture);
+    if (capture > 0.0 && early > 1e-9 * std::max(1.0, s.field.diagonal()))
+      fail(i, fmt::format("its trajectory passes within its target's capture radius {:.6g} m before its end "
+                          "(it would count as arrived early)", early));
     if (clearance < 0.0 && !(vp.lethal_crossing && s.planner.allow_lethal_crossing))
       fail(i, fmt::format("its trajectory enters the lethal radius of threat {} by {:.6g} m", nearest, -clearance));
   }

@@ -235,6 +235,47 @@ double distance_to_segment(const Vec2& p, const PathSegment& segment) {
   return SegmentDistance(segment)(p);
 }
 
+namespace {
+
+// Arc length from the segment's start to its first local minimum of the distance to q that
+// lies within r (the foot of the perpendicular on a line, the point nearest q on an arc), or
+// -1. The ends are left out: with continuous heading a join is no local minimum, and the
+// path's own end is its arrival.
+double first_close_pass(const PathSegment& seg, const Vec2& q, double r) {
+  if (const auto* l = std::get_if<LineSegment>(&seg)) {
+    const Vec2 d = l->p1 - l->p0;
+    const double L = d.norm();
+    if (!(L > 0.0)) return -1.0;
+    const double t = (q - l->p0).dot(d / L);
+    if (!(t > 0.0 && t < L)) return -1.0;
+    return (l->p0 + t * (d / L) - q).norm() <= r ? t : -1.0;
+  }
+  const ArcSegment& a = std::get<ArcSegment>(seg);
+  const Vec2 w = a.centre - q;
+  const double rho = w.norm(), R = a.radius;
+  if (!(rho > 0.0) || std::abs(rho - R) > r) return -1.0;
+  const double dir = a.sweep >= 0.0 ? 1.0 : -1.0;
+  // The nearest point is at angle angle(w) + pi; its offset from the start along the turn.
+  double off = std::fmod(dir * (std::atan2(w.y(), w.x()) + M_PI - a.start_angle), 2.0 * M_PI);
+  if (off < 0.0) off += 2.0 * M_PI;
+  return off > 0.0 && off < std::abs(a.sweep) ? off * R : -1.0;
+}
+
+}  // namespace
+
+double remaining_at_first_capture(const std::vector<PathSegment>& segments, const Vec2& target,
+                                  double radius) {
+  double total = 0.0;
+  for (const PathSegment& s : segments) total += segment_length(s);
+  double before = 0.0;
+  for (const PathSegment& s : segments) {
+    const double t = first_close_pass(s, target, radius);
+    if (t >= 0.0) return std::max(0.0, total - before - t);
+    before += segment_length(s);
+  }
+  return 0.0;
+}
+
 bool segment_inside(const Rect& field, const PathSegment& segment, double tol) {
   if (!field.contains(segment_start(segment), tol) || !field.contains(segment_end(segment), tol)) return false;
   const auto* a = std::get_if<ArcSegment>(&segment);

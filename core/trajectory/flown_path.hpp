@@ -122,6 +122,12 @@ class SegmentDistance {
   double radius_ = 0.0, span_ = 0.0;            // span: |sweep|, counter-clockwise from e_lo_
   Vec2 e_lo_ = Vec2::Zero(), e_hi_ = Vec2::Zero();
 };
+// The path length still to fly at the first closest approach to `target` (a local minimum of
+// the distance) within `radius`, the path's end left out (0 if none; exact for lines and
+// arcs). A vehicle counts as arrived at its closest approach inside its target's capture
+// radius, so a path with such a pass before its end arrives early.
+double remaining_at_first_capture(const std::vector<PathSegment>& segments, const Vec2& target,
+                                  double radius);
 // True when the whole segment lies inside the rectangle (tolerance tol).
 bool segment_inside(const Rect& field, const PathSegment& segment, double tol);
 
