@@ -176,6 +176,27 @@ TEST(CoordinationFunction, EqualsDirectCostOfCheapestFeasibleCandidate) {
   }
 }
 
+// A candidate that passes its target before its end (out past it and back) would arrive at
+// that pass: it is cut short there, straight to the target, and its piece is that path's.
+TEST(CoordinationFunction, ACandidateThatPassesItsTargetEarlyIsCutShort) {
+  Scenario s = random_scenario(3, 0, 1);
+  VehicleSpec& v = s.vehicles[0];
+  v.start = Vec2(10.0, 50.0);
+  v.start_heading = 0.0;
+  v.target = Vec2(50.0, 50.0);
+  v.capture_radius = 0.5;
+  const std::vector<Threat> none;
+  const FlightEnvironment env = flight_environment(s, none);
+  CandidatePath past;
+  past.waypoints = {v.start, Vec2(70.0, 50.0), Vec2(70.0, 70.0), v.target};
+  const CoordinationFunction f = build_coordination_function(0, v, PlanningState::initial(s).vehicles[0], 0.0, {past},
+                                                             cost_parameters(s, v), env, CoordinationOptions{});
+  ASSERT_EQ(f.pieces().size(), 1u);
+  const FlownPath& flown = *f.pieces()[0].flown;
+  EXPECT_NEAR(flown.length, 40.0, 1e-9);  // the direct line: the only cut that does not pass early
+  EXPECT_EQ(remaining_at_first_capture(flown.segments, v.target, v.capture_radius), 0.0);
+}
+
 TEST(CoordinationFunction, MessageRoundTripAndSize) {
   std::mt19937 rng(2);
   const auto fs = random_functions(rng, 1, 7, true, 12.5);

@@ -179,6 +179,34 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
       reject(ci, "cannot be flown: " + fp->message);
       continue;
     }
+    // Arrival is the closest approach inside the target's capture radius: a path that passes
+    // by the target that close before its end would arrive there, early, whatever its speed.
+    // Such a path is cut short: from its last waypoint before the pass straight to the target
+    // (the latest cut whose flown path arrives on time and stays clear).
+    const double capture = spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius;
+    const auto early = [&](const FlownPath& f) {
+      return capture > 0.0 && remaining_at_first_capture(f.segments, spec.target, capture) > 1e-9 * f.length;
+    };
+    if (early(*fp)) {
+      const double ahead = remaining_at_first_capture(fp->segments, spec.target, capture);
+      std::shared_ptr<const FlownPath> cut;
+      // waypoints[0 .. j] and then the target, for j = n - 3 down to 0 (n - 2 is the path itself).
+      for (int j = static_cast<int>(cand.waypoints.size()) - 3; j >= 0 && !cut; --j) {
+        std::vector<Vec2> wps(cand.waypoints.begin(), cand.waypoints.begin() + j + 1);
+        wps.push_back(cand.waypoints.back());
+        auto f = std::make_shared<const FlownPath>(flown_path_for(spec, state, wps, w, env));
+        if (f->flyable && f->length > 0.0 && !early(*f) &&
+            (f->clearance >= env.clearance_margin || options.allow_lethal_crossing))
+          cut = f;
+      }
+      if (!cut) {
+        reject(ci, fmt::format("the flown path passes within the target's capture radius ({:.6g} m) {:.6g} m before "
+                               "its end, so the vehicle would count as arrived early, and no shortcut to the target "
+                               "is clear", capture, ahead));
+        continue;
+      }
+      fp = cut;
+    }
     if (fp->clearance < env.clearance_margin && !options.allow_lethal_crossing) {
       reject(ci, fp->clearance < 0.0
                      ? fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m",
@@ -191,18 +219,6 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     if (!(fp->length > 0.0)) {
       reject(ci, "the flown path has no length");
       continue;
-    }
-    // Arrival is the closest approach inside the target's capture radius: a path that passes
-    // by the target that close before its end would arrive early, whatever its speed.
-    const double capture = spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius;
-    if (capture > 0.0) {
-      const double early = remaining_at_first_capture(fp->segments, spec.target, capture);
-      if (early > 1e-9 * fp->length) {
-        reject(ci, fmt::format("the flown path passes within the target's capture radius ({:.6g} m) {:.6g} m before "
-                               "its end, so the vehicle would count as arrived early",
-                               capture, early));
-        continue;
-      }
     }
     CoordinationPiece p = piece_for(ci, fp->length, fp->exposure);
     p.flown = fp;

@@ -7,10 +7,13 @@ description: >
   start so that no path needs a detour): 100 to 10,000 threats, 3 to 100 vehicles, k = 10, two
   seeds per size, on every core (per-vehicle work runs in parallel; two cases at a time). The
   growth rate is the slope of a log-log fit. check_ms is the plan checked on its trajectories,
-  part of plan_ms.
+  part of plan_ms. The capture radius is 20 m (the default, 1 % of the field's diagonal, would
+  be 141 m: paths that pass that close to their targets before their ends are cut short there).
 generator: {field: [10000, 10000], threats: 100, vehicles: 3, speed: [20, 26], crossing: straight,
             psi_dot_max_deg: 20, lethal_radius: 10, k: 10}
 mode: plan
+set:
+  vehicles[*].capture_radius: 20
 formulations: [decoupled]
 sweep:
   generator.threats: [100, 300, 1000, 3000, 10000]
