@@ -8,7 +8,7 @@ description: >
   seeds per size, on every core (per-vehicle work runs in parallel; two cases at a time). The
   growth rate is the slope of a log-log fit. check_ms is the plan checked on its trajectories,
   part of plan_ms. The capture radius is 20 m (the default, 1 % of the field's diagonal, would
-  be 141 m, and a path that passes that close to its target before its end is refused).
+  be 141 m: paths that pass that close to their targets before their ends are cut short there).
 generator: {field: [10000, 10000], threats: 100, vehicles: 3, speed: [20, 26], crossing: straight,
             psi_dot_max_deg: 20, lethal_radius: 10, k: 10}
 mode: plan
