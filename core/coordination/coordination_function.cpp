@@ -71,8 +71,12 @@ namespace {
 
 // A loop must not pass through the target's capture radius (twice it, for tracking error):
 // the vehicle would count as arrived there, before its time.
+double capture_radius_of(const VehicleSpec& spec, const FlightEnvironment& env) {
+  return spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius;
+}
+
 KeepAway target_keep_away(const VehicleSpec& spec, const FlightEnvironment& env) {
-  return {spec.target, 2.0 * (spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius)};
+  return {spec.target, 2.0 * capture_radius_of(spec, env)};
 }
 
 // The closed form of a flown path of length L and exposure E (see the header).
@@ -183,12 +187,12 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     // by the target that close before its end would arrive there, early, whatever its speed.
     // Such a path is cut short: from its last waypoint before the pass straight to the target
     // (the latest cut whose flown path arrives on time and stays clear).
-    const double capture = spec.capture_radius > 0.0 ? spec.capture_radius : env.default_capture_radius;
-    const auto early = [&](const FlownPath& f) {
-      return capture > 0.0 && remaining_at_first_capture(f.segments, spec.target, capture) > 1e-9 * f.length;
+    const double capture = capture_radius_of(spec, env);
+    const auto ahead_of_end = [&](const FlownPath& f) {
+      return capture > 0.0 ? remaining_at_first_capture(f.segments, spec.target, capture) : 0.0;
     };
-    if (early(*fp)) {
-      const double ahead = remaining_at_first_capture(fp->segments, spec.target, capture);
+    const auto early = [&](const FlownPath& f) { return ahead_of_end(f) > 1e-9 * f.length; };
+    if (const double ahead = ahead_of_end(*fp); ahead > 1e-9 * fp->length) {
       std::shared_ptr<const FlownPath> cut;
       // waypoints[0 .. j] and then the target, for j = n - 3 down to 0 (n - 2 is the path itself).
       for (int j = static_cast<int>(cand.waypoints.size()) - 3; j >= 0 && !cut; --j) {

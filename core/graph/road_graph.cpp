@@ -1,6 +1,7 @@
 #include "core/graph/road_graph.hpp"
 
 #include "core/graph/road_graph_boost.hpp"
+#include "core/threats/threat_grid.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -78,67 +79,6 @@ class VertexPool {
 
   double tol_;
   std::unordered_map<uint64_t, std::vector<int>> cells_;
-};
-
-// Uniform bucket grid over the threat centres, for the clearance of Voronoi edges.
-class ThreatGrid {
- public:
-  explicit ThreatGrid(const std::vector<Threat>& threats) {
-    if (threats.empty()) return;
-    double x_lo = kInf, y_lo = kInf, x_hi = -kInf, y_hi = -kInf;
-    for (const Threat& t : threats) {
-      x_lo = std::min(x_lo, t.position.x());
-      x_hi = std::max(x_hi, t.position.x());
-      y_lo = std::min(y_lo, t.position.y());
-      y_hi = std::max(y_hi, t.position.y());
-    }
-    const double n = static_cast<double>(threats.size());
-    const double w = x_hi - x_lo, h = y_hi - y_lo;
-    // About one threat per cell, and at most ~3n cells even for threats along a line.
-    cell_ = std::max({std::sqrt(w * h / n), w / n, h / n});
-    if (!(cell_ > 0.0)) cell_ = 1.0;
-    x0_ = x_lo;
-    y0_ = y_lo;
-    nx_ = static_cast<int>(w / cell_) + 1;
-    ny_ = static_cast<int>(h / cell_) + 1;
-    std::vector<int> cell_of(threats.size());
-    start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
-    for (size_t j = 0; j < threats.size(); ++j) {
-      cell_of[j] = index(clamp_x(threats[j].position.x()), clamp_y(threats[j].position.y()));
-      ++start_[cell_of[j] + 1];
-    }
-    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    items_.resize(threats.size());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t j = 0; j < threats.size(); ++j) items_[fill[cell_of[j]]++] = static_cast<int>(j);
-  }
-
-  // Calls f(j) for every threat whose centre may lie in [x_lo, x_hi] x [y_lo, y_hi].
-  template <class F>
-  void for_each_in(double x_lo, double x_hi, double y_lo, double y_hi, F&& f) const {
-    if (items_.empty()) return;
-    const int ix_lo = clamp_x(x_lo), ix_hi = clamp_x(x_hi);
-    const int iy_lo = clamp_y(y_lo), iy_hi = clamp_y(y_hi);
-    for (int iy = iy_lo; iy <= iy_hi; ++iy) {
-      for (int ix = ix_lo; ix <= ix_hi; ++ix) {
-        const int c = index(ix, iy);
-        for (int k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
-      }
-    }
-  }
-
- private:
-  int clamp_i(double v, int n) const {
-    if (!(v > 0.0)) return 0;
-    return v >= n - 1 ? n - 1 : static_cast<int>(v);
-  }
-  int clamp_x(double x) const { return clamp_i((x - x0_) / cell_, nx_); }
-  int clamp_y(double y) const { return clamp_i((y - y0_) / cell_, ny_); }
-  int index(int ix, int iy) const { return iy * nx_ + ix; }
-
-  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
-  int nx_ = 0, ny_ = 0;
-  std::vector<int> start_, items_;
 };
 
 // Min over threats of (distance from the threat centre to [a, b] minus its lethal radius).
@@ -439,8 +379,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
                            point_segment_distance(tq.position, a, b) - tq.lethal_radius);
       if (clearance < 0.0) continue;
       const double reach = clearance + max_lethal;
-      grid.for_each_in(std::min(a.x(), b.x()) - reach, std::max(a.x(), b.x()) + reach,
-                       std::min(a.y(), b.y()) - reach, std::max(a.y(), b.y()) + reach,
+      grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(reach), a.cwiseMax(b) + Vec2::Constant(reach),
                        [&](int j) {
                          const Threat& t = known_threats[j];
                          clearance = std::min(

@@ -83,13 +83,7 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
         if (std::abs(dh) > o.heading_tol && !tiny)
           fail(i, fmt::format("its heading jumps by {:.3g} rad between segments {} and {}", dh, k - 1, k));
       }
-      // The nearest threat, exactly, through the grid (tested against a brute force).
-      const SegmentDistance distance(segs[k]);
-      const Vec2 p0 = segment_start(segs[k]), p1 = segment_end(segs[k]);
-      Vec2 lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
-      if (const auto* a = std::get_if<ArcSegment>(&segs[k]))
-        lo = a->centre - Vec2::Constant(a->radius), hi = a->centre + Vec2::Constant(a->radius);
-      const ThreatGrid::Nearest n = grid.nearest(lo, hi, distance);
+      const ThreatGrid::Nearest n = nearest_threat(grid, segs[k]);
       if (n.index >= 0 && n.value < clearance) clearance = n.value, nearest = state.known_threats[n.index].id;
     }
     const double capture = s.capture_radius_of(spec);

@@ -29,6 +29,10 @@ class ThreatGrid {
   template <class Distance>
   Nearest nearest(const Vec2& lo, const Vec2& hi, Distance&& distance) const;
 
+  // Calls f(j) for every threat j whose centre may lie in the box [lo, hi] (a superset).
+  template <class F>
+  void for_each_in(const Vec2& lo, const Vec2& hi, F&& f) const;
+
  private:
   int cell_x(double x) const;
   int cell_y(double y) const;
@@ -72,6 +76,17 @@ ThreatGrid::Nearest ThreatGrid::nearest(const Vec2& lo, const Vec2& hi, Distance
     if (best.value < r * cell_ - max_lethal_) break;
   }
   return best;
+}
+
+template <class F>
+void ThreatGrid::for_each_in(const Vec2& lo, const Vec2& hi, F&& f) const {
+  if (order_.empty()) return;
+  const int i0 = cell_x(lo.x()), i1 = cell_x(hi.x()), j0 = cell_y(lo.y()), j1 = cell_y(hi.y());
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const int c = j * nx_ + i;
+      for (int k = start_[c]; k < start_[c + 1]; ++k) f(order_[k]);
+    }
 }
 
 }  // namespace cti

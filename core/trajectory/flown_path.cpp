@@ -10,7 +10,6 @@
 
 #include "core/threats/arc_exposure.hpp"
 #include "core/threats/line_exposure.hpp"
-#include "core/threats/threat_grid.hpp"
 #include "core/trajectory/fillet_corner.hpp"
 #include "core/trajectory/segment_exposure_cache.hpp"
 #include "core/trajectory/trajectory_builder.hpp"
@@ -26,18 +25,8 @@ struct Clearance {
   std::string threat;
 };
 
-// Axis-aligned box holding the segment (an arc's whole circle: cheap and safe).
-std::pair<Vec2, Vec2> bounding_box(const PathSegment& seg) {
-  if (const auto* l = std::get_if<LineSegment>(&seg)) return {l->p0.cwiseMin(l->p1), l->p0.cwiseMax(l->p1)};
-  const ArcSegment& a = std::get<ArcSegment>(seg);
-  const Vec2 r = Vec2::Constant(a.radius);
-  return {a.centre - r, a.centre + r};
-}
-
 void update_clearance(Clearance& c, const ThreatGrid& grid, const PathSegment& seg) {
-  const auto [lo, hi] = bounding_box(seg);
-  const SegmentDistance distance(seg);
-  const ThreatGrid::Nearest n = grid.nearest(lo, hi, distance);
+  const ThreatGrid::Nearest n = nearest_threat(grid, seg);
   if (n.index >= 0 && n.value < c.value) c.value = n.value, c.threat = grid.threats()[n.index].id;
 }
 
@@ -229,6 +218,18 @@ double SegmentDistance::operator()(const Vec2& p) const {
   const Vec2 v = p - centre_;
   if (spans_direction(v)) return std::abs(v.norm() - radius_);
   return std::min((p - p0_).norm(), (p - p1_).norm());
+}
+
+ThreatGrid::Nearest nearest_threat(const ThreatGrid& grid, const PathSegment& segment) {
+  // The box of the segment (of an arc's whole circle: cheap and safe).
+  Vec2 lo, hi;
+  if (const auto* l = std::get_if<LineSegment>(&segment)) {
+    lo = l->p0.cwiseMin(l->p1), hi = l->p0.cwiseMax(l->p1);
+  } else {
+    const ArcSegment& a = std::get<ArcSegment>(segment);
+    lo = a.centre - Vec2::Constant(a.radius), hi = a.centre + Vec2::Constant(a.radius);
+  }
+  return grid.nearest(lo, hi, SegmentDistance(segment));
 }
 
 double distance_to_segment(const Vec2& p, const PathSegment& segment) {

@@ -24,6 +24,7 @@
 
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
+#include "core/threats/threat_grid.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace cti {
@@ -104,6 +105,8 @@ double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, d
                     double rel_tol);
 double path_segment_exposure(const std::vector<Threat>& threats, const PathSegment& segment,
                              double floor, double rel_tol);
+// The threat with the least (distance to the segment - lethal radius), exactly, through the grid.
+ThreatGrid::Nearest nearest_threat(const ThreatGrid& grid, const PathSegment& segment);
 // Minimum distance from p to the segment (line or arc).
 double distance_to_segment(const Vec2& p, const PathSegment& segment);
 // The same for many points against one segment: the arc's end directions are computed once,
