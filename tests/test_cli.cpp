@@ -593,6 +593,10 @@ TEST_F(Cli, RunRecordsAOneCaseExperiment) {
   const nlohmann::json rec = nlohmann::json::parse(runs);
   EXPECT_EQ(rec["status"], "ok") << rec.dump();
   EXPECT_EQ(rec["formulation"], "decoupled");
+  // One case at a time: its peak memory is measured (a tiny plan needs well under 100 MB).
+  ASSERT_TRUE(rec["metrics"]["peak_mb"].is_number()) << rec.dump();
+  EXPECT_GE(rec["metrics"]["peak_mb"].get<double>(), 0.0);
+  EXPECT_LT(rec["metrics"]["peak_mb"].get<double>(), 100.0);
   const nlohmann::json manifest = nlohmann::json::parse(read_text(out / "manifest.json"));
   for (const char* key : {"experiment", "cases", "recorded", "failed", "complete", "sessions"})
     EXPECT_TRUE(manifest.contains(key)) << key;

@@ -560,7 +560,9 @@ TEST(RoadGraph, EdgePropertiesAreRecomputable) {
     RoadGraph rg = RoadGraph::build(kField, threats, cost);
     rg.attach(0, Vec2(2, 3), Vec2(97, 95), 3);
     rg.attach(1, Vec2(98, 4), Vec2(3, 96), 4);
-    const ThreatField field(threats, cost.distance_floor);
+    // Every threat summed: the graph's sums may leave far ones out to tail_tol.
+    const ThreatField field(threats, cost.distance_floor, 0.0);
+    const double tol = cost.exposure.tail_tol;
     const RoadGraphBase& g = boost_graph(rg);
     size_t direct = 0;
     for (auto [it, end] = boost::edges(g); it != end; ++it) {
@@ -570,7 +572,8 @@ TEST(RoadGraph, EdgePropertiesAreRecomputable) {
       SCOPED_TRACE(describe(a) + " - " + describe(b));
       EXPECT_NEAR(e.length, (b - a).norm(), 1e-12 * e.length);
       const double E = segment_exposure(field, a, b, cost.exposure);
-      EXPECT_NEAR(e.exposure, E, 1e-12 * E);
+      EXPECT_LE(e.exposure, E * (1.0 + 1e-12));
+      EXPECT_GE(e.exposure, E * (1.0 - tol) * (1.0 - 1e-12));
       EXPECT_NEAR(e.weight, cost.weight(e.length, e.exposure), 1e-12 * e.weight);
       EXPECT_NEAR(e.clearance, brute_clearance(threats, a, b), 1e-9);
       direct += e.direct ? 1 : 0;

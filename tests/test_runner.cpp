@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -203,7 +204,7 @@ TEST(MetricRegistry, EveryMetricIsDescribedComputableAndUnitConsistent) {
           EXPECT_EQ(m.unit, "bytes") << m.name;
         }
         if (m.wall_time) {
-          EXPECT_EQ(m.unit, "ms") << m.name;
+          EXPECT_TRUE(m.unit == "ms" || m.unit == "MB") << m.name;
         }
       }
       EXPECT_FALSE(names.empty());
@@ -214,7 +215,7 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
   const Scenario s = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
   const TeamPlan plan = builtin_formulations().create("decoupled")->plan(s, PlanningState::initial(s));
   CaseRecord r;
-  record_plan_metrics(s, plan, 12.0, r);
+  record_plan_metrics(s, plan, 12.0, std::numeric_limits<double>::quiet_NaN(), r);
   ASSERT_EQ(r.metrics.size(), case_metrics(ExperimentMode::Plan).size());
   EXPECT_EQ(r.metrics.at("team_cost"), plan.team_cost);
   EXPECT_EQ(r.metrics.at("tot_s"), plan.tot);
@@ -244,7 +245,7 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
   const TeamPlan joint = builtin_formulations().create("centralized-enum")->plan(s, PlanningState::initial(s));
   ASSERT_TRUE(joint.combination_search.has_value());
   CaseRecord j;
-  record_plan_metrics(s, joint, 12.0, j);
+  record_plan_metrics(s, joint, 12.0, std::numeric_limits<double>::quiet_NaN(), j);
   EXPECT_EQ(j.metrics.at("search_ms"), joint.timing.search_ms);
   EXPECT_EQ(j.metrics.at("combinations"), joint.combination_search->combinations);
   EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(joint.combination_search->evaluated));

@@ -121,6 +121,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
   lo.radius = R;
   lo.distance_floor = env.distance_floor;
   lo.arc_rel_tol = env.arc_rel_tol;
+  lo.tail_tol = env.tail_tol;
   lo.clearance_margin = env.clearance_margin;
   std::vector<CoordinationPiece> pieces = f.pieces();
   for (const CoordinationPiece& p : f.pieces()) {
@@ -148,6 +149,7 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
   o.radius = spec.v_max / spec.psi_dot_max;
   o.distance_floor = env.distance_floor;
   o.arc_rel_tol = env.arc_rel_tol;
+  o.tail_tol = env.tail_tol;
   o.w_L = cost.w_L;
   o.w_T = cost.w_T;
   if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
@@ -243,6 +245,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
   lo.radius = spec.v_max / spec.psi_dot_max;
   lo.distance_floor = env.distance_floor;
   lo.arc_rel_tol = env.arc_rel_tol;
+  lo.tail_tol = env.tail_tol;
   lo.clearance_margin = env.clearance_margin;
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension) continue;

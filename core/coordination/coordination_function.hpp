@@ -107,6 +107,7 @@ struct FlightEnvironment {
   Rect field;
   double distance_floor = 1e-3;
   double arc_rel_tol = 1e-9;
+  double tail_tol = 0.0;  // share of a segment's exposure far threats may be left out for
   double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
   double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
   // Exposure of segments already computed for these threats (optional; flight_environment

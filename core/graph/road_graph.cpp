@@ -224,7 +224,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   RoadGraph rg;
   rg.field_ = field;
   rg.threats_ = known_threats;
-  rg.threat_field_ = ThreatField(known_threats, cost.distance_floor);
+  rg.threat_field_ = ThreatField(known_threats, cost.distance_floor, cost.exposure.tail_tol);
   rg.cost_ = cost;
 
   // The range insert would spatial_sort with CGAL's global random generator, making face

@@ -59,6 +59,9 @@ struct ExposureOptions {
   ExposureRule rule = ExposureRule::ThreePoint;
   double distance_floor = 0.0;   // m; 0 means 1e-3 of the field diagonal
   double gl_rel_tol = 1e-10;     // for GaussLegendre
+  // Far threats are left out of an exposure or intensity sum once what they can add is
+  // certified below this share of it (nearest first through a bucket grid); 0 sums every one.
+  double tail_tol = 1e-6;
 };
 
 struct PlannerOptions {

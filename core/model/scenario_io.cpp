@@ -172,6 +172,9 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     non_negative(*p, "distance_floor", s.planner.exposure.distance_floor);
     s.planner.exposure.gl_rel_tol = p->number_or("gl_rel_tol", s.planner.exposure.gl_rel_tol);
     positive(*p, "gl_rel_tol", s.planner.exposure.gl_rel_tol);
+    s.planner.exposure.tail_tol = p->number_or("tail_tolerance", s.planner.exposure.tail_tol);
+    if (!(s.planner.exposure.tail_tol >= 0.0 && s.planner.exposure.tail_tol < 1.0))
+      p->fail("tail_tolerance", fmt::format("must be in [0, 1), got {}", s.planner.exposure.tail_tol));
     s.planner.allow_extension = p->boolean_or("allow_extension", s.planner.allow_extension);
     s.planner.allow_lethal_crossing = p->boolean_or("allow_lethal_crossing", s.planner.allow_lethal_crossing);
     s.planner.clearance_margin = p->number_or("clearance_margin", s.planner.clearance_margin);

@@ -21,7 +21,8 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.distance_floor = s.distance_floor();
   env.default_capture_radius = s.default_capture_radius();
   env.clearance_margin = s.planner.clearance_margin;
-  env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol);
+  env.tail_tol = s.planner.exposure.tail_tol;
+  env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol, env.tail_tol);
   return env;
 }
 

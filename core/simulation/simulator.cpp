@@ -103,7 +103,7 @@ class MissionRun {
     r_.formulation = f.name();
     r_.control_period = 1.0 / o.control_rate_hz;
     const Scenario& sc = r_.scenario;
-    truth_ = ThreatField(sc.threats, sc.distance_floor());
+    truth_ = ThreatField(sc.threats, sc.distance_floor(), sc.planner.exposure.tail_tol);
     detected_.assign(sc.threats.size(), false);
     for (const VehicleSpec& v : sc.vehicles) {
       models_.emplace_back(v);

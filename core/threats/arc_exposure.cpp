@@ -115,79 +115,79 @@ double quadrature(const std::vector<Source>& s, const Circle& c, double lo, doub
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-}  // namespace
-
-double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& centre,
-                             double radius, double start_angle, double sweep, double floor,
-                             double rel_tol) {
-  if (!(floor > 0.0)) throw std::invalid_argument("circular_arc_exposure: the distance floor must be positive");
-  if (!(radius > 0.0) || !std::isfinite(radius) || !std::isfinite(sweep) || !std::isfinite(start_angle))
-    throw std::invalid_argument("circular_arc_exposure: the arc needs a positive radius and finite angles");
-  if (threats.empty() || sweep == 0.0) return 0.0;
-  const double r = radius;
-  // Oriented counter-clockwise from lo over span = n full turns + rest.
-  const double lo = sweep > 0.0 ? start_angle : start_angle + sweep;
-  const double span = std::abs(sweep);
-  const double turns = std::floor(span / (2.0 * M_PI));
-  const double rest = span - 2.0 * M_PI * turns;
-  const Vec2 ea(std::cos(lo), std::sin(lo)), eb(std::cos(lo + rest), std::sin(lo + rest));
-  const double eps = std::numeric_limits<double>::epsilon();
-  // Short arcs against threats a few radii away: 8-point Gauss-Legendre in the angle, with
-  // the certified bound of Trefethen (ATAP, Thm 19.3): the integrand 1 / (A + B cos x)^2 is
-  // analytic in the Bernstein ellipse of parameter kRho around the arc, where its modulus is
-  // at most M = 1 / (A - B cosh b)^2 (b the ellipse's half height), so the error is at most
-  // h (64 / 15) M kRho^-16 / (kRho^2 - 1). A threat takes it when that bound is below 1e-2
-  // rel_tol of its value; the others take the closed form.
-  constexpr double kRho = 6.0;
-  constexpr std::array<double, 4> kGlx = {0.1834346424956498049394761, 0.5255324099163289858177390,
-                                          0.7966664774136267395915539, 0.9602898564975362316835609};
-  constexpr std::array<double, 4> kGlw = {0.3626837833783619829651504, 0.3137066458778872873379622,
-                                          0.2223810344533744705443560, 0.1012285362903762591525314};
-  const bool gauss = rest > 0.0 && rest <= 0.5 * M_PI;
-  const double h = 0.5 * rest, mid = lo + h;
-  const double cosh_b = std::cosh(0.5 * h * (kRho - 1.0 / kRho));
-  const double bound = h * (64.0 / 15.0) * std::pow(kRho, -16.0) / (kRho * kRho - 1.0);
-  std::array<Vec2, 8> nodes;
-  std::array<double, 8> weights;
-  for (int i = 0; i < 4; ++i) {
-    for (int side = 0; side < 2; ++side) {
-      const double u = mid + (side == 0 ? -1.0 : 1.0) * h * kGlx[i];
-      nodes[2 * i + side] = centre + r * Vec2(std::cos(u), std::sin(u));
-      weights[2 * i + side] = h * kGlw[i];
+// The exposure of one arc, threat by threat: share() is a threat's exact share (closed form,
+// or Gauss-Legendre where the certified bound allows), or 0 with the threat kept for
+// adaptive quadrature, which finish() adds.
+class ArcIntegral {
+ public:
+  ArcIntegral(const Vec2& centre, double radius, double start_angle, double sweep, double floor,
+              double rel_tol)
+      : centre_(centre), r_(radius), floor_(floor), rel_tol_(rel_tol) {
+    if (!(floor > 0.0)) throw std::invalid_argument("circular_arc_exposure: the distance floor must be positive");
+    if (!(radius > 0.0) || !std::isfinite(radius) || !std::isfinite(sweep) || !std::isfinite(start_angle))
+      throw std::invalid_argument("circular_arc_exposure: the arc needs a positive radius and finite angles");
+    // Oriented counter-clockwise from lo over span = n full turns + rest.
+    lo_ = sweep > 0.0 ? start_angle : start_angle + sweep;
+    span_ = std::abs(sweep);
+    turns_ = std::floor(span_ / (2.0 * M_PI));
+    rest_ = span_ - 2.0 * M_PI * turns_;
+    ea_ = Vec2(std::cos(lo_), std::sin(lo_));
+    eb_ = Vec2(std::cos(lo_ + rest_), std::sin(lo_ + rest_));
+    gauss_ = rest_ > 0.0 && rest_ <= 0.5 * M_PI;
+    const double h = 0.5 * rest_, mid = lo_ + h;
+    cosh_b_ = std::cosh(0.5 * h * (kRho - 1.0 / kRho));
+    bound_ = h * (64.0 / 15.0) * std::pow(kRho, -16.0) / (kRho * kRho - 1.0);
+    for (int i = 0; i < 4; ++i) {
+      for (int side = 0; side < 2; ++side) {
+        const double u = mid + (side == 0 ? -1.0 : 1.0) * h * kGlx[i];
+        nodes_[2 * i + side] = centre + r_ * Vec2(std::cos(u), std::sin(u));
+        weights_[2 * i + side] = h * kGlw[i];
+      }
+    }
+    // The box of the arc: its ends and the axis extremes it sweeps over.
+    box_lo_ = box_hi_ = centre + r_ * ea_;
+    const Vec2 b = centre + r_ * eb_;
+    box_lo_ = box_lo_.cwiseMin(b), box_hi_ = box_hi_.cwiseMax(b);
+    for (int q = 0; q < 4; ++q) {
+      const double axis = 0.5 * M_PI * q;
+      const double u = axis + 2.0 * M_PI * std::ceil((lo_ - axis) / (2.0 * M_PI));
+      if (u <= lo_ + span_) {
+        const Vec2 p = centre + r_ * Vec2(std::cos(axis), std::sin(axis));
+        box_lo_ = box_lo_.cwiseMin(p), box_hi_ = box_hi_.cwiseMax(p);
+      }
     }
   }
-  std::vector<Source> hard;
-  double total = 0.0;
-  for (const Threat& th : threats) {
-    const Vec2 w = centre - th.position;
+
+  bool empty() const { return span_ == 0.0; }
+  double length() const { return r_ * span_; }
+  const Vec2& box_lo() const { return box_lo_; }
+  const Vec2& box_hi() const { return box_hi_; }
+
+  double share(const Vec2& position, double strength) {
+    const double r = r_;
+    const Vec2 w = centre_ - position;
     const double rho = w.norm();
     const double gap = std::abs(rho - r);
-    if (gap < floor) {
-      hard.push_back({th.position, th.strength});
-      continue;
+    if (gap < floor_) {
+      hard_.push_back({position, strength});
+      return 0.0;
     }
-    if (rho == 0.0) {  // the threat at the centre: constant distance r
-      total += th.strength * r * span / (r * r * r * r);
-      continue;
-    }
+    if (rho == 0.0) return strength * r * span_ / (r * r * r * r);  // constant distance r
     const double A = rho * rho + r * r, B = 2.0 * r * rho;
     const double k = gap * (rho + r), t = gap / (rho + r);
     const double k2 = k * k, c2 = 2.0 * A / (k2 * k);
-    double value = turns * M_PI * c2;
-    if (gauss && A > cosh_b * B * (1.0 + 1e-6)) {
+    double value = turns_ * M_PI * c2;
+    if (gauss_ && A > cosh_b_ * B * (1.0 + 1e-6)) {
       // No clamping here: every point of the circle is at least gap >= floor away.
       double g = 0.0;
       for (int i = 0; i < 8; ++i) {
-        const double d2 = (nodes[i] - th.position).squaredNorm();
-        g += weights[i] / (d2 * d2);
+        const double d2 = (nodes_[i] - position).squaredNorm();
+        g += weights_[i] / (d2 * d2);
       }
-      const double m = A - cosh_b * B;
-      if (bound / (m * m) <= 1e-2 * rel_tol * g) {
-        total += th.strength * r * (value + g);
-        continue;
-      }
+      const double m = A - cosh_b_ * B;
+      if (bound_ / (m * m) <= 1e-2 * rel_tol_ * g) return strength * r * (value + g);
     }
-    if (rest > 0.0) {
+    if (rest_ > 0.0) {
       const Vec2 wh = w / rho;
       // sin x = cross(w^, e); 1 + cos x = |w^ + e|^2 / 2 (no cancellation near x = pi, the
       // point of the circle nearest the threat); A + B cos x = |w + r e|^2.
@@ -202,53 +202,141 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
       // The continuous antiderivative jumps by pi c2 against the principal one where the arc
       // passes x = pi, i.e. the direction -w^ lies in [lo, lo + rest].
       const Vec2 nw = -wh;
-      const bool crosses = rest <= M_PI ? (cross(ea, nw) >= 0.0 && cross(nw, eb) >= 0.0)
-                                        : !(cross(eb, nw) > 0.0 && cross(nw, ea) > 0.0);
-      const auto a = term(ea, crosses ? 0.5 * M_PI : -0.5 * M_PI);
-      const auto b = term(eb, crosses ? -0.5 * M_PI : 0.5 * M_PI);
+      const bool crosses = rest_ <= M_PI ? (cross(ea_, nw) >= 0.0 && cross(nw, eb_) >= 0.0)
+                                         : !(cross(eb_, nw) > 0.0 && cross(nw, ea_) > 0.0);
+      const auto a = term(ea_, crosses ? 0.5 * M_PI : -0.5 * M_PI);
+      const auto b = term(eb_, crosses ? -0.5 * M_PI : 0.5 * M_PI);
       const double part = (b[0] - a[0]) + c2 * (b[1] - a[1]) + (crosses ? M_PI * c2 : 0.0);
       // Rounding in the terms is at most a few eps of their size; where that would be a
       // visible share of the tolerance (the arc grazes the threat) integrate it instead.
+      const double eps = std::numeric_limits<double>::epsilon();
       const double err = 8.0 * eps * (std::abs(a[0]) + std::abs(b[0]) +
                                       c2 * (std::abs(a[1]) + std::abs(b[1]) + (crosses ? M_PI : 0.0)));
-      if (err > 0.1 * rel_tol * std::abs(part)) {
-        hard.push_back({th.position, th.strength});
-        continue;
+      if (err > 0.1 * rel_tol_ * std::abs(part)) {
+        hard_.push_back({position, strength});
+        return 0.0;
       }
       value += part;
     }
-    total += th.strength * r * value;
+    return strength * r * value;
   }
-  if (!hard.empty()) {
-    const Circle c{centre, r};
-    const double floor2 = floor * floor;
-    total += quadrature(hard, c, lo, span, floor2, 0.5 * rel_tol * total, rel_tol);
+
+  // `total` (the sum of the shares) plus the threats kept for quadrature.
+  double finish(double total) const {
+    if (hard_.empty()) return total;
+    const Circle c{centre_, r_};
+    return total + quadrature(hard_, c, lo_, span_, floor_ * floor_, 0.5 * rel_tol_ * total, rel_tol_);
   }
-  return total;
+
+ private:
+  // Short arcs against threats a few radii away: 8-point Gauss-Legendre in the angle, with
+  // the certified bound of Trefethen (ATAP, Thm 19.3): the integrand 1 / (A + B cos x)^2 is
+  // analytic in the Bernstein ellipse of parameter kRho around the arc, where its modulus is
+  // at most M = 1 / (A - B cosh b)^2 (b the ellipse's half height), so the error is at most
+  // h (64 / 15) M kRho^-16 / (kRho^2 - 1). A threat takes it when that bound is below 1e-2
+  // rel_tol of its value; the others take the closed form.
+  static constexpr double kRho = 6.0;
+  static constexpr std::array<double, 4> kGlx = {0.1834346424956498049394761, 0.5255324099163289858177390,
+                                                 0.7966664774136267395915539, 0.9602898564975362316835609};
+  static constexpr std::array<double, 4> kGlw = {0.3626837833783619829651504, 0.3137066458778872873379622,
+                                                 0.2223810344533744705443560, 0.1012285362903762591525314};
+
+  Vec2 centre_;
+  double r_, floor_, rel_tol_;
+  double lo_ = 0.0, span_ = 0.0, turns_ = 0.0, rest_ = 0.0;
+  Vec2 ea_, eb_;
+  bool gauss_ = false;
+  double cosh_b_ = 1.0, bound_ = 0.0;
+  std::array<Vec2, 8> nodes_;
+  std::array<double, 8> weights_;
+  Vec2 box_lo_, box_hi_;
+  std::vector<Source> hard_;
+};
+
+// A threat at least d from every point of a path of this length adds at most
+// length / max(d, floor)^4 per unit strength.
+auto far_bound(double length, double floor) {
+  return [=](double d) {
+    const double m = std::max(d, floor);
+    return length / (m * m * m * m);
+  };
+}
+
+void check_circle(double floor, double radius) {
+  if (!(floor > 0.0)) throw std::invalid_argument("circle_exposure: the distance floor must be positive");
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("circle_exposure: the circle needs a positive radius");
+}
+
+// Per threat 2 pi r A / k^3 with A = rho^2 + r^2, k = |rho^2 - r^2|: no root needed. Where
+// k < floor (2 r + floor) the circle may come within the floor; those go the general way
+// (`hard`).
+struct CircleShare {
+  Vec2 centre;
+  double r2, near, scale;
+  std::vector<Source>* hard;
+  double operator()(const Vec2& position, double strength) const {
+    const double rho2 = (position - centre).squaredNorm();
+    const double k = std::abs(rho2 - r2);
+    if (k < near) {
+      hard->push_back({position, strength});
+      return 0.0;
+    }
+    return scale * strength * (rho2 + r2) / (k * k * k);
+  }
+};
+
+double circle_hard_part(const std::vector<Source>& hard, const Vec2& centre, double radius,
+                        double floor, double rel_tol) {
+  if (hard.empty()) return 0.0;
+  ArcIntegral arc(centre, radius, 0.0, 2.0 * M_PI, floor, rel_tol);
+  double total = 0.0;
+  for (const Source& s : hard) total += arc.share(s.position, s.strength);
+  return arc.finish(total);
+}
+
+}  // namespace
+
+double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& centre,
+                             double radius, double start_angle, double sweep, double floor,
+                             double rel_tol) {
+  ArcIntegral arc(centre, radius, start_angle, sweep, floor, rel_tol);
+  if (threats.empty() || arc.empty()) return 0.0;
+  double total = 0.0;
+  for (const Threat& t : threats) total += arc.share(t.position, t.strength);
+  return arc.finish(total);
+}
+
+double circular_arc_exposure(const ThreatGrid& grid, const Vec2& centre, double radius,
+                             double start_angle, double sweep, double floor, double rel_tol,
+                             double tail_tol) {
+  ArcIntegral arc(centre, radius, start_angle, sweep, floor, rel_tol);
+  if (grid.size() == 0 || arc.empty()) return 0.0;
+  const auto share = [&](const Vec2& p, double s) { return arc.share(p, s); };
+  const ThreatGrid::Sum sum = grid.sum_nearest_first(arc.box_lo(), arc.box_hi(), tail_tol, share,
+                                                     far_bound(arc.length(), floor));
+  return arc.finish(sum.value);
 }
 
 double circle_exposure(const std::vector<Threat>& threats, const Vec2& centre, double radius,
                        double floor, double rel_tol) {
-  if (!(floor > 0.0)) throw std::invalid_argument("circle_exposure: the distance floor must be positive");
-  if (!(radius > 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("circle_exposure: the circle needs a positive radius");
-  // Per threat 2 pi r A / k^3 with A = rho^2 + r^2, k = |rho^2 - r^2|: no root needed. Where
-  // k < floor (2 r + floor) the circle may come within the floor; those go the general way.
-  const double r2 = radius * radius, near = floor * (2.0 * radius + floor);
-  std::vector<Threat> hard;
+  check_circle(floor, radius);
+  std::vector<Source> hard;
+  const CircleShare share{centre, radius * radius, floor * (2.0 * radius + floor), 2.0 * M_PI * radius, &hard};
   double total = 0.0;
-  for (const Threat& t : threats) {
-    const double rho2 = (t.position - centre).squaredNorm();
-    const double k = std::abs(rho2 - r2);
-    if (k < near) {
-      hard.push_back(t);
-      continue;
-    }
-    total += t.strength * (rho2 + r2) / (k * k * k);
-  }
-  total *= 2.0 * M_PI * radius;
-  if (!hard.empty()) total += circular_arc_exposure(hard, centre, radius, 0.0, 2.0 * M_PI, floor, rel_tol);
-  return total;
+  for (const Threat& t : threats) total += share(t.position, t.strength);
+  return total + circle_hard_part(hard, centre, radius, floor, rel_tol);
+}
+
+double circle_exposure(const ThreatGrid& grid, const Vec2& centre, double radius, double floor,
+                       double rel_tol, double tail_tol) {
+  check_circle(floor, radius);
+  std::vector<Source> hard;
+  const CircleShare share{centre, radius * radius, floor * (2.0 * radius + floor), 2.0 * M_PI * radius, &hard};
+  const Vec2 reach = Vec2::Constant(radius);
+  const ThreatGrid::Sum sum = grid.sum_nearest_first(centre - reach, centre + reach, tail_tol, share,
+                                                     far_bound(2.0 * M_PI * radius, floor));
+  return sum.value + circle_hard_part(hard, centre, radius, floor, rel_tol);
 }
 
 }  // namespace cti

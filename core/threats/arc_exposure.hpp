@@ -14,6 +14,7 @@
 
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
+#include "core/threats/threat_grid.hpp"
 
 namespace cti {
 
@@ -25,5 +26,14 @@ double circular_arc_exposure(const std::vector<Threat>& threats, const Vec2& cen
 // passes within the floor of a threat, then as circular_arc_exposure.
 double circle_exposure(const std::vector<Threat>& threats, const Vec2& centre, double radius,
                        double floor, double rel_tol);
+
+// The same two integrals, nearest threats first, leaving out the far ones once they are
+// certified to add at most tail_tol of the value (ThreatGrid::sum_nearest_first); tail_tol = 0
+// sums every threat.
+double circular_arc_exposure(const ThreatGrid& grid, const Vec2& centre, double radius,
+                             double start_angle, double sweep, double floor, double rel_tol,
+                             double tail_tol);
+double circle_exposure(const ThreatGrid& grid, const Vec2& centre, double radius, double floor,
+                       double rel_tol, double tail_tol);
 
 }  // namespace cti

@@ -9,10 +9,16 @@
 
 namespace cti {
 
-ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_floor)
-    : floor_(distance_floor) {
+ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_floor, double tail_tol)
+    : floor_(distance_floor), tail_tol_(tail_tol) {
   if (!(distance_floor > 0.0) || !std::isfinite(distance_floor))
     throw std::invalid_argument("ThreatField: distance floor must be positive and finite");
+  if (!(tail_tol >= 0.0 && tail_tol < 1.0))
+    throw std::invalid_argument("ThreatField: the tail tolerance must be in [0, 1)");
+  if (tail_tol > 0.0 && !threats.empty()) {
+    threats_ = std::make_shared<const std::vector<Threat>>(threats);
+    grid_ = std::make_shared<const ThreatGrid>(*threats_);
+  }
   x_.reserve(threats.size());
   y_.reserve(threats.size());
   s_.reserve(threats.size());
@@ -25,6 +31,17 @@ ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_flo
 
 double ThreatField::intensity(const Vec2& p) const {
   const double floor2 = floor_ * floor_;
+  if (grid_) {
+    const auto share = [&](const Vec2& q, double s) {
+      const double d2 = std::max((q - p).squaredNorm(), floor2);
+      return s / (d2 * d2);
+    };
+    const auto per_strength = [&](double r) {
+      const double m = std::max(r, floor_);
+      return 1.0 / (m * m * m * m);
+    };
+    return grid_->sum_nearest_first(p, p, tail_tol_, share, per_strength).value;
+  }
   const double px = p.x(), py = p.y();
   double sum = 0.0;
   // Plain arrays so the compiler can vectorise this loop: it dominates graph building.

@@ -1,10 +1,12 @@
 #pragma once
 // Spatial threat exposure E(P) = integral over P of sum_j s_j / d_j(s)^4 ds, with d clamped
 // below at a floor so the integrand stays finite on a threat.
+#include <memory>
 #include <vector>
 
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
+#include "core/threats/threat_grid.hpp"
 
 namespace cti {
 
@@ -12,16 +14,23 @@ namespace cti {
 class ThreatField {
  public:
   ThreatField() = default;
-  ThreatField(const std::vector<Threat>& threats, double distance_floor);
+  // tail_tol > 0: intensity sums the nearest threats first and leaves out the far ones once
+  // they are certified to add at most tail_tol of it (ThreatGrid::sum_nearest_first).
+  ThreatField(const std::vector<Threat>& threats, double distance_floor, double tail_tol = 0.0);
 
   // sum_j s_j / max(d_j, floor)^4 at p.
   double intensity(const Vec2& p) const;
   size_t size() const { return x_.size(); }
   double distance_floor() const { return floor_; }
+  double tail_tol() const { return tail_tol_; }
 
  private:
   std::vector<double> x_, y_, s_;
   double floor_ = 0.0;
+  double tail_tol_ = 0.0;
+  // Shared so copies stay cheap; the grid refers to `threats_`.
+  std::shared_ptr<const std::vector<Threat>> threats_;
+  std::shared_ptr<const ThreatGrid> grid_;
 };
 
 // Exposure of the straight segment [a, b] under the chosen rule.

@@ -83,4 +83,24 @@ double line_exposure(const std::vector<Threat>& threats, const Vec2& a, const Ve
   return total;
 }
 
+double line_exposure(const ThreatGrid& grid, const Vec2& a, const Vec2& b, double floor,
+                     double tail_tol) {
+  const Vec2 d = b - a;
+  const double L = d.norm();
+  if (!(L > 0.0)) return 0.0;
+  const Vec2 u = d / L;
+  const auto share = [&](const Vec2& p, double strength) {
+    const Vec2 q = p - a;
+    const double along = q.dot(u);
+    const double h = std::abs(u.x() * q.y() - u.y() * q.x());
+    return strength * line_exposure_kernel(-along, L - along, h, floor);
+  };
+  // A threat at least r from the segment adds at most L / max(r, floor)^4 per unit strength.
+  const auto per_strength = [&](double r) {
+    const double m = std::max(r, floor);
+    return L / (m * m * m * m);
+  };
+  return grid.sum_nearest_first(a.cwiseMin(b), a.cwiseMax(b), tail_tol, share, per_strength).value;
+}
+
 }  // namespace cti

@@ -7,6 +7,7 @@
 
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
+#include "core/threats/threat_grid.hpp"
 
 namespace cti {
 
@@ -17,5 +18,10 @@ double line_exposure_kernel(double x0, double x1, double h, double floor);
 // The segment a -> b against every threat (strengths included).
 double line_exposure(const std::vector<Threat>& threats, const Vec2& a, const Vec2& b,
                      double floor);
+
+// The same, nearest threats first, leaving out the far ones once they are certified to add at
+// most tail_tol of the value (ThreatGrid::sum_nearest_first); tail_tol = 0 sums every threat.
+double line_exposure(const ThreatGrid& grid, const Vec2& a, const Vec2& b, double floor,
+                     double tail_tol);
 
 }  // namespace cti

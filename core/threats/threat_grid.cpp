@@ -30,6 +30,27 @@ ThreatGrid::ThreatGrid(const std::vector<Threat>& threats) : threats_(&threats) 
   order_.resize(threats.size());
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (size_t k = 0; k < threats.size(); ++k) order_[fill[cell_of[k]]++] = static_cast<int>(k);
+  px_.resize(order_.size());
+  py_.resize(order_.size());
+  strength_.resize(order_.size());
+  for (size_t k = 0; k < order_.size(); ++k) {
+    const Threat& t = threats[order_[k]];
+    px_[k] = t.position.x(), py_[k] = t.position.y(), strength_[k] = t.strength;
+  }
+  strength_sat_.assign(static_cast<size_t>(nx_ + 1) * (ny_ + 1), 0.0);
+  for (int j = 0; j < ny_; ++j) {
+    double row = 0.0;
+    for (int i = 0; i < nx_; ++i) {
+      const int c = j * nx_ + i;
+      for (int k = start_[c]; k < start_[c + 1]; ++k) row += strength_[k];
+      strength_sat_[static_cast<size_t>(j + 1) * (nx_ + 1) + i + 1] = strength_before(i + 1, j) + row;
+    }
+  }
+}
+
+double ThreatGrid::box_strength(int i0, int i1, int j0, int j1) const {
+  return strength_before(i1 + 1, j1 + 1) - strength_before(i0, j1 + 1) - strength_before(i1 + 1, j0) +
+         strength_before(i0, j0);
 }
 
 int ThreatGrid::cell_x(double x) const {

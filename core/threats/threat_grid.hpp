@@ -3,6 +3,8 @@
 // without visiting every threat: cells are visited in rings around the segment's bounding box
 // and the search stops once no unvisited threat can be nearer (every threat of ring r + 1 or
 // beyond is at least r cell widths from the box, so at least that from the segment).
+// The same rings serve sums over threats that fall off with distance (exposure, intensity):
+// near rings first, stopping once what the rest can add is certified negligible.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,6 +35,25 @@ class ThreatGrid {
   template <class F>
   void for_each_in(const Vec2& lo, const Vec2& hi, F&& f) const;
 
+  // The sum over threats of share(position, strength) >= 0 for a query (a point, a segment,
+  // an arc) inside the box [lo, hi], taken ring by ring outwards. After a ring it stops when
+  // the threats not yet visited are certified to add at most rel_tol of the sum so far: each
+  // of them lies at least (r - 1) cell widths from the box if it is in ring r, and
+  // `per_strength(d)` bounds the share of a unit-strength threat at least d from every point
+  // of the query (non-increasing in d). So value <= exact <= value + tail_bound and
+  // tail_bound <= rel_tol * value. rel_tol = 0 visits every threat. The order of summation
+  // depends only on the box and the threats, never on threads.
+  struct Sum {
+    double value = 0.0;
+    double tail_bound = 0.0;  // what the threats left out can add at most
+    int visited = 0;
+  };
+  template <class Share, class PerStrength>
+  Sum sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol, Share&& share,
+                        PerStrength&& per_strength) const;
+
+  int size() const { return static_cast<int>(order_.size()); }
+
  private:
   int cell_x(double x) const;
   int cell_y(double y) const;
@@ -42,8 +63,15 @@ class ThreatGrid {
   double cell_ = 1.0;
   int nx_ = 0, ny_ = 0;
   double max_lethal_ = 0.0;
+  // Summed strength of the cells [0, i) x [0, j), (nx + 1) x (ny + 1).
+  double strength_before(int i, int j) const { return strength_sat_[static_cast<size_t>(j) * (nx_ + 1) + i]; }
+  double box_strength(int i0, int i1, int j0, int j1) const;
+
   std::vector<int> start_;  // CSR: threats of cell c are order_[start_[c] .. start_[c + 1])
   std::vector<int> order_;
+  // Position and strength in CSR order, for the sums (contiguous per row of cells).
+  std::vector<double> px_, py_, strength_;
+  std::vector<double> strength_sat_;
 };
 
 template <class Distance>
@@ -87,6 +115,81 @@ void ThreatGrid::for_each_in(const Vec2& lo, const Vec2& hi, F&& f) const {
       const int c = j * nx_ + i;
       for (int k = start_[c]; k < start_[c + 1]; ++k) f(order_[k]);
     }
+}
+
+template <class Share, class PerStrength>
+ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol,
+                                              Share&& share, PerStrength&& per_strength) const {
+  Sum sum;
+  if (order_.empty()) return sum;
+  const int i0 = cell_x(lo.x()), i1 = cell_x(hi.x()), j0 = cell_y(lo.y()), j1 = cell_y(hi.y());
+  const int rings = std::max({i0, nx_ - 1 - i1, j0, ny_ - 1 - j1, 0});
+  // tail[r]: the bound on every threat beyond ring r, sum over rings q > r of (strength in
+  // ring q) * per_strength((q - 1) cells).
+  // Per thread, so that a sum allocates nothing once warm.
+  thread_local std::vector<double> tail;
+  if (rel_tol > 0.0) {
+    tail.assign(static_cast<size_t>(rings) + 1, 0.0);
+    auto inside = [&](int r) {
+      return box_strength(std::max(i0 - r, 0), std::min(i1 + r, nx_ - 1), std::max(j0 - r, 0),
+                          std::min(j1 + r, ny_ - 1));
+    };
+    double outer = inside(rings);
+    for (int r = rings - 1; r >= 0; --r) {
+      const double in = inside(r);
+      tail[r] = tail[r + 1] + std::max(outer - in, 0.0) * per_strength(r * cell_);
+      outer = in;
+    }
+  }
+  auto range = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k) sum.value += share(Vec2(px_[k], py_[k]), strength_[k]);
+    sum.visited += k1 - k0;
+  };
+  auto row = [&](int j, int a, int b) { range(start_[j * nx_ + a], start_[j * nx_ + b + 1]); };
+  if (!(rel_tol > 0.0)) {
+    range(0, size());
+    return sum;
+  }
+  for (int r = 0; r <= rings; ++r) {
+    const int a0 = i0 - r, a1 = i1 + r, b0 = j0 - r, b1 = j1 + r;
+    const int ca0 = std::max(a0, 0), ca1 = std::min(a1, nx_ - 1);
+    const int cb0 = std::max(b0, 0), cb1 = std::min(b1, ny_ - 1);
+    for (int j = cb0; j <= cb1; ++j) {
+      if (r == 0 || j == b0 || j == b1) {
+        row(j, ca0, ca1);
+      } else {
+        if (a0 >= 0) row(j, a0, a0);
+        if (a1 <= nx_ - 1 && a1 != a0) row(j, a1, a1);
+      }
+    }
+    if (r < rings && tail[r] <= rel_tol * sum.value) {
+      sum.tail_bound = tail[r];
+      break;
+    }
+    // After the first two rings the sum so far bounds the stopping ring from above (the sum
+    // only grows); when that ring's box would hold most threats anyway, the rest go in whole
+    // rows (contiguous), faster than ring by ring.
+    bool bulk = false;
+    if (r == std::min(1, rings)) {
+      int stop = r;
+      while (stop < rings && tail[stop] > rel_tol * sum.value) ++stop;
+      const int sa0 = std::max(i0 - stop, 0), sa1 = std::min(i1 + stop, nx_ - 1);
+      long inside = 0;
+      for (int j = std::max(j0 - stop, 0); j <= std::min(j1 + stop, ny_ - 1); ++j)
+        inside += start_[j * nx_ + sa1 + 1] - start_[j * nx_ + sa0];
+      bulk = 2 * inside > size();
+    }
+    if (bulk) {
+      range(0, start_[cb0 * nx_]);
+      for (int j = cb0; j <= cb1; ++j) {
+        range(start_[j * nx_], start_[j * nx_ + ca0]);
+        range(start_[j * nx_ + ca1 + 1], start_[(j + 1) * nx_]);
+      }
+      range(start_[(cb1 + 1) * nx_], size());
+      break;
+    }
+  }
+  return sum;
 }
 
 }  // namespace cti

@@ -299,6 +299,13 @@ double path_segment_exposure(const std::vector<Threat>& threats, const PathSegme
   if (const auto* l = std::get_if<LineSegment>(&segment)) return line_exposure(threats, l->p0, l->p1, floor);
   return arc_exposure(threats, std::get<ArcSegment>(segment), floor, rel_tol);
 }
+double path_segment_exposure(const ThreatGrid& grid, const PathSegment& segment, double floor,
+                             double rel_tol, double tail_tol) {
+  if (const auto* l = std::get_if<LineSegment>(&segment)) return line_exposure(grid, l->p0, l->p1, floor, tail_tol);
+  const ArcSegment& a = std::get<ArcSegment>(segment);
+  if (a.sweep == 0.0) return 0.0;
+  return circular_arc_exposure(grid, a.centre, a.radius, a.start_angle, a.sweep, floor, rel_tol, tail_tol);
+}
 
 namespace {
 
@@ -376,8 +383,8 @@ namespace {
 SegmentExposureCache& cache_for(SegmentExposureCache* given, std::optional<SegmentExposureCache>& own,
                                 const std::vector<Threat>& threats, const FlownPathOptions& o,
                                 const char* who) {
-  if (given == nullptr) return own.emplace(threats, o.distance_floor, o.arc_rel_tol);
-  if (!given->serves(threats, o.distance_floor, o.arc_rel_tol))
+  if (given == nullptr) return own.emplace(threats, o.distance_floor, o.arc_rel_tol, o.tail_tol);
+  if (!given->serves(threats, o.distance_floor, o.arc_rel_tol, o.tail_tol))
     throw std::invalid_argument(fmt::format("{}: the exposure cache is for another threat list, floor or tolerance", who));
   return *given;
 }

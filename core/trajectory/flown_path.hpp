@@ -33,6 +33,7 @@ struct FlownPathOptions {
   double radius = 0.0;           // m: the geometry's turn radius, v_max / psi_dot_max
   double distance_floor = 1e-3;  // m: exposure integrand floor
   double arc_rel_tol = 1e-9;     // relative tolerance where an arc grazing a threat is integrated numerically
+  double tail_tol = 0.0;         // share of a segment's exposure far threats may be left out for (0: none)
   double w_L = 0.0, w_T = 1.0;   // cost of a waypoint removal: w_L length + w_T exposure
   double clearance_margin = 0.0; // m a loiter loop keeps outside every lethal radius
 
@@ -59,7 +60,7 @@ struct FlownPath {
 
 // waypoints[0] is the start position, waypoints.back() the target. Throws
 // std::invalid_argument on fewer than two waypoints, non-finite values or invalid options.
-// `cache`, when given, must serve (threats, options.distance_floor, options.arc_rel_tol)
+// `cache`, when given, must serve (threats, options.distance_floor, options.arc_rel_tol, options.tail_tol)
 // (std::invalid_argument otherwise); it only saves work, the result is the same.
 class SegmentExposureCache;
 FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
@@ -105,6 +106,9 @@ double arc_exposure(const std::vector<Threat>& threats, const ArcSegment& arc, d
                     double rel_tol);
 double path_segment_exposure(const std::vector<Threat>& threats, const PathSegment& segment,
                              double floor, double rel_tol);
+// The same through the grid, leaving out far threats to tail_tol of the value (0: none).
+double path_segment_exposure(const ThreatGrid& grid, const PathSegment& segment, double floor,
+                             double rel_tol, double tail_tol);
 // The threat with the least (distance to the segment - lethal radius), exactly, through the grid.
 ThreatGrid::Nearest nearest_threat(const ThreatGrid& grid, const PathSegment& segment);
 // Minimum distance from p to the segment (line or arc).

@@ -9,12 +9,12 @@
 namespace cti {
 
 SegmentExposureCache::SegmentExposureCache(const std::vector<Threat>& threats, double floor,
-                                           double rel_tol)
-    : threats_(&threats), floor_(floor), rel_tol_(rel_tol), grid_(threats) {}
+                                           double rel_tol, double tail_tol)
+    : threats_(&threats), floor_(floor), rel_tol_(rel_tol), tail_tol_(tail_tol), grid_(threats) {}
 
 bool SegmentExposureCache::serves(const std::vector<Threat>& threats, double floor,
-                                  double rel_tol) const {
-  return &threats == threats_ && floor == floor_ && rel_tol == rel_tol_;
+                                  double rel_tol, double tail_tol) const {
+  return &threats == threats_ && floor == floor_ && rel_tol == rel_tol_ && tail_tol == tail_tol_;
 }
 
 std::size_t SegmentExposureCache::KeyHash::operator()(const Key& k) const {
@@ -50,16 +50,16 @@ double SegmentExposureCache::segment(const PathSegment& seg) {
   // start angle.
   if (const auto* l = std::get_if<LineSegment>(&seg)) {
     const Key key{l->p0.x(), l->p0.y(), l->p1.x(), l->p1.y(), -std::numeric_limits<double>::infinity()};
-    return lookup(key, [&] { return path_segment_exposure(*threats_, seg, floor_, rel_tol_); });
+    return lookup(key, [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
   }
   const ArcSegment& a = std::get<ArcSegment>(seg);
   const Key key{a.centre.x(), a.centre.y(), a.radius, a.start_angle, a.sweep};
-  return lookup(key, [&] { return path_segment_exposure(*threats_, seg, floor_, rel_tol_); });
+  return lookup(key, [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
 }
 
 double SegmentExposureCache::circle(const Vec2& centre, double radius) {
   const Key key{centre.x(), centre.y(), radius, std::numeric_limits<double>::infinity(), 2.0 * M_PI};
-  return lookup(key, [&] { return circle_exposure(*threats_, centre, radius, floor_, rel_tol_); });
+  return lookup(key, [&] { return circle_exposure(grid_, centre, radius, floor_, rel_tol_, tail_tol_); });
 }
 
 std::size_t SegmentExposureCache::hits() const {

@@ -18,15 +18,19 @@ namespace cti {
 
 class SegmentExposureCache {
  public:
-  // The threat list must outlive the cache.
-  SegmentExposureCache(const std::vector<Threat>& threats, double floor, double rel_tol);
+  // The threat list must outlive the cache. rel_tol is the arcs' quadrature tolerance,
+  // tail_tol the share of a value that far threats may be left out for (0: none).
+  SegmentExposureCache(const std::vector<Threat>& threats, double floor, double rel_tol,
+                       double tail_tol = 0.0);
 
   const std::vector<Threat>& threats() const { return *threats_; }
   const ThreatGrid& grid() const { return grid_; }
   double floor() const { return floor_; }
   double rel_tol() const { return rel_tol_; }
-  // True when this cache computes what (threats, floor, rel_tol) asks for.
-  bool serves(const std::vector<Threat>& threats, double floor, double rel_tol) const;
+  double tail_tol() const { return tail_tol_; }
+  // True when this cache computes what (threats, floor, rel_tol, tail_tol) asks for.
+  bool serves(const std::vector<Threat>& threats, double floor, double rel_tol,
+              double tail_tol) const;
 
   double segment(const PathSegment& segment);
   // One full turn of the circle.
@@ -44,7 +48,7 @@ class SegmentExposureCache {
   double lookup(const Key& key, Compute&& compute);
 
   const std::vector<Threat>* threats_;
-  double floor_, rel_tol_;
+  double floor_, rel_tol_, tail_tol_;
   ThreatGrid grid_;
   mutable std::mutex mutex_;
   std::unordered_map<Key, double, KeyHash> values_;

@@ -405,7 +405,7 @@ Report build_report(const ReportInput& in) {
     std::string list;
     for (const std::string& m : wall_metrics) list += (list.empty() ? "" : ", ") + m;
     add(fmt::format("\nReproducibility: the same file gives the same numbers{}{}.\n",
-                    list.empty() ? "" : " except the wall-time metrics (" + list + "), which depend on the machine and its load",
+                    list.empty() ? "" : " except the measured metrics (" + list + "), wall time and memory, which depend on the machine and its load",
                     measured ? "; with `simulation.latency: measured` the latency is the planner's wall time, so those cases' "
                                "metrics depend on it too"
                              : ""));

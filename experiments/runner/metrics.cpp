@@ -56,6 +56,10 @@ const std::vector<MetricInfo>& plan_team() {
            [](const MetricInput& in) { return plan(in).timing.trajectory_ms; }, true),
       team("check_ms", "ms", "the plan checked on its trajectories",
            [](const MetricInput& in) { return plan(in).timing.check_ms; }, true),
+      team("peak_mb", "MB",
+           "peak resident memory the case added to the process (graph, candidates, trajectories and "
+           "plan); measured only when cases run one at a time (--jobs 1 or max_jobs: 1)",
+           [](const MetricInput& in) { return in.peak_mb; }, true),
       team("communication_bytes", "bytes", "what the vehicles exchange",
            [](const MetricInput& in) { return static_cast<double>(plan(in).communication_bytes); }),
       team("solver_calls", "", "numerical solver calls",
@@ -229,11 +233,13 @@ const MetricInfo* find_metric(ExperimentMode mode, const std::string& name) {
   return nullptr;
 }
 
-void record_plan_metrics(const Scenario& s, const TeamPlan& p, double wall_ms, CaseRecord& r) {
+void record_plan_metrics(const Scenario& s, const TeamPlan& p, double wall_ms, double peak_mb,
+                         CaseRecord& r) {
   MetricInput in;
   in.scenario = &s;
   in.plan = &p;
   in.plan_wall_ms = wall_ms;
+  in.peak_mb = peak_mb;
   r.metrics = values(plan_team(), in);
   r.vehicles.clear();
   for (in.vehicle = 0; in.vehicle < p.vehicles.size(); ++in.vehicle)

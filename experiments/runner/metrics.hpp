@@ -4,6 +4,7 @@
 // files are validated against it, the runner computes values through it, and the report
 // describes columns from it.
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct MetricInput {
   const Scenario* scenario = nullptr;
   const TeamPlan* plan = nullptr;
   double plan_wall_ms = 0.0;
+  double peak_mb = std::numeric_limits<double>::quiet_NaN();  // NaN: not measured
   const SimulationResult* simulation = nullptr;
   size_t vehicle = 0;
 };
@@ -32,7 +34,7 @@ struct MetricInfo {
   std::string unit;         // "s", "ms", "m", "bytes" or "" (a count, a flag, a cost)
   std::string description;
   MetricScope scope = MetricScope::Team;
-  bool wall_time = false;   // depends on the machine's speed: not reproducible
+  bool wall_time = false;   // measured on the machine (time, memory): not reproducible
   std::function<double(const MetricInput&)> compute;  // NaN: not available for this case
 
   // "description (unit)", as the report's glossary shows it.
@@ -47,7 +49,9 @@ const std::vector<MetricInfo>& vehicle_metrics(ExperimentMode mode);  // vehicle
 const MetricInfo* find_metric(ExperimentMode mode, const std::string& name);
 
 // Every metric of the mode into r.metrics (team) and r.vehicles (one entry per vehicle).
-void record_plan_metrics(const Scenario& s, const TeamPlan& plan, double wall_ms, CaseRecord& r);
+// peak_mb: the case's peak resident memory above the process's at its start (NaN: not measured).
+void record_plan_metrics(const Scenario& s, const TeamPlan& plan, double wall_ms, double peak_mb,
+                         CaseRecord& r);
 void record_simulation_metrics(const SimulationResult& res, CaseRecord& r);
 
 }  // namespace cti

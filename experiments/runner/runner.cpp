@@ -1,5 +1,7 @@
 #include "experiments/runner/runner.hpp"
 
+#include "experiments/runner/peak_memory.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -473,7 +475,7 @@ std::string simulation_notes(const SimulationResult& res) {
 }  // namespace
 
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
-                    const std::vector<std::string>& figure_kinds) {
+                    const std::vector<std::string>& figure_kinds, bool measure_memory) {
   using clock = std::chrono::steady_clock;
   CaseRecord r;
   r.id = c.id;
@@ -484,6 +486,9 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   r.seed = c.seed;
   std::vector<std::pair<std::string, std::string>> figures;  // path, svg
   const bool draw = !figures_out_dir.empty();
+  // One case at a time: the process's peak resident memory during the case is the case's.
+  std::optional<double> rss_start;
+  if (measure_memory && reset_peak_resident()) rss_start = resident_mb();
   const auto t_run = clock::now();
   try {
     const Scenario& s = *c.scenario;
@@ -493,7 +498,11 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
     const std::unique_ptr<Formulation> f = builtin_formulations().create(entry.name, settings);
     if (e.mode == ExperimentMode::Plan) {
       const TeamPlan plan = f->plan(s, PlanningState::initial(s));
-      record_plan_metrics(s, plan, std::chrono::duration<double, std::milli>(clock::now() - t_run).count(), r);
+      const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t_run).count();
+      double peak_mb = std::numeric_limits<double>::quiet_NaN();
+      if (rss_start)
+        if (const std::optional<double> peak = peak_resident_mb()) peak_mb = std::max(0.0, *peak - *rss_start);
+      record_plan_metrics(s, plan, wall_ms, peak_mb, r);
       r.notes = plan.notes;
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
@@ -709,7 +718,8 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
       const ExperimentCase& c = cases[pending[k]];
       try {
         const bool draw = representative[c.index];
-        CaseRecord r = run_case(e, c, draw ? o.out_dir : "", draw ? e.case_figures.kinds : std::vector<std::string>{});
+        CaseRecord r = run_case(e, c, draw ? o.out_dir : "", draw ? e.case_figures.kinds : std::vector<std::string>{},
+                                out.jobs == 1);
         std::lock_guard<std::mutex> g(mu);
         runs_file.append(record_to_json_line(r));
         csv_file.append(record_to_csv_line(e, r));

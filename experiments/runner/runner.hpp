@@ -79,8 +79,10 @@ inline bool failed_case(const CaseRecord& r) { return !r.ok && !r.not_run; }
 // not run, with the metric `combinations` set to the size of the search declined.
 // When `figures_out_dir` is not empty, writes the case figures `figure_kinds` there
 // (atomically, before returning, so a recorded case always has its figures).
+// measure_memory (only meaningful when no other case runs at the same time) records the
+// case's peak resident memory as the metric peak_mb.
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir = "",
-                    const std::vector<std::string>& figure_kinds = {});
+                    const std::vector<std::string>& figure_kinds = {}, bool measure_memory = false);
 
 struct CaseProgress {
   size_t done = 0;      // cases of the experiment now recorded (earlier sessions included)
