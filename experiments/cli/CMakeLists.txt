@@ -1,7 +1,7 @@
 # The cti command line. CLI11 is confined to main.cpp; the commands are a library so that
 # tests can call them in-process too.
 cti_add_library(cli STATIC
-  SOURCES commands.cpp simulate_command.cpp compare_command.cpp run_command.cpp
+  SOURCES commands.cpp simulate_command.cpp simulation_overrides.cpp compare_command.cpp run_command.cpp
   PUBLIC cti::report
   PRIVATE fmt::fmt)
 

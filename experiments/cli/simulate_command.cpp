@@ -10,12 +10,13 @@
 #include <ostream>
 
 #include "core/model/input_error.hpp"
-#include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
+#include "experiments/cli/simulation_overrides.hpp"
 #include "experiments/records/csv.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/simulation_events.hpp"
 #include "experiments/records/simulation_json.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
@@ -24,36 +25,6 @@
 namespace cti {
 
 namespace {
-
-// --latency none | measured[:FACTOR] | SECONDS (a fixed delay).
-void apply_latency_option(const std::string& text, SimulationOptions& o) {
-  if (text.empty()) return;
-  auto bad = [&](const std::string& why) {
-    throw InputError("--latency", 0, "",
-                     fmt::format("'{}' {}; use none, measured, measured:FACTOR or a number of seconds", text, why));
-  };
-  if (text == "none") {
-    o.latency = LatencyModel::None;
-    return;
-  }
-  if (text.rfind("measured", 0) == 0) {
-    const std::string rest = text.substr(8);
-    if (!rest.empty()) {
-      if (rest[0] != ':') bad("is not a latency model");
-      const std::optional<double> f = parse_number(rest.substr(1));
-      if (!f) bad("has no number after 'measured:'");
-      if (*f < 0.0) bad("has a negative factor");
-      o.latency_factor = *f;
-    }
-    o.latency = LatencyModel::Measured;
-    return;
-  }
-  const std::optional<double> sec = parse_number(text);
-  if (!sec) bad("is not a latency model or a number of seconds");
-  if (*sec < 0.0) bad("is a negative delay");
-  o.latency = LatencyModel::Fixed;
-  o.latency_s = *sec;
-}
 
 std::string threat_list(const Scenario& s, const std::vector<int>& threats) {
   std::string ids;
@@ -73,44 +44,11 @@ std::string trajectory_csv(const SimulationResult& r) {
 }
 
 std::string events_csv(const SimulationResult& r) {
-  const Scenario& s = r.scenario;
-  struct Row {
-    double time;
-    std::string type, vehicle, threat, planner_ms, latency_s, detail;
-  };
-  std::vector<Row> rows;
-  rows.push_back({0.0, "plan", "", "", fmt::format("{:.3f}", r.initial_planner_ms), "",
-                  fmt::format("initial plan, TOT {:.3f} s", r.planned_tot)});
-  for (const DetectionEvent& d : r.detections)
-    rows.push_back({d.time, "detection", d.vehicle < 0 ? std::string("schedule") : s.vehicles[d.vehicle].id,
-                    s.threats[d.threat].id, "", "",
-                    d.vehicle < 0 ? std::string("scheduled") : fmt::format("range {:.4f} m", d.range)});
-  for (const ReplanEvent& e : r.replans) {
-    std::string detail = fmt::format("status {}", to_string(e.status));
-    detail += std::isfinite(e.applied_time) ? fmt::format("; applied at {:.3f} s", e.applied_time)
-                                            : std::string("; never applied (mission ended)");
-    if (std::isfinite(e.planned_tot)) detail += fmt::format("; TOT {:.3f} s", e.planned_tot);
-    if (!e.message.empty()) detail += "; " + e.message;
-    rows.push_back({e.requested_time, "replan", "", threat_list(s, e.threats), fmt::format("{:.3f}", e.planner_ms),
-                    fmt::format("{:.3f}", e.latency_s), detail});
-    if (std::isfinite(e.applied_time) && e.applied_time > e.requested_time)
-      rows.push_back({e.applied_time, e.status == ReplanStatus::Ok ? "plan_applied" : "plan_kept", "",
-                      threat_list(s, e.threats), "", fmt::format("{:.3f}", e.latency_s),
-                      e.status == ReplanStatus::Ok ? fmt::format("TOT {:.3f} s", e.planned_tot)
-                                                   : std::string("replan failed: previous plan kept")});
-  }
-  for (const ArrivalEvent& a : r.arrivals) {
-    const VehicleMetrics& m = r.vehicles[a.vehicle];
-    rows.push_back({a.time, "arrival", s.vehicles[a.vehicle].id, "", "", "",
-                    fmt::format("miss {:.4f} m; planned TOT {:.3f} s; error {:.3f} s", a.miss_distance, m.planned_tot,
-                                m.tot_error)});
-  }
-  rows.push_back({r.end_time, "end", "", "", "", "", to_string(r.termination)});
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.time < b.time; });
+  auto number = [](double v) { return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string(); };
   std::string out = "time,type,vehicle,threat,planner_ms,latency_s,detail\n";
-  for (const Row& row : rows)
-    out += fmt::format("{:.4f},{},{},{},{},{},{}\n", row.time, row.type, csv_field(row.vehicle), csv_field(row.threat),
-                       row.planner_ms, row.latency_s, csv_field(row.detail));
+  for (const SimulationEvent& e : simulation_events(r))
+    out += fmt::format("{:.4f},{},{},{},{},{},{}\n", e.time, e.type, csv_field(e.vehicle), csv_field(e.threats),
+                       number(e.planner_ms), number(e.latency_s), csv_field(e.detail));
   return out;
 }
 
@@ -163,20 +101,8 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   const Scenario s = load_scenario(a.scenario);
   const std::unique_ptr<Formulation> f =
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
-  SimulationOptions o = s.simulation;
-  apply_latency_option(a.latency, o);
-  if (a.speed_scale) {
-    if (!(*a.speed_scale > 0.0) || !std::isfinite(*a.speed_scale))
-      throw InputError("--speed-scale", 0, "", fmt::format("must be positive, got {}", *a.speed_scale));
-    o.speed_scale = *a.speed_scale;
-  }
-  if (a.seed) o.seed = *a.seed;
-  if (a.noise) {
-    if (!(*a.noise >= 0.0) || !std::isfinite(*a.noise))
-      throw InputError("--noise", 0, "", fmt::format("must be >= 0, got {}", *a.noise));
-    o.position_noise_std = *a.noise;
-  }
-
+  const SimulationOptions o =
+      apply_simulation_overrides(s.simulation, {a.latency, a.speed_scale, a.seed, a.noise});
   const SimulationResult r = simulate(s, *f, o);
   // Everything is rendered before anything is written.
   nlohmann::json summary_doc = r;
