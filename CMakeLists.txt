@@ -22,6 +22,27 @@ option(CTI_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(CTI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(CTI_SHARED_LIBS "Build the cti libraries as shared libraries" ON)
 
+# The Python module (experiments/python): on by default in a top-level build when the Python
+# headers (python3-dev) and pybind11 (pybind11-dev) are found. The interpreter is Debian's
+# /usr/bin/python3 where there is one, not the first python3 on PATH (a pyenv or conda one):
+# the module is built for one interpreter's ABI and imports that interpreter's NumPy.
+if(PROJECT_IS_TOP_LEVEL OR CTI_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the cti module is built for")
+  endif()
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(cti_python_default OFF)
+# An AddressSanitizer module would need the sanitizer runtime preloaded into the interpreter.
+if(PROJECT_IS_TOP_LEVEL AND Python_FOUND AND pybind11_FOUND AND NOT CTI_SANITIZE)
+  set(cti_python_default ON)
+endif()
+option(CTI_BUILD_PYTHON "Build the Python module cti (pybind11)" ${cti_python_default})
+if(CTI_BUILD_PYTHON AND NOT (Python_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "CTI_BUILD_PYTHON needs the Python headers and pybind11 (Debian: python3-dev pybind11-dev)")
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

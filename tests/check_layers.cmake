@@ -7,7 +7,7 @@ set(layers
   core/simulation
   formulations
   experiments/records experiments/figures experiments/runner experiments/report
-  experiments/cli experiments/benchmarks
+  experiments/cli experiments/python experiments/benchmarks
   tests)
 
 function(layer_of path out)

@@ -1,0 +1,32 @@
+# The Python module: the extension _cti (pybind11, on the public API and the cli library's
+# commands) inside the package cti (the .py files of cti/). The build tree holds the package
+# in build/experiments/python/cti, so that
+#   PYTHONPATH=build/experiments/python /usr/bin/python3 -c 'import cti'
+# works after `bash scripts/build.sh`; `cmake --install` puts it in
+# <prefix>/${CTI_PYTHON_INSTALL_DIR}/cti, next to nothing else it needs but the cti libraries.
+pybind11_add_module(cti_python MODULE NO_EXTRAS
+  module.cpp errors.cpp scenario.cpp formulations.cpp plan.cpp simulation.cpp experiment.cpp)
+set_target_properties(cti_python PROPERTIES OUTPUT_NAME _cti LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cti)
+target_compile_options(cti_python PRIVATE ${CTI_WARNINGS})
+target_link_libraries(cti_python PRIVATE cti::cli cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)
+
+# The pure-Python part of the package, copied next to the extension (configure_file re-runs
+# when a file changes).
+file(GLOB cti_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.py)
+foreach(src IN LISTS cti_python_sources)
+  get_filename_component(name ${src} NAME)
+  configure_file(${src} ${CMAKE_CURRENT_BINARY_DIR}/cti/${name} COPYONLY)
+endforeach()
+
+# Where the package is installed, relative to the prefix: lib/python3.11/site-packages by
+# default (Debian's own layout would be lib/python3/dist-packages; set this to change it).
+set(CTI_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+    CACHE STRING "Folder (relative to the install prefix) the Python package cti is installed into")
+if(IS_ABSOLUTE "${CTI_PYTHON_INSTALL_DIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  message(FATAL_ERROR "CTI_PYTHON_INSTALL_DIR and CMAKE_INSTALL_LIBDIR must be relative to the prefix")
+endif()
+# The installed extension finds the cti libraries from where it lies.
+file(RELATIVE_PATH cti_python_to_libs "/${CTI_PYTHON_INSTALL_DIR}/cti" "/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(cti_python PROPERTIES INSTALL_RPATH "$ORIGIN/${cti_python_to_libs}")
+install(TARGETS cti_python LIBRARY DESTINATION ${CTI_PYTHON_INSTALL_DIR}/cti)
+install(FILES ${cti_python_sources} DESTINATION ${CTI_PYTHON_INSTALL_DIR}/cti)

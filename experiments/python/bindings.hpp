@@ -1,0 +1,39 @@
+#pragma once
+// The pieces of the Python module _cti, one file each (the package experiments/python/cti
+// wraps them into the documented API). Private to the module: nothing here is installed.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <vector>
+
+#include "core/model/geometry.hpp"
+#include "core/model/scenario.hpp"
+#include "core/planning/formulation.hpp"
+
+namespace cti::python {
+
+namespace py = pybind11;
+
+void bind_errors(py::module_& m);        // InputError, PlanningError
+void bind_scenario(py::module_& m);      // Scenario, Threat, Vehicle, the loaders
+void bind_formulations(py::module_& m);  // formulations(), set_threads()
+void bind_plan(py::module_& m);          // plan(), Plan, VehiclePlan, CoordinationFunction
+void bind_simulation(py::module_& m);    // simulate(), SimulationResult
+void bind_experiment(py::module_& m);    // run_experiment()
+
+// A team plan with the scenario it was planned for. Every view of a plan (its vehicles, its
+// coordination functions) holds one, so a view outlives the Plan object it came from.
+struct PlanHandle {
+  std::shared_ptr<const TeamPlan> plan;
+  std::shared_ptr<const Scenario> scenario;
+};
+
+// What Python gets for a plan (simulation.cpp hands out the plans a mission flew).
+py::object plan_object(PlanHandle handle);
+
+// Points as a float64 array of shape (n, 2): x, y in metres.
+py::array_t<double> points_array(const std::vector<Vec2>& points);
+py::array_t<double> point_array(const Vec2& p);  // shape (2,)
+
+}  // namespace cti::python
