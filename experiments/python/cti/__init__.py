@@ -46,6 +46,8 @@ import os
 from collections.abc import Iterable, Mapping
 from typing import Optional, Union
 
+import numpy as np
+
 from . import _cti
 from ._cti import (
     TRAJECTORY_COLUMNS,
@@ -125,6 +127,8 @@ def _as_scenario(s: ScenarioLike) -> Scenario:
 
 def _value_text(value: object) -> str:
     """An option value as a scenario file or `--set` would give it."""
+    if isinstance(value, np.generic):
+        value = value.item()
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -181,7 +185,7 @@ def simulate(
     s = _as_scenario(scenario)
     o = _cti._SimulationOverrides()
     if latency is not None:
-        o.latency = latency if isinstance(latency, str) else _value_text(float(latency))
+        o.latency = latency if isinstance(latency, str) else _value_text(latency)
     if speed_scale is not None:
         o.speed_scale = float(speed_scale)
     if seed is not None:

@@ -1,0 +1,65 @@
+"""How the module behaves inside an interpreter: the GIL is released while cti works, and the
+library prints nothing (results are returned, not written to the terminal)."""
+from __future__ import annotations
+
+import threading
+import time
+
+import cti
+from test_run_experiment import EXPERIMENT
+
+
+class Ticker:
+    """A Python thread that counts while it can run: it needs the GIL for every tick."""
+
+    def __init__(self):
+        self.ticks = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while not self._stop.is_set():
+            self.ticks += 1
+            time.sleep(0.0002)  # lets go of the GIL between ticks
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+
+
+def ticks_during(call) -> tuple[int, float]:
+    with Ticker() as ticker:
+        time.sleep(0.01)
+        before, t0 = ticker.ticks, time.perf_counter()
+        call()
+        return ticker.ticks - before, time.perf_counter() - t0
+
+
+def test_the_gil_is_released_while_simulating(magicc_lab):
+    # A few tenths of a second of closed loop: a ticker that can run meanwhile ticks hundreds
+    # of times; one locked out by a held GIL does not tick until the call returns.
+    ticks, _ = ticks_during(lambda: cti.simulate(magicc_lab, speed_scale=0.25))
+    assert ticks > 20
+
+
+def test_the_gil_is_released_while_planning(magicc_lab):
+    d = magicc_lab.to_dict()
+    d["planner"]["k"] = 40
+    heavy = cti.scenario_from_dict(d)
+    ticks, _ = ticks_during(lambda: [cti.plan(heavy) for _ in range(10)])
+    assert ticks > 20
+
+
+def test_nothing_is_printed(capfd, magicc_lab, tmp_path):
+    config = tmp_path / "tiny.yaml"
+    config.write_text(EXPERIMENT)
+    cti.plan(magicc_lab)
+    cti.simulate(magicc_lab, latency="measured")
+    run = cti.run_experiment(config, tmp_path / "out", jobs=1)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+    assert run.log and run.progress  # what `cti run` would have printed, kept
