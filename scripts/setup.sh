@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libcgal-dev
   libboost-graph-dev libceres-dev libgtest-dev libgmock-dev libyaml-cpp-dev libcli11-dev
   libfmt-dev nlohmann-json3-dev libbenchmark-dev libtbb-dev
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 
 missing=()

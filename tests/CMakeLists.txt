@@ -80,4 +80,5 @@ if(CTI_BUILD_PYTHON)
   cti_add_python_test(test_simulate_matches_cli.py integration)
   cti_add_python_test(test_run_experiment.py integration)
   cti_add_python_test(test_runtime.py integration)
+  cti_add_python_test(test_example.py slow)  # matplotlib and four missions: about 6 s
 endif()
