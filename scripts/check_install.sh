@@ -2,8 +2,10 @@
 # Checks the installed package the way a downstream project uses it: installs build/ into a
 # temporary prefix, checks that the public headers include no CGAL, Ceres, Ipopt, NLopt,
 # yaml-cpp or CLI11 header, builds tests/consumer against the prefix with find_package(cti)
-# and plans a shipped scenario with it; then configures tests/consumer embedding cti with
-# add_subdirectory and a Debug parent (configure only: it checks the parent's build type).
+# and plans a shipped scenario with it; imports the installed Python package (when the build
+# has it) from the prefix alone and plans the same scenario with it; then configures
+# tests/consumer embedding cti with add_subdirectory and a Debug parent (configure only: it
+# checks the parent's build type).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=$(mktemp -d)
@@ -22,10 +24,33 @@ cmake --build "$work/consumer" >/dev/null
 out=$("$work/consumer/plan_scenario" experiments/scenarios/magicc_lab.yaml)
 echo "$out"
 grep -q '^theta\* = ' <<<"$out"
+
+cache_value() { sed -n "s/^$1:[A-Z]*=//p" build/CMakeCache.txt; }
+if [ "$(cache_value CTI_BUILD_PYTHON)" = ON ]; then
+  site="$work/prefix/$(cache_value CTI_PYTHON_INSTALL_DIR)"
+  python=$(cache_value Python_EXECUTABLE)
+  scenario="$PWD/experiments/scenarios/magicc_lab.yaml"
+  module=$(echo "$site"/cti/_cti*.so)
+  # The installed module loads the installed libraries, not the build tree's.
+  if ldd "$module" | grep 'libcti_' | grep -v "=> $work/prefix/"; then
+    echo "check_install: the installed Python module links cti libraries outside the prefix (above)" >&2
+    exit 1
+  fi
+  py_out=$(cd "$work" && PYTHONPATH="$site" "$python" -c '
+import sys, cti
+assert cti.__file__.startswith(sys.argv[1]), cti.__file__
+print(f"python: theta* = {cti.plan(sys.argv[2]).tot:.3f} s")' "$site" "$scenario")
+  echo "$py_out"
+  # The same plan as the C++ consumer's.
+  [ "${py_out#python: }" = "$(grep '^theta\* = ' <<<"$out" | sed 's/,.*//')" ] || {
+    echo "check_install: the installed Python package plans another theta* than the consumer" >&2
+    exit 1
+  }
+fi
 # CGAL's Debug performance notice is expected here; show the log only on failure.
 if ! cmake -S tests/consumer -B "$work/embed" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
   -DCTI_EMBED_SOURCE="$PWD" >"$work/embed.log" 2>&1; then
   cat "$work/embed.log" >&2
   exit 1
 fi
-echo "check_install: passed (installed package builds and plans; embedding keeps the parent's build type)"
+echo "check_install: passed (installed package builds and plans, from C++ and from Python; embedding keeps the parent's build type)"
