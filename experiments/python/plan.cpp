@@ -119,10 +119,19 @@ py::list candidates_list(const std::vector<CandidatePath>& paths) {
   return out;
 }
 
-// A planned vehicle's entries in the plan's per-vehicle lists (coordination functions,
-// candidates) are at its own position: one per planned vehicle, in the same order.
-bool has_per_vehicle(size_t count, const VehiclePlanView& v) {
-  return count == v.owner.plan->vehicles.size() && v.index < count;
+// A plan's coordination functions and candidates are per planned vehicle: f.vehicle() and
+// the candidates' index are positions in TeamPlan::vehicles (a replan plans the vehicles still
+// flying, and VehiclePlan::vehicle says which of the scenario's they are).
+const CoordinationFunction* coordination_of(const VehiclePlanView& v) {
+  for (const CoordinationFunction& f : v.owner.plan->coordination)
+    if (f.vehicle() == static_cast<int>(v.index)) return &f;
+  return nullptr;
+}
+
+const VehiclePlan* planned_vehicle(const CoordinationView& c) {
+  const int k = c.get().vehicle();
+  const std::vector<VehiclePlan>& vs = c.owner.plan->vehicles;
+  return k >= 0 && static_cast<size_t>(k) < vs.size() ? &vs[k] : nullptr;
 }
 
 py::dict timing_dict(const PlanTiming& t) {
@@ -175,9 +184,18 @@ void bind_plan(py::module_& m) {
             return elementwise<std::int64_t>(theta, [&](double t) { return std::int64_t{f.active_piece(t)}; });
           },
           py::arg("theta"), "Index into pieces of the cheapest feasible piece at theta, -1 where none is.")
-      .def_property_readonly("vehicle", [](const CoordinationView& c) { return c.owner.plan->vehicles[c.index].vehicle; },
-                             "index into scenario.vehicles")
-      .def_property_readonly("vehicle_id", [](const CoordinationView& c) { return c.owner.plan->vehicles[c.index].id; })
+      .def_property_readonly(
+          "vehicle",
+          [](const CoordinationView& c) {
+            const VehiclePlan* v = planned_vehicle(c);
+            return v ? v->vehicle : -1;
+          },
+          "index into scenario.vehicles")
+      .def_property_readonly("vehicle_id",
+                             [](const CoordinationView& c) {
+                               const VehiclePlan* v = planned_vehicle(c);
+                               return v ? v->id : std::string();
+                             })
       .def_property_readonly("t0", [](const CoordinationView& c) { return c.get().t0(); }, "planning time, s")
       .def_property_readonly(
           "pieces", [](const CoordinationView& c) { return pieces_array(c.get()); },
@@ -187,7 +205,8 @@ void bind_plan(py::module_& m) {
           "feasible_set", [](const CoordinationView& c) { return intervals_array(c.get().feasible_set()); },
           "(k, 2) array of the merged TOT intervals [s] where phi_i is finite (hi may be inf)")
       .def("__repr__", [](const CoordinationView& c) {
-        return "<cti.CoordinationFunction of vehicle " + c.owner.plan->vehicles[c.index].id + ", " +
+        const VehiclePlan* v = planned_vehicle(c);
+        return "<cti.CoordinationFunction of vehicle " + (v ? v->id : std::string("?")) + ", " +
                std::to_string(c.get().pieces().size()) + " pieces>";
       });
 
@@ -237,29 +256,31 @@ void bind_plan(py::module_& m) {
       .def_property_readonly(
           "coordination",
           [](const VehiclePlanView& v) -> py::object {
-            if (!has_per_vehicle(v.owner.plan->coordination.size(), v)) return py::none();
-            return py::cast(CoordinationView{v.owner, v.index});
+            const CoordinationFunction* f = coordination_of(v);
+            if (!f) return py::none();
+            return py::cast(CoordinationView{v.owner, static_cast<size_t>(f - v.owner.plan->coordination.data())});
           },
           "its coordination function (None for a formulation without, e.g. independent)")
       .def_property_readonly(
           "pieces",
           [](const VehiclePlanView& v) -> py::object {
-            if (!has_per_vehicle(v.owner.plan->coordination.size(), v)) return py::none();
-            return pieces_array(v.owner.plan->coordination[v.index]);
+            const CoordinationFunction* f = coordination_of(v);
+            if (!f) return py::none();
+            return pieces_array(*f);
           },
           "its coordination function's pieces (see CoordinationFunction.pieces), None without one")
       .def_property_readonly(
           "piece",
           [](const VehiclePlanView& v) -> int {
-            if (!has_per_vehicle(v.owner.plan->coordination.size(), v)) return -1;
-            return v.owner.plan->coordination[v.index].active_piece(v.owner.plan->tot);
+            const CoordinationFunction* f = coordination_of(v);
+            return f ? f->active_piece(v.owner.plan->tot) : -1;
           },
           "index into pieces of the piece flown: the cheapest at the plan's TOT (-1 without)")
       .def_property_readonly(
           "candidates",
           [](const VehiclePlanView& v) -> py::list {
-            if (!has_per_vehicle(v.owner.plan->candidates.size(), v)) return py::list();
-            return candidates_list(v.owner.plan->candidates[v.index]);
+            const auto& candidates = v.owner.plan->candidates;
+            return v.index < candidates.size() ? candidates_list(candidates[v.index]) : py::list();
           },
           "its k best road-graph paths, best first: a list of (n, 2) waypoint arrays, m")
       .def("__repr__", [](const VehiclePlanView& v) {
@@ -288,7 +309,8 @@ void bind_plan(py::module_& m) {
                                  out.append(CoordinationView{p, i});
                                return out;
                              },
-                             "one CoordinationFunction per vehicle, in vehicles' order (empty: independent)")
+                             "one CoordinationFunction per vehicle, in vehicles' order (empty for a formulation "
+                             "without, e.g. independent)")
       .def(
           "team_cost_at",
           [](const PlanHandle& p, const py::object& theta) {

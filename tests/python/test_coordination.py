@@ -75,3 +75,22 @@ def test_a_formulation_without_coordination(magicc_lab):
     p = cti.plan(magicc_lab, "independent")
     assert p.coordination == []
     assert all(v.coordination is None and v.pieces is None and v.piece == -1 for v in p.vehicles)
+
+
+@pytest.mark.parametrize("formulation", ["centralized-enum", "centralized-trajectory"])
+def test_each_vehicle_has_its_own_function(magicc_lab, formulation):
+    p = cti.plan(magicc_lab, formulation)
+    for v in p.vehicles:
+        if v.coordination is not None:
+            assert v.coordination.vehicle_id == v.id
+            assert v.coordination(p.tot) == pytest.approx(v.cost, rel=1e-9)
+
+
+def test_replans_keep_functions_with_their_vehicles(magicc_lab):
+    sim = cti.simulate(magicc_lab, latency=7.5)
+    assert len(sim.plans) > 1
+    for entry in sim.plans:
+        p = entry["plan"]
+        assert [phi.vehicle_id for phi in p.coordination] == [v.id for v in p.vehicles]
+        assert [phi.t0 for phi in p.coordination] == pytest.approx([entry["requested_time"]] * len(p.vehicles))
+        assert p.team_cost_at(p.tot) == pytest.approx(p.team_cost, rel=1e-9)
