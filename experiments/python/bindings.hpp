@@ -10,6 +10,7 @@
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
 #include "core/planning/formulation.hpp"
+#include "core/planning/option_declaration.hpp"
 
 namespace cti::python {
 
@@ -31,6 +32,9 @@ struct PlanHandle {
 
 // What Python gets for a plan (simulation.cpp hands out the plans a mission flew).
 py::object plan_object(PlanHandle handle);
+
+// An option value as Python's bool, int, float or str.
+py::object option_value_object(const OptionValue& v);
 
 // Points as a float64 array of shape (n, 2): x, y in metres.
 py::array_t<double> points_array(const std::vector<Vec2>& points);

@@ -8,11 +8,11 @@
 
 namespace cti::python {
 
-namespace {
-
-py::object value_object(const OptionValue& v) {
+py::object option_value_object(const OptionValue& v) {
   return std::visit([](const auto& x) { return py::object(py::cast(x)); }, v);
 }
+
+namespace {
 
 bool has_range(const OptionDeclaration& o) { return o.type == OptionType::Int || o.type == OptionType::Double; }
 
@@ -31,7 +31,7 @@ void bind_formulations(py::module_& m) {
       .def_readonly("name", &OptionDeclaration::name)
       .def_property_readonly("type", [](const OptionDeclaration& o) { return to_string(o.type); },
                              "'bool', 'int', 'double' or 'choice'")
-      .def_property_readonly("default", [](const OptionDeclaration& o) { return value_object(o.default_value); })
+      .def_property_readonly("default", [](const OptionDeclaration& o) { return option_value_object(o.default_value); })
       .def_property_readonly("min", [](const OptionDeclaration& o) { return bound(o, o.min); },
                              "smallest allowed value (int and double options; None otherwise)")
       .def_property_readonly("max", [](const OptionDeclaration& o) { return bound(o, o.max); },

@@ -2,8 +2,6 @@
 // (cti.scenario_from_dict), inspected read-only, and written back as a dict of the YAML schema.
 #include <pybind11/stl.h>
 
-#include <variant>
-
 #include "core/model/input_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "experiments/python/bindings.hpp"
@@ -78,16 +76,18 @@ py::dict vehicle_dict(const VehicleSpec& v) {
 }
 
 // An option's value typed as its declaration says, when the registry knows the option; its
-// text otherwise (the registry reports unknown names when the scenario is planned).
+// text otherwise (the registry reports unknown names and bad values when the scenario is planned).
 py::object option_value(const FormulationSetting& s) {
   const FormulationRegistry& r = builtin_formulations();
-  if (r.contains(s.formulation))
-    for (const OptionDeclaration& o : r.entry(s.formulation).options)
-      if (o.name == s.option) try {
-          return std::visit([](const auto& v) { return py::object(py::cast(v)); }, o.parse(s.value));
-        } catch (const std::invalid_argument&) {
-          break;
-        }
+  if (!r.contains(s.formulation)) return py::str(s.value);
+  for (const OptionDeclaration& o : r.entry(s.formulation).options) {
+    if (o.name != s.option) continue;
+    try {
+      return option_value_object(o.parse(s.value));
+    } catch (const std::invalid_argument&) {
+      break;
+    }
+  }
   return py::str(s.value);
 }
 

@@ -6,6 +6,7 @@ import struct
 import subprocess
 import sys
 
+import cti
 from conftest import SOURCE_DIR
 
 EXAMPLE = SOURCE_DIR / "experiments" / "notebooks" / "example.py"
@@ -14,9 +15,10 @@ EXAMPLE = SOURCE_DIR / "experiments" / "notebooks" / "example.py"
 def test_example_writes_its_figure(tmp_path):
     assert len(EXAMPLE.read_text().splitlines()) < 30
     out = tmp_path / "example.png"
-    # From another folder: the example finds its scenario next to itself.
-    r = subprocess.run([sys.executable, str(EXAMPLE), str(out)], capture_output=True, text=True, cwd=tmp_path,
-                       env=dict(os.environ, MPLCONFIGDIR=str(tmp_path / "mpl")))
+    # From another folder, with the cti these tests import: the example finds its scenario itself.
+    package_dir = os.path.dirname(os.path.dirname(os.path.abspath(cti.__file__)))
+    env = dict(os.environ, PYTHONPATH=package_dir, MPLCONFIGDIR=str(tmp_path / "mpl"))
+    r = subprocess.run([sys.executable, str(EXAMPLE), str(out)], capture_output=True, text=True, cwd=tmp_path, env=env)
     assert r.returncode == 0, r.stderr
     head = out.read_bytes()[:24]
     assert head[:8] == b"\x89PNG\r\n\x1a\n"
