@@ -2,10 +2,12 @@
 library prints nothing (results are returned, not written to the terminal)."""
 from __future__ import annotations
 
+import json
 import threading
 import time
 
 import cti
+from test_plan_matches_cli import without_timings
 from test_run_experiment import EXPERIMENT
 
 
@@ -63,3 +65,21 @@ def test_nothing_is_printed(capfd, magicc_lab, tmp_path):
     out, err = capfd.readouterr()
     assert out == "" and err == ""
     assert run.log and run.progress  # what `cti run` would have printed, kept
+
+
+def test_threads_plan_side_by_side(magicc_lab, magicc_lab_plan):
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        plans = list(pool.map(lambda _: cti.plan(magicc_lab), range(8)))
+    assert {p.tot for p in plans} == {magicc_lab_plan.tot}
+    assert {p.team_cost for p in plans} == {magicc_lab_plan.team_cost}
+
+
+def test_the_plan_does_not_depend_on_the_thread_cap(magicc_lab, magicc_lab_plan):
+    cti.set_threads(1)
+    try:
+        capped = json.loads(cti.plan(magicc_lab).to_json())
+        assert without_timings(capped) == without_timings(json.loads(magicc_lab_plan.to_json()))
+    finally:
+        cti.set_threads(0)
