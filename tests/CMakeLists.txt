@@ -52,3 +52,33 @@ cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
 target_link_libraries(test_per_vehicle PRIVATE TBB::tbb)
+
+# The Python module's tests (pytest under Debian's interpreter), one ctest per file, against
+# the module and the cti program of this build. Tests marked `slow` in a file get a ctest of
+# their own with the label slow.
+#   cti_add_python_test(FILE LABEL [SLOW])
+if(CTI_BUILD_PYTHON)
+  function(cti_add_python_test file label)
+    cmake_parse_arguments(PARSE_ARGV 2 arg "SLOW" "" "")
+    get_filename_component(stem ${file} NAME_WE)
+    string(REGEX REPLACE "^test_" "python_" name ${stem})
+    set(env PYTHONPATH=${PROJECT_BINARY_DIR}/experiments/python CTI_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+            CTI_BINARY=$<TARGET_FILE:cti> PYTHONDONTWRITEBYTECODE=1)
+    set(pytest ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${file})
+    add_test(NAME ${name} COMMAND ${pytest} -m "not slow")
+    set_tests_properties(${name} PROPERTIES LABELS ${label} ENVIRONMENT "${env}")
+    if(arg_SLOW)
+      add_test(NAME ${name}_slow COMMAND ${pytest} -m slow)
+      set_tests_properties(${name}_slow PROPERTIES LABELS slow ENVIRONMENT "${env}")
+    endif()
+  endfunction()
+  cti_add_python_test(test_arrays.py unit)
+  cti_add_python_test(test_coordination.py unit)
+  cti_add_python_test(test_scenario_dict.py unit)
+  cti_add_python_test(test_plan_matches_cli.py integration SLOW)
+  cti_add_python_test(test_input_errors.py integration)
+  cti_add_python_test(test_simulate_matches_cli.py integration)
+  cti_add_python_test(test_run_experiment.py integration)
+  cti_add_python_test(test_runtime.py integration)
+  cti_add_python_test(test_example.py slow)  # matplotlib and four missions: about 6 s
+endif()
