@@ -536,8 +536,11 @@ TEST_F(Cli, SimulateWritesItsFilesAndSummaryJson) {
   for (const std::string& f : files) EXPECT_TRUE(contains(r.out, "wrote " + (out / f).string())) << f;
   const nlohmann::json j = nlohmann::json::parse(read_text(out / "summary.json"));
   for (const char* key : {"scenario", "formulation", "latency", "seed", "planned_tot", "tot_spread_s", "all_arrived",
-                          "replans", "hits", "vehicles", "detections", "replan_events", "plans"})
+                          "replans", "hits", "vehicles", "detections", "replan_events", "plans", "field", "threats"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["threats"].size(), 30u);  // the map: 27 known threats and 3 pop-ups
+  for (const nlohmann::json& p : j["plans"])
+    for (const nlohmann::json& v : p["vehicles"]) EXPECT_FALSE(v["trajectory"]["segments"].empty());
   EXPECT_EQ(j["scenario"], "magicc_lab");
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["latency"]["model"], "fixed");

@@ -21,6 +21,8 @@
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/plan_json.hpp"
 #include "experiments/records/run_record_json.hpp"
+#include "experiments/records/simulation_csv.hpp"
+#include "experiments/records/simulation_json.hpp"
 #include "experiments/records/timestamp.hpp"
 #include "formulations/builtin.hpp"
 
@@ -114,6 +116,110 @@ TEST(PlanJson, RoundTripGivesBackThePlanIncludingAnUnboundedInterval) {
   }
   // And the document of what was read back is the document written.
   EXPECT_EQ(nlohmann::json(back), nlohmann::json::parse(nlohmann::json(plan).dump()));
+}
+
+// --- Simulation summaries -------------------------------------------------------------------
+
+// A closed-loop result put together by hand: the MAGICC Lab scenario and its plan, one pop-up
+// detected by vehicle "2", one replan that gave plans[1] and one that failed.
+SimulationResult hand_made_flight() {
+  SimulationResult r;
+  r.scenario = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  r.formulation = "decoupled";
+  const TeamPlan plan = magicc_plan();
+  r.plans = {{0.0, 0.0, plan}, {130.0, 137.5, plan}};
+  int popup = -1;
+  for (size_t j = 0; j < r.scenario.threats.size(); ++j)
+    if (r.scenario.threats[j].id == "P1") popup = static_cast<int>(j);
+  r.detections = {{130.0, popup, 1, 0.449}};
+  ReplanEvent ok;
+  ok.requested_time = 130.0, ok.applied_time = 137.5, ok.latency_s = 7.5, ok.threats = {popup}, ok.plan = 1;
+  ok.planned_tot = plan.tot;
+  ReplanEvent failed;
+  failed.requested_time = 200.0, failed.applied_time = 200.0, failed.status = ReplanStatus::NoPlan;
+  failed.threats = {popup}, failed.plan = -1, failed.planned_tot = kNaN, failed.message = "no candidate";
+  r.replans = {ok, failed};
+  for (const VehicleSpec& v : r.scenario.vehicles) {
+    VehicleMetrics m;
+    m.id = v.id;
+    m.arrival_time = 400.0;
+    r.vehicles.push_back(m);
+    SimulationSample smp;
+    smp.vehicle = static_cast<int>(r.vehicles.size()) - 1;
+    smp.position = v.start;
+    r.samples.push_back(smp);
+  }
+  return r;
+}
+
+// summary.json carries the map a figure needs without the scenario file: the field, every
+// threat with how it becomes known, each vehicle's start, target and capture radius, each
+// plan's trajectory, and which plan each replan gave.
+TEST(SimulationJson, CarriesTheMapThePlansTrajectoriesAndWhichPlanEachReplanGave) {
+  const SimulationResult r = hand_made_flight();
+  const nlohmann::json j = nlohmann::json::parse(json_document_text(nlohmann::json(r)));
+  EXPECT_EQ(j["field"], (nlohmann::json{{"x_min", 0.0}, {"y_min", 0.0}, {"x_max", 5.0}, {"y_max", 5.0}}));
+  ASSERT_EQ(j["threats"].size(), r.scenario.threats.size());
+  int popups = 0;
+  for (const nlohmann::json& t : j["threats"]) {
+    for (const char* key : {"id", "position", "strength", "lethal_radius", "detection"}) EXPECT_TRUE(t.contains(key)) << key;
+    popups += t["detection"] == "sensor";
+    EXPECT_FALSE(t.contains("detect_time")) << "only a scheduled pop-up has a detection time";
+  }
+  EXPECT_EQ(popups, 3);
+  const nlohmann::json& t1 = j["threats"][0];
+  EXPECT_EQ(t1["id"], "T1");
+  EXPECT_EQ(t1["position"], (nlohmann::json{0.89, 0.37}));
+  EXPECT_EQ(t1["lethal_radius"], 0.10);
+  EXPECT_EQ(t1["detection"], "known");
+  ASSERT_EQ(j["vehicles"].size(), 3u);
+  const nlohmann::json& v1 = j["vehicles"][0];
+  EXPECT_EQ(v1["id"], "1");
+  EXPECT_EQ(v1["start"], (nlohmann::json{0.60, 3.90}));
+  EXPECT_EQ(v1["target"], (nlohmann::json{4.00, 4.10}));
+  EXPECT_EQ(v1["capture_radius"], 0.05);
+  EXPECT_EQ(v1["sensor_range"], 0.45);
+  for (const char* key : {"start_heading", "v_min", "v_max", "psi_dot_max", "arrival_time", "hits"})
+    EXPECT_TRUE(v1.contains(key)) << key;
+  // The replans: the one that succeeded names its plan, the failed one has none.
+  ASSERT_EQ(j["replan_events"].size(), 2u);
+  EXPECT_EQ(j["replan_events"][0]["plan"], 1);
+  EXPECT_TRUE(j["replan_events"][1]["plan"].is_null());
+  EXPECT_EQ(j["detections"][0]["threat"], "P1");
+  EXPECT_EQ(j["detections"][0]["by"], "2");
+  // Each plan's vehicles carry the trajectory to be flown, as a plan file has it.
+  ASSERT_EQ(j["plans"].size(), 2u);
+  const nlohmann::json& pv = j["plans"][1]["vehicles"][0];
+  const Trajectory back = pv["trajectory"].get<Trajectory>();
+  const Trajectory& flown = r.plans[1].plan.vehicles[0].trajectory;
+  EXPECT_EQ(back.segments().size(), flown.segments().size());
+  EXPECT_NEAR(back.length(), flown.length(), 1e-9 * flown.length());
+  EXPECT_EQ(pv["waypoints"].size(), r.plans[1].plan.vehicles[0].waypoints.size());
+  // What was there before is still there, unchanged in meaning.
+  for (const char* key : {"scenario", "formulation", "latency", "planned_tot", "tot_spread_s", "all_arrived", "replans",
+                          "replan_failures", "hits", "vehicles", "detections", "replan_events", "plans"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["replans"], 2);
+}
+
+// The data files of a simulation folder: the summary with the caller's extra fields, and the
+// two tables with their headers.
+TEST(SimulationCsv, DataFilesAreTheSummaryWithExtrasAndTheTwoTables) {
+  const SimulationResult r = hand_made_flight();
+  const auto files = simulation_data_files(r, {{"scenario_file", "x.yaml"}, {"case", "abc"}});
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(files[0].first, "summary.json");
+  EXPECT_EQ(files[1].first, "trajectory.csv");
+  EXPECT_EQ(files[2].first, "events.csv");
+  const nlohmann::json j = nlohmann::json::parse(files[0].second);
+  EXPECT_EQ(j["scenario_file"], "x.yaml");
+  EXPECT_EQ(j["case"], "abc");
+  EXPECT_EQ(j["schema_version"], kSchemaVersion);
+  EXPECT_EQ(files[1].second.rfind("time,vehicle,x,y,heading,speed,desired_x,desired_y,range_to_target,in_latency\n", 0), 0u);
+  EXPECT_EQ(std::count(files[1].second.begin(), files[1].second.end(), '\n'), 4);  // header + one sample per vehicle
+  EXPECT_EQ(files[2].second.rfind("time,type,vehicle,threat,planner_ms,latency_s,detail\n", 0), 0u);
+  EXPECT_NE(files[2].second.find(",detection,2,P1,"), std::string::npos) << files[2].second;
+  EXPECT_NE(files[2].second.find(",plan_applied,,P1,"), std::string::npos) << files[2].second;
 }
 
 // A combination search's counts and time are kept; a plan written before them reads back

@@ -9,8 +9,9 @@ namespace cti {
 void to_json(nlohmann::json& j, const SimulationResult& r) {
   const Scenario& s = r.scenario;
   nlohmann::json vehicles = nlohmann::json::array();
-  for (const VehicleMetrics& m : r.vehicles)
-    vehicles.push_back({{"id", m.id},
+  for (size_t i = 0; i < r.vehicles.size(); ++i) {
+    const VehicleMetrics& m = r.vehicles[i];
+    nlohmann::json v = {{"id", m.id},
                         {"arrival_time", m.arrival_time ? nlohmann::json(*m.arrival_time) : nlohmann::json(nullptr)},
                         {"miss_distance", m.arrival_time ? nlohmann::json(m.miss_distance) : nlohmann::json(nullptr)},
                         {"exposure", m.exposure},
@@ -20,7 +21,31 @@ void to_json(nlohmann::json& j, const SimulationResult& r) {
                         {"hit_threats", m.hit_threats},
                         {"planned_tot", m.planned_tot},
                         {"tot_error", number_to_json(m.tot_error)},
-                        {"flown_length", m.flown_length}});
+                        {"flown_length", m.flown_length}};
+    // The vehicle as simulated (speed-scaled), for maps drawn from this file alone.
+    if (i < s.vehicles.size()) {
+      const VehicleSpec& spec = s.vehicles[i];
+      v["start"] = point_to_json(spec.start);
+      v["start_heading"] = spec.start_heading;
+      v["target"] = point_to_json(spec.target);
+      v["capture_radius"] = s.capture_radius_of(spec);
+      v["sensor_range"] = spec.sensor_range;
+      v["v_min"] = spec.v_min;
+      v["v_max"] = spec.v_max;
+      v["psi_dot_max"] = spec.psi_dot_max;
+    }
+    vehicles.push_back(std::move(v));
+  }
+  nlohmann::json threats = nlohmann::json::array();
+  for (const Threat& t : s.threats) {
+    nlohmann::json th = {{"id", t.id},
+                         {"position", point_to_json(t.position)},
+                         {"strength", t.strength},
+                         {"lethal_radius", t.lethal_radius},
+                         {"detection", to_string(t.detection)}};
+    if (t.detection == Detection::Scheduled) th["detect_time"] = t.detect_time;
+    threats.push_back(std::move(th));
+  }
   nlohmann::json detections = nlohmann::json::array();
   for (const DetectionEvent& d : r.detections)
     detections.push_back({{"time", d.time},
@@ -39,7 +64,8 @@ void to_json(nlohmann::json& j, const SimulationResult& r) {
                        {"applied_time", number_to_json(e.applied_time)},
                        {"status", to_string(e.status)},
                        {"message", e.message},
-                       {"planned_tot", number_to_json(e.planned_tot)}});
+                       {"planned_tot", number_to_json(e.planned_tot)},
+                       {"plan", e.plan >= 0 ? nlohmann::json(e.plan) : nlohmann::json(nullptr)}});
   }
   nlohmann::json plans = nlohmann::json::array();
   for (const PlanInForce& p : r.plans) {
@@ -50,7 +76,8 @@ void to_json(nlohmann::json& j, const SimulationResult& r) {
                     {"tot", v.tot},
                     {"length", v.length},
                     {"extended", v.extended},
-                    {"waypoints", points_to_json(v.waypoints)}});
+                    {"waypoints", points_to_json(v.waypoints)},
+                    {"trajectory", v.trajectory}});
     plans.push_back({{"requested_time", p.requested_time},
                      {"applied_time", p.applied_time},
                      {"tot", p.plan.tot},
@@ -59,6 +86,8 @@ void to_json(nlohmann::json& j, const SimulationResult& r) {
                      {"vehicles", vs}});
   }
   j = {{"scenario", s.name},
+       {"field", {{"x_min", s.field.x_min}, {"y_min", s.field.y_min}, {"x_max", s.field.x_max}, {"y_max", s.field.y_max}}},
+       {"threats", threats},
        {"formulation", r.formulation},
        {"latency", {{"model", to_string(r.options.latency)},
                     {"latency_s", r.options.latency_s},
