@@ -332,6 +332,25 @@ TEST(Runner, SimulateExperimentRecordsTheSimulatorsMetrics) {
   EXPECT_TRUE(fs::exists(dir / "out/figures/case_latency-none_range.svg"));
   EXPECT_FALSE(fs::exists(dir / "out/figures/case_latency-1.5_map.svg"));
   EXPECT_NE(read(dir / "out/summary.md").find("## Per vehicle"), std::string::npos);
+  // The representative case's flight, as `cti simulate --out` writes it, for later figures.
+  for (const char* f : {"summary.json", "trajectory.csv", "events.csv"})
+    EXPECT_TRUE(fs::exists(dir / "out/cases/latency-none" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "out/cases/latency-1.5"));
+  const nlohmann::json flight = nlohmann::json::parse(read(dir / "out/cases/latency-none/summary.json"));
+  EXPECT_EQ(flight["experiment"], "tiny_sim");
+  EXPECT_EQ(flight["scenario_file"], "<generated scenario>");
+  ASSERT_TRUE(flight.contains("case"));
+  const nlohmann::json& rec = recs.at(flight["case"].get<std::string>());
+  EXPECT_EQ(rec["mc_seed"], 1) << "the group's first seed";
+  EXPECT_EQ(flight["replans"].get<double>(), rec["metrics"]["replans"].get<double>());
+  EXPECT_EQ(flight["threats"].size(), 10u);  // 8 known and 2 pop-ups
+  EXPECT_EQ(flight["plans"].size(), flight["replans"].get<size_t>() + 1 - flight["replan_failures"].get<size_t>());
+  // --force replaces them with the rest of the results.
+  write(dir / "out/figures/chart.png", "old");
+  const RunResult again = run(dir / "exp.yaml", dir / "out", 2, false, true);
+  ASSERT_EQ(again.rc, kExitOk) << again.out << again.err;
+  EXPECT_FALSE(fs::exists(dir / "out/figures/chart.png"));
+  EXPECT_TRUE(fs::exists(dir / "out/cases/latency-none/summary.json"));
 }
 
 TEST(Runner, SameFileGivesTheSameNumbers) {

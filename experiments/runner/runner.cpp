@@ -33,6 +33,7 @@
 #include "experiments/figures/figures.hpp"
 #include "experiments/records/csv.hpp"
 #include "experiments/records/output_files.hpp"
+#include "experiments/records/simulation_csv.hpp"
 #include "experiments/records/timestamp.hpp"
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
@@ -374,7 +375,7 @@ std::vector<size_t> representative_cases(const Experiment& e, const std::vector<
   return out;
 }
 
-std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind) {
+std::string case_slug(const Experiment& e, const ExperimentCase& c) {
   std::string slug;
   for (size_t i = 0; i < e.group_by.size(); ++i) {
     const std::string& k = e.group_by[i];
@@ -384,9 +385,14 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
       if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '-';
     slug += (slug.empty() ? "" : "_") + (k == "formulation" ? v : leaf + "-" + v);
   }
-  if (slug.empty()) slug = "all";
-  return fmt::format("figures/case_{}_{}.svg", slug, kind);
+  return slug.empty() ? "all" : slug;
 }
+
+std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind) {
+  return fmt::format("figures/case_{}_{}.svg", case_slug(e, c), kind);
+}
+
+std::string case_data_dir(const Experiment& e, const ExperimentCase& c) { return "cases/" + case_slug(e, c); }
 
 // ---------------------------------------------------------------------------------------------
 // Records.
@@ -482,7 +488,7 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   for (const auto& [k, v] : c.params) r.params.emplace_back(k, v.text);
   r.mc_seed = c.mc_seed;
   r.seed = c.seed;
-  std::vector<std::pair<std::string, std::string>> figures;  // path, svg
+  std::vector<std::pair<std::string, std::string>> files;  // path relative to the output folder, content
   const bool draw = !figures_out_dir.empty();
   const auto t_run = clock::now();
   try {
@@ -497,9 +503,9 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       r.notes = plan.notes;
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
-        if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), plan_map_figure(s, plan));
+        if (kind == "map") files.emplace_back(case_figure_path(e, c, kind), plan_map_figure(s, plan));
         if (kind == "coordination" && !plan.coordination.empty())
-          figures.emplace_back(case_figure_path(e, c, kind), coordination_figure(s, plan));
+          files.emplace_back(case_figure_path(e, c, kind), coordination_figure(s, plan));
       }
     } else {
       const SimulationResult res = simulate(s, *f, s.simulation);
@@ -507,8 +513,17 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
       r.notes = simulation_notes(res);
       for (const std::string& kind : figure_kinds) {
         if (!draw) break;
-        if (kind == "map") figures.emplace_back(case_figure_path(e, c, kind), simulation_map_figure(res));
-        if (kind == "range") figures.emplace_back(case_figure_path(e, c, kind), simulation_range_figure(res));
+        if (kind == "map") files.emplace_back(case_figure_path(e, c, kind), simulation_map_figure(res));
+        if (kind == "range") files.emplace_back(case_figure_path(e, c, kind), simulation_range_figure(res));
+      }
+      // The case's flight itself, as `cti simulate --out` writes it, for figures drawn later.
+      if (draw && !figure_kinds.empty()) {
+        const nlohmann::json extra = {{"scenario_file", e.has_generator ? std::string("<generated scenario>") : e.scenario_file},
+                                      {"experiment", e.name},
+                                      {"case", c.id},
+                                      {"case_label", c.label()}};
+        for (auto& [name, content] : simulation_data_files(res, extra))
+          files.emplace_back(case_data_dir(e, c) + "/" + name, std::move(content));
       }
     }
     r.ok = true;
@@ -523,7 +538,7 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   }
   if (!r.ok && !r.not_run) r.metrics.clear(), r.vehicles.clear();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
-  for (const auto& [path, svg] : figures) write_file_atomic(figures_out_dir + "/" + path, svg);
+  for (const auto& [path, content] : files) write_file_atomic(figures_out_dir + "/" + path, content);
   r.finished = utc_now();
   return r;
 }
@@ -640,7 +655,12 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
       fs::remove(o.out_dir + "/" + name, ec);
     if (fs::is_directory(o.out_dir + "/figures"))
       for (const auto& entry : fs::directory_iterator(o.out_dir + "/figures"))
-        if (entry.path().extension() == ".svg") fs::remove(entry.path(), ec);
+        if (entry.path().extension() == ".svg" || entry.path().extension() == ".png" || entry.path().extension() == ".pdf")
+          fs::remove(entry.path(), ec);
+    if (fs::is_directory(o.out_dir + "/cases"))
+      for (const auto& entry : fs::directory_iterator(o.out_dir + "/cases"))
+        if (entry.is_directory())
+          for (const char* name : {"summary.json", "trajectory.csv", "events.csv"}) fs::remove(entry.path() / name, ec);
   }
   if (o.resume && fs::exists(runs_path)) {
     RunsFile rf = read_runs_file(runs_path);

@@ -8,6 +8,9 @@
 //                    comma, quote or line break is quoted)
 //   experiment.yaml  a copy of the experiment file
 //   figures/         case figures (map, range, coordination) of each group's representative case
+//                    (SVG); scripts/figures.py adds PDF and PNG figures here
+//   cases/GROUP/     simulate mode, each representative case's flight: summary.json,
+//                    trajectory.csv and events.csv as `cti simulate --out` writes them
 // A case is identified by a stable hash of its definition (experiment name, mode, scenario or
 // generator, fixed values, formulation, swept values and Monte Carlo seed), so a resumed run
 // skips exactly the cases already recorded, and a case whose definition changed runs again.
@@ -55,8 +58,13 @@ std::vector<std::string> group_values(const Experiment& e, const ExperimentCase&
 // Per group, the case whose figures are drawn: the first Monte Carlo seed of the group among
 // the cases that satisfy case_figures.where. Empty without case_figures.
 std::vector<size_t> representative_cases(const Experiment& e, const std::vector<ExperimentCase>& cases);
+// A case's group as a file-name part: "latency-7.5", "speed_scale-3_latency-none", "all".
+std::string case_slug(const Experiment& e, const ExperimentCase& c);
 // Path of a case figure relative to the output folder: figures/case_<group>_<kind>.svg.
 std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const std::string& kind);
+// Folder of a representative simulate case's flight data, relative to the output folder:
+// cases/<group>.
+std::string case_data_dir(const Experiment& e, const ExperimentCase& c);
 
 std::string results_csv_header(const Experiment& e);
 std::string record_to_csv_line(const Experiment& e, const CaseRecord& r);
@@ -78,7 +86,8 @@ inline bool failed_case(const CaseRecord& r) { return !r.ok && !r.not_run; }
 // A CombinationLimitError (the planner declines a search beyond its limit) records the case as
 // not run, with the metric `combinations` set to the size of the search declined.
 // When `figures_out_dir` is not empty, writes the case figures `figure_kinds` there
-// (atomically, before returning, so a recorded case always has its figures).
+// (atomically, before returning, so a recorded case always has its figures), and for a
+// simulate case with any figure kind its flight data (case_data_dir).
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir = "",
                     const std::vector<std::string>& figure_kinds = {});
 
