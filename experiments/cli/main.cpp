@@ -116,10 +116,14 @@ int main(int argc, char** argv) {
   run->add_flag("--force", run_args.force, "replace the results of an earlier run in --out")->excludes(run_resume);
   auto* run_max_opt = run->add_option("--max-cases", run_max_cases, "run at most N cases now (finish later with --resume)")
                           ->check(CLI::PositiveNumber);
+  bool run_no_figures = false;
+  run->add_flag("--no-figures", run_no_figures,
+                "skip the publication figures (PDF, PNG) that scripts/figures.py makes when Python with matplotlib is there");
   run->callback([&] {
     if (run_max_opt->count()) run_args.max_cases = run_max_cases;
     for (int i = 0; i < argc; ++i) run_args.command_line += (i ? " " : "") + std::string(argv[i]);
     run_args.interactive = true;
+    run_args.publication_figures = !run_no_figures;
     action = [&] { return cmd_run(run_args, io); };
   });
 

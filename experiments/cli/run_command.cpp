@@ -19,6 +19,7 @@
 
 #include "core/model/input_error.hpp"
 #include "core/model/version.hpp"
+#include "experiments/cli/publication_figures.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
@@ -283,6 +284,23 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   in.sessions = sessions;
   in.out_dir = a.out_dir;
   write_report(in, a.out_dir);
+  // After the report: figures.py reads the finished result files and links its figures from
+  // summary.md. Whatever happens to it, the results above are complete.
+  if (a.publication_figures) {
+    const FiguresOutcome fig = make_publication_figures(a.out_dir);
+    switch (fig.status) {
+      case FiguresOutcome::Status::Made:
+        fmt::print(io.out, "figures: {}\n", fig.message);
+        break;
+      case FiguresOutcome::Status::Unavailable:
+        fmt::print(io.err, "note: no publication figures (PDF, PNG): {}; the SVG figures are written\n", fig.message);
+        break;
+      case FiguresOutcome::Status::Failed:
+        fmt::print(io.err, "warning: the publication figures failed: {}; the results are complete (run again: {})\n",
+                   fig.message, fig.command);
+        break;
+    }
+  }
 
   if (out.jobs_capped)
     fmt::print(io.out, "note: ran {} case{} at a time, the experiment's max_jobs (its wall times are measurements)\n",

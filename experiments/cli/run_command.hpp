@@ -1,6 +1,7 @@
 #pragma once
-// `cti run EXPERIMENT --out DIR [--jobs N] [--resume | --force] [--max-cases N]`: runs every
-// case of an experiment file in parallel, records each as it finishes, and writes the report.
+// `cti run EXPERIMENT --out DIR [--jobs N] [--resume | --force] [--max-cases N] [--no-figures]`:
+// runs every case of an experiment file in parallel, records each as it finishes, writes the
+// report and, unless --no-figures, the publication figures.
 // See experiment.hpp for the file format and runner.hpp for the output folder.
 #include <optional>
 #include <string>
@@ -23,6 +24,9 @@ struct RunArgs {
   // Run from the command line: a progress bar redrawn in place when stderr is a terminal (one
   // line per case otherwise), and Ctrl-C finishes the running cases and stops (a second aborts).
   bool interactive = false;
+  // Then make the publication figures (PDF, PNG) with scripts/figures.py when Python and
+  // matplotlib are there (publication_figures.hpp); a failure is a warning, never the run's.
+  bool publication_figures = false;
 };
 int cmd_run(const RunArgs& a, CommandIo io);
 
