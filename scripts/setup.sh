@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libcgal-dev
   libboost-graph-dev libceres-dev libgtest-dev libgmock-dev libyaml-cpp-dev libcli11-dev
   libfmt-dev nlohmann-json3-dev libbenchmark-dev libtbb-dev
+  # The publication figures (scripts/figures.py) and their tests; cti builds and runs without them.
+  python3 python3-matplotlib python3-pandas python3-numpy python3-scipy python3-yaml python3-pytest
 )
 
 missing=()

@@ -52,3 +52,16 @@ cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
 target_link_libraries(test_per_vehicle PRIVATE TBB::tbb)
+
+# The publication figures (tests/python, pytest) with the system's python3 (Debian's
+# python3-matplotlib and friends live there, not in a pyenv or venv interpreter first on PATH).
+# Skipped (exit 77) when that interpreter lacks a package; scripts/setup.sh installs them.
+find_program(CTI_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(CTI_PYTHON3 python3)
+if(CTI_PYTHON3)
+  add_test(NAME python_figures COMMAND ${CTI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py)
+  set_tests_properties(python_figures PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900
+    ENVIRONMENT "CTI_BINARY=$<TARGET_FILE:cti>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+else()
+  message(STATUS "python3 not found: the figure tests (tests/python) are not registered")
+endif()

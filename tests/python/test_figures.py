@@ -1,0 +1,345 @@
+"""The publication figures (experiments/python/cti/figures.py): its statistics against closed
+forms, its labels, and the figures it draws from result folders that `cti run` and `cti
+simulate` write into a temporary folder and from the committed results/ folders; and that
+`cti run` makes them itself, without ever failing a run because of them.
+
+Run by ctest (python_figures) through run_pytest.py; CTI_BINARY names the cti program
+(default: build/experiments/cti of this source tree).
+"""
+import importlib.util
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+CTI = Path(os.environ.get("CTI_BINARY", REPO / "build" / "experiments" / "cti"))
+SCENARIOS = REPO / "experiments" / "scenarios"
+
+
+def _load_figures():
+    spec = importlib.util.spec_from_file_location("cti_figures_under_test",
+                                                  REPO / "experiments" / "python" / "cti" / "figures.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+fig = _load_figures()
+
+needs_cti = pytest.mark.skipif(not CTI.exists(), reason=f"{CTI} is not built")
+
+
+def cti(*args, env=None, cwd=None):
+    e = dict(os.environ, **(env or {}))
+    return subprocess.run([str(CTI), *map(str, args)], capture_output=True, text=True, env=e, cwd=cwd, timeout=300)
+
+
+def assert_pdf_png(stem: Path):
+    pdf, png = stem.with_suffix(".pdf"), stem.with_suffix(".png")
+    assert pdf.stat().st_size > 1000, pdf
+    assert png.stat().st_size > 1000, png
+    assert pdf.read_bytes()[:5] == b"%PDF-", pdf
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+
+
+def axis_labels(figure):
+    return [(ax.get_xlabel(), ax.get_ylabel()) for ax in figure.figure.axes if ax.get_visible() and ax.axison]
+
+
+def has_unit_or_is_dimensionless(label: str) -> bool:
+    """An axis label names its unit in brackets, or is one of the figures' dimensionless quantities."""
+    labels = {q.axis_label() for q in [*fig.METRICS.values(), *fig.VEHICLE_METRICS.values()] if not q.unit}
+    return label.endswith(")") or label in labels
+
+
+# ---- statistics against closed forms ---------------------------------------------------------
+
+# Student t quantiles t_{0.975, df} from the tables (not computed by the code under test).
+T975 = {1: 12.706204736174698, 2: 4.302652729749464, 4: 2.7764451051977934, 9: 2.2621571628540993}
+
+
+def test_t_interval_is_mean_plus_minus_t_s_over_root_n():
+    x = [1.0, 2.0, 3.0, 4.0, 5.0]  # mean 3, s = sqrt(2.5)
+    iv = fig.t_interval(x)
+    half = T975[4] * math.sqrt(2.5) / math.sqrt(5)
+    assert iv.n == 5
+    assert iv.centre == pytest.approx(3.0, abs=1e-12)
+    assert iv.lo == pytest.approx(3.0 - half, abs=1e-9)
+    assert iv.hi == pytest.approx(3.0 + half, abs=1e-9)
+    # Two values: t with one degree of freedom; s / sqrt(n) = |a - b| / 2.
+    two = fig.t_interval([10.0, 12.0])
+    assert two.lo == pytest.approx(11.0 - T975[1] * 1.0, abs=1e-9)
+    assert two.hi == pytest.approx(11.0 + T975[1] * 1.0, abs=1e-9)
+
+
+def test_t_interval_ignores_missing_values_and_has_no_bounds_for_one_value():
+    iv = fig.t_interval([2.0, float("nan"), None, 4.0, float("inf"), 3.0])
+    assert iv.n == 3 and iv.centre == pytest.approx(3.0)
+    assert iv.hi - iv.centre == pytest.approx(T975[2] * 1.0 / math.sqrt(3), abs=1e-9)
+    one = fig.t_interval([7.0])
+    assert one.n == 1 and one.centre == 7.0 and math.isnan(one.lo) and math.isnan(one.hi)
+    none = fig.t_interval([])
+    assert none.n == 0 and math.isnan(none.centre)
+
+
+def test_log_t_interval_is_the_geometric_mean_times_or_over_a_factor():
+    iv = fig.log_t_interval([1.0, 10.0, 100.0])  # ln values: mean ln 10, sd ln 10
+    factor = math.exp(T975[2] * math.log(10.0) / math.sqrt(3))
+    assert iv.centre == pytest.approx(10.0)
+    assert iv.lo == pytest.approx(10.0 / factor)
+    assert iv.hi == pytest.approx(10.0 * factor)
+    assert fig.log_t_interval([0.0, -1.0, 5.0]).n == 1  # values <= 0 have no logarithm
+
+
+def test_bootstrap_interval_is_seeded_and_brackets_the_median():
+    rng = np.random.default_rng(1)
+    x = rng.normal(10.0, 2.0, size=400)
+    a, b = fig.bootstrap_interval(x), fig.bootstrap_interval(x)
+    assert (a.lo, a.hi) == (b.lo, b.hi)
+    assert a.centre == pytest.approx(float(np.median(x)))
+    assert a.lo < a.centre < a.hi
+    # The median's asymptotic standard error is 1.2533 sigma / sqrt(n): the interval is about
+    # 2 x 1.96 of it wide.
+    width = 2 * 1.959964 * 1.2533 * 2.0 / math.sqrt(len(x))
+    assert (a.hi - a.lo) == pytest.approx(width, rel=0.3)
+    mean = fig.bootstrap_interval(x, statistic=np.mean)
+    t = fig.t_interval(x)
+    assert mean.lo == pytest.approx(t.lo, abs=0.06) and mean.hi == pytest.approx(t.hi, abs=0.06)
+
+
+def test_estimators_name_their_interval():
+    assert "Student t" in fig.estimator_for("mean_std", False).interval_words
+    assert "log" in fig.estimator_for("mean_std", True).interval_words
+    assert "bootstrap" in fig.estimator_for("median_iqr", False).interval_words
+
+
+# ---- labels ----------------------------------------------------------------------------------
+
+def cpp_metrics():
+    """(scope, name, unit) of every metric cti declares (experiments/runner/metrics.cpp)."""
+    import re
+    text = (REPO / "experiments" / "runner" / "metrics.cpp").read_text()
+    return re.findall(r'\b(team|vehicle)\("([a-z_]+)", "([^"]*)"', text)
+
+
+def test_every_metric_cti_records_has_a_label_and_ctis_unit():
+    declared = cpp_metrics()
+    assert len(declared) > 40
+    for scope, name, unit in declared:
+        table = fig.METRICS if scope == "team" else {**fig.METRICS, **fig.VEHICLE_METRICS}
+        assert name in table, f"{scope} metric {name} has no label"
+        q = fig.metric_quantity(name, vehicle=scope == "vehicle")
+        if unit:
+            assert q.unit == unit, name
+            assert q.axis_label().endswith(f"({unit})"), q.axis_label()
+        elif name != "exposure":  # cti gives exposure no unit; the figures derive s m^-4 (strength 1)
+            assert q.unit == "", name
+
+
+def test_every_metric_of_the_committed_results_is_known():
+    for csv in (REPO / "results").glob("*/results.csv"):
+        header = csv.read_text().split("\n", 1)[0].split(",")
+        for m in header[header.index("wall_s") + 1: header.index("error")]:
+            assert m in fig.METRICS, f"{csv}: {m}"
+
+
+def test_parameter_values_are_shown_with_units():
+    assert fig.value_label("simulation.latency", "7.5") == "7.5 s"
+    assert fig.value_label("simulation.latency", "measured:2") == "measured ×2"
+    assert fig.value_label("simulation.latency", "none") == "none"
+    assert fig.value_label("simulation.speed_scale", "3") == "×3"
+    assert fig.parameter_quantity("generator.vehicles").axis_label() == "Team size N (vehicles)"
+
+
+# ---- a small experiment run now --------------------------------------------------------------
+
+PLAN_EXPERIMENT = """name: tiny_plan
+generator: {field: [100, 100], threats: 12, vehicles: 3, speed: [1.0, 1.3], k: 4}
+mode: plan
+formulations: [decoupled, independent]
+sweep:
+  generator.threats: [10, 30, 100]
+  planner.k: [2, 4]
+seeds: 3
+metrics: [team_cost, plan_ms]
+figures:
+  - {name: plan_time, x: generator.threats, y: plan_ms, log_x: true, log_y: true}
+  - {name: cost, x: planner.k, y: team_cost}
+"""
+
+SIM_EXPERIMENT = """name: tiny_sim
+generator: {field: [60, 60], threats: 8, popups: 2, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3,
+            lethal_radius: 1.0, sensor_range: 25}
+mode: simulate
+formulations: [decoupled]
+set: {simulation.position_noise_std: 0.01}
+sweep:
+  simulation.latency: [none, 1.5]
+seeds: 3
+figures:
+  - {name: spread, x: simulation.latency, y: tot_spread_s}
+case_figures: {kinds: [map, range], where: {simulation.latency: none}}
+"""
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """`cti run` of the two small experiments, making its figures itself with this interpreter."""
+    if not CTI.exists():
+        pytest.skip(f"{CTI} is not built")
+    d = tmp_path_factory.mktemp("runs")
+    out = {}
+    for name, text in (("plan", PLAN_EXPERIMENT), ("sim", SIM_EXPERIMENT)):
+        (d / f"{name}.yaml").write_text(text)
+        r = cti("run", d / f"{name}.yaml", "--out", d / name, "--jobs", "2", env={"CTI_PYTHON": sys.executable})
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert "figures: wrote" in r.stdout, r.stdout + r.stderr
+        out[name] = d / name
+    return out
+
+
+def test_cti_run_writes_pdf_and_png_figures_and_links_them(runs):
+    expected = {"plan": ["plan_time", "cost"],
+                "sim": ["spread", "vehicles_tot_error_s", "vehicles_min_threat_distance",
+                        "case_latency-none_snapshots", "case_latency-none_range"]}
+    for name, stems in expected.items():
+        summary = (runs[name] / "summary.md").read_text()
+        assert summary.count(fig.SUMMARY_BEGIN) == 1 and summary.count(fig.SUMMARY_END) == 1
+        assert summary.index(fig.SUMMARY_END) < summary.index("\n## Metrics\n"), "before the glossary"
+        for stem in stems:
+            assert_pdf_png(runs[name] / "figures" / stem)
+            assert f"](figures/{stem}.png)" in summary, stem
+            assert f"(figures/{stem}.pdf)" in summary, stem
+        # cti's own SVG charts are still there.
+        assert (runs[name] / "figures" / f"{stems[0]}.svg").exists()
+
+
+def test_chart_axes_carry_units_and_the_interval_is_stated(runs):
+    exp = fig.Experiment(runs["plan"])
+    figs = {f.stem: f for f in fig.experiment_figures(exp)}
+    for stem, (x, y) in {"plan_time": ("Known threats", "Plan time (ms)"),
+                         "cost": ("Candidate paths per vehicle k", "Team cost")}.items():
+        labels = axis_labels(figs[stem])
+        assert any(x in lx for lx, _ in labels), labels
+        assert any(y in ly for _, ly in labels), labels
+        assert "95 % CI" in figs[stem].caption
+    assert "geometric mean" in figs["plan_time"].caption  # a log axis
+    assert "Student t" in figs["cost"].caption
+    # Two series keys (threats, planner): a colour per planner, a panel per threat count.
+    cost = figs["cost"].figure
+    assert len([ax for ax in cost.axes if ax.get_visible()]) == 3
+    assert {"decoupled", "independent"} <= set(legend_texts(cost))
+
+
+def legend_texts(figure):
+    legends = list(figure.legends) + [ax.get_legend() for ax in figure.axes if ax.get_legend()]
+    return [t.get_text() for lg in legends for t in lg.get_texts()]
+
+
+def test_categorical_axis_is_drawn_as_categories_without_lines(runs):
+    exp = fig.Experiment(runs["sim"])
+    spread = next(f for f in fig.experiment_figures(exp) if f.stem == "spread")
+    ax = spread.figure.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["none", "1.5 s"]
+    for line in ax.get_lines():
+        assert line.get_linestyle() in ("None", "none", "") or len(line.get_xdata()) <= 2, "no line joins categories"
+    assert ax.get_ylabel() == "TOT spread (latest − earliest arrival) (s)"
+
+
+def test_snapshot_sequence_has_one_panel_per_plan_and_a_scale_bar(runs):
+    case = runs["sim"] / "cases" / "latency-none"
+    sim = fig.Simulation(case)
+    snaps = fig.snapshot_sequence(sim)
+    maps = [ax for ax in snaps.figure.axes if ax.axison and ax.get_xlabel() == "x (m)"]
+    assert len(maps) == len(sim.summary["plans"])
+    for ax in maps:
+        assert ax.get_ylabel() == "y (m)"
+        assert ax.get_aspect() == 1.0
+        assert any(type(a).__name__ == "AnchoredSizeBar" for a in ax.artists)
+    legend = legend_texts(snaps.figure)
+    for entry in ("known threat (lethal radius)", "pop-up threat, detected", "pop-up threat, not yet detected",
+                  "plan in force", "flown", "start", "target"):
+        assert entry in legend
+    rng = fig.range_to_target(sim)
+    ax = rng.figure.axes[0]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("Time (s)", "Range to target (m)")
+    assert any("final planned TOT" in t.get_text() for t in ax.get_legend().get_texts())
+
+
+def test_the_summary_section_is_replaced_not_repeated(runs, tmp_path):
+    summary = tmp_path / "summary.md"
+    summary.write_text((runs["plan"] / "summary.md").read_text())
+    section = "<!-- figures.py: begin -->\nnew\n<!-- figures.py: end -->\n"
+    fig.update_summary(summary, section)
+    fig.update_summary(summary, section)
+    text = summary.read_text()
+    assert text.count("<!-- figures.py: begin -->") == 1 and "\nnew\n" in text
+    assert "## Publication figures" not in text
+
+
+# ---- cti run never fails because of the figures ----------------------------------------------
+
+@needs_cti
+def test_a_run_without_python_or_with_a_failing_script_succeeds_and_says_why(tmp_path):
+    (tmp_path / "exp.yaml").write_text(PLAN_EXPERIMENT.replace("seeds: 3", "seeds: 1"))
+    bad = tmp_path / "bad.py"
+    bad.write_text("import sys\nprint('something broke')\nsys.exit(1)\n")
+    for env, expect in (({"CTI_PYTHON": str(tmp_path / "no-python")}, "note: no publication figures"),
+                        ({"CTI_PYTHON": sys.executable, "CTI_FIGURES_SCRIPT": str(bad)},
+                         "warning: the publication figures failed: something broke")):
+        out = tmp_path / f"out{len(expect)}"
+        r = cti("run", tmp_path / "exp.yaml", "--out", out, env=env)
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert expect in r.stderr, r.stderr
+        assert len((out / "runs.jsonl").read_text().splitlines()) == 12
+        assert (out / "summary.md").exists() and not list(out.glob("figures/*.png"))
+    out = tmp_path / "nofig"
+    r = cti("run", tmp_path / "exp.yaml", "--out", out, "--no-figures", env={"CTI_PYTHON": sys.executable})
+    assert r.returncode == 0 and "figures:" not in r.stdout and not list(out.glob("figures/*.png"))
+
+
+# ---- a simulation folder of cti simulate ------------------------------------------------------
+
+@needs_cti
+def test_simulate_folder_gives_the_papers_four_snapshots_and_the_range_plot(tmp_path):
+    out = tmp_path / "sim"
+    r = cti("simulate", SCENARIOS / "magicc_lab.yaml", "--latency", "7.5", "--out", out)
+    assert r.returncode == 0, r.stderr
+    figs = fig.draw_folder(out)
+    assert [f.stem for f in figs] == ["snapshots", "range"]
+    for f in figs:
+        assert_pdf_png(out / f.stem)
+    sim = fig.Simulation(out)
+    panels = sim.panels()
+    assert len(panels) == 4  # the initial plan and one per pop-up, detected by robots 2, 1 and 3
+    assert [p["next"]["threats"] for p in panels[:3]] == [["P1"], ["P2"], ["P3"]]
+    assert all(p["start"] == pytest.approx(p["requested"] + (7.5 if i else 0.0), abs=0.11) for i, p in enumerate(panels))
+
+
+def test_a_summary_without_the_map_is_refused_with_the_reason(tmp_path):
+    (tmp_path / "summary.json").write_text(json.dumps({"scenario": "old", "vehicles": []}))
+    (tmp_path / "trajectory.csv").write_text("time,vehicle,x,y,heading,speed,desired_x,desired_y,range_to_target,in_latency\n")
+    with pytest.raises(ValueError, match="no map"):
+        fig.Simulation(tmp_path)
+
+
+# ---- the committed results --------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["magicc_lab", "latency_vs_speed", "scaling"])
+def test_committed_results_draw_without_touching_the_folder(name, tmp_path):
+    folder = REPO / "results" / name
+    before = {p: p.stat().st_mtime_ns for p in folder.rglob("*")}
+    figs = fig.draw_folder(folder, out=tmp_path)
+    assert figs
+    for f in figs:
+        assert_pdf_png(tmp_path / f.stem)
+        for x, y in axis_labels(f):
+            assert has_unit_or_is_dimensionless(y), (f.stem, y)
+    assert {p: p.stat().st_mtime_ns for p in folder.rglob("*")} == before
