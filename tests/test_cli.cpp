@@ -584,7 +584,7 @@ TEST_F(Cli, RunRecordsAOneCaseExperiment) {
   file("tiny.yaml", kTiny);
   const std::string exp = file("exp.yaml", tiny_experiment("tiny.yaml"));  // relative to the experiment file
   const fs::path out = dir_ / "out";
-  const Outcome r = cti({"run", exp, "--out", out.string(), "--jobs", "1"});
+  const Outcome r = cti({"run", exp, "--out", out.string(), "--jobs", "1", "--no-figures"});
   ASSERT_EQ(r.rc, 0) << r;
   EXPECT_TRUE(contains(r.out, "tiny_run: 1 cases")) << r;
   EXPECT_TRUE(contains(r.out, "1 of 1 cases recorded")) << r;
@@ -601,6 +601,9 @@ TEST_F(Cli, RunRecordsAOneCaseExperiment) {
     EXPECT_TRUE(manifest.contains(key)) << key;
   EXPECT_EQ(manifest["cases"], 1);
   EXPECT_EQ(manifest["complete"], true);
+  // --no-figures: no publication figures, and no word about them (tests/python covers them).
+  EXPECT_FALSE(fs::exists(out / "figures")) << "a plan experiment without charts draws nothing";
+  EXPECT_FALSE(contains(r.out + r.err, "figures")) << r;
 
   // A second run into the same folder without --resume or --force is refused and changes nothing.
   const Outcome again = cti({"run", exp, "--out", out.string()});
@@ -608,7 +611,7 @@ TEST_F(Cli, RunRecordsAOneCaseExperiment) {
   EXPECT_TRUE(again.out.empty()) << again;
   EXPECT_TRUE(contains(again.err, "--resume")) << again;
   EXPECT_EQ(read_text(out / "runs.jsonl"), runs);
-  const Outcome resumed = cti({"run", exp, "--out", out.string(), "--resume"});
+  const Outcome resumed = cti({"run", exp, "--out", out.string(), "--resume", "--no-figures"});
   EXPECT_EQ(resumed.rc, 0) << resumed;
   EXPECT_EQ(read_text(out / "runs.jsonl"), runs);  // nothing left to run
 }
