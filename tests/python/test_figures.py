@@ -42,7 +42,7 @@ def cti(*args, env=None, cwd=None):
 
 
 def assert_pdf_png(stem: Path):
-    pdf, png = stem.with_suffix(".pdf"), stem.with_suffix(".png")
+    pdf, png = stem.parent / f"{stem.name}.pdf", stem.parent / f"{stem.name}.png"
     assert pdf.stat().st_size > 1000, pdf
     assert png.stat().st_size > 1000, png
     assert pdf.read_bytes()[:5] == b"%PDF-", pdf
@@ -185,7 +185,7 @@ sweep:
 seeds: 3
 figures:
   - {name: spread, x: simulation.latency, y: tot_spread_s}
-case_figures: {kinds: [map, range], where: {simulation.latency: none}}
+case_figures: {kinds: [map, range], where: {simulation.latency: 1.5}}
 """
 
 
@@ -208,7 +208,7 @@ def runs(tmp_path_factory):
 def test_cti_run_writes_pdf_and_png_figures_and_links_them(runs):
     expected = {"plan": ["plan_time", "cost"],
                 "sim": ["spread", "vehicles_tot_error_s", "vehicles_min_threat_distance",
-                        "case_latency-none_snapshots", "case_latency-none_range"]}
+                        "case_latency-1.5_snapshots", "case_latency-1.5_range"]}  # a dot in the name
     for name, stems in expected.items():
         summary = (runs[name] / "summary.md").read_text()
         assert summary.count(fig.SUMMARY_BEGIN) == 1 and summary.count(fig.SUMMARY_END) == 1
@@ -254,7 +254,7 @@ def test_categorical_axis_is_drawn_as_categories_without_lines(runs):
 
 
 def test_snapshot_sequence_has_one_panel_per_plan_and_a_scale_bar(runs):
-    case = runs["sim"] / "cases" / "latency-none"
+    case = runs["sim"] / "cases" / "latency-1.5"
     sim = fig.Simulation(case)
     snaps = fig.snapshot_sequence(sim)
     maps = [ax for ax in snaps.figure.axes if ax.axison and ax.get_xlabel() == "x (m)"]

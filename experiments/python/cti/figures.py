@@ -23,7 +23,8 @@ This module needs numpy, pandas, matplotlib, scipy and PyYAML (Debian: python3-n
 python3-pandas, python3-matplotlib, python3-scipy, python3-yaml) and nothing of cti's
 compiled module. Command line::
 
-    python3 scripts/figures.py RESULTS_DIR [RESULTS_DIR ...] [--out DIR] [--formats pdf,png]
+    python3 scripts/figures.py RESULTS_DIR [RESULTS_DIR ...] [--out DIR] [--formats pdf,png] [--dpi N]
+                               [--prefix NAME_]
 
 Exit codes: 0 figures written, 1 a folder could not be drawn, 2 bad arguments, 3 a package
 is missing (``cti run`` reports that as "no publication figures", not as a failure).
@@ -89,6 +90,7 @@ class Quantity:
     label: str
     unit: str = ""
     nonnegative: bool = True  # a confidence interval is truncated at 0
+    symbol: str = ""  # a parameter's symbol, for panel titles: "k = 5"
 
     def axis_label(self) -> str:
         return f"{self.label} ({self.unit})" if self.unit else self.label
@@ -158,13 +160,13 @@ VEHICLE_METRICS: dict[str, Quantity] = {
 PARAMETERS: dict[str, Quantity] = {
     "formulation": Quantity("Planner"),
     "simulation.latency": Quantity("Planning latency"),
-    "simulation.speed_scale": Quantity("Speed scale (× the scenario's speeds)"),
+    "simulation.speed_scale": Quantity("Speed scale"),  # values shown as ×3: times the scenario's speeds
     "simulation.position_noise_std": Quantity("Position noise σ", "m"),
-    "generator.vehicles": Quantity("Team size N", "vehicles"),
+    "generator.vehicles": Quantity("Team size N", "vehicles", symbol="N"),
     "generator.threats": Quantity("Known threats"),
     "generator.popups": Quantity("Pop-up threats"),
-    "planner.k": Quantity("Candidate paths per vehicle k"),
-    "planner.m": Quantity("Graph attachments m"),
+    "planner.k": Quantity("Candidate paths per vehicle k", symbol="k"),
+    "planner.m": Quantity("Graph attachments m", symbol="m"),
 }
 
 _SUFFIX_UNITS = [("_ms", "ms"), ("_s", "s"), ("_bytes", "bytes"), ("_m", "m")]
@@ -203,6 +205,8 @@ def value_label(key: str, text: str) -> str:
             return f"{text} s"
     if key == "simulation.speed_scale" and _number(text) is not None:
         return f"×{text}"
+    if re.fullmatch(r"\d{4,}", text):  # 10000 -> 10,000
+        return f"{int(text):,}"
     return text
 
 
@@ -482,7 +486,7 @@ def _save(fig, path_stem: Path, formats: Sequence[str], dpi: int) -> list[Path]:
     written = []
     path_stem.parent.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
-        path = path_stem.with_suffix("." + fmt)
+        path = path_stem.parent / f"{path_stem.name}.{fmt}"  # not with_suffix: "latency-7.5_map" has a dot
         tmp = path.with_name(f".{path.name}.tmp.{os.getpid()}")
         fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight", metadata=_metadata(fmt))
         os.replace(tmp, path)
@@ -514,10 +518,29 @@ class Figure:
 # Charts of a metric's group statistic against a key (the experiment file's `figures:`).
 
 
-def experiment_chart(exp: Experiment, spec: ChartSpec) -> Figure | None:
+@dataclass
+class _Series:
+    """One series of one panel of a chart, computed before anything is drawn."""
+
+    ax: object
+    label: str
+    colour: str
+    marker: str
+    x: list[float] = field(default_factory=list)
+    centre: list[float] = field(default_factory=list)
+    lo: list[float] = field(default_factory=list)
+    hi: list[float] = field(default_factory=list)
+    raw_x: list[float] = field(default_factory=list)  # the cases of small groups
+    raw_y: list[float] = field(default_factory=list)
+    gaps: list[float] = field(default_factory=list)   # x of groups without a value
+
+
+def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, str] | None = None) -> Figure | None:
     """The chart of `spec`: points with confidence intervals, per series; categorical x axes as
     categories (dodged, not joined), numeric ones joined by lines; several series keys split
-    into panels (one per value of the keys other than the colour key)."""
+    into panels (one per value of the keys other than the colour key). The y axis shows every
+    case's value; an interval that reaches far beyond them is cut at the axis and ends in an
+    arrowhead."""
     if not exp.has_metric(spec.y) or spec.x not in exp.cases:
         return None
     series_keys = spec.series or [k for k in exp.group_by if k != spec.x]
@@ -530,6 +553,13 @@ def experiment_chart(exp: Experiment, spec: ChartSpec) -> Figure | None:
     x_values = exp.key_values(spec.x)
     x_numeric = all(_number(v) is not None for v in x_values)
     colour_values = exp.key_values(colour_key) if colour_key else [None]
+    # A series without a single value (a planner that does not record the metric) is left out.
+    silent = [cv for cv in colour_values if cv is not None and
+              not np.isfinite(exp.values(spec.y, {colour_key: cv})).any()]
+    style_of = {cv: i for i, cv in enumerate(colour_values)}  # the same colour in every chart
+    colour_values = [cv for cv in colour_values if cv not in silent]
+    if not colour_values:
+        return None
     facets = _combinations([(k, exp.key_values(k)) for k in facet_keys])
 
     all_y = exp.values(spec.y, {})
@@ -544,20 +574,18 @@ def experiment_chart(exp: Experiment, spec: ChartSpec) -> Figure | None:
     height = 4.0 if len(facets) == 1 else 2.9 * nrows + 0.9
     fig, axes = plt.subplots(nrows, ncols, figsize=(width, height), sharex=True, sharey=True, squeeze=False)
     truncated = False
-    missing = False
-    raw_shown = False
     reasons: set[str] = set()
     dropped_nonpositive = 0
     n_seen: list[int] = []
-    handles: dict[str, object] = {}
-    y_extent: list[float] = []
+    data: list[float] = []  # every case's value that is drawn: the y axis shows them all
+    series: list[_Series] = []
     for fi, facet in enumerate(facets):
         ax = axes[fi // ncols][fi % ncols]
         nser = len(colour_values)
         for si, cv in enumerate(colour_values):
-            xs, ys, los, his, gaps = [], [], [], [], []
-            raw_x: list[float] = []
-            raw_y: list[float] = []
+            sr = _Series(ax, _series_label(colour_key, cv) if colour_key else quantity.label,
+                         SERIES_COLOURS[style_of[cv] % len(SERIES_COLOURS)],
+                         SERIES_MARKERS[style_of[cv] % len(SERIES_MARKERS)])
             for xi, xv in enumerate(x_values):
                 where = {spec.x: xv, **facet}
                 if colour_key:
@@ -565,77 +593,91 @@ def experiment_chart(exp: Experiment, spec: ChartSpec) -> Figure | None:
                 if exp.group_cases(where) == 0:
                     continue
                 vals = exp.values(spec.y, where)
+                vals = vals[np.isfinite(vals)]
                 if log_y:
-                    finite = vals[np.isfinite(vals)]
-                    dropped_nonpositive += int(np.sum(finite <= 0))
+                    dropped_nonpositive += int(np.sum(vals <= 0))
+                    vals = vals[vals > 0]
                 iv = est.compute(vals)
                 xpos = _x_position(xi, xv, x_numeric, log_x, si, nser, x_values)
                 if iv.n == 0:
-                    gaps.append(xpos)
+                    sr.gaps.append(xpos)
                     reasons.add(_missing_reason(exp, spec.y, where))
                     continue
                 n_seen.append(iv.n)
+                data += list(vals)
                 if iv.n <= RAW_POINTS_UP_TO:
-                    raw = vals[np.isfinite(vals) & ((vals > 0) if log_y else True)]
-                    raw_x += [xpos] * len(raw)
-                    raw_y += list(raw)
+                    sr.raw_x += [xpos] * len(vals)
+                    sr.raw_y += list(vals)
                 lo, hi = iv.lo, iv.hi
                 if quantity.nonnegative and not log_y and math.isfinite(lo) and lo < 0:
                     lo, truncated = 0.0, True
-                xs.append(xpos), ys.append(iv.centre), los.append(lo), his.append(hi)
-                y_extent += [v for v in (iv.centre, lo, hi) if math.isfinite(v)]
-            colour = SERIES_COLOURS[si % len(SERIES_COLOURS)]
-            marker = SERIES_MARKERS[si % len(SERIES_MARKERS)]
-            label = _series_label(colour_key, cv) if colour_key else quantity.label
-            if xs:
-                yerr = np.array([[y - lo if math.isfinite(lo) else 0 for y, lo in zip(ys, los)],
-                                 [hi - y if math.isfinite(hi) else 0 for y, hi in zip(ys, his)]])
-                line = ax.errorbar(xs, ys, yerr=yerr, fmt=marker, color=colour, ecolor=colour, elinewidth=1.1,
-                                   capsize=3, markersize=5.5, markeredgecolor="white", markeredgewidth=0.6,
-                                   linestyle="-" if x_numeric else "none", linewidth=1.3, alpha=0.95,
-                                   label=label, zorder=3)
-                handles.setdefault(label, line)
-            if raw_x:
-                ax.plot(raw_x, raw_y, linestyle="none", marker=marker, markersize=3.2, markerfacecolor="none",
-                        markeredgecolor=colour, markeredgewidth=0.7, alpha=0.6, zorder=2)
-                raw_shown = True
-            for gx in gaps:
-                missing = True
-                ax.plot([gx], [0.03], marker="x", color=colour, markersize=7, mew=1.6,
-                        transform=ax.get_xaxis_transform(), clip_on=False, zorder=4)
+                sr.x.append(xpos), sr.centre.append(iv.centre), sr.lo.append(lo), sr.hi.append(hi)
+            series.append(sr)
+    if reference is not None:
+        data.append(reference[0])
+
+    # The y range: every value drawn; intervals within it, or up to one decade (a log axis) or a
+    # quarter of the range (linear) beyond it, where they are cut.
+    lim = _y_limits(data, [v for sr in series for v in sr.lo + sr.hi if math.isfinite(v)], log_y,
+                    quantity.nonnegative)
+    cut = False
+    handles: dict[str, object] = {}
+    for sr in series:
+        ax = sr.ax
+        if sr.x:
+            lo = [min(max(v, lim[0]), lim[1]) if math.isfinite(v) else c for v, c in zip(sr.lo, sr.centre)]
+            hi = [min(max(v, lim[0]), lim[1]) if math.isfinite(v) else c for v, c in zip(sr.hi, sr.centre)]
+            yerr = np.array([[c - v for c, v in zip(sr.centre, lo)], [v - c for c, v in zip(sr.centre, hi)]])
+            line = ax.errorbar(sr.x, sr.centre, yerr=yerr, fmt=sr.marker, color=sr.colour, ecolor=sr.colour,
+                               elinewidth=1.1, capsize=3, markersize=5.5, markeredgecolor="white", markeredgewidth=0.6,
+                               linestyle="-" if x_numeric else "none", linewidth=1.3, alpha=0.95, label=sr.label,
+                               zorder=3)
+            handles.setdefault(sr.label, line)
+            for x, v, w in zip(sr.x, sr.lo, lo):
+                if math.isfinite(v) and v < w:
+                    ax.plot([x], [w], marker="v", color=sr.colour, markersize=5, zorder=4, clip_on=False)
+                    cut = True
+            for x, v, w in zip(sr.x, sr.hi, hi):
+                if math.isfinite(v) and v > w:
+                    ax.plot([x], [w], marker="^", color=sr.colour, markersize=5, zorder=4, clip_on=False)
+                    cut = True
+        if sr.raw_x:
+            ax.plot(sr.raw_x, sr.raw_y, linestyle="none", marker=sr.marker, markersize=3.2, markerfacecolor="none",
+                    markeredgecolor=sr.colour, markeredgewidth=0.7, alpha=0.6, zorder=2)
+        for gx in sr.gaps:
+            ax.plot([gx], [0.03], marker="x", color=sr.colour, markersize=7, mew=1.6,
+                    transform=ax.get_xaxis_transform(), clip_on=False, zorder=4)
+    for fi, facet in enumerate(facets):
+        ax = axes[fi // ncols][fi % ncols]
+        if reference is not None:
+            ax.axhline(reference[0], color=KNOWN_THREAT_COLOUR, linestyle="--", linewidth=1.1, zorder=1)
+            handles.setdefault(reference[1], Line2D([], [], color=KNOWN_THREAT_COLOUR, linestyle="--", linewidth=1.1))
         _style_chart_axes(ax, exp, spec, x_values, x_numeric, log_x, log_y)
+        ax.set_ylim(*lim)
+        if log_y:
+            style_log_axis(ax.yaxis, *lim)
         if facet:
-            ax.set_title(", ".join(f"{_short_key(k)} = {value_label(k, v)}" for k, v in facet.items()), fontsize=9.5)
+            ax.set_title(", ".join(_facet_title(k, v) for k, v in facet.items()), fontsize=9.5)
     for k in range(len(facets), nrows * ncols):
         axes[k // ncols][k % ncols].set_visible(False)
-    if log_y and y_extent:
-        pos = [v for v in y_extent if v > 0]
-        if pos:
-            lo, hi = min(pos), max(pos)
-            for ax in axes.flat:
-                ax.set_ylim(lo / 10 ** (0.06 * max(1, math.log10(hi / lo))), hi * 10 ** (0.06 * max(1, math.log10(hi / lo))))
-                style_log_axis(ax.yaxis, lo, hi)
-    elif y_extent:
-        lo, hi = min(y_extent), max(y_extent)
-        pad = 0.06 * (hi - lo) if hi > lo else max(abs(hi) * 0.1, 0.5)
-        base = 0.0 if quantity.nonnegative and lo >= 0 and lo < 0.5 * hi else lo - pad
-        for ax in axes.flat:
-            ax.set_ylim(base if base < lo else lo - pad, hi + pad)
     for ax in axes[-1]:
-        ax.set_xlabel(parameter_quantity(spec.x).axis_label() + (" (log scale)" if log_x else ""))
+        ax.set_xlabel(parameter_quantity(spec.x).axis_label() + (", log scale" if log_x else ""))
     for row in axes:
         row[0].set_ylabel(quantity.axis_label())
 
-    n_text = _n_text(n_seen)
-    note = f"Points: {est.centre_words} over {n_text}; bars: {est.interval_words}"
+    note = f"Points: {est.centre_words} over {_n_text(n_seen)}; bars: {est.interval_words}"
     if truncated:
         note += ", truncated at 0"
     if dropped_nonpositive:
         note += f"; {dropped_nonpositive} values ≤ 0 left out of the log scale"
     note += "."
-    if raw_shown:
+    if cut:
+        note += " ▲▼: the interval goes on beyond the axis."
+    if any(sr.raw_x for sr in series):
         note += f" Small hollow markers: the cases of groups of {RAW_POINTS_UP_TO} or fewer."
-    if missing:
+    if silent:
+        note += f" Not shown: {', '.join(_series_label(colour_key, v) for v in silent)} (no value of this metric)."
+    if any(sr.gaps for sr in series):
         note += f" ×: the group has no value ({'; '.join(sorted(reasons))})."
     legend_title = parameter_quantity(colour_key).axis_label() if colour_key else None
     title = chart_title(spec.y, spec.x, colour_key, facet_keys)
@@ -643,14 +685,41 @@ def experiment_chart(exp: Experiment, spec: ChartSpec) -> Figure | None:
     return Figure(spec.name, f"{title}. {note}", fig)
 
 
+def _y_limits(data: list[float], bounds: list[float], log: bool, nonnegative: bool) -> tuple[float, float]:
+    """An axis range that holds every value in `data`, and the interval bounds up to one decade
+    (log) or a quarter of the data's range (linear) beyond them, with a margin."""
+    if log:
+        pos = [v for v in data if v > 0] or [1.0]
+        lo, hi = min(pos), max(pos)
+        blo = min([b for b in bounds if b > 0] + [lo])
+        bhi = max(bounds + [hi])
+        lo, hi = max(blo, lo / 10), min(bhi, hi * 10)
+        margin = 10 ** (0.05 * max(1.0, math.log10(hi / lo)))
+        return lo / margin, hi * margin
+    if not data:
+        return 0.0, 1.0
+    lo, hi = min(data), max(data)
+    span = hi - lo if hi > lo else max(abs(hi) * 0.2, 1e-9)
+    lo = max(min(bounds + [lo]), lo - 0.25 * span)
+    hi = min(max(bounds + [hi]), hi + 0.25 * span)
+    pad = 0.06 * (hi - lo)
+    if nonnegative and lo >= 0 and lo < 0.5 * hi:
+        return (0.0 if lo > 0 else -pad), hi + pad
+    return lo - pad, hi + pad
+
+
 def chart_title(y: str, x: str, colour_key: str | None, facet_keys: Sequence[str]) -> str:
     """"Plan time against team size N, per planner, one panel per k": what the chart shows, from
     its keys (the experiment file's own title describes cti's SVG, whose encoding differs)."""
-    title = f"{metric_quantity(y).label} against {_lower_first(parameter_quantity(x).label)}"
+    def name(q: Quantity) -> str:
+        return _without_brackets(q.label)
+
+    title = f"{name(metric_quantity(y))} against {_lower_first(name(parameter_quantity(x)))}"
     if colour_key:
-        title += f", per {_lower_first(parameter_quantity(colour_key).label)}"
+        title += f", per {_lower_first(name(parameter_quantity(colour_key)))}"
     if facet_keys:
-        title += ", one panel per " + " and ".join(_lower_first(parameter_quantity(k).label) for k in facet_keys)
+        title += ", one panel per " + " and ".join(parameter_quantity(k).symbol or _lower_first(name(parameter_quantity(k)))
+                                                  for k in facet_keys)
     return title
 
 
@@ -666,9 +735,19 @@ def _combinations(keys: list[tuple[str, list[str]]]) -> list[dict[str, str]]:
     return out
 
 
-def _short_key(key: str) -> str:
+def _facet_title(key: str, value: str) -> str:
+    """A panel's title: "k = 5", "Speed scale ×3", "decoupled"."""
     q = parameter_quantity(key)
-    return q.label
+    if q.symbol:
+        return f"{q.symbol} = {value}"
+    if key == "formulation":
+        return value
+    return f"{_without_brackets(q.label)} {value_label(key, value)}"
+
+
+def _without_brackets(label: str) -> str:
+    """"Team cost J (dimensionless)" -> "Team cost J"."""
+    return re.sub(r"\s*\([^)]*\)", "", label)
 
 
 def _series_label(key: str, value: str) -> str:
@@ -736,7 +815,8 @@ def _finish(fig, axes, handles: dict, legend_title: str | None, title: str, note
         else:
             axes[0][0].legend(list(handles.values()), list(handles.keys()), title=legend_title, loc="upper left",
                               bbox_to_anchor=(1.02, 1.0), frameon=False, fontsize=9, title_fontsize=9)
-    fig.suptitle(title, fontsize=11)
+    width_chars = int(fig.get_figwidth() * 11)  # about what fits at 11 pt
+    fig.suptitle(_wrap(title, width_chars), fontsize=11)
     fig.tight_layout(rect=(0, 0.1 if multi and handles else 0.0, 1, 1))
     fig.text(0.01, -0.02 if not multi else 0.0, _wrap(note, 120 if multi else 95), fontsize=7.5, color="#444444",
              ha="left", va="top")
@@ -1162,7 +1242,8 @@ def _draw_endpoints(ax, sim: Simulation, many: bool) -> None:
 
 def _panel_title(sim: Simulation, panel: dict, i: int, n: int) -> str:
     letter = "abcdefghijklmnopqrstuvwxyz"[i] if i < 26 else str(i + 1)
-    span = f"t = {panel['start']:.1f}–{panel['end']:.1f} s"
+    # From the request of this panel's plan (the latency before it applies is flown blind).
+    span = f"t = {panel['requested']:.1f}–{panel['end']:.1f} s"
     if i == 0:
         what = "initial plan"
     else:
@@ -1172,7 +1253,7 @@ def _panel_title(sim: Simulation, panel: dict, i: int, n: int) -> str:
         by = [d["by"] for d in sim.summary.get("detections", []) if d["threat"] in (ev or {}).get("threats", [])]
         what = f"replan for {trig}" + (f" (seen by {', '.join(str(b) for b in by)})" if by else "")
         if panel["start"] > panel["requested"] + 1e-9:
-            what += f", applied after {panel['start'] - panel['requested']:.3g} s"
+            what += f", applied at {panel['start']:.1f} s"
     if panel["failed"]:
         what += f"; {len(panel['failed'])} replan(s) failed"
     if i == n - 1 and sim.summary.get("all_arrived"):
@@ -1187,15 +1268,20 @@ def _map_legend(sim: Simulation, many: bool) -> tuple[list, dict]:
         for vid in sim.vehicle_ids:
             h.append(Line2D([], [], color=sim.colour(vid), linewidth=2.6, label=f"vehicle {vid}"))
     hollow = Line2D([], [], color="#555555", linewidth=4.4, label="flown during planning latency")
+    has_latency = bool(sim.trajectory["in_latency"].astype(bool).any())
+    has_popups = any(t.get("detection", "known") != "known" for t in sim.threats)
+    h += [Line2D([], [], color="#555555", linewidth=0.9, label="plan in force"),
+          Line2D([], [], color="#555555", linewidth=2.6, label="flown")]
+    if has_latency:
+        h.append(hollow)
+    h.append(Patch(facecolor=KNOWN_THREAT_COLOUR, edgecolor=KNOWN_THREAT_COLOUR, alpha=0.35,
+                   label="known threat (lethal radius)"))
+    if has_popups:
+        h += [Patch(facecolor=POPUP_COLOUR, edgecolor=POPUP_EDGE, alpha=0.55, label="pop-up threat, detected"),
+              Patch(facecolor="none", edgecolor=POPUP_EDGE, linestyle=":", label="pop-up threat, not yet detected"),
+              Line2D([], [], marker="o", markersize=9, markerfacecolor="none", markeredgecolor=POPUP_EDGE,
+                     linestyle=":", color=POPUP_EDGE, label="detection (vehicle, line to pop-up)")]
     h += [
-        Line2D([], [], color="#555555", linewidth=0.9, label="plan in force"),
-        Line2D([], [], color="#555555", linewidth=2.6, label="flown"),
-        hollow,
-        Patch(facecolor=KNOWN_THREAT_COLOUR, edgecolor=KNOWN_THREAT_COLOUR, alpha=0.35, label="known threat (lethal radius)"),
-        Patch(facecolor=POPUP_COLOUR, edgecolor=POPUP_EDGE, alpha=0.55, label="pop-up threat, detected"),
-        Patch(facecolor="none", edgecolor=POPUP_EDGE, linestyle=":", label="pop-up threat, not yet detected"),
-        Line2D([], [], marker="o", markersize=9, markerfacecolor="none", markeredgecolor=POPUP_EDGE, linestyle=":",
-               color=POPUP_EDGE, label="detection (vehicle, line to pop-up)"),
         Line2D([], [], marker="s", color="#777777", markeredgecolor="black", linestyle="none", label="start"),
         Line2D([], [], marker="*", markersize=11, color="#777777", markeredgecolor="black", linestyle="none", label="target"),
         Line2D([], [], marker=(3, 0, -90), markersize=8, color="#777777", markeredgecolor="black", linestyle="none",
@@ -1253,8 +1339,12 @@ def range_to_target(sim: Simulation) -> Figure:
     ax.grid(True, color="#e3e3e3", linewidth=0.6)
     ax.set_axisbelow(True)
     handles, labels = ax.get_legend_handles_labels()
-    handles += [Line2D([], [], color="#555555", linestyle=":", label="replan requested (pop-up id above)"),
-                Patch(color="#999999", alpha=0.25, label="planning latency"),
+    if s.get("replan_events"):
+        handles.append(Line2D([], [], color="#555555", linestyle=":", label="replan requested (pop-up id above)"))
+    if any(isinstance(e.get("applied_time"), (int, float)) and e["applied_time"] > e["requested_time"]
+           for e in s.get("replan_events", [])):
+        handles.append(Patch(color="#999999", alpha=0.25, label="planning latency"))
+    handles += [
                 Line2D([], [], color="#2ca02c", linestyle="--", label=f"final planned TOT ({tot:.4g} s)"
                        if isinstance(tot, (int, float)) else "final planned TOT"),
                 Line2D([], [], marker="o", color="#777777", markeredgecolor="black", linestyle="none", label="arrival")]
@@ -1302,15 +1392,16 @@ def _lethal_radius_reference(exp: Experiment) -> tuple[float, str] | None:
 
 def experiment_figures(exp: Experiment) -> list[Figure]:
     figs: list[Figure] = []
+    lethal = _lethal_radius_reference(exp)
     for spec in exp.charts():
-        f = experiment_chart(exp, spec)
+        f = experiment_chart(exp, spec, reference=lethal if spec.y == "min_threat_distance" else None)
         if f is not None:
             figs.append(f)
     if exp.mode == "simulate" and not exp.vehicles.empty:
         f = vehicle_distribution(exp, "tot_error_s")
         if f is not None:
             figs.append(f)
-        f = vehicle_distribution(exp, "min_threat_distance", reference=_lethal_radius_reference(exp), log_y=False)
+        f = vehicle_distribution(exp, "min_threat_distance", reference=lethal, log_y=False)
         if f is not None:
             figs.append(f)
     kinds = exp.case_figure_kinds()
@@ -1370,11 +1461,11 @@ def update_summary(summary: Path, section: str) -> None:
 
 
 def draw_folder(folder: str | Path, out: str | Path | None = None, formats: Sequence[str] = ("pdf", "png"),
-                dpi: int = 200, summary: bool | None = None) -> list[Figure]:
+                dpi: int = 200, summary: bool | None = None, prefix: str = "") -> list[Figure]:
     """Draws every figure of a results folder and writes it as each format; returns the figures
     (their `files` filled in). An experiment folder's figures go to out (default FOLDER/figures)
     and, when out is the default, summary.md links them; a simulation folder's go to out
-    (default the folder itself) as snapshots.* and range.*."""
+    (default the folder itself) as PREFIXsnapshots.* and PREFIXrange.*."""
     folder = Path(folder)
     if is_experiment_folder(folder):
         exp = Experiment(folder)
@@ -1390,6 +1481,7 @@ def draw_folder(folder: str | Path, out: str | Path | None = None, formats: Sequ
         target = Path(out) if out else folder
         figs = [snapshot_sequence(sim), range_to_target(sim)]
         for f in figs:
+            f.stem = prefix + f.stem
             f.files = _save(f.figure, target / f.stem, formats, dpi)
         return figs
     raise ValueError(f"{folder}: neither an experiment folder (runs.jsonl, experiment.yaml) nor a simulation "
@@ -1405,6 +1497,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "summary.md is then left alone")
     parser.add_argument("--formats", default="pdf,png", help="comma-separated file formats (default: pdf,png)")
     parser.add_argument("--dpi", type=int, default=200, help="PNG resolution (default: 200)")
+    parser.add_argument("--prefix", default="", help="a simulation folder's figures are PREFIXsnapshots and "
+                        "PREFIXrange (e.g. case_latency-7.5_, the names cti run's case figures get)")
     args = parser.parse_args(argv)
     if _IMPORT_ERROR is not None:
         print(f"figures.py: Python lacks a package the figures need ({_IMPORT_ERROR}); on Debian: apt-get install "
@@ -1417,7 +1511,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     total = 0
     for folder in args.folders:
         try:
-            figs = draw_folder(folder, args.out, formats, args.dpi)
+            figs = draw_folder(folder, args.out, formats, args.dpi, prefix=args.prefix)
         except Exception as exc:  # one folder's failure does not stop the others
             print(f"figures.py: {folder}: {type(exc).__name__}: {exc}", file=sys.stderr)
             status = 1
