@@ -447,10 +447,6 @@ class Experiment:
             df = df[df[k] == v] if k in df else df.iloc[0:0]
         return len(df)
 
-    def seeds(self) -> int:
-        seeds = self.config.get("seeds", 1)
-        return len(seeds) if isinstance(seeds, list) else int(seeds)
-
 
 # ----------------------------------------------------------------------------------------------
 # Axis helpers.
@@ -473,7 +469,7 @@ def style_log_axis(axis, lo: float, hi: float) -> None:
         axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
         if decades > 8:  # every other decade keeps the labels apart
             axis.set_major_locator(ticker.LogLocator(base=100, numticks=12))
-    axis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10) * 0.1 * 10, numticks=12))
+    axis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10), numticks=12))
     axis.set_minor_formatter(ticker.NullFormatter())
 
 
