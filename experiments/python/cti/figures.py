@@ -484,7 +484,9 @@ def _save(fig, path_stem: Path, formats: Sequence[str], dpi: int) -> list[Path]:
     for fmt in formats:
         path = path_stem.parent / f"{path_stem.name}.{fmt}"  # not with_suffix: "latency-7.5_map" has a dot
         tmp = path.with_name(f".{path.name}.tmp.{os.getpid()}")
-        fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight", metadata=_metadata(fmt))
+        # TrueType (Type 42) fonts in the PDF: publishers' checks (IEEE PDF eXpress) refuse Type 3.
+        with matplotlib.rc_context({"pdf.fonttype": 42, "ps.fonttype": 42}):
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight", metadata=_metadata(fmt))
         os.replace(tmp, path)
         written.append(path)
     plt.close(fig)
