@@ -13,11 +13,8 @@
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "experiments/cli/simulation_overrides.hpp"
-#include "experiments/records/csv.hpp"
-#include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
-#include "experiments/records/simulation_events.hpp"
-#include "experiments/records/simulation_json.hpp"
+#include "experiments/records/simulation_csv.hpp"
 #include "experiments/figures/simulation_figures.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -30,26 +27,6 @@ std::string threat_list(const Scenario& s, const std::vector<int>& threats) {
   std::string ids;
   for (int j : threats) ids += (ids.empty() ? "" : ";") + s.threats[j].id;
   return ids;
-}
-
-std::string trajectory_csv(const SimulationResult& r) {
-  std::string out = "time,vehicle,x,y,heading,speed,desired_x,desired_y,range_to_target,in_latency\n";
-  out.reserve(out.size() + r.samples.size() * 96);
-  for (const SimulationSample& smp : r.samples)
-    out += fmt::format("{:.4f},{},{:.7f},{:.7f},{:.7f},{:.8g},{:.7f},{:.7f},{:.7f},{}\n", smp.time,
-                       csv_field(r.scenario.vehicles[smp.vehicle].id), smp.position.x(), smp.position.y(),
-                       smp.heading, smp.speed, smp.desired.x(), smp.desired.y(), smp.range_to_target,
-                       smp.in_latency ? 1 : 0);
-  return out;
-}
-
-std::string events_csv(const SimulationResult& r) {
-  auto number = [](double v) { return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string(); };
-  std::string out = "time,type,vehicle,threat,planner_ms,latency_s,detail\n";
-  for (const SimulationEvent& e : simulation_events(r))
-    out += fmt::format("{:.4f},{},{},{},{},{},{}\n", e.time, e.type, csv_field(e.vehicle), csv_field(e.threats),
-                       number(e.planner_ms), number(e.latency_s), csv_field(e.detail));
-  return out;
 }
 
 void print_summary(const SimulationResult& r, const std::string& scenario_file, std::ostream& out) {
@@ -103,23 +80,16 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const SimulationOptions o =
       apply_simulation_overrides(s.simulation, {a.latency, a.speed_scale, a.seed, a.noise});
+
   const SimulationResult r = simulate(s, *f, o);
   // Everything is rendered before anything is written.
-  nlohmann::json summary_doc = r;
-  summary_doc["scenario_file"] = a.scenario;
-  const std::string summary = json_document_text(summary_doc);
-  const std::string trajectory = trajectory_csv(r);
-  const std::string events = events_csv(r);
-  const std::string map = simulation_map_figure(r);
-  const std::string range = simulation_range_figure(r);
+  std::vector<std::pair<std::string, std::string>> files = simulation_data_files(r, {{"scenario_file", a.scenario}});
+  files.emplace_back("map.svg", simulation_map_figure(r));
+  files.emplace_back("range.svg", simulation_range_figure(r));
 
   ensure_directory(a.out_dir);  // before the summary: a failed command prints no results
   print_summary(r, a.scenario, io.out);
-  for (const auto& [name, content] : {std::pair<const char*, const std::string&>{"summary.json", summary},
-                                      {"trajectory.csv", trajectory},
-                                      {"events.csv", events},
-                                      {"map.svg", map},
-                                      {"range.svg", range}}) {
+  for (const auto& [name, content] : files) {
     const std::string path = a.out_dir + "/" + name;
     write_file_atomic(path, content);
     fmt::print(io.out, "wrote {}\n", path);
