@@ -343,3 +343,15 @@ def test_committed_results_draw_without_touching_the_folder(name, tmp_path):
         for x, y in axis_labels(f):
             assert has_unit_or_is_dimensionless(y), (f.stem, y)
     assert {p: p.stat().st_mtime_ns for p in folder.rglob("*")} == before
+
+
+def test_a_zipped_sweep_of_lists_keeps_every_case():
+    # scaling.yaml zips generator.threats with generator.field (a list); runs.jsonl writes the
+    # list in flow style, which the sweep's values must match or every case is filtered out.
+    assert fig._flow_text(["3162", "3162"]) == "[3162, 3162]"
+    assert fig._flow_text([1, [2, 3]]) == "[1, [2, 3]]"
+    folder = REPO / "results" / "scaling"
+    exp = fig.Experiment(folder)
+    records = [line for line in (folder / "runs.jsonl").read_text().splitlines() if line.strip()]
+    assert len(records) > 0
+    assert len(exp.cases) == len(records)

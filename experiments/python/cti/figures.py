@@ -329,6 +329,14 @@ def _json_number(v) -> float:
     return float(v)
 
 
+def _flow_text(v) -> str:
+    """A value of the experiment file as runs.jsonl writes it: a list in YAML flow style
+    ("[3162, 3162]"), anything else as its text."""
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_flow_text(x) for x in v) + "]"
+    return str(v)
+
+
 def _param_text(v) -> str:
     """A runs.jsonl parameter value as the text the experiment file gave (numbers are their JSON text)."""
     if isinstance(v, bool):
@@ -366,7 +374,7 @@ class Experiment:
             keys = [k.strip() for k in axis.split(",")]
             for j, key in enumerate(keys):
                 values = [p[j] if len(keys) > 1 else p for p in points]
-                out[key] = list(dict.fromkeys(str(v) for v in values))
+                out[key] = list(dict.fromkeys(_flow_text(v) for v in values))
         return out
 
     def key_values(self, key: str) -> list[str]:
