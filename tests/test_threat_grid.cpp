@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "core/threats/arc_exposure.hpp"
@@ -143,6 +144,36 @@ TEST(ThreatGridSum, ZeroToleranceVisitsEveryThreat) {
     EXPECT_EQ(sum.visited, 500);
     EXPECT_DOUBLE_EQ(sum.value, 500.0);
     EXPECT_EQ(sum.tail_bound, 0.0);
+  }
+}
+
+// A share may keep state (the arcs set threats aside for quadrature): each threat is shared at
+// most once, whatever the tolerance and wherever the walk switches to whole rows.
+TEST(ThreatGridSum, SharesEachThreatAtMostOnce) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Threat> th;
+    const int n = 20 + static_cast<int>(2000 * u(rng));
+    for (int j = 0; j < n; ++j) th.push_back(threat(Vec2(300 * u(rng), 300 * u(rng)), 0.5));
+    const ThreatGrid grid(th);
+    for (double tol : {0.0, 1e-9, 1e-6, 1e-3, 1e-1}) {
+      std::map<std::pair<double, double>, int> shared;
+      const auto share = [&](const Vec2& q, double) {
+        ++shared[{q.x(), q.y()}];
+        return 1.0 / (1.0 + (q - Vec2(150, 150)).squaredNorm());
+      };
+      const auto per_strength = [](double d) { return 1.0 / std::max(1.0, d * d); };
+      const Vec2 p(400 * u(rng) - 50, 400 * u(rng) - 50);
+      const ThreatGrid::Sum sum = grid.sum_nearest_first(p, p, tol, share, per_strength);
+      int total = 0;
+      for (const auto& [pos, count] : shared) {
+        EXPECT_EQ(count, 1) << "trial " << trial << ", tol " << tol;
+        total += count;
+      }
+      EXPECT_EQ(total, sum.visited) << "trial " << trial << ", tol " << tol;
+      if (tol == 0.0) EXPECT_EQ(sum.visited, n);
+    }
   }
 }
 

@@ -40,8 +40,13 @@ double ThreatField::intensity(const Vec2& p) const {
       const double m = std::max(r, floor_);
       return 1.0 / (m * m * m * m);
     };
-    return grid_->sum_nearest_first(p, p, tail_tol_, share, per_strength).value;
+    return grid_->sum_nearest_first(p, p, tail_tol_, share, per_strength, [&] { return every_threat(p); }).value;
   }
+  return every_threat(p);
+}
+
+double ThreatField::every_threat(const Vec2& p) const {
+  const double floor2 = floor_ * floor_;
   const double px = p.x(), py = p.y();
   double sum = 0.0;
   // Plain arrays so the compiler can vectorise this loop: it dominates graph building.

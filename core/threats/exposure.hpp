@@ -25,6 +25,8 @@ class ThreatField {
   double tail_tol() const { return tail_tol_; }
 
  private:
+  double every_threat(const Vec2& p) const;  // the plain sum, vectorisable
+
   std::vector<double> x_, y_, s_;
   double floor_ = 0.0;
   double tail_tol_ = 0.0;

@@ -51,8 +51,27 @@ class ThreatGrid {
   template <class Share, class PerStrength>
   Sum sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol, Share&& share,
                         PerStrength&& per_strength) const;
+  // The same, with `whole()` the sum over every threat computed the caller's faster way: used
+  // instead of the rings when no threat can be left out (rel_tol = 0, or the rings would have
+  // to cover most of them anyway), the shares summed so far dropped. So `share` must have no
+  // side effects here; the form above visits each threat at most once.
+  template <class Share, class PerStrength, class Whole>
+  Sum sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol, Share&& share,
+                        PerStrength&& per_strength, Whole&& whole) const;
 
   int size() const { return static_cast<int>(order_.size()); }
+
+ private:
+  // The ring walk of sum_nearest_first; when the rings would cover most threats anyway it
+  // returns finish(sum so far, the clipped box of cells visited: i0, i1, j0, j1).
+  template <class Share, class PerStrength, class Finish>
+  Sum walk_rings(const Vec2& lo, const Vec2& hi, double rel_tol, Share&& share,
+                 PerStrength&& per_strength, Finish&& finish) const;
+  // Adds share() of every threat outside the cells [i0, i1] x [j0, j1] to `sum`, row by row.
+  template <class Share>
+  void add_outside(Sum& sum, int i0, int i1, int j0, int j1, Share&& share) const;
+
+ public:
 
  private:
   int cell_x(double x) const;
@@ -117,11 +136,56 @@ void ThreatGrid::for_each_in(const Vec2& lo, const Vec2& hi, F&& f) const {
     }
 }
 
+template <class Share>
+void ThreatGrid::add_outside(Sum& sum, int i0, int i1, int j0, int j1, Share&& share) const {
+  auto range = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k) sum.value += share(Vec2(px_[k], py_[k]), strength_[k]);
+    sum.visited += k1 - k0;
+  };
+  range(0, start_[j0 * nx_]);
+  for (int j = j0; j <= j1; ++j) {
+    range(start_[j * nx_], start_[j * nx_ + i0]);
+    range(start_[j * nx_ + i1 + 1], start_[(j + 1) * nx_]);
+  }
+  range(start_[(j1 + 1) * nx_], size());
+}
+
 template <class Share, class PerStrength>
 ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol,
                                               Share&& share, PerStrength&& per_strength) const {
+  if (order_.empty()) return Sum{};
+  // The rest goes in row by row, each threat once (shares may keep state, e.g. threats
+  // set aside for quadrature).
+  if (!(rel_tol > 0.0)) {
+    Sum all;
+    add_outside(all, 0, -1, 0, -1, share);
+    return all;
+  }
+  return walk_rings(lo, hi, rel_tol, share, per_strength, [&](Sum sum, int i0, int i1, int j0, int j1) {
+    add_outside(sum, i0, i1, j0, j1, share);
+    return sum;
+  });
+}
+
+template <class Share, class PerStrength, class Whole>
+ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, double rel_tol,
+                                              Share&& share, PerStrength&& per_strength,
+                                              Whole&& whole) const {
+  if (order_.empty()) return Sum{};
+  auto everything = [&] {
+    Sum all;
+    all.value = whole();
+    all.visited = size();
+    return all;
+  };
+  if (!(rel_tol > 0.0)) return everything();
+  return walk_rings(lo, hi, rel_tol, share, per_strength, [&](const Sum&, int, int, int, int) { return everything(); });
+}
+
+template <class Share, class PerStrength, class Finish>
+ThreatGrid::Sum ThreatGrid::walk_rings(const Vec2& lo, const Vec2& hi, double rel_tol, Share&& share,
+                                       PerStrength&& per_strength, Finish&& finish) const {
   Sum sum;
-  if (order_.empty()) return sum;
   const int i0 = cell_x(lo.x()), i1 = cell_x(hi.x()), j0 = cell_y(lo.y()), j1 = cell_y(hi.y());
   const int rings = std::max({i0, nx_ - 1 - i1, j0, ny_ - 1 - j1, 0});
   // tail[r]: the bound on every threat beyond ring r, sum over rings q > r of (strength in
@@ -146,15 +210,10 @@ ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, do
     sum.visited += k1 - k0;
   };
   auto row = [&](int j, int a, int b) { range(start_[j * nx_ + a], start_[j * nx_ + b + 1]); };
-  if (!(rel_tol > 0.0)) {
-    range(0, size());
-    return sum;
-  }
   for (int r = 0; r <= rings; ++r) {
     const int a0 = i0 - r, a1 = i1 + r, b0 = j0 - r, b1 = j1 + r;
     const int ca0 = std::max(a0, 0), ca1 = std::min(a1, nx_ - 1);
-    const int cb0 = std::max(b0, 0), cb1 = std::min(b1, ny_ - 1);
-    for (int j = cb0; j <= cb1; ++j) {
+    for (int j = std::max(b0, 0); j <= std::min(b1, ny_ - 1); ++j) {
       if (r == 0 || j == b0 || j == b1) {
         row(j, ca0, ca1);
       } else {
@@ -167,9 +226,8 @@ ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, do
       break;
     }
     // After the first two rings the sum so far bounds the stopping ring from above (the sum
-    // only grows); when that ring's box would hold most threats anyway, the rest go in whole
-    // rows (contiguous), faster than ring by ring.
-    bool bulk = false;
+    // only grows); when that ring's box would hold most threats anyway, the rest is summed
+    // without the rings (finish).
     if (r == std::min(1, rings)) {
       int stop = r;
       while (stop < rings && tail[stop] > rel_tol * sum.value) ++stop;
@@ -177,16 +235,10 @@ ThreatGrid::Sum ThreatGrid::sum_nearest_first(const Vec2& lo, const Vec2& hi, do
       long inside = 0;
       for (int j = std::max(j0 - stop, 0); j <= std::min(j1 + stop, ny_ - 1); ++j)
         inside += start_[j * nx_ + sa1 + 1] - start_[j * nx_ + sa0];
-      bulk = 2 * inside > size();
-    }
-    if (bulk) {
-      range(0, start_[cb0 * nx_]);
-      for (int j = cb0; j <= cb1; ++j) {
-        range(start_[j * nx_], start_[j * nx_ + ca0]);
-        range(start_[j * nx_ + ca1 + 1], start_[(j + 1) * nx_]);
+      if (2 * inside > size()) {
+        return finish(sum, std::max(i0 - r, 0), std::min(i1 + r, nx_ - 1), std::max(j0 - r, 0),
+                      std::min(j1 + r, ny_ - 1));
       }
-      range(start_[(cb1 + 1) * nx_], size());
-      break;
     }
   }
   return sum;
