@@ -19,7 +19,7 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling large_mission)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling tail_tolerance large_mission)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
