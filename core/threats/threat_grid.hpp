@@ -225,17 +225,18 @@ ThreatGrid::Sum ThreatGrid::walk_rings(const Vec2& lo, const Vec2& hi, double re
       sum.tail_bound = tail[r];
       break;
     }
-    // After the first two rings the sum so far bounds the stopping ring from above (the sum
-    // only grows); when that ring's box would hold most threats anyway, the rest is summed
-    // without the rings (finish).
-    if (r == std::min(1, rings)) {
+    // The sum so far bounds the stopping ring from above (the sum only grows). At rings 1, 2,
+    // 4, 8, ... when that ring's box would hold more than a third of the threats, the rest is
+    // summed without the rings (finish): a threat costs about three times as much ring by
+    // ring as in whole rows.
+    if (r >= 1 && (r & (r - 1)) == 0) {
       int stop = r;
       while (stop < rings && tail[stop] > rel_tol * sum.value) ++stop;
       const int sa0 = std::max(i0 - stop, 0), sa1 = std::min(i1 + stop, nx_ - 1);
       long inside = 0;
       for (int j = std::max(j0 - stop, 0); j <= std::min(j1 + stop, ny_ - 1); ++j)
         inside += start_[j * nx_ + sa1 + 1] - start_[j * nx_ + sa0];
-      if (2 * inside > size()) {
+      if (3 * inside > size()) {
         return finish(sum, std::max(i0 - r, 0), std::min(i1 + r, nx_ - 1), std::max(j0 - r, 0),
                       std::min(j1 + r, ny_ - 1));
       }
