@@ -40,4 +40,7 @@ py::object option_value_object(const OptionValue& v);
 py::array_t<double> points_array(const std::vector<Vec2>& points);
 py::array_t<double> point_array(const Vec2& p);  // shape (2,)
 
+// A scenario's simulation section as a dict, with the keys of the YAML file.
+py::dict simulation_dict(const SimulationOptions& o);
+
 }  // namespace cti::python

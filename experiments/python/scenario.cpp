@@ -29,23 +29,11 @@ py::dict planner_dict(const PlannerOptions& p) {
   d["exposure"] = to_string(p.exposure.rule);
   d["distance_floor"] = p.exposure.distance_floor;
   d["gl_rel_tol"] = p.exposure.gl_rel_tol;
+  d["tail_tolerance"] = p.exposure.tail_tol;
   d["allow_extension"] = p.allow_extension;
   d["allow_lethal_crossing"] = p.allow_lethal_crossing;
   d["clearance_margin"] = p.clearance_margin;
   d["boundary_edges"] = p.boundary_edges;
-  return d;
-}
-
-py::dict simulation_dict(const SimulationOptions& o) {
-  py::dict d;
-  d["control_rate_hz"] = o.control_rate_hz;
-  d["time_limit"] = o.time_limit;
-  d["position_noise_std"] = o.position_noise_std;
-  d["seed"] = o.seed;
-  d["latency"] = to_string(o.latency);
-  d["latency_s"] = o.latency_s;
-  d["latency_factor"] = o.latency_factor;
-  d["speed_scale"] = o.speed_scale;
   return d;
 }
 
@@ -122,6 +110,19 @@ py::dict scenario_dict(const Scenario& s) {
 }
 
 }  // namespace
+
+py::dict simulation_dict(const SimulationOptions& o) {
+  py::dict d;
+  d["control_rate_hz"] = o.control_rate_hz;
+  d["time_limit"] = o.time_limit;
+  d["position_noise_std"] = o.position_noise_std;
+  d["seed"] = o.seed;
+  d["latency"] = to_string(o.latency);
+  d["latency_s"] = o.latency_s;
+  d["latency_factor"] = o.latency_factor;
+  d["speed_scale"] = o.speed_scale;
+  return d;
+}
 
 py::array_t<double> points_array(const std::vector<Vec2>& points) {
   py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});

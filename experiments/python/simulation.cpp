@@ -84,19 +84,6 @@ py::dict vehicle_metrics(const VehicleMetrics& m) {
   return d;
 }
 
-py::dict options_dict(const SimulationOptions& o) {
-  py::dict d;
-  d["latency"] = to_string(o.latency);
-  d["latency_s"] = o.latency_s;
-  d["latency_factor"] = o.latency_factor;
-  d["speed_scale"] = o.speed_scale;
-  d["seed"] = o.seed;
-  d["position_noise_std"] = o.position_noise_std;
-  d["control_rate_hz"] = o.control_rate_hz;
-  d["time_limit"] = o.time_limit;
-  return d;
-}
-
 // A table of the result as a pandas DataFrame, columns as `cti simulate` writes them
 // (trajectory.csv, events.csv) or one row per vehicle.
 py::object data_frame(const SimulationHandle& h, const std::string& table) {
@@ -142,7 +129,7 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("scenario", [](const H& h) { return std::const_pointer_cast<Scenario>(h.scenario()); },
                              "the scenario as flown: speed ranges multiplied by the speed scale")
       .def_property_readonly("formulation", [](const H& h) { return h.result->formulation; })
-      .def_property_readonly("options", [](const H& h) { return options_dict(h.result->options); },
+      .def_property_readonly("options", [](const H& h) { return simulation_dict(h.result->options); },
                              "the simulation options in force (the scenario's, with the overrides)")
       .def_property_readonly(
           "samples", [](const H& h) { return samples_array(*h.result); },

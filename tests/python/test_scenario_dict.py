@@ -68,3 +68,9 @@ def test_a_k_sweep_through_dicts(magicc_lab):
         costs.append(cti.plan(cti.scenario_from_dict(d)).team_cost)
     # More candidates never make the team optimum worse.
     assert costs[0] >= costs[1] >= costs[2]
+
+
+def test_every_planner_key_survives_a_round_trip(magicc_lab):
+    d = magicc_lab.to_dict()
+    d["planner"]["tail_tolerance"] = 1e-3  # not the default, so a dropped key shows
+    assert cti.scenario_from_dict(d).to_dict()["planner"]["tail_tolerance"] == 1e-3
