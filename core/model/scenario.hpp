@@ -76,6 +76,9 @@ struct PlannerOptions {
   // error and measurement noise); 0 only forbids entering.
   double clearance_margin = 0.0;
   bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
+  // s of wall time planning may take; past it planning stops with TimeBudgetExceeded (exit 3).
+  // 0: no budget.
+  double time_budget_s = 0.0;
 };
 
 enum class LatencyModel {
