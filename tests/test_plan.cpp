@@ -626,11 +626,11 @@ TEST(DecoupledPlan, ClearanceMarginIsKeptOnTheTrajectory) {
 namespace cti {
 namespace {
 
-// one_threat.yaml: with one threat the road graph is the direct edge only, through the threat.
-// That is a planning error naming the vehicles, unless planner.allow_lethal_crossing, which
-// plans and flags it in the plan, its vehicles and its notes.
+// walled_target.yaml: every road to A's target crosses a lethal radius. That is a planning
+// error naming the vehicle, unless planner.allow_lethal_crossing, which plans and flags it in
+// the plan, its vehicles and its notes.
 TEST(DecoupledPlan, ALethalCrossingIsAnErrorUnlessAllowedAndThenFlagged) {
-  Scenario s = load_scenario(testing_support::source_path("experiments/scenarios/degenerate/one_threat.yaml"));
+  Scenario s = load_scenario(testing_support::source_path("experiments/scenarios/degenerate/walled_target.yaml"));
   const PlanningState st = PlanningState::initial(s);
   try {
     DecoupledFormulation().plan(s, st);
@@ -640,7 +640,7 @@ TEST(DecoupledPlan, ALethalCrossingIsAnErrorUnlessAllowedAndThenFlagged) {
     EXPECT_NE(msg.find("vehicle A"), std::string::npos) << msg;
     EXPECT_NE(msg.find("allow_lethal_crossing"), std::string::npos) << msg;
   }
-  // Vehicle A alone (A and B have no common time that a loop clear of the threat can give).
+  // Vehicle A alone.
   s.vehicles.resize(1);
   s.planner.allow_lethal_crossing = true;
   const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));

@@ -152,7 +152,7 @@ TEST(PlanIsTheFlight, ShippedScenariosAtOneThreeAndTenTimesTheirSpeed) {
       "experiments/scenarios/magicc_lab.yaml", "experiments/scenarios/magicc_full_scale.yaml",
       "experiments/scenarios/degenerate/collinear_threats.yaml", "experiments/scenarios/degenerate/duplicate_threats.yaml",
       "experiments/scenarios/degenerate/no_threats.yaml", "experiments/scenarios/degenerate/one_threat.yaml",
-      "experiments/scenarios/degenerate/two_threats.yaml"};
+      "experiments/scenarios/degenerate/two_threats.yaml", "experiments/scenarios/degenerate/walled_target.yaml"};
   int planned = 0, refused = 0;
   for (const std::string& f : files) {
     for (double scale : {1.0, 3.0, 10.0}) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/threats/exposure.hpp"
+#include "core/graph/k_best_paths.hpp"
 #include "core/graph/road_graph.hpp"
 #include "core/graph/road_graph_boost.hpp"
 
@@ -385,14 +386,35 @@ TEST(RoadGraph, NoThreatsGivesAnEmptyGraphUntilAttach) {
   EXPECT_EQ(boost_graph(rg)[att.start].vehicle, 0);
 }
 
-TEST(RoadGraph, OneThreatHasNoVoronoiEdges) {
+// Threats at one point have no Voronoi edges of their own; the field's corners as helper
+// sites give a ring of roads around the point, where every vertex and edge is at least half
+// the distance from the point to the nearest corner.
+void expect_ring_around(const RoadGraph& rg, const Vec2& centre) {
+  const double corner = std::min({(centre - Vec2(kField.x_min, kField.y_min)).norm(),
+                                  (centre - Vec2(kField.x_max, kField.y_min)).norm(),
+                                  (centre - Vec2(kField.x_max, kField.y_max)).norm(),
+                                  (centre - Vec2(kField.x_min, kField.y_max)).norm()});
+  ASSERT_GE(rg.shared_vertex_count(), 4u);
+  ASSERT_GE(rg.stats().voronoi_edges, 4u);
+  for (const RoadGraphEdge& e : rg.edges()) {
+    const Vec2 a = boost_graph(rg)[e.u].position, b = boost_graph(rg)[e.v].position;
+    EXPECT_GE(point_segment_distance(centre, a, b), 0.5 * corner - 1e-9) << describe(a) << " - " << describe(b);
+  }
+}
+
+TEST(RoadGraph, OneThreatGetsARingOfRoadsAroundIt) {
   RoadGraph rg = RoadGraph::build(kField, {make_threat(50, 50, 5.0)}, test_cost());
-  EXPECT_EQ(boost::num_vertices(boost_graph(rg)), 0u);
-  EXPECT_EQ(boost::num_edges(boost_graph(rg)), 0u);
   EXPECT_EQ(rg.stats().threats, 1u);
-  const VehicleAttachment att = rg.attach(0, Vec2(10, 10), Vec2(90, 80), 3);
-  EXPECT_TRUE(connected(boost_graph(rg), att.start, att.target));
+  expect_ring_around(rg, Vec2(50, 50));
+  // The direct segment passes through the threat; the ring gives a way around it.
+  const VehicleAttachment att = rg.attach(0, Vec2(10, 10), Vec2(90, 90), 3);
   EXPECT_TRUE(has_direct_edge(rg, att));
+  const GraphPath best = shortest_path(boost_graph(rg), att.start, att.target);
+  ASSERT_GT(best.vertices.size(), 2u);
+  for (size_t i = 1; i < best.vertices.size(); ++i)
+    EXPECT_GT(point_segment_distance(Vec2(50, 50), boost_graph(rg)[best.vertices[i - 1]].position,
+                                     boost_graph(rg)[best.vertices[i]].position),
+              5.0);
 }
 
 TEST(RoadGraph, TwoThreatsGiveTheirBisectorClippedToTheField) {
@@ -486,7 +508,8 @@ TEST(RoadGraph, DuplicateThreatsCollapse) {
     std::vector<Threat> same(copies, make_threat(50, 50, 2.0));
     RoadGraph one = RoadGraph::build(kField, same, test_cost());
     EXPECT_EQ(one.stats().threats, 1u);
-    EXPECT_EQ(boost::num_vertices(boost_graph(one)), 0u);
+    expect_ring_around(one, Vec2(50, 50));
+    EXPECT_EQ(one.shared_vertex_count(), RoadGraph::build(kField, {same[0]}, test_cost()).shared_vertex_count());
     const VehicleAttachment att = one.attach(0, Vec2(5, 5), Vec2(95, 95), 3);
     EXPECT_TRUE(connected(boost_graph(one), att.start, att.target));
     EXPECT_TRUE(has_direct_edge(one, att));

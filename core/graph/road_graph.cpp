@@ -4,6 +4,7 @@
 #include "core/threats/threat_grid.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
@@ -40,14 +41,30 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Vec2 to_vec(const Point& p) { return Vec2(p.x(), p.y()); }
 Vec2 perp(const Vec2& v) { return Vec2(-v.y(), v.x()); }
 
+// The circumcentre of a Delaunay face. A thin face (nearly collinear sites) has its centre far
+// away, where the rounded construction can be off by more than the field or even land on the
+// wrong side; such faces are constructed exactly and rounded once.
+Vec2 face_circumcentre(const Point& a, const Point& b, const Point& c) {
+  const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+  const double det = bx * cy - by * cx;
+  if (std::abs(det) > 1e-6 * std::sqrt((bx * bx + by * by) * (cx * cx + cy * cy)))
+    return to_vec(CGAL::circumcenter(a, b, c));
+  using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
+  const Exact::Point_2 e = CGAL::circumcenter(Exact::Point_2(a.x(), a.y()), Exact::Point_2(b.x(), b.y()),
+                                              Exact::Point_2(c.x(), c.y()));
+  return Vec2(CGAL::to_double(e.x()), CGAL::to_double(e.y()));
+}
+
 // Candidate graph vertices, merged when closer than `tol` (cocircular sites give repeated
 // circumcentres; several clipped edges can meet the border at one point).
 class VertexPool {
  public:
-  explicit VertexPool(double tol) : tol_(tol) {}
+  // Points are within the field (or on its border): cells are counted from its corner, so
+  // that they stay far inside int64 for any field cti accepts.
+  VertexPool(double tol, const Vec2& origin) : tol_(tol), origin_(origin) {}
 
   int add(const Vec2& p, bool boundary) {
-    const int64_t ix = cell(p.x()), iy = cell(p.y());
+    const int64_t ix = cell(p.x() - origin_.x()), iy = cell(p.y() - origin_.y());
     for (int64_t dx = -1; dx <= 1; ++dx) {
       for (int64_t dy = -1; dy <= 1; ++dy) {
         auto it = cells_.find(key(ix + dx, iy + dy));
@@ -71,13 +88,17 @@ class VertexPool {
   std::vector<char> on_boundary;
 
  private:
-  int64_t cell(double v) const { return static_cast<int64_t>(std::floor(v / tol_)); }
+  int64_t cell(double v) const {
+    const double c = std::floor(v / tol_);
+    return static_cast<int64_t>(std::clamp(c, -4e18, 4e18));
+  }
   // Colliding keys only put two cells in one bucket; the distance test stays exact.
   static uint64_t key(int64_t ix, int64_t iy) {
     return static_cast<uint64_t>(ix) * 0x9E3779B97F4A7C15ULL ^ static_cast<uint64_t>(iy);
   }
 
   double tol_;
+  Vec2 origin_;
   std::unordered_map<uint64_t, std::vector<int>> cells_;
 };
 
@@ -160,7 +181,8 @@ double perimeter_coordinate(const Rect& f, const Vec2& p) {
   return 2.0 * W + H + (f.y_max - p.y());
 }
 
-// A piece of the diagram between two pool vertices; sites are -1 for border edges.
+// A piece of the diagram between two pool vertices; sites are -1 for border edges (and for
+// the helper sites of a single threat point).
 struct CandidateEdge {
   int u = -1, v = -1;
   int site_p = -1, site_q = -1;
@@ -250,25 +272,52 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     hint = v->face();
   }
   rg.stats_.threats = dt.number_of_vertices();
+  const Deadline unlimited;
+  const Deadline& deadline = options.deadline ? *options.deadline : unlimited;
+  deadline.check("road graph");
+  if (dt.dimension() == 0) {
+    // Threats at one point (one, or several coincident) have no Voronoi edges, which would
+    // leave only the direct segment, through them. The field's corners as helper sites
+    // (info -1: no threat) give a ring of roads around that point, halfway to the corners.
+    for (const Vec2& corner : {Vec2(field.x_min, field.y_min), Vec2(field.x_max, field.y_min),
+                               Vec2(field.x_max, field.y_max), Vec2(field.x_min, field.y_max)}) {
+      const size_t before = dt.number_of_vertices();
+      const Delaunay::Vertex_handle v = dt.insert(Point(corner.x(), corner.y()));
+      if (dt.number_of_vertices() > before) v->info() = -1;
+    }
+  }
 
-  VertexPool pool(1e-9 * field.diagonal());
+  VertexPool pool(1e-9 * field.diagonal(), Vec2(field.x_min, field.y_min));
   std::vector<CandidateEdge> candidates;
 
-  // Adds the clipped piece of a + t d, t in [t0, t1]; an unclipped end that is a Voronoi
-  // vertex strictly inside the field uses that vertex (end_vertex >= 0).
-  auto add_piece = [&](const Vec2& a, const Vec2& d, double t0, double t1, int start_vertex,
-                       const Vec2& b, int end_vertex, int site_p, int site_q) {
+  // Adds the clipped piece of base + t d, t in [t0, t1] (either may be infinite). An unclipped
+  // end is the Voronoi vertex v0 (at t0) or v1 (at t1) when that vertex is strictly inside the
+  // field (>= 0); clipped ends are border points.
+  auto add_piece = [&](const Vec2& base, const Vec2& d, double t0, double t1, int v0, int v1, int site_p,
+                       int site_q) {
+    if (!base.allFinite() || !d.allFinite() || std::isnan(t0) || std::isnan(t1)) return;
     ClippedLine c;
-    if (!clip_to_field(field, a, d, t0, t1, &c)) return;
-    int u = start_vertex;
-    if (u < 0 || c.side_in >= 0) {
-      u = pool.add(c.side_in >= 0 ? border_point(field, a, d, c.t_in, c.side_in) : a, true);
-    }
-    int v = end_vertex;
-    if (v < 0 || c.side_out >= 0) {
-      v = pool.add(c.side_out >= 0 ? border_point(field, a, d, c.t_out, c.side_out) : b, true);
-    }
+    if (!clip_to_field(field, base, d, t0, t1, &c)) return;
+    auto end = [&](int vertex, int side, double t) {
+      if (vertex >= 0 && side < 0) return vertex;
+      const Vec2 p = side >= 0 ? border_point(field, base, d, t, side) : Vec2(base + t * d);
+      return pool.add(p, side >= 0 || !strictly_inside(field, p));
+    };
+    const int u = end(v0, c.side_in, c.t_in), v = end(v1, c.side_out, c.t_out);
     if (u != v) candidates.push_back({u, v, site_p, site_q});
+  };
+  // The piece of the bisector of sites p and q (threat indices sp, sq; -1 for a helper site)
+  // between parameters t0 and t1 along it. Every Voronoi edge lies on such a line; built from
+  // the sites, the line is as accurate as they are however far away a thin face's
+  // circumcentre lies, and the circumcentres only say where along the line the edge ends.
+  auto add_bisector_piece = [&](const Vec2& p, const Vec2& q, double t0, double t1, int v0, int v1, int sp,
+                                int sq) {
+    const Vec2 mid = 0.5 * (p + q);
+    const Vec2 d = perp(q - p).normalized();
+    add_piece(mid, d, t0, t1, v0, v1, sp, sq);
+  };
+  auto along = [](const Vec2& p, const Vec2& q, const Vec2& x) {
+    return (x - 0.5 * (p + q)).dot(perp(q - p).normalized());
   };
 
   if (dt.dimension() == 1) {
@@ -280,19 +329,14 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     std::sort(line.begin(), line.end(), [](const auto& l, const auto& r) {
       return l.first.x() < r.first.x() || (l.first.x() == r.first.x() && l.first.y() < r.first.y());
     });
-    for (size_t i = 1; i < line.size(); ++i) {
-      const Vec2& p = line[i - 1].first;
-      const Vec2& q = line[i].first;
-      const Vec2 mid = 0.5 * (p + q);
-      add_piece(mid, perp(q - p).normalized(), -kInf, kInf, -1, mid, -1, line[i - 1].second,
-                line[i].second);
-    }
+    for (size_t i = 1; i < line.size(); ++i)
+      add_bisector_piece(line[i - 1].first, line[i].first, -kInf, kInf, -1, -1, line[i - 1].second,
+                         line[i].second);
   } else if (dt.dimension() == 2) {
     std::vector<Vec2> centre;
     for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-      const Vec2 c = to_vec(dt.circumcenter(f));
       f->info() = static_cast<int>(centre.size());
-      centre.push_back(c);
+      centre.push_back(face_circumcentre(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
     }
     std::vector<int> face_vertex(centre.size(), -1);
     for (size_t i = 0; i < centre.size(); ++i)
@@ -308,18 +352,19 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
         const auto vp = f->vertex(Delaunay::cw(i));
         const auto vq = f->vertex(Delaunay::ccw(i));
         const int sp = vp->info(), sq = vq->info();
-        const Vec2& a = centre[f->info()];
+        const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
+        const double ta = along(p, q, centre[f->info()]);
+        const int va = face_vertex[f->info()];
         if (g_finite) {
-          const Vec2& b = centre[g->info()];
-          add_piece(a, b - a, 0.0, 1.0, face_vertex[f->info()], b, face_vertex[g->info()], sp,
-                    sq);
+          const double tb = along(p, q, centre[g->info()]);
+          const int vb = face_vertex[g->info()];
+          if (ta <= tb) add_bisector_piece(p, q, ta, tb, va, vb, sp, sq);
+          else add_bisector_piece(p, q, tb, ta, vb, va, sp, sq);
         } else {
-          // Hull edge: a ray from the circumcentre, away from the face's third site.
-          const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
-          const Vec2 r = to_vec(f->vertex(i)->point());
-          Vec2 d = perp(q - p).normalized();
-          if (d.dot(r - p) > 0.0) d = -d;
-          add_piece(a, d, 0.0, kInf, face_vertex[f->info()], a, -1, sp, sq);
+          // Hull edge: a ray from the circumcentre away from the face's third site. Faces are
+          // counter-clockwise, so that site lies right of p -> q and the ray runs along
+          // perp(q - p), the bisector's own direction: no rounding can turn it round.
+          add_bisector_piece(p, q, ta, kInf, va, -1, sp, sq);
         }
       }
     }
@@ -349,6 +394,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     }
   }
 
+  deadline.check("road graph");
   // Cost the candidates; drop duplicates and blocked corridors.
   const ThreatGrid grid(known_threats);
   double max_lethal = 0.0;
@@ -369,7 +415,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     const Vec2& a = pool.positions[c.u];
     const Vec2& b = pool.positions[c.v];
     double clearance;
-    if (c.site_p >= 0) {
+    if (c.site_p >= 0 && c.site_q >= 0) {
       // Every point of a Voronoi edge is nearest to its two sites, so another threat can
       // only lower the clearance through a larger lethal radius: it must lie within
       // (clearance by the sites + largest lethal radius) of the edge.
@@ -399,6 +445,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   // the pool would cost more than the work.
   auto cost_edges = [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
+      if ((i & 63) == 0) deadline.check("road graph");
       KeptEdge& k = kept[i];
       k.e = costed_edge(rg.threat_field_, cost, pool.positions[k.u], pool.positions[k.v], k.e.clearance, false);
     }

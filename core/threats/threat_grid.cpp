@@ -55,12 +55,14 @@ double ThreatGrid::box_strength(int i0, int i1, int j0, int j1) const {
 
 int ThreatGrid::cell_x(double x) const {
   const double i = std::floor((x - origin_.x()) / cell_);
-  return static_cast<int>(std::clamp(i, 0.0, static_cast<double>(nx_ - 1)));
+  if (!(i > 0.0)) return 0;  // NaN included: a cast of NaN to int is undefined
+  return static_cast<int>(std::min(i, static_cast<double>(nx_ - 1)));
 }
 
 int ThreatGrid::cell_y(double y) const {
   const double j = std::floor((y - origin_.y()) / cell_);
-  return static_cast<int>(std::clamp(j, 0.0, static_cast<double>(ny_ - 1)));
+  if (!(j > 0.0)) return 0;
+  return static_cast<int>(std::min(j, static_cast<double>(ny_ - 1)));
 }
 
 }  // namespace cti

@@ -52,8 +52,8 @@ def test_decoupled_plan_is_the_cli_plan(cli, path):
 
 
 def test_some_shipped_scenario_cannot_be_planned(cli):
-    # The refusal path above is exercised: one_threat.yaml has no safe candidate.
-    path = SCENARIOS / "degenerate" / "one_threat.yaml"
+    # The refusal path above is exercised: walled_target.yaml has no safe candidate.
+    path = SCENARIOS / "degenerate" / "walled_target.yaml"
     assert cli.run("plan", path).returncode == 3
 
 

@@ -80,7 +80,7 @@ def test_the_initial_plan_is_plans_plan(magicc_lab):
 def test_an_initial_plan_that_fails_raises(cli, tmp_path):
     from conftest import SCENARIOS
 
-    path = SCENARIOS / "degenerate" / "one_threat.yaml"
+    path = SCENARIOS / "degenerate" / "walled_target.yaml"
     code, message = cli.error("simulate", path, "--out", tmp_path / "out")
     assert code == 3
     with pytest.raises(cti.PlanningError) as e:
