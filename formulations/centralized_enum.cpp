@@ -251,7 +251,7 @@ struct Failure {
 
 CombinationSearch search_combinations(const std::vector<CoordinationFunction>& functions,
                                       const std::vector<VehicleSpec>& specs,
-                                      const CentralizedEnumOptions& options) {
+                                      const CentralizedEnumOptions& options, const Deadline& deadline) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("CentralizedEnumOptions: " + why);
   if (functions.size() != specs.size())
@@ -291,6 +291,7 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
   std::vector<int> chosen(n, -1);
 
   auto solve_leaf = [&](double lo, double hi) {
+    deadline.check("combination search");
     double bound = 0.0;
     for (size_t i = 0; i < n; ++i) bound += piece_minimum(piece_of(i, chosen[i]), t0, lo, hi);
     if (options.branch_and_bound && out.found && bound >= best) {
@@ -395,7 +396,8 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   std::string why;
   if (!options_.IsValid(&why)) throw InputError("centralized-enum options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
-  CandidateStage stage = build_candidate_stage(s, state);
+  const Deadline deadline(s.planner.time_budget_s);
+  CandidateStage stage = build_candidate_stage(s, state, deadline);
 
   const auto tc = std::chrono::steady_clock::now();
   // The limit is checked on the pieces (loiter-loop pieces included), not on the candidates:
@@ -403,11 +405,11 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   // exact size of the search declined.
   TeamPlan plan;
   plan.formulation = name();
-  TeamCoordination coordination = build_team_coordination(s, state, stage);
+  TeamCoordination coordination = build_team_coordination(s, state, stage, deadline);
   plan.notes = coordination.notes;
   std::vector<CoordinationFunction> fs = std::move(coordination.functions);
   const auto ts = std::chrono::steady_clock::now();
-  const CombinationSearch search = search_combinations(fs, s.vehicles, options_);
+  const CombinationSearch search = search_combinations(fs, s.vehicles, options_, deadline);
   plan.timing.search_ms = ms_since(ts);
   plan.solver_calls = static_cast<int>(search.solved);
   plan.combination_search =
@@ -435,7 +437,7 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   const auto tt = std::chrono::steady_clock::now();
   plan.tot = search.theta;
   plan.feasible_tot = team_feasible_set(fs);
-  plan.vehicles = realise_team(s, state, fs, search.pieces, search.theta);
+  plan.vehicles = realise_team(s, state, fs, search.pieces, search.theta, deadline);
   plan.timing.trajectory_ms = ms_since(tt);
   plan.communication_bytes =
       centralized_uplink_bytes(state) + centralized_downlink_bytes(plan.vehicles);

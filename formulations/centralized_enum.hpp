@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/deadline.hpp"
 #include "core/planning/formulation.hpp"
 #include "core/planning/option_values.hpp"
 #include "solvers/ipopt_solver.hpp"
@@ -126,7 +127,8 @@ struct CombinationSearch {
 // options.max_combinations.
 CombinationSearch search_combinations(const std::vector<CoordinationFunction>& functions,
                                       const std::vector<VehicleSpec>& specs,
-                                      const CentralizedEnumOptions& options);
+                                      const CentralizedEnumOptions& options,
+                                      const Deadline& deadline = {});
 
 class CentralizedEnumFormulation : public Formulation {
  public:

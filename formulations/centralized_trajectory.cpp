@@ -654,7 +654,9 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   std::string why;
   if (!options_.IsValid(&why)) throw InputError("centralized-trajectory options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
-  // The starting point: the decoupled plan (its time counts towards this formulation's).
+  const Deadline deadline(s.planner.time_budget_s);
+  // The starting point: the decoupled plan (its time counts towards this formulation's, and
+  // so does the budget).
   TeamPlan base = DecoupledFormulation().plan(s, state);
   const FlightEnvironment env = flight_environment(s, state.known_threats);
   const double t0 = state.time;
@@ -708,6 +710,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   std::string last_reject, best_note;
   while (passes < options_.max_passes &&
          (extra_change > kExtraLengthTol || violated || limited || retry)) {
+    deadline.check("joint NLP");
     const auto tc = std::chrono::steady_clock::now();
     const JointTrajectoryNlp nlp(vs, state.known_threats, s.distance_floor(), s.field, t0, theta,
                                  options_.quadrature_points, rows, move_limit);

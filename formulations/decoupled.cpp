@@ -28,10 +28,11 @@ DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
 
 TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& state) const {
   const auto start = std::chrono::steady_clock::now();
-  CandidateStage stage = build_candidate_stage(s, state);
+  const Deadline deadline(s.planner.time_budget_s);
+  CandidateStage stage = build_candidate_stage(s, state, deadline);
 
   const auto tc = std::chrono::steady_clock::now();
-  TeamCoordination coordination = build_team_coordination(s, state, stage);
+  TeamCoordination coordination = build_team_coordination(s, state, stage, deadline);
   std::vector<CoordinationFunction>& local = coordination.functions;
   TeamPlan plan;
   plan.formulation = name();
@@ -47,7 +48,10 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
     received.push_back(decode_coordination_function(msg));
   }
   const auto ts = std::chrono::steady_clock::now();
-  const TotSolution tot = solve_team_tot(received, options_.method, options_.nlopt);
+  deadline.check("team TOT");
+  std::vector<std::string> names;
+  for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
+  const TotSolution tot = solve_team_tot(received, options_.method, options_.nlopt, names);
   plan.timing.search_ms = ms_since(ts);
   plan.solver_reports.push_back(tot.report);
   plan.solver_calls = tot.subintervals;
@@ -58,7 +62,7 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   const auto tt = std::chrono::steady_clock::now();
   plan.tot = tot.theta;
   plan.feasible_tot = tot.feasible_set;
-  plan.vehicles = realise_team(s, state, local, tot.active_pieces, tot.theta);
+  plan.vehicles = realise_team(s, state, local, tot.active_pieces, tot.theta, deadline);
   plan.timing.trajectory_ms = ms_since(tt);
   finish_plan(plan, std::move(stage), std::move(local), start);
   enforce_plan_invariants(s, state, plan);

@@ -14,7 +14,8 @@ namespace cti {
 
 TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& state) const {
   const auto start = std::chrono::steady_clock::now();
-  CandidateStage stage = build_candidate_stage(s, state);
+  const Deadline deadline(s.planner.time_budget_s);
+  CandidateStage stage = build_candidate_stage(s, state, deadline);
   TeamPlan plan;
   plan.formulation = name();
   const auto tt = std::chrono::steady_clock::now();
@@ -24,6 +25,7 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
   o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     const VehicleSpec& v = s.vehicles[i];
+    o.interrupt = [&] { deadline.check("paths", v.id); };
     const CostParameters w = cost_parameters(s, v);
     std::vector<RejectedCandidate> rejected;
     const CoordinationFunction f = build_coordination_function(

@@ -51,6 +51,7 @@ cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL
 cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
+cti_add_test(test_input_cases test_input_cases.cpp LABEL integration)
 target_link_libraries(test_per_vehicle PRIVATE TBB::tbb)
 
 # The Python module's tests (pytest under Debian's interpreter), one ctest per file, against

@@ -154,11 +154,10 @@ vehicles:
 )";
 
 // Valid, but no common time over target: A's trip takes 2-3 s, B's 14-21 s, and jogs are off.
+// No threats: each vehicle's only road is its direct segment, 3 m and 18 m long.
 const char* const kNoCommonTot = R"(name: no_common_tot
 field: {x_min: 0, y_min: 0, x_max: 20, y_max: 20}
 planner: {allow_extension: false}
-threats:
-  - {id: T1, position: [10, 5], lethal_radius: 0.5}
 vehicles:
   - {id: Near, start: [1, 1], heading_deg: 0, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 60, target: [4, 1]}
   - {id: Far, start: [1, 18], heading_deg: 0, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 60, target: [19, 18]}

@@ -175,6 +175,7 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
     return p;
   };
   for (size_t ci = 0; ci < candidates.size(); ++ci) {
+    if (options.interrupt) options.interrupt();
     const CandidatePath& cand = candidates[ci];
     if (cand.waypoints.size() < 2) {
       reject(ci, "fewer than two waypoints");

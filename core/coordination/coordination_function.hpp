@@ -12,6 +12,7 @@
 // L_n = L + 2 pi R n and E_n = E + n E_loop, one more exact piece per loop count. These five
 // numbers per piece (interval and a, b, c) are all that the vehicles need to exchange.
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -99,6 +100,9 @@ struct CoordinationOptions {
   // Keep candidates whose flown path enters a known lethal radius (flagged in the plan);
   // otherwise they are rejected.
   bool allow_lethal_crossing = false;
+  // Called before each candidate is flown; an exception it throws (a planning time budget)
+  // ends the build.
+  std::function<void()> interrupt;
 };
 
 // What flown paths are built against: the known threats, the field and the exposure floor.

@@ -60,7 +60,7 @@ std::string describe_infeasibility(const std::vector<CoordinationFunction>& func
       msg += fmt::format(" {}: {};", name(i), ranges(functions[i].feasible_set()));
   }
   msg.pop_back();
-  return msg + " (set planner.allow_extension: true to let vehicles lengthen their paths)";
+  return msg;
 }
 
 namespace {
@@ -132,12 +132,12 @@ void fill_active(const std::vector<CoordinationFunction>& functions, TotSolution
 }  // namespace
 
 TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, TotMethod method,
-                           const ScalarMinimizerOptions& nlopt) {
+                           const ScalarMinimizerOptions& nlopt, const std::vector<std::string>& names) {
   const auto start = std::chrono::steady_clock::now();
   TotSolution sol;
   sol.feasible_set = team_feasible_set(functions);
   if (functions.empty()) throw PlanningError("no vehicles to coordinate");
-  if (sol.feasible_set.empty()) throw PlanningError(describe_infeasibility(functions, {}));
+  if (sol.feasible_set.empty()) throw PlanningError(describe_infeasibility(functions, names));
 
   bool monotone = true;
   for (const CoordinationFunction& f : functions)

@@ -33,12 +33,14 @@ std::vector<Interval> team_feasible_set(const std::vector<CoordinationFunction>&
 double team_cost(const std::vector<CoordinationFunction>& functions, double theta);
 
 // Solves for theta*. The feasible set must be non-empty (throws PlanningError otherwise,
-// naming the vehicles whose ranges do not overlap); a solver failure is returned in the report.
+// naming the vehicles whose ranges do not overlap, by `names` when given); a solver failure is
+// returned in the report.
 TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, TotMethod method,
-                           const ScalarMinimizerOptions& nlopt = {});
+                           const ScalarMinimizerOptions& nlopt = {}, const std::vector<std::string>& names = {});
 
 // A readable account of why the team-feasible set is empty: each vehicle's TOT ranges and the
-// pair of vehicles whose ranges do not overlap. `names` are the vehicles' ids.
+// pair of vehicles whose ranges do not overlap. `names` are the vehicles' ids (indices when
+// empty). What the user could change is the caller's to say.
 std::string describe_infeasibility(const std::vector<CoordinationFunction>& functions,
                                    const std::vector<std::string>& names);
 

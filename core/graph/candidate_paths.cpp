@@ -8,22 +8,26 @@
 namespace cti {
 
 RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
-                           const std::vector<Vec2>& starts) {
+                           const std::vector<Vec2>& starts, const Deadline& deadline) {
   if (starts.size() != s.vehicles.size())
     throw std::invalid_argument("build_road_graph: one start per vehicle is required");
-  RoadGraph g = RoadGraph::build(s.field, known, EdgeCostModel::from(s), RoadGraphOptions{s.planner.boundary_edges});
+  RoadGraphOptions options;
+  options.join_boundary = s.planner.boundary_edges;
+  options.deadline = &deadline;
+  RoadGraph g = RoadGraph::build(s.field, known, EdgeCostModel::from(s), options);
+  deadline.check("road graph");
   for (size_t i = 0; i < s.vehicles.size(); ++i)
     g.attach(static_cast<int>(i), starts[i], s.vehicles[i].target, s.planner.m);
   return g;
 }
 
 std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int k,
-                                           KBestStats* stats) {
+                                           KBestStats* stats, const std::function<void()>& interrupt) {
   if (vehicle < 0 || static_cast<size_t>(vehicle) >= g.attachments().size())
     throw std::invalid_argument("candidate_paths: vehicle is not attached to the road graph");
   const VehicleAttachment& a = g.attachments()[vehicle];
   const auto usable = [&g, vehicle](RoadVertexId v) { return g.usable_by(v, vehicle); };
-  const std::vector<GraphPath> paths = k_best_paths(boost_graph(g), a.start, a.target, k, usable, stats);
+  const std::vector<GraphPath> paths = k_best_paths(boost_graph(g), a.start, a.target, k, usable, stats, interrupt);
   // A path that crosses a lethal radius (only the direct fallback edge or a forced attachment
   // can) is a hit, however small the sampled exposure says it is: keep such paths only when
   // nothing else exists.

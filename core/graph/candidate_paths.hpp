@@ -1,10 +1,12 @@
 #pragma once
 // Candidate paths for one vehicle: the k best road-graph paths from its start to its target,
 // with the geometry and cost terms the coordination step needs.
+#include <functional>
 #include <vector>
 
 #include "core/graph/graph_path.hpp"
 #include "core/graph/road_graph.hpp"
+#include "core/model/deadline.hpp"
 #include "core/model/scenario.hpp"
 
 namespace cti {
@@ -18,12 +20,15 @@ struct CandidatePath {
 };
 
 // The road graph of a scenario for the given threats, with every vehicle attached from
-// `starts[i]` (its current position) to its target.
+// `starts[i]` (its current position) to its target. Past `deadline` it throws
+// TimeBudgetExceeded (stage "road graph").
 RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
-                           const std::vector<Vec2>& starts);
+                           const std::vector<Vec2>& starts, const Deadline& deadline = {});
 
 // The k best candidate paths of vehicle `vehicle` (index into the attachments), best first.
+// `interrupt` is polled during the search (see k_best_paths).
 std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int k,
-                                           KBestStats* stats = nullptr);
+                                           KBestStats* stats = nullptr,
+                                           const std::function<void()>& interrupt = {});
 
 }  // namespace cti

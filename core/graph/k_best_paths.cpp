@@ -353,7 +353,7 @@ GraphPath shortest_path(const RoadGraphBase& g, RoadVertexId source, RoadVertexI
 std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
                                     RoadVertexId target, int k,
                                     const std::function<bool(RoadVertexId)>& usable,
-                                    KBestStats* stats) {
+                                    KBestStats* stats, const std::function<void()>& interrupt) {
   check_vertex(g, source, "source");
   check_vertex(g, target, "target");
   KBestStats local;
@@ -411,6 +411,7 @@ std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
         bound = worst - prefix[i] + 1e-9 * std::max(1.0, std::abs(worst));
       }
       tree.next_vertices(chain[i], &banned);
+      if (interrupt) interrupt();
       ++st.spur_searches;
       if (search.run(last[i], banned, bound, &spur_path, &st.vertices_expanded)) {
         Candidate c;

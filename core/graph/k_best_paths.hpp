@@ -15,10 +15,12 @@ namespace cti {
 // Returns up to k loopless paths from source to target in non-decreasing cost, ties broken
 // by the lexicographic order of their vertex sequences (deterministic). Fewer are returned
 // when fewer exist. `usable(v)` excludes vertices from the search (null: all usable).
+// `interrupt` is called before every spur search; an exception it throws ends the search.
 std::vector<GraphPath> k_best_paths(const RoadGraphBase& g, RoadVertexId source,
                                     RoadVertexId target, int k,
                                     const std::function<bool(RoadVertexId)>& usable = {},
-                                    KBestStats* stats = nullptr);
+                                    KBestStats* stats = nullptr,
+                                    const std::function<void()>& interrupt = {});
 
 // One Dijkstra search from source to target (for comparison and benchmarks); empty if
 // unreachable.

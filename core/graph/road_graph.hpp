@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/threats/exposure.hpp"
+#include "core/model/deadline.hpp"
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
 
@@ -72,8 +73,10 @@ struct RoadGraphStats {
 struct RoadGraphOptions {
   // Join consecutive boundary vertices (and the four field corners) along the field border,
   // so that the pieces of a clipped diagram are connected. Only when the clipped diagram
-  // reaches the border at all: with 0 or 1 threats the graph stays empty.
+  // reaches the border at all: with no threats the graph stays empty.
   bool join_boundary = true;
+  // Polled between the build's phases and while edges are costed (null: no budget).
+  const Deadline* deadline = nullptr;
 };
 
 class RoadGraph {

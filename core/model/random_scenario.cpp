@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/model/input_error.hpp"
+#include "core/model/input_limits.hpp"
 
 namespace cti {
 
@@ -19,6 +20,11 @@ bool RandomScenarioParams::IsValid(std::string* why) const {
   if (!(width > 0.0) || !(height > 0.0)) return fail(fmt::format("field [{}, {}] must be positive", width, height));
   if (threats < 0) return fail(fmt::format("threats must be >= 0, got {}", threats));
   if (popups < 0) return fail(fmt::format("popups must be >= 0, got {}", popups));
+  if (static_cast<double>(threats) + popups > limits::kMaxGeneratedThreats)
+    return fail(fmt::format("threats + popups = {} is more than the {} a generated scenario may have",
+                            static_cast<double>(threats) + popups, limits::kMaxGeneratedThreats));
+  if (vehicles > limits::kMaxVehicles)
+    return fail(fmt::format("vehicles must be at most {:g}, got {}", limits::kMaxVehicles, vehicles));
   if (vehicles < 1) return fail(fmt::format("vehicles must be >= 1, got {}", vehicles));
   if (!(v_min > 0.0) || !(v_max >= v_min)) return fail(fmt::format("speed [{}, {}] must satisfy 0 < v_min <= v_max", v_min, v_max));
   if (!(speed_spread >= 0.0 && speed_spread < 1.0)) return fail(fmt::format("speed_spread must be in [0, 1), got {}", speed_spread));

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "core/model/input_limits.hpp"
 #include "core/model/yaml_fields.hpp"
 
 namespace cti {
@@ -180,6 +181,8 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     s.planner.clearance_margin = p->number_or("clearance_margin", s.planner.clearance_margin);
     non_negative(*p, "clearance_margin", s.planner.clearance_margin);
     s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
+    s.planner.time_budget_s = p->number_or("time_budget_s", s.planner.time_budget_s);
+    non_negative(*p, "time_budget_s", s.planner.time_budget_s);
     p->reject_unknown_keys();
   }
 
@@ -221,19 +224,31 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
   try {
     validate_scenario(s);
   } catch (const InputError& e) {
-    // Find the line of the entry named by the key path ("vehicles[1].start").
+    // The line of the deepest node the key path ("vehicles[1].start", "field.x_max") reaches.
     int line = e.line();
+    YAML::Node node = root_node;
     const std::string& key = e.key();
-    const auto dot = key.find('.');
-    const std::string head = key.substr(0, dot);
-    const auto lb = head.find('[');
-    if (lb != std::string::npos) {
-      const std::string seq = head.substr(0, lb);
-      const size_t idx = std::stoul(head.substr(lb + 1));
-      const auto entries = seq == "vehicles" ? vehicles : threats;
-      if (idx < entries.size())
-        line = dot == std::string::npos ? entries[idx].line()
-                                        : entries[idx].line_of(key.substr(dot + 1));
+    size_t pos = 0;
+    while (pos < key.size() && node && node.IsMap()) {
+      const size_t end = key.find_first_of(".[", pos);
+      const YAML::Node& here = node;  // const lookups never add the key
+      const YAML::Node child = here[key.substr(pos, end == std::string::npos ? std::string::npos : end - pos)];
+      if (!child) break;
+      node = child;
+      if (node.Mark().line >= 0) line = node.Mark().line + 1;
+      pos = end == std::string::npos ? key.size() : end;
+      while (pos < key.size() && key[pos] == '[') {
+        const size_t close = key.find(']', pos);
+        const size_t idx = std::stoul(key.substr(pos + 1, close - pos - 1));
+        if (!node.IsSequence() || idx >= node.size()) {
+          pos = key.size();
+          break;
+        }
+        node = static_cast<const YAML::Node&>(node)[idx];
+        if (node.Mark().line >= 0) line = node.Mark().line + 1;
+        pos = close + 1;
+      }
+      if (pos < key.size() && key[pos] == '.') ++pos;
     }
     throw InputError(file, line, key, e.problem());
   }
@@ -241,18 +256,66 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
 }
 
 void validate_scenario(const Scenario& s) {
+  namespace L = limits;
   const std::string& file = s.source_file.empty() ? std::string("<scenario>") : s.source_file;
   auto fail = [&](const std::string& key, const std::string& problem) {
     throw InputError(file, 0, key, problem);
   };
-  if (!(s.field.x_max > s.field.x_min) || !(s.field.y_max > s.field.y_min))
-    fail("field", "the field rectangle is empty");
+  const Rect& fr = s.field;
+  for (const auto& [name, v] : {std::pair<const char*, double>{"x_min", fr.x_min}, {"y_min", fr.y_min},
+                                {"x_max", fr.x_max}, {"y_max", fr.y_max}})
+    if (!std::isfinite(v)) fail(std::string("field.") + name, "must be finite");
+  if (!(fr.x_max > fr.x_min) || !(fr.y_max > fr.y_min)) fail("field", "the field rectangle is empty");
+  for (const auto& [name, side] : {std::pair<const char*, double>{"x_max", fr.width()}, {"y_max", fr.height()}}) {
+    if (!(side >= L::kMinFieldSide && side <= L::kMaxFieldSide))
+      fail(std::string("field.") + name,
+           fmt::format("the field is {:g} m {}; cti plans fields from {:g} m to {:g} m across", side,
+                       name[0] == 'x' ? "wide" : "high", L::kMinFieldSide, L::kMaxFieldSide));
+  }
+  const double D = fr.diagonal();
+  // Far from the origin, coordinates keep too few digits for the field's own scale.
+  const double offset = std::max({std::abs(fr.x_min), std::abs(fr.x_max), std::abs(fr.y_min), std::abs(fr.y_max)});
+  if (offset > 1e6 * D)
+    fail("field", fmt::format("the field lies {:g} m from the origin, more than 10^6 times its diagonal ({:g} m): "
+                              "shift the coordinates so that the field is near (0, 0)",
+                              offset, D));
+  const double reach = L::kMaxReachDiagonals * D;
+  auto within_reach = [&](const std::string& key, double v, const char* what) {
+    if (v > reach)
+      fail(key, fmt::format("{} {:g} m is more than {:g} field diagonals ({:g} m)", what, v, L::kMaxReachDiagonals, reach));
+  };
   if (s.vehicles.empty()) fail("vehicles", "at least one vehicle is required");
+  if (static_cast<double>(s.vehicles.size()) > L::kMaxVehicles)
+    fail("vehicles", fmt::format("{} vehicles; cti plans at most {:g}", s.vehicles.size(), L::kMaxVehicles));
+  for (const auto& [name, w] : {std::pair<const char*, double>{"w_L", s.weights.w_L}, {"w_T", s.weights.w_T},
+                                {"w_F", s.weights.w_F}})
+    if (!(w >= 0.0 && w <= L::kMaxWeight))
+      fail(std::string("weights.") + name, fmt::format("must be in [0, {:g}], got {:g}", L::kMaxWeight, w));
+  if (s.planner.k > L::kMaxK)
+    fail("planner.k", fmt::format("{} candidate paths per vehicle; at most {} (the k-best search and the "
+                                  "coordination functions grow with k)", s.planner.k, L::kMaxK));
+  if (s.planner.m > L::kMaxM) fail("planner.m", fmt::format("must be at most {}, got {}", L::kMaxM, s.planner.m));
+  if (!(s.planner.exposure.gl_rel_tol >= L::kMinGlRelTol))
+    fail("planner.gl_rel_tol", fmt::format("must be at least {:g} (double precision cannot resolve less), got {:g}",
+                                           L::kMinGlRelTol, s.planner.exposure.gl_rel_tol));
+  within_reach("planner.distance_floor", s.planner.exposure.distance_floor, "the distance floor");
+  within_reach("planner.clearance_margin", s.planner.clearance_margin, "the clearance margin");
+  if (!(s.planner.time_budget_s >= 0.0 && s.planner.time_budget_s <= L::kMaxTimeBudget))
+    fail("planner.time_budget_s", fmt::format("must be in [0, {:g}] s (0: no budget), got {:g}", L::kMaxTimeBudget,
+                                              s.planner.time_budget_s));
   std::set<std::string> ids;
   for (size_t i = 0; i < s.threats.size(); ++i) {
     const Threat& t = s.threats[i];
     const std::string key = fmt::format("threats[{}]", i);
     if (!t.position.allFinite()) fail(key + ".position", "must be finite");
+    const double outside = std::hypot(std::max({fr.x_min - t.position.x(), 0.0, t.position.x() - fr.x_max}),
+                                      std::max({fr.y_min - t.position.y(), 0.0, t.position.y() - fr.y_max}));
+    if (outside > reach)
+      fail(key + ".position", fmt::format("({:g}, {:g}) is {:g} m outside the field, more than {:g} field diagonals",
+                                          t.position.x(), t.position.y(), outside, L::kMaxReachDiagonals));
+    if (t.strength > L::kMaxStrength)
+      fail(key + ".strength", fmt::format("must be at most {:g}, got {:g}", L::kMaxStrength, t.strength));
+    within_reach(key + ".lethal_radius", t.lethal_radius, "the lethal radius");
     if (!ids.insert(t.id).second) fail(key + ".id", fmt::format("duplicate threat id '{}'", t.id));
     if (!(t.strength > 0.0) || !std::isfinite(t.strength)) fail(key + ".strength", "must be > 0");
     if (!(t.lethal_radius >= 0.0) || !std::isfinite(t.lethal_radius))
@@ -269,6 +332,21 @@ void validate_scenario(const Scenario& s) {
       fail(key + ".v_min", fmt::format("must not exceed v_max ({} > {})", v.v_min, v.v_max));
     if (!(v.psi_dot_max > 0.0) || !std::isfinite(v.psi_dot_max))
       fail(key + ".psi_dot_max", "heading-rate limit must be > 0");
+    for (const auto& [name, speed] : {std::pair<const char*, double>{"v_min", v.v_min}, {"v_max", v.v_max}})
+      if (!(speed >= L::kMinSpeed && speed <= L::kMaxSpeed))
+        fail(key + "." + name, fmt::format("{:g} m/s is outside the speeds cti plans for, [{:g}, {:g}] m/s", speed,
+                                           L::kMinSpeed, L::kMaxSpeed));
+    const double r_min = v.v_min / v.psi_dot_max, r_max = v.v_max / v.psi_dot_max;
+    if (!(r_max <= L::kMaxTurnRadiusDiagonals * D))
+      fail(key + ".psi_dot_max",
+           fmt::format("the turn radius v_max / psi_dot_max = {:g} m is more than {:g} field diagonals", r_max,
+                       L::kMaxTurnRadiusDiagonals));
+    if (!(r_min >= L::kMinTurnRadiusDiagonals * D))
+      fail(key + ".psi_dot_max",
+           fmt::format("the turn radius v_min / psi_dot_max = {:g} m is less than {:g} field diagonals", r_min,
+                       L::kMinTurnRadiusDiagonals));
+    within_reach(key + ".sensor_range", v.sensor_range, "the sensor range");
+    within_reach(key + ".capture_radius", v.capture_radius, "the capture radius");
     if (!std::isfinite(v.start_heading)) fail(key + ".heading", "must be finite");
     for (const auto& [name, p] : {std::pair<std::string, Vec2>{"start", v.start}, {"target", v.target}}) {
       if (!p.allFinite()) fail(key + "." + name, "must be finite");

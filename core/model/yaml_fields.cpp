@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/model/nearest_name.hpp"
@@ -194,12 +195,78 @@ void YamlMap::reject_unknown_keys() const {
   }
 }
 
+namespace {
+
+// yaml-cpp keeps both entries of a repeated key and lookups find the first, so a repeated
+// key (or section) would silently lose one of its values: reject it, naming both lines.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& name, const std::string& path) {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i)
+      reject_duplicate_keys(node[i], name, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    const int ln = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : 0;
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : YAML::Dump(kv.first);
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const auto [it, inserted] = first_line.emplace(key, ln);
+    if (!inserted)
+      throw InputError(name, ln, key_path,
+                       it->second > 0 ? fmt::format("duplicate key (first given on line {})", it->second)
+                                      : std::string("duplicate key"));
+    reject_duplicate_keys(kv.second, name, key_path);
+  }
+}
+
+// The byte offset of the first byte that is not part of well-formed UTF-8 (no overlong
+// forms, surrogates or code points beyond U+10FFFF), or npos. YAML text is Unicode, and ids and
+// names go into JSON, which has no way to carry such bytes.
+size_t first_invalid_utf8(const std::string& s) {
+  size_t i = 0;
+  const size_t n = s.size();
+  while (i < n) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t len;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) len = 3, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC) len = 3;
+    else if (c == 0xED) len = 3, hi = 0x9F;
+    else if (c >= 0xEE && c <= 0xEF) len = 3;
+    else if (c == 0xF0) len = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else if (c == 0xF4) len = 4, hi = 0x8F;
+    else return i;
+    if (i + len > n) return i;
+    for (size_t k = 1; k < len; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 YAML::Node parse_yaml_text(const std::string& text, const std::string& name) {
+  if (const size_t bad = first_invalid_utf8(text); bad != std::string::npos) {
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'));
+    throw InputError(name, line, "",
+                     fmt::format("byte {} (0x{:02X}) is not valid UTF-8; YAML files must be UTF-8 text", bad,
+                                 static_cast<unsigned>(static_cast<unsigned char>(text[bad]))));
+  }
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "malformed YAML: " + e.msg);
   }
+  reject_duplicate_keys(root, name, "");
+  return root;
 }
 
 YAML::Node parse_yaml_file(const std::string& file) {

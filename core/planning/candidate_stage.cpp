@@ -9,18 +9,21 @@
 
 namespace cti {
 
-CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& state) {
+CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& state, const Deadline& deadline) {
   using clock = std::chrono::steady_clock;
   if (state.vehicles.size() != s.vehicles.size())
     throw std::invalid_argument("planning state has the wrong number of vehicles");
   std::vector<Vec2> starts;
   for (const VehicleState& v : state.vehicles) starts.push_back(v.position);
   const auto t0 = clock::now();
-  CandidateStage st{build_road_graph(s, state.known_threats, starts), {}, 0.0, 0.0};
+  CandidateStage st{build_road_graph(s, state.known_threats, starts, deadline), {}, 0.0, 0.0};
   const auto t1 = clock::now();
   st.candidates.resize(s.vehicles.size());
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
-    st.candidates[i] = candidate_paths(st.graph, static_cast<int>(i), s.planner.k);
+    const auto interrupt = [&] { deadline.check("candidate paths", s.vehicles[i].id); };
+    interrupt();
+    st.candidates[i] = candidate_paths(st.graph, static_cast<int>(i), s.planner.k, nullptr,
+                                       deadline.unlimited() ? std::function<void()>() : interrupt);
   }, worth_parallel(s.vehicles.size(), state.known_threats.size()));
   const auto t2 = clock::now();
   st.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

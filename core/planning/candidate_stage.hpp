@@ -6,6 +6,7 @@
 
 #include "core/graph/candidate_paths.hpp"
 #include "core/graph/road_graph.hpp"
+#include "core/model/deadline.hpp"
 #include "core/planning/formulation.hpp"
 
 namespace cti {
@@ -17,7 +18,10 @@ struct CandidateStage {
   double graph_ms = 0.0;
   double paths_ms = 0.0;
 };
-CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& state);
+// Past `deadline`: TimeBudgetExceeded, stage "road graph" or "candidate paths" (with the
+// vehicle).
+CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& state,
+                                     const Deadline& deadline = {});
 
 // Sums the vehicles' costs into the plan.
 void total_team_cost(TeamPlan& plan);

@@ -13,7 +13,8 @@
 namespace cti {
 
 TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
-                                         const CandidateStage& stage) {
+                                         const CandidateStage& stage, const Deadline& deadline) {
+  constexpr const char* kStage = "coordination functions";
   const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
   const bool parallel = worth_parallel(s.vehicles.size(), stage.graph.known_threats().size());
   TeamCoordination tc;
@@ -24,9 +25,11 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   // computed them first.
   tc.functions.resize(s.vehicles.size());
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    CoordinationOptions own = o;
+    if (!deadline.unlimited()) own.interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
     tc.functions[i] = build_coordination_function(
         static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-        cost_parameters(s, s.vehicles[i]), env, o, &tc.rejected[i]);
+        cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
   }, parallel);
   std::string no_safe;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
@@ -46,7 +49,9 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   std::vector<std::string> names;
   for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
   if (!s.planner.allow_extension) {
-    if (!feasible) throw PlanningError(describe_infeasibility(tc.functions, names));
+    if (!feasible)
+      throw PlanningError(describe_infeasibility(tc.functions, names) +
+                          " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops)");
     return tc;
   }
   // With extension allowed every vehicle also offers its paths with loiter loops: they open
@@ -61,11 +66,12 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     tc.consensus_bytes += sizeof(double);
   }
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    deadline.check(kStage, s.vehicles[i].id);
     tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
                                         env, earliest, CoordinationOptions{}.max_loops);
   }, parallel);
   tc.extended = true;
-  if (!feasible) tc.notes = "loiter loops needed: " + why.substr(0, why.find(" (set planner"));
+  if (!feasible) tc.notes = "loiter loops needed: " + why;
   if (team_feasible_set(tc.functions).empty()) {
     // Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge; a
     // loop of any larger radius reaches every time after each vehicle's earliest looped
@@ -82,6 +88,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     if (!common.empty()) {
       const double theta = common.front().lo;
       for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+        deadline.check(kStage, s.vehicles[i].id);
         tc.functions[i] = with_anchored_loops(tc.functions[i], s.vehicles[i],
                                               cost_parameters(s, s.vehicles[i]), env, theta);
       }, parallel);
@@ -89,8 +96,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   }
   if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
-    throw PlanningError(still.substr(0, still.find(" (set planner")) +
-                        "; no loiter loop fits where it is needed (inside the field, outside every lethal "
+    throw PlanningError(still + "; with planner.allow_extension on, no loiter loop fits where it is needed (inside the field, outside every lethal "
                         "radius by planner.clearance_margin and outside twice the target's capture radius)");
   }
   return tc;
@@ -98,9 +104,11 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
 
 std::vector<VehiclePlan> realise_team(const Scenario& s, const PlanningState& state,
                                       const std::vector<CoordinationFunction>& functions,
-                                      const std::vector<int>& pieces, double theta) {
+                                      const std::vector<int>& pieces, double theta,
+                                      const Deadline& deadline) {
   std::vector<VehiclePlan> out;
   for (size_t i = 0; i < functions.size(); ++i) {
+    deadline.check("trajectories", s.vehicles[i].id);
     const int p = pieces[i];
     if (p < 0 || static_cast<size_t>(p) >= functions[i].pieces().size())
       throw PlanningError(fmt::format("vehicle {} has no feasible piece at theta = {:.9g} s", s.vehicles[i].id, theta));

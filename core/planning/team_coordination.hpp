@@ -22,12 +22,15 @@ struct TeamCoordination {
 // Throws PlanningError naming the vehicles: when a vehicle has no candidate that can be flown
 // clear of every known lethal radius (with the reasons; planner.allow_lethal_crossing keeps
 // such candidates), or when no common TOT exists and extension is off or cannot help.
+// Past `deadline`: TimeBudgetExceeded, stage "coordination functions" with the vehicle.
 TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
-                                         const CandidateStage& stage);
+                                         const CandidateStage& stage, const Deadline& deadline = {});
 
-// Every vehicle's plan for the pieces chosen at theta (one index per vehicle).
+// Every vehicle's plan for the pieces chosen at theta (one index per vehicle). Past
+// `deadline`: TimeBudgetExceeded, stage "trajectories".
 std::vector<VehiclePlan> realise_team(const Scenario& s, const PlanningState& state,
                                       const std::vector<CoordinationFunction>& functions,
-                                      const std::vector<int>& pieces, double theta);
+                                      const std::vector<int>& pieces, double theta,
+                                      const Deadline& deadline = {});
 
 }  // namespace cti

@@ -1,5 +1,7 @@
 #include "core/simulation/simulator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,8 @@
 
 #include "core/threats/exposure.hpp"
 #include "core/model/input_error.hpp"
+#include "core/model/input_limits.hpp"
+#include "core/model/scenario_io.hpp"
 #include "core/model/planning_error.hpp"
 
 namespace cti {
@@ -99,6 +103,15 @@ class MissionRun {
       : f_(f), rng_(o.seed), noise_(0.0, o.position_noise_std > 0.0 ? o.position_noise_std : 1.0) {
     check_simulation_options(o);
     r_.scenario = scale_speeds(s, o.speed_scale);
+    if (o.speed_scale != 1.0) {
+      // The scaled speeds must be ones cti plans for, like the file's own.
+      try {
+        validate_scenario(r_.scenario);
+      } catch (const InputError& e) {
+        throw InputError(e.file(), 0, "simulation.speed_scale",
+                         fmt::format("{:g} scales the speed ranges out of bounds: {}: {}", o.speed_scale, e.key(), e.problem()));
+      }
+    }
     r_.options = o;
     r_.formulation = f.name();
     r_.control_period = 1.0 / o.control_rate_hz;
@@ -148,6 +161,7 @@ class MissionRun {
     if (!(r_.time_limit > 0.0) || !std::isfinite(r_.time_limit))
       throw std::runtime_error("simulate: the initial plan's TOT " + std::to_string(r_.planned_tot) +
                                " gives no usable time limit");
+    check_sample_count();
 
     const double dt = r_.control_period;
     std::vector<Vec2> measured(n);
@@ -257,12 +271,32 @@ class MissionRun {
     return plan;
   }
 
+  // The recorded samples, vehicles x time_limit x control_rate_hz, within limits (checked
+  // before they are allocated, and again when a replan moves the automatic limit later).
+  void check_sample_count() const {
+    const Scenario& sc = r_.scenario;
+    const double samples = static_cast<double>(sc.vehicles.size()) * std::ceil(r_.time_limit / r_.control_period);
+    if (samples <= limits::kMaxSimulationSamples) return;
+    const bool automatic = !(r_.options.time_limit > 0.0);
+    throw InputError(
+        sc.source_file.empty() ? std::string("<scenario>") : sc.source_file, 0,
+        automatic ? "simulation.control_rate_hz" : "simulation.time_limit",
+        fmt::format("{} vehicles x {:g} s x {:g} Hz is {:.3g} samples, more than the {:g} a simulation records; "
+                    "lower control_rate_hz{}",
+                    sc.vehicles.size(), r_.time_limit, r_.options.control_rate_hz, samples,
+                    limits::kMaxSimulationSamples,
+                    automatic ? fmt::format(" or set time_limit (now twice the planned TOT, {:g} s)", r_.time_limit)
+                              : " or time_limit"));
+  }
+
   void install(TeamPlan plan, double requested, double applied) {
     r_.communication_bytes += plan.communication_bytes;
     r_.final_planned_tot = plan.tot;
     // The automatic limit follows a replan that moves the TOT later: twice the latest TOT.
-    if (!(r_.options.time_limit > 0.0) && std::isfinite(plan.tot))
-      r_.time_limit = std::max(r_.time_limit, 2.0 * plan.tot);
+    if (!(r_.options.time_limit > 0.0) && std::isfinite(plan.tot) && 2.0 * plan.tot > r_.time_limit) {
+      r_.time_limit = 2.0 * plan.tot;
+      if (!r_.plans.empty()) check_sample_count();
+    }
     r_.plans.push_back({requested, applied, std::move(plan)});
     const int idx = static_cast<int>(r_.plans.size()) - 1;
     const TeamPlan& p = r_.plans.back().plan;

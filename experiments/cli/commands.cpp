@@ -144,9 +144,22 @@ std::vector<FormulationSetting> formulation_settings(const Scenario& s,
   return settings;
 }
 
+Scenario load_scenario_for_command(const std::string& file, const std::optional<double>& time_budget) {
+  Scenario s = load_scenario(file);
+  if (time_budget) {
+    s.planner.time_budget_s = *time_budget;
+    try {
+      validate_scenario(s);
+    } catch (const InputError& e) {
+      throw InputError("--time-budget", 0, "", fmt::format("{:g}: {}", *time_budget, e.problem()));
+    }
+  }
+  return s;
+}
+
 int cmd_plan(const PlanArgs& a, CommandIo std_io) {
   const CommandIo io = text_io_for(std_io, a.json_out);
-  const Scenario s = load_scenario(a.scenario);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
   const std::unique_ptr<Formulation> f =
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const TeamPlan plan = f->plan(s, PlanningState::initial(s));

@@ -48,8 +48,13 @@ struct PlanArgs {
   std::string json_out;
   std::string figures_dir;
   std::vector<std::string> settings;  // --set formulation.option=value, in order
+  std::optional<double> time_budget;  // --time-budget: overrides planner.time_budget_s
 };
 int cmd_plan(const PlanArgs& a, CommandIo io);
+
+// The scenario file with `--time-budget` (when given) in place of its planner.time_budget_s,
+// checked like the file's own value.
+Scenario load_scenario_for_command(const std::string& file, const std::optional<double>& time_budget);
 
 // Every formulation with its declared options (name, type, default, allowed values, doc).
 int cmd_formulations(CommandIo io);

@@ -64,7 +64,7 @@ nlohmann::json number_or_null(bool ok, double v) { return ok ? number_to_json(v)
 
 int cmd_compare(const CompareArgs& a, CommandIo std_io) {
   const CommandIo io = text_io_for(std_io, a.json_out);
-  const Scenario s = load_scenario(a.scenario);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
   std::vector<std::string> names = a.formulations;
   if (names.empty())
     names = {"decoupled", "centralized-enum", "centralized-trajectory", "independent"};

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   CommandIo io{std::cout, std::cerr};
   std::function<int()> action;
+  const char* kBudgetHelp =
+      "seconds planning may take (overrides planner.time_budget_s; 0: none); past it planning stops with exit 3";
   const char* kSetHelp =
       "formulation option, repeatable: --set centralized-enum.max_combinations=100000 (see `cti formulations`)";
 
@@ -58,7 +60,12 @@ int main(int argc, char** argv) {
   plan->add_option("--json", plan_args.json_out, "write the plan to this JSON file");
   plan->add_option("--figures", plan_args.figures_dir, "write SVG figures (map, coordination functions) here");
   plan->add_option("--set", plan_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
-  plan->callback([&] { action = [&] { return cmd_plan(plan_args, io); }; });
+  double plan_budget = 0.0;
+  auto* plan_budget_opt = plan->add_option("--time-budget", plan_budget, kBudgetHelp);
+  plan->callback([&] {
+    if (plan_budget_opt->count()) plan_args.time_budget = plan_budget;
+    action = [&] { return cmd_plan(plan_args, io); };
+  });
 
   auto* formulations = app.add_subcommand("formulations", "List the team planners");
   formulations->callback([&] { action = [&] { return cmd_formulations(io); }; });
@@ -78,7 +85,10 @@ int main(int argc, char** argv) {
   sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg")
       ->required();
   sim->add_option("--set", sim_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
+  double sim_budget = 0.0;
+  auto* sim_budget_opt = sim->add_option("--time-budget", sim_budget, kBudgetHelp);
   sim->callback([&] {
+    if (sim_budget_opt->count()) sim_args.time_budget = sim_budget;
     if (sim_scale_opt->count()) sim_args.speed_scale = sim_speed_scale;
     if (sim_seed_opt->count()) sim_args.seed = sim_seed;
     if (sim_noise_opt->count()) sim_args.noise = sim_noise;
@@ -93,7 +103,10 @@ int main(int argc, char** argv) {
   cmp->add_option("--formulations", cmp_list, "comma-separated formulation names (default: all)");
   cmp->add_option("--json", cmp_args.json_out, "write the comparison to this JSON file");
   cmp->add_option("--set", cmp_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
+  double cmp_budget = 0.0;
+  auto* cmp_budget_opt = cmp->add_option("--time-budget", cmp_budget, kBudgetHelp);
   cmp->callback([&] {
+    if (cmp_budget_opt->count()) cmp_args.time_budget = cmp_budget;
     std::string item;
     for (char ch : cmp_list + ",") {
       if (ch == ',') {
@@ -119,8 +132,13 @@ int main(int argc, char** argv) {
   bool run_no_figures = false;
   run->add_flag("--no-figures", run_no_figures,
                 "skip the publication figures (PDF, PNG) that scripts/figures.py makes when Python with matplotlib is there");
+  double run_budget = 0.0;
+  auto* run_budget_opt = run->add_option("--time-budget", run_budget,
+                                         "seconds each case's planning may take (sets planner.time_budget_s for every "
+                                         "case); a case past it is recorded as failed");
   run->callback([&] {
     if (run_max_opt->count()) run_args.max_cases = run_max_cases;
+    if (run_budget_opt->count()) run_args.time_budget = run_budget;
     for (int i = 0; i < argc; ++i) run_args.command_line += (i ? " " : "") + std::string(argv[i]);
     run_args.interactive = true;
     run_args.publication_figures = !run_no_figures;

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/model/input_error.hpp"
+#include "core/model/input_limits.hpp"
 #include "core/model/version.hpp"
 #include "experiments/cli/publication_figures.hpp"
 #include "experiments/runner/experiment.hpp"
@@ -31,6 +32,28 @@
 namespace cti {
 
 namespace {
+
+// --time-budget as a fixed value of the experiment: part of every case's id (a different budget
+// gives different cases, so --resume never mixes two), and read into each case's scenario
+// like the file's own values.
+void set_time_budget(Experiment& e, double budget) {
+  constexpr const char* kKey = "planner.time_budget_s";
+  for (const std::string& k : e.sweep_keys())
+    if (k == kKey)
+      throw InputError("--time-budget", 0, "",
+                       fmt::format("{} sweeps {}: give the budgets there, not on the command line", e.file, kKey));
+  if (!(budget >= 0.0 && budget <= limits::kMaxTimeBudget))
+    throw InputError("--time-budget", 0, "",
+                     fmt::format("must be in [0, {:g}] s (0: no budget), got {:g}", limits::kMaxTimeBudget, budget));
+  const std::string text = fmt::format("{}", budget);
+  FixedValue f{kKey, ParamValue{YAML::Node(text), text}, 0};
+  for (FixedValue& g : e.fixed)
+    if (g.key == kKey) {
+      g = f;
+      return;
+    }
+  e.fixed.push_back(f);
+}
 
 std::string host_name() {
   char buf[256] = {0};
@@ -235,7 +258,8 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   session.commit = cti_git_commit();
 
   // Everything is validated before anything is written.
-  const Experiment e = load_experiment(a.experiment);
+  Experiment e = load_experiment(a.experiment);
+  if (a.time_budget) set_time_budget(e, *a.time_budget);
   const std::vector<ExperimentCase> cases = expand_cases(e);
 
   RunOptions o;

@@ -20,6 +20,9 @@ struct RunArgs {
   bool resume = false;
   bool force = false;
   std::optional<size_t> max_cases;  // run at most this many cases now (resume later)
+  // --time-budget: planner.time_budget_s of every case, as if the experiment set it (so it is
+  // part of the cases' ids); a case past it is recorded as failed.
+  std::optional<double> time_budget;
   std::string command_line;         // recorded in the results; empty: rebuilt from the arguments
   // Run from the command line: a progress bar redrawn in place when stderr is a terminal (one
   // line per case otherwise), and Ctrl-C finishes the running cases and stops (a second aborts).

@@ -75,7 +75,7 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
 
 int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
-  const Scenario s = load_scenario(a.scenario);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
   const std::unique_ptr<Formulation> f =
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const SimulationOptions o =

@@ -17,6 +17,7 @@ struct SimulateArgs {
   std::optional<double> noise;         // overrides simulation.position_noise_std
   std::string out_dir;                 // required
   std::vector<std::string> settings;   // --set formulation.option=value, in order
+  std::optional<double> time_budget;   // --time-budget: overrides planner.time_budget_s (each replan)
 };
 int cmd_simulate(const SimulateArgs& a, CommandIo io);
 

@@ -39,8 +39,11 @@ void write_file_atomic(const std::string& path, const std::string& content, std:
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot move the result into place at " + path + ": " + ec.message());
+    // The reason first: removing the temporary file reuses (and clears) the error code.
+    const std::string why = fs::is_directory(target) ? std::string("a folder of that name exists") : ec.message();
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write " + path + ": " + why);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/model/input_limits.hpp"
 #include "core/model/nearest_name.hpp"
 #include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
@@ -115,6 +116,7 @@ class ExperimentReader {
     read_sweep();
     check_entry_settings();
     read_seeds();
+    check_case_count();
     read_max_jobs();
     read_metrics();
     read_grouping();
@@ -377,6 +379,23 @@ class ExperimentReader {
         fail_at(n[i], label, fmt::format("seed {} is listed twice", s));
       e_.seeds.push_back(s);
     }
+  }
+
+  // Every case is expanded (its scenario built and validated) before the first one runs, so
+  // the count is capped before that work starts.
+  void check_case_count() const {
+    double combos = 1.0;
+    std::string axes;
+    for (const SweepAxis& a : e_.sweep) {
+      combos *= static_cast<double>(a.points.size());
+      axes += fmt::format("{} x ", a.points.size());
+    }
+    const double cases = combos * static_cast<double>(e_.seeds.size()) * static_cast<double>(e_.formulations.size());
+    if (cases > static_cast<double>(limits::kMaxExperimentCases))
+      root_.fail(e_.sweep.empty() ? "seeds" : "sweep",
+                 fmt::format("{}{} seeds x {} formulations = {:.0f} cases, more than the {} an experiment file may "
+                             "have: split it into several files",
+                             axes, e_.seeds.size(), e_.formulations.size(), cases, limits::kMaxExperimentCases));
   }
 
   void read_max_jobs() {

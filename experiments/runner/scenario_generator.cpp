@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/model/input_error.hpp"
+#include "core/model/input_limits.hpp"
 
 namespace cti {
 
@@ -16,15 +17,16 @@ GeneratorParams read_generator_params(const YamlMap& m) {
     if (!(p.width > 0.0) || !(p.height > 0.0))
       m.fail("field", fmt::format("width and height must be > 0, got [{:g}, {:g}]", p.width, p.height));
   }
-  auto count = [&](const std::string& key, int fallback, int lo) {
+  auto count = [&](const std::string& key, int fallback, int lo, double hi) {
     const int v = m.integer_or(key, fallback);
     if (v < lo) m.fail(key, fmt::format("must be >= {}, got {}", lo, v));
+    if (v > hi) m.fail(key, fmt::format("must be at most {:g}, got {}", hi, v));
     return v;
   };
-  p.threats = count("threats", p.threats, 0);
-  p.popups = count("popups", p.popups, 0);
-  p.vehicles = count("vehicles", p.vehicles, 1);
-  p.k = count("k", p.k, 1);
+  p.threats = count("threats", p.threats, 0, limits::kMaxGeneratedThreats);
+  p.popups = count("popups", p.popups, 0, limits::kMaxGeneratedThreats - p.threats);
+  p.vehicles = count("vehicles", p.vehicles, 1, limits::kMaxVehicles);
+  p.k = count("k", p.k, 1, limits::kMaxK);
   if (m.has("speed")) {
     const Vec2 v = m.point("speed");
     p.v_min = v.x(), p.v_max = v.y();
