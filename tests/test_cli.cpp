@@ -4,19 +4,9 @@
 // message names file, line, key and problem), 3 no plan (the message names the vehicles);
 // results on stdout or in the named file, diagnostics on stderr; a failing command leaves no
 // output file, and an earlier one is left as it was.
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,8 +17,7 @@
 #include <vector>
 
 #include "core/model/version.hpp"
-
-extern char** environ;
+#include "tests/subprocess.hpp"
 
 namespace cti {
 namespace {
@@ -41,80 +30,12 @@ const std::string kScenarios = CTI_SOURCE_DIR "/experiments/scenarios";
 // ---------------------------------------------------------------------------------------
 // Running the binary
 
-struct Outcome {
-  int rc = -1;  // the exit status; 128 + signal when killed (a timeout is SIGKILL: 137)
-  std::string out, err;
-  bool timed_out = false;
-};
+using test::Outcome;
 
-std::ostream& operator<<(std::ostream& os, const Outcome& r) {
-  return os << "exit " << r.rc << (r.timed_out ? " (timed out)" : "") << "\n--- stdout:\n"
-            << r.out << "--- stderr:\n" << r.err;
-}
-
-// Runs kCti with `args` (no shell), stdin closed, reading both pipes until the child closes
-// them; a child still running after `timeout_s` is killed, so a hang fails the test.
+// Runs kCti with `args` to its end; a child still running after `timeout_s` is killed, so a
+// hang fails the test.
 Outcome cti(const std::vector<std::string>& args, double timeout_s = 30.0) {
-  Outcome r;
-  int out_pipe[2], err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) {
-    ADD_FAILURE() << "pipe: " << std::strerror(errno);
-    return r;
-  }
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&fa, out_pipe[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&fa, err_pipe[1], STDERR_FILENO);
-  std::vector<std::string> argv_s{kCti};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int spawn_rc = ::posix_spawn(&pid, kCti.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  if (spawn_rc != 0) {
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    ADD_FAILURE() << "cannot start " << kCti << ": " << std::strerror(spawn_rc);
-    return r;
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&r.out, &r.err};
-  int open_fds = 2;
-  while (open_fds > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
-      r.timed_out = true;
-      ::kill(pid, SIGKILL);
-      break;
-    }
-    if (::poll(fds, 2, static_cast<int>(left.count())) < 0 && errno != EINTR) break;
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd < 0 || fds[i].revents == 0) continue;
-      char buf[4096];
-      const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
-      if (n > 0) {
-        sinks[i]->append(buf, static_cast<size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        ::close(fds[i].fd);
-        fds[i].fd = -1;  // poll ignores negative descriptors
-        --open_fds;
-      }
-    }
-  }
-  for (const pollfd& p : fds)
-    if (p.fd >= 0) ::close(p.fd);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  EXPECT_FALSE(r.timed_out) << "cti did not finish within " << timeout_s << " s";
-  return r;
+  return test::run_program(kCti, args, timeout_s);
 }
 
 std::string read_text(const fs::path& p) {
