@@ -25,6 +25,7 @@
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/timestamp.hpp"
 #include "experiments/report/report.hpp"
+#include "experiments/runner/folder_lock.hpp"
 #include "experiments/runner/runner.hpp"
 
 
@@ -255,6 +256,11 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   } else {
     session.command = a.command_line;
   }
+  // One writer from the first record to the last figure: the lock is held until the manifest,
+  // the report and the publication figures are written, not only while cases run.
+  ensure_directory(a.out_dir);
+  const OutputFolderLock lock(a.out_dir);
+  o.lock = &lock;
   const InterruptGuard guard(a.interactive);
   Progress progress(io.err, a.interactive && ::isatty(STDERR_FILENO) != 0);
   o.stop = a.interactive ? &g_stop : nullptr;

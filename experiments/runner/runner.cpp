@@ -3,7 +3,6 @@
 #include "experiments/runner/peak_memory.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -569,28 +568,6 @@ bool RunOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// An advisory lock on the output folder itself (no lock file is left behind), so two runs
-// cannot interleave their records.
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir) {
-    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open folder {}: {}", dir, std::strerror(errno)));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw std::runtime_error(fmt::format("another `cti run` is writing {}", dir));
-    }
-  }
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 // A file that lines are appended to, each with one write(2) and no buffering, so an
 // interruption can only ever cut the last line.
 class AppendFile {
@@ -646,7 +623,14 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
   }
 
   ensure_directory(o.out_dir);
-  const FolderLock lock(o.out_dir);
+  // One writer at a time: the caller's lock (held past the run, while it writes the report), or
+  // the run's own.
+  std::optional<OutputFolderLock> own_lock;
+  if (!o.lock) {
+    own_lock.emplace(o.out_dir);
+  } else if (o.lock->dir() != o.out_dir) {
+    throw std::invalid_argument(fmt::format("run_experiment: the lock given is on {}, not on {}", o.lock->dir(), o.out_dir));
+  }
   const std::string runs_path = o.out_dir + "/runs.jsonl";
   const std::string csv_path = o.out_dir + "/results.csv";
   const std::string copy_path = o.out_dir + "/experiment.yaml";

@@ -11,6 +11,9 @@
 //                    (SVG); scripts/figures.py adds PDF and PNG figures here
 //   cases/GROUP/     simulate mode, each representative case's flight: summary.json,
 //                    trajectory.csv and events.csv as `cti simulate --out` writes them
+// One `cti run` at a time writes a folder (folder_lock.hpp); a run killed at any moment loses
+// no recorded case, and `--resume` drops a cut last line of runs.jsonl and rebuilds
+// results.csv from it.
 // A case is identified by a stable hash of its definition (experiment name, mode, scenario or
 // generator, fixed values, formulation, swept values and Monte Carlo seed), so a resumed run
 // skips exactly the cases already recorded, and a case whose definition changed runs again.
@@ -26,6 +29,7 @@
 #include "experiments/records/run_record.hpp"
 #include "experiments/records/run_record_json.hpp"  // record_to_json_line, record_from_json
 #include "experiments/runner/experiment.hpp"
+#include "experiments/runner/folder_lock.hpp"
 #include "experiments/runner/metrics.hpp"
 
 namespace cti {
@@ -111,6 +115,9 @@ struct RunOptions {
   bool force = false;                // replace the results in out_dir
   std::optional<size_t> max_cases;   // run at most this many cases now
   const std::atomic<bool>* stop = nullptr;  // set: start no further case
+  // out_dir's lock when the caller holds it, to keep it past the run while it writes the report
+  // and figures; null: the run takes the lock itself for its duration.
+  const OutputFolderLock* lock = nullptr;
   std::function<void(const CaseProgress&)> on_case_done;  // called one at a time
   std::function<void(size_t to_run, size_t done, size_t total)> on_start;
 
@@ -134,8 +141,9 @@ struct RunOutcome {
   bool complete() const { return records.size() == total; }
 };
 
-// Prepares out_dir (refusing to replace earlier results without force or resume), then runs
-// every case not yet recorded, appending each to runs.jsonl and results.csv as it finishes.
+// Prepares out_dir (locked for one writer; refusing to replace earlier results without force or
+// resume), then runs every case not yet recorded, appending each to runs.jsonl and results.csv
+// as it finishes.
 // A case that fails is recorded with its error; only I/O failures stop the run (thrown).
 RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>& cases, const RunOptions& o);
 
