@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+#include <vector>
 
 namespace cti {
 
@@ -42,6 +43,24 @@ void write_file_atomic(const std::string& path, const std::string& content, std:
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot move the result into place at " + path + ": " + ec.message());
   }
+}
+
+void remove_stale_temporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> stale;
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const size_t tmp = name.rfind(".tmp.");
+    if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2) continue;
+    const std::string pid = name.substr(tmp + 5);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code type_ec;
+    if (!it->is_regular_file(type_ec)) continue;
+    stale.push_back(it->path());
+  }
+  for (const fs::path& p : stale) fs::remove(p, ec);  // one that cannot be removed harms no result
 }
 
 void ensure_directory(const std::string& path) {

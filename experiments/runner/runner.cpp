@@ -631,6 +631,14 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
   } else if (o.lock->dir() != o.out_dir) {
     throw std::invalid_argument(fmt::format("run_experiment: the lock given is on {}, not on {}", o.lock->dir(), o.out_dir));
   }
+  // Under the lock no one else writes here: a temporary file is what a killed run left.
+  remove_stale_temporaries(o.out_dir);
+  remove_stale_temporaries(o.out_dir + "/figures");
+  {
+    std::error_code ec;
+    for (fs::directory_iterator it(o.out_dir + "/cases", ec), end; !ec && it != end; it.increment(ec))
+      if (it->is_directory(ec)) remove_stale_temporaries(it->path().string());
+  }
   const std::string runs_path = o.out_dir + "/runs.jsonl";
   const std::string csv_path = o.out_dir + "/results.csv";
   const std::string copy_path = o.out_dir + "/experiment.yaml";

@@ -142,8 +142,8 @@ struct RunOutcome {
 };
 
 // Prepares out_dir (locked for one writer; refusing to replace earlier results without force or
-// resume), then runs every case not yet recorded, appending each to runs.jsonl and results.csv
-// as it finishes.
+// resume; the temporary files of a killed run removed), then runs every case not yet recorded,
+// appending each to runs.jsonl and results.csv as it finishes.
 // A case that fails is recorded with its error; only I/O failures stop the run (thrown).
 RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>& cases, const RunOptions& o);
 
