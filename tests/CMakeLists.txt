@@ -47,6 +47,12 @@ cti_add_test(test_plan test_plan.cpp LABEL unit SLOW DecoupledPlan.EveryVehicleA
 cti_add_test(test_simulation test_simulation.cpp LABEL integration SLOW MagiccLab.TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission Simulator.SameSeedSameRunOtherSeedOtherRun)
 cti_add_test(test_centralized test_centralized.cpp LABEL unit SLOW CentralizedTrajectory.SubdivisionsAndMoveLimitKeepThePlanSound CentralizedEnum.SameOptimumAsDecoupledOnRandomInstances CentralizedTrajectory.NeverCostsMoreThanDecoupledOnRandomInstances)
 cti_add_test(test_runner test_runner.cpp LABEL integration)
+# cti run killed at random moments and two runs on one folder: the binary in child processes.
+cti_add_test(test_run_faults test_run_faults.cpp LABEL integration SLOW RunStore.KillNineAtRandomMomentsLosesNoCaseAndRecordsNoneTwice)
+add_dependencies(test_run_faults cti)
+if(CTI_SANITIZE)
+  target_compile_definitions(test_run_faults PRIVATE CTI_SANITIZED=1)  # a smaller experiment
+endif()
 cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL integration)
 cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
