@@ -364,8 +364,21 @@ void validate_scenario(const Scenario& s) {
       }
     }
     if ((v.start - v.target).norm() == 0.0) fail(key + ".target", "target coincides with start");
+    if (v.capture_radius > 0.0 && v.capture_radius < 1e-4 * D)
+      fail(key + ".capture_radius",
+           fmt::format("{:g} m is less than 1e-4 field diagonals ({:g} m): no flight tracks its target that closely",
+                       v.capture_radius, 1e-4 * D));
+    if ((v.start - v.target).norm() <= s.capture_radius_of(v))
+      fail(key + ".target",
+           fmt::format("({:g}, {:g}) is {:g} m from the start, within the capture radius ({:g} m{}): the vehicle "
+                       "would arrive as it sets off",
+                       v.target.x(), v.target.y(), (v.start - v.target).norm(), s.capture_radius_of(v),
+                       v.capture_radius > 0.0 ? "" : ", 1% of the field's diagonal by default"));
   }
-  if (s.weights.v_ref && !(*s.weights.v_ref > 0.0)) fail("weights.v_ref", "must be > 0");
+  if (s.weights.v_ref && !(*s.weights.v_ref >= L::kMinSpeed && *s.weights.v_ref <= L::kMaxSpeed))
+    fail("weights.v_ref", fmt::format("{:g} m/s is outside the speeds cti plans for, [{:g}, {:g}] m/s", *s.weights.v_ref,
+                                      L::kMinSpeed, L::kMaxSpeed));
+  within_reach("simulation.position_noise_std", s.simulation.position_noise_std, "the position noise");
   if (s.planner.k < 1) fail("planner.k", "must be >= 1");
   if (s.planner.m < 1) fail("planner.m", "must be >= 1");
 }

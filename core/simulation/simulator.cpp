@@ -103,6 +103,10 @@ class MissionRun {
       : f_(f), rng_(o.seed), noise_(0.0, o.position_noise_std > 0.0 ? o.position_noise_std : 1.0) {
     check_simulation_options(o);
     r_.scenario = scale_speeds(s, o.speed_scale);
+    if (o.position_noise_std > limits::kMaxReachDiagonals * s.field.diagonal())
+      throw InputError(s.source_file.empty() ? std::string("<scenario>") : s.source_file, 0, "simulation.position_noise_std",
+                       fmt::format("{:g} m is more than {:g} field diagonals", o.position_noise_std,
+                                   limits::kMaxReachDiagonals));
     if (o.speed_scale != 1.0) {
       // The scaled speeds must be ones cti plans for, like the file's own.
       try {
@@ -276,8 +280,15 @@ class MissionRun {
   void check_sample_count() const {
     const Scenario& sc = r_.scenario;
     const double samples = static_cast<double>(sc.vehicles.size()) * std::ceil(r_.time_limit / r_.control_period);
-    if (samples <= limits::kMaxSimulationSamples) return;
     const bool automatic = !(r_.options.time_limit > 0.0);
+    if (r_.time_limit < r_.control_period)
+      throw InputError(sc.source_file.empty() ? std::string("<scenario>") : sc.source_file, 0,
+                       automatic ? "simulation.control_rate_hz" : "simulation.time_limit",
+                       fmt::format("the time limit ({:g} s{}) is shorter than one control period (1 / {:g} Hz): the "
+                                   "simulation would end before its first step",
+                                   r_.time_limit, automatic ? ", twice the planned TOT" : "",
+                                   r_.options.control_rate_hz));
+    if (samples <= limits::kMaxSimulationSamples) return;
     throw InputError(
         sc.source_file.empty() ? std::string("<scenario>") : sc.source_file, 0,
         automatic ? "simulation.control_rate_hz" : "simulation.time_limit",

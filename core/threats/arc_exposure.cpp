@@ -67,13 +67,17 @@ std::pair<double, double> gk15(const std::vector<Source>& s, const Circle& c, do
   return {k * scale, std::abs(k - g) * scale};
 }
 
+// Bisects until the Gauss-Kronrod error estimate meets `tol`, or is down to the rounding of
+// the value itself (far from the origin the estimate cannot get below that), or `budget`
+// evaluations are spent: without the last two, an unreachable tolerance costs 2^depth.
 double adaptive(const std::vector<Source>& s, const Circle& c, double u0, double u1, double floor2,
-                double tol, int depth) {
+                double tol, int depth, int& budget) {
   const auto [value, error] = gk15(s, c, u0, u1, floor2);
-  if (error <= tol || depth >= 30) return value;
+  --budget;
+  if (error <= tol || depth >= 30 || budget <= 0 || error <= 1e-14 * std::abs(value)) return value;
   const double m = 0.5 * (u0 + u1);
-  return adaptive(s, c, u0, m, floor2, 0.5 * tol, depth + 1) +
-         adaptive(s, c, m, u1, floor2, 0.5 * tol, depth + 1);
+  const double left = adaptive(s, c, u0, m, floor2, 0.5 * tol, depth + 1, budget);
+  return left + adaptive(s, c, m, u1, floor2, 0.5 * tol, depth + 1, budget);
 }
 
 // Quadrature of the sources over [lo, lo + span], span > 0, to an absolute tolerance `tol`
@@ -109,7 +113,9 @@ double quadrature(const std::vector<Source>& s, const Circle& c, double lo, doub
   for (const auto& [a, b] : pieces) rough += gk15(s, c, a, b, floor2).first;
   const double t = std::max(tol, rel_tol * rough) / static_cast<double>(pieces.size());
   double total = 0.0;
-  for (const auto& [a, b] : pieces) total += adaptive(s, c, a, b, floor2, t, 0);
+  // Evaluations for the whole arc; a well-posed piece needs a few.
+  int budget = 1024 + 64 * static_cast<int>(pieces.size());
+  for (const auto& [a, b] : pieces) total += adaptive(s, c, a, b, floor2, t, 0, budget);
   return total;
 }
 
