@@ -215,3 +215,53 @@ TEST(CommandOutputs, JsonOntoAFolderSaysAFolderIsInTheWay) {
 
 }  // namespace
 }  // namespace cti
+
+namespace cti {
+namespace {
+
+// --time-budget overrides the file's planner.time_budget_s, for plan and for every case of run
+// (where it is part of the cases' ids, so a sweep over the same key is refused).
+TEST(CommandOutputs, TimeBudgetOnTheCommandLine) {
+  const fs::path work = fs::path(CTI_BINARY_DIR) / "test_input_cases_tmp" / "time_budget";
+  fs::remove_all(work);
+  fs::create_directories(work);
+  std::ostringstream out, err;
+  const CommandIo io{out, err};
+  PlanArgs p;
+  p.scenario = std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml";
+  p.time_budget = 1e-9;
+  EXPECT_EQ(run_guarded(io, [&] { return cmd_plan(p, io); }), kExitNoPlan) << err.str();
+  EXPECT_NE(err.str().find("planner.time_budget_s = 1e-09 s"), std::string::npos) << err.str();
+  p.time_budget = 60.0;
+  EXPECT_EQ(run_guarded(io, [&] { return cmd_plan(p, io); }), kExitOk) << err.str();
+
+  { std::ofstream(work / "exp.yaml") << "name: budget\ngenerator: {field: [100, 100], threats: 8, vehicles: 2, k: 3}\n"
+                                        "mode: plan\nformulations: [decoupled]\nseeds: 2\n"; }
+  RunArgs r;
+  r.experiment = (work / "exp.yaml").string();
+  r.out_dir = (work / "out").string();
+  r.jobs = 1;
+  r.time_budget = 1e-9;
+  EXPECT_EQ(run_guarded(io, [&] { return cmd_run(r, io); }), kExitOk) << err.str();
+  std::ifstream runs(work / "out" / "runs.jsonl");
+  int failed = 0, lines = 0;
+  for (std::string line; std::getline(runs, line); ++lines) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    failed += j["status"] == "failed" && j["error"].get<std::string>().find("time_budget_s") != std::string::npos;
+  }
+  EXPECT_EQ(lines, 2);
+  EXPECT_EQ(failed, 2);
+
+  { std::ofstream(work / "sweep.yaml") << "name: budget_sweep\ngenerator: {field: [100, 100], threats: 8, vehicles: 2}\n"
+                                          "mode: plan\nformulations: [decoupled]\nsweep:\n  planner.time_budget_s: [1, 2]\n"; }
+  r.experiment = (work / "sweep.yaml").string();
+  r.out_dir = (work / "out_sweep").string();
+  std::ostringstream err2;
+  const CommandIo io2{out, err2};
+  EXPECT_EQ(run_guarded(io2, [&] { return cmd_run(r, io2); }), kExitBadInput);
+  EXPECT_NE(err2.str().find("--time-budget"), std::string::npos) << err2.str();
+  EXPECT_FALSE(fs::exists(work / "out_sweep"));
+}
+
+}  // namespace
+}  // namespace cti

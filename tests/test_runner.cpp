@@ -461,6 +461,33 @@ seeds: 2
   EXPECT_NE(r.out.find("2 failed"), std::string::npos) << r.out;
 }
 
+// A case that runs out of planner.time_budget_s is a failed case whose error says where
+// planning stopped; the run itself goes on and finishes.
+TEST(Runner, CasesPastTheirTimeBudgetAreRecordedAsFailed) {
+  const fs::path dir = scratch("budget");
+  write(dir / "exp.yaml", R"(name: budget
+generator: {field: [100, 100], threats: 10, vehicles: 3, k: 3}
+mode: plan
+formulations: [decoupled, independent]
+sweep:
+  planner.time_budget_s: [1e-9, 0]
+seeds: 2
+)");
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 2);
+  ASSERT_EQ(r.rc, kExitOk) << r.err;
+  const auto recs = records_by_id(dir / "out/runs.jsonl");
+  ASSERT_EQ(recs.size(), 8u);
+  for (const auto& [id, j] : recs) {
+    const bool budget = j["params"]["planner.time_budget_s"] == "1e-9";
+    EXPECT_EQ(j["status"], budget ? "failed" : "ok") << j.dump();
+    if (budget) {
+      const std::string error = j["error"].get<std::string>();
+      EXPECT_NE(error.find("planner.time_budget_s = 1e-09 s"), std::string::npos) << error;
+      EXPECT_NE(error.find("in stage 'road graph'"), std::string::npos) << error;
+    }
+  }
+}
+
 // A case whose search exceeds the planner's limit is recorded as not run, with the size of the
 // search it would have needed, and is neither a failure nor left out of the table.
 TEST(Runner, CasesBeyondTheSearchLimitAreRecordedAsNotRun) {

@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <memory>
+#include <string>
 #include <functional>
 #include <iostream>
 #include <utility>
@@ -12,6 +14,28 @@
 #include "experiments/cli/compare_command.hpp"
 #include "experiments/cli/run_command.hpp"
 #include "experiments/cli/simulate_command.hpp"
+
+namespace {
+
+// CLI11's own range checks print their bounds as %f of DBL_MAX: "must be >= N, got X" instead.
+CLI::Validator at_least(double lo) {
+  return CLI::Validator(
+      [lo](std::string& text) -> std::string {
+        double v = 0.0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v)) return "expected a number, got '" + text + "'";
+        if (!(v >= lo)) return "must be >= " + CLI::detail::to_string(lo) + ", got " + text;
+        return "";
+      },
+      "NUMBER >= " + CLI::detail::to_string(lo));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cti;
@@ -61,7 +85,7 @@ int main(int argc, char** argv) {
   plan->add_option("--figures", plan_args.figures_dir, "write SVG figures (map, coordination functions) here");
   plan->add_option("--set", plan_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double plan_budget = 0.0;
-  auto* plan_budget_opt = plan->add_option("--time-budget", plan_budget, kBudgetHelp);
+  auto* plan_budget_opt = plan->add_option("--time-budget", plan_budget, kBudgetHelp)->check(at_least(0));
   plan->callback([&] {
     if (plan_budget_opt->count()) plan_args.time_budget = plan_budget;
     action = [&] { return cmd_plan(plan_args, io); };
@@ -86,7 +110,7 @@ int main(int argc, char** argv) {
       ->required();
   sim->add_option("--set", sim_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double sim_budget = 0.0;
-  auto* sim_budget_opt = sim->add_option("--time-budget", sim_budget, kBudgetHelp);
+  auto* sim_budget_opt = sim->add_option("--time-budget", sim_budget, kBudgetHelp)->check(at_least(0));
   sim->callback([&] {
     if (sim_budget_opt->count()) sim_args.time_budget = sim_budget;
     if (sim_scale_opt->count()) sim_args.speed_scale = sim_speed_scale;
@@ -104,7 +128,7 @@ int main(int argc, char** argv) {
   cmp->add_option("--json", cmp_args.json_out, "write the comparison to this JSON file");
   cmp->add_option("--set", cmp_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double cmp_budget = 0.0;
-  auto* cmp_budget_opt = cmp->add_option("--time-budget", cmp_budget, kBudgetHelp);
+  auto* cmp_budget_opt = cmp->add_option("--time-budget", cmp_budget, kBudgetHelp)->check(at_least(0));
   cmp->callback([&] {
     if (cmp_budget_opt->count()) cmp_args.time_budget = cmp_budget;
     std::string item;
@@ -124,18 +148,19 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run an experiment file's cases in parallel, resumably, and write its tables and figures");
   run->add_option("EXPERIMENT", run_args.experiment, "experiment YAML file")->required();
   run->add_option("--out", run_args.out_dir, "folder for runs.jsonl, results.csv, summary.md and figures/")->required();
-  run->add_option("--jobs,-j", run_args.jobs, "cases run at once (default: the hardware concurrency)")->check(CLI::NonNegativeNumber);
+  run->add_option("--jobs,-j", run_args.jobs, "cases run at once (default: the hardware concurrency)")->check(at_least(0));
   auto* run_resume = run->add_flag("--resume", run_args.resume, "finish an interrupted run in --out, skipping recorded cases");
   run->add_flag("--force", run_args.force, "replace the results of an earlier run in --out")->excludes(run_resume);
   auto* run_max_opt = run->add_option("--max-cases", run_max_cases, "run at most N cases now (finish later with --resume)")
-                          ->check(CLI::PositiveNumber);
+                          ->check(at_least(1));
   bool run_no_figures = false;
   run->add_flag("--no-figures", run_no_figures,
                 "skip the publication figures (PDF, PNG) that scripts/figures.py makes when Python with matplotlib is there");
   double run_budget = 0.0;
   auto* run_budget_opt = run->add_option("--time-budget", run_budget,
                                          "seconds each case's planning may take (sets planner.time_budget_s for every "
-                                         "case); a case past it is recorded as failed");
+                                         "case); a case past it is recorded as failed")
+                            ->check(at_least(0));
   run->callback([&] {
     if (run_max_opt->count()) run_args.max_cases = run_max_cases;
     if (run_budget_opt->count()) run_args.time_budget = run_budget;
