@@ -34,6 +34,7 @@ py::dict planner_dict(const PlannerOptions& p) {
   d["allow_lethal_crossing"] = p.allow_lethal_crossing;
   d["clearance_margin"] = p.clearance_margin;
   d["boundary_edges"] = p.boundary_edges;
+  d["time_budget_s"] = p.time_budget_s;
   return d;
 }
 

@@ -72,5 +72,10 @@ def test_a_k_sweep_through_dicts(magicc_lab):
 
 def test_every_planner_key_survives_a_round_trip(magicc_lab):
     d = magicc_lab.to_dict()
-    d["planner"]["tail_tolerance"] = 1e-3  # not the default, so a dropped key shows
-    assert cti.scenario_from_dict(d).to_dict()["planner"]["tail_tolerance"] == 1e-3
+    # None of them the default, so a dropped key shows.
+    changed = {"k": 7, "m": 4, "exposure": "gauss_legendre", "distance_floor": 0.01, "gl_rel_tol": 1e-6,
+               "tail_tolerance": 1e-3, "allow_extension": False, "allow_lethal_crossing": True,
+               "clearance_margin": 0.05, "boundary_edges": False, "time_budget_s": 30.0}
+    assert set(changed) == set(d["planner"]), "a planner key this test does not change"
+    d["planner"].update(changed)
+    assert cti.scenario_from_dict(d).to_dict()["planner"] == changed
