@@ -18,6 +18,7 @@
 #include "core/model/scenario_io.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "formulations/decoupled.hpp"
+#include "plan_walk.hpp"
 #include "test_support.hpp"
 
 namespace cti {
@@ -38,64 +39,12 @@ std::string describe(const RandomScenarioParams& p, unsigned seed, const Regime&
   return o.str();
 }
 
-// Walks every vehicle's trajectory of `plan` with the test's own checks; returns the number
-// of loiter loops flown.
+// Walks every vehicle's trajectory of `plan` with the tests' own checks (plan_walk.hpp, shared
+// with the fuzz driver); returns the number of loiter loops flown.
 int walk_plan(const Scenario& s, const PlanningState& st, const TeamPlan& plan, const std::string& tag) {
-  int loops = 0;
-  for (const VehiclePlan& v : plan.vehicles) {
-    const VehicleSpec& spec = s.vehicles[v.vehicle];
-    const std::vector<PathSegment>& segs = v.trajectory.segments();
-    SCOPED_TRACE(tag + ", vehicle " + v.id);
-    loops += v.loops;
-    EXPECT_FALSE(segs.empty());
-    if (segs.empty()) continue;
-    EXPECT_GE(v.speed, spec.v_min);
-    EXPECT_LE(v.speed, spec.v_max);
-    double length = 0.0, exposure = 0.0, clearance = INFINITY;
-    for (size_t k = 0; k < segs.size(); ++k) {
-      length += segment_length(segs[k]);
-      exposure += testing_support::segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
-      if (const auto* a = std::get_if<ArcSegment>(&segs[k])) {
-        EXPECT_GE(a->radius, v.speed / spec.psi_dot_max * (1 - 1e-12)) << "arc " << k;
-      }
-      if (k > 0) {
-        EXPECT_LT((segment_end(segs[k - 1]) - segment_start(segs[k])).norm(), 1e-9 * s.field.diagonal()) << "join " << k;
-        const double h0 = segment_heading(segs[k - 1], segment_length(segs[k - 1]));
-        const double h1 = segment_heading(segs[k], 0.0);
-        if (segment_length(segs[k - 1]) > 1e-6 && segment_length(segs[k]) > 1e-6) {
-          EXPECT_NEAR(wrap_angle(h1 - h0), 0.0, 1e-6) << "heading at join " << k;
-        }
-      }
-      for (int i = 0; i <= 200; ++i) {
-        const Vec2 q = segment_point(segs[k], segment_length(segs[k]) * i / 200.0);
-        for (const Threat& t : st.known_threats) clearance = std::min(clearance, (q - t.position).norm() - t.lethal_radius);
-      }
-    }
-    EXPECT_LT((segment_start(segs.front()) - spec.start).norm(), 1e-9 * s.field.diagonal());
-    EXPECT_NEAR(wrap_angle(segment_heading(segs.front(), 0.0) - spec.start_heading), 0.0, 1e-9);
-    EXPECT_LT((segment_end(segs.back()) - spec.target).norm(), 1e-9 * s.field.diagonal());
-    // length = speed x (theta* - t0): every vehicle arrives at theta*.
-    EXPECT_NEAR(length, v.speed * (plan.tot - st.time), 1e-9 * length);
-    EXPECT_NEAR(v.trajectory.end_time(), plan.tot, 1e-9 * plan.tot);
-    EXPECT_GE(clearance, 0.0) << "the trajectory enters a lethal radius";
-    // Arrival is the closest approach inside the target's capture radius: no sampled local
-    // minimum of the distance to the target within it may come before the end.
-    const double capture = s.capture_radius_of(spec), step = capture / 50.0;
-    double walked = 0.0, prev2 = INFINITY, prev = INFINITY, early = 0.0;
-    for (size_t k = 0; k < segs.size(); ++k) {
-      const double Lk = segment_length(segs[k]);
-      const int n = std::max(1, static_cast<int>(std::ceil(Lk / step)));
-      for (int i = k == 0 ? 0 : 1; i <= n; ++i) {
-        const double d = (segment_point(segs[k], Lk * i / n) - spec.target).norm();
-        if (prev <= capture && prev <= prev2 && prev < d && early == 0.0) early = length - (walked + Lk * (i - 1) / n);
-        prev2 = prev, prev = d;
-      }
-      walked += Lk;
-    }
-    EXPECT_LE(early, 2.0 * step) << "the trajectory passes within the capture radius " << early << " m before its end";
-    EXPECT_NEAR(v.exposure, exposure, 1e-6 * exposure);
-  }
-  return loops;
+  const testing_support::WalkResult r = testing_support::walk_plan(s, st, plan);
+  EXPECT_TRUE(r.ok()) << tag << ": " << r.summary();
+  return r.loops;
 }
 
 TEST(PlanIsTheFlight, RandomMissionsAcrossTheHardRegimes) {
