@@ -102,3 +102,6 @@ if(CTI_PYTHON3)
 else()
   message(STATUS "python3 not found: the figure tests (tests/python) are not registered")
 endif()
+
+# The fuzz harness: cti_fuzz and the fuzz_smoke test (tests/fuzz).
+add_subdirectory(fuzz)

@@ -1,0 +1,313 @@
+#include "fuzz/fuzz_case.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <new>
+#include <regex>
+
+#include "core/model/input_error.hpp"
+#include "core/model/planning_error.hpp"
+#include "core/model/scenario_io.hpp"
+#include "core/planning/plan_check.hpp"
+#include "core/simulation/simulator.hpp"
+#include "formulations/builtin.hpp"
+#include "plan_walk.hpp"
+
+namespace cti::fuzz {
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::Ok: return "ok";
+    case Outcome::InputError: return "input_error";
+    case Outcome::NoPlan: return "no_plan";
+    case Outcome::Budget: return "budget";
+    case Outcome::InternalError: return "internal_error";
+    case Outcome::InvariantBroken: return "invariant_broken";
+    case Outcome::BadMessage: return "bad_message";
+    case Outcome::Crash: return "crash";
+    case Outcome::Sanitizer: return "sanitizer";
+    case Outcome::Timeout: return "timeout";
+    case Outcome::Oom: return "oom";
+  }
+  return "?";
+}
+
+bool outcome_from_string(const std::string& name, Outcome* out) {
+  for (int i = 0; i < kOutcomeCount; ++i)
+    if (name == to_string(static_cast<Outcome>(i))) {
+      *out = static_cast<Outcome>(i);
+      return true;
+    }
+  return false;
+}
+
+bool is_failure(Outcome o) {
+  return !(o == Outcome::Ok || o == Outcome::InputError || o == Outcome::NoPlan || o == Outcome::Budget);
+}
+
+int exit_code(Outcome o) {
+  switch (o) {
+    case Outcome::Ok: return 0;
+    case Outcome::InputError: return 2;
+    case Outcome::NoPlan: return 3;
+    case Outcome::Budget: return 4;
+    case Outcome::InternalError: return 1;
+    case Outcome::InvariantBroken: return 5;
+    case Outcome::BadMessage: return 6;
+    default: return 7;  // decided by the parent, never a child's own status
+  }
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+bool id_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; }
+
+// Whether `id` occurs in `text` as a whole token.
+bool mentions(const std::string& text, const std::string& id) {
+  if (id.empty()) return false;
+  for (size_t at = text.find(id); at != std::string::npos; at = text.find(id, at + 1)) {
+    const bool left = at == 0 || !id_char(text[at - 1]);
+    const size_t end = at + id.size();
+    const bool right = end >= text.size() || !id_char(text[end]) ||
+                       (text[end] == '.' && (end + 1 >= text.size() || !id_char(text[end + 1])));
+    if (left && right) return true;
+  }
+  return false;
+}
+
+// Empty when an exit-3 message names vehicles as it should: by id, at least one of them, and
+// never by an index ("vehicles 0 and 1", "vehicle #2") that is no vehicle's id.
+std::string vehicle_naming_problem(const std::string& msg, const Scenario& s) {
+  static const std::regex by_number(R"((?:vehicles?|UAVs?|robots?)\s+(?:index\s+|#)?(\d+)((?:\s*(?:,|and)\s*\d+)*))",
+                                    std::regex::icase);
+  for (auto it = std::sregex_iterator(msg.begin(), msg.end(), by_number); it != std::sregex_iterator(); ++it) {
+    const std::string all = (*it)[0].str();
+    static const std::regex digits(R"(\d+)");
+    for (auto d = std::sregex_iterator(all.begin(), all.end(), digits); d != std::sregex_iterator(); ++d)
+      if (!s.find_vehicle((*d)[0].str())) return fmt::format("names a vehicle by the number {} (\"{}\"), no vehicle's id", (*d)[0].str(), all);
+  }
+  for (const VehicleSpec& v : s.vehicles)
+    if (mentions(msg, v.id)) return "";
+  return "names no vehicle by its id";
+}
+
+struct Classified {
+  Outcome outcome;
+  std::string message;
+};
+
+// The CLI's exit code for an exception (run_guarded), refined by the message rules.
+Classified classify_exception(std::exception_ptr e, const std::string& file, const Scenario* s) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const InputError& x) {
+    const std::string what = x.what();
+    if (x.file() != file || what.find(file) == std::string::npos)
+      return {Outcome::BadMessage, "exit 2 names the file '" + x.file() + "', not " + file + ": " + what};
+    if (x.key().empty()) return {Outcome::BadMessage, "exit 2 names no key: " + what};
+    return {Outcome::InputError, what};
+  } catch (const TimeBudgetExceeded& x) {
+    const std::string what = x.what();
+    if (x.stage().empty()) return {Outcome::BadMessage, "a time budget error names no stage: " + what};
+    if (s && !x.vehicle().empty() && !s->find_vehicle(x.vehicle()))
+      return {Outcome::BadMessage, "a time budget error names vehicle '" + x.vehicle() + "', no vehicle's id: " + what};
+    return {Outcome::Budget, what};
+  } catch (const PlanningError& x) {
+    const std::string what = x.what();
+    if (s) {
+      const std::string problem = vehicle_naming_problem(what, *s);
+      if (!problem.empty()) return {Outcome::BadMessage, "exit 3 " + problem + ": " + what};
+    }
+    return {Outcome::NoPlan, what};
+  } catch (const std::bad_alloc& x) {
+    return {Outcome::InternalError, std::string("std::bad_alloc: ") + x.what()};
+  } catch (const std::exception& x) {
+    return {Outcome::InternalError, x.what()};
+  } catch (...) {
+    return {Outcome::InternalError, "an exception that is no std::exception"};
+  }
+}
+
+bool finite(const Vec2& p) { return p.allFinite(); }
+
+// The closed-loop outputs: finite, speeds in range, and (no pop-ups, no noise, the loop not cut
+// short) every vehicle over its target at the TOT of the plan it flew.
+std::vector<std::string> check_simulation(const SimulationResult& r, bool arrival_expected) {
+  std::vector<std::string> v;
+  const Scenario& sc = r.scenario;
+  auto id = [&](int i) { return i >= 0 && static_cast<size_t>(i) < sc.vehicles.size() ? sc.vehicles[i].id : std::to_string(i); };
+  if (!std::isfinite(r.end_time)) v.push_back(fmt::format("the run ends at {}", r.end_time));
+  if (!std::isfinite(r.planned_tot)) v.push_back(fmt::format("planned TOT {}", r.planned_tot));
+  if (!std::isfinite(r.final_planned_tot)) v.push_back(fmt::format("final planned TOT {}", r.final_planned_tot));
+  if (r.all_arrived() && !std::isfinite(r.tot_spread)) v.push_back(fmt::format("every vehicle arrived but the spread is {}", r.tot_spread));
+  size_t bad_samples = 0, bad_speed = 0;
+  std::string first_bad;
+  for (const SimulationSample& x : r.samples) {
+    const bool ok = std::isfinite(x.time) && finite(x.position) && std::isfinite(x.heading) && std::isfinite(x.speed) &&
+                    finite(x.desired) && std::isfinite(x.range_to_target);
+    if (!ok && bad_samples++ == 0)
+      first_bad = fmt::format("t {} vehicle {} at ({}, {}) heading {} speed {} desired ({}, {})", x.time, id(x.vehicle),
+                              x.position.x(), x.position.y(), x.heading, x.speed, x.desired.x(), x.desired.y());
+    if (x.vehicle >= 0 && static_cast<size_t>(x.vehicle) < sc.vehicles.size()) {
+      const VehicleSpec& spec = sc.vehicles[x.vehicle];
+      if (!(x.speed >= spec.v_min * (1 - 1e-9) && x.speed <= spec.v_max * (1 + 1e-9)) && bad_speed++ == 0)
+        v.push_back(fmt::format("vehicle {} flies at {} m/s at t = {} s, outside [{}, {}]", spec.id, x.speed, x.time,
+                                spec.v_min, spec.v_max));
+    }
+  }
+  if (bad_samples) v.push_back(fmt::format("{} non-finite samples, the first: {}", bad_samples, first_bad));
+  for (const VehicleMetrics& m : r.vehicles) {
+    if (!std::isfinite(m.exposure) || m.exposure < 0) v.push_back(fmt::format("vehicle {}: exposure {}", m.id, m.exposure));
+    if (!std::isfinite(m.flown_length)) v.push_back(fmt::format("vehicle {}: flown length {}", m.id, m.flown_length));
+    if (!sc.threats.empty() && !std::isfinite(m.min_threat_distance))
+      v.push_back(fmt::format("vehicle {}: min threat distance {}", m.id, m.min_threat_distance));
+    if (m.arrival_time && (!std::isfinite(*m.arrival_time) || !std::isfinite(m.tot_error)))
+      v.push_back(fmt::format("vehicle {}: arrives at {}, off by {}", m.id, *m.arrival_time, m.tot_error));
+    if (!std::isfinite(m.planned_tot)) v.push_back(fmt::format("vehicle {}: planned TOT {}", m.id, m.planned_tot));
+  }
+  for (const ReplanEvent& e : r.replans) {
+    if (!std::isfinite(e.planner_ms) || !std::isfinite(e.requested_time))
+      v.push_back(fmt::format("a replan at {} s took {} ms", e.requested_time, e.planner_ms));
+    if (e.status == ReplanStatus::Ok && !std::isfinite(e.planned_tot))
+      v.push_back(fmt::format("the replan at {} s planned TOT {}", e.requested_time, e.planned_tot));
+  }
+  if (arrival_expected && !r.plans.empty()) {
+    const TeamPlan& plan = r.plans.front().plan;
+    // Tracking without noise: within a few control periods of the plan (MagiccLab's bound is
+    // 1.5 periods), plus 1 % of the flight: the vehicle at v_max (the TOT is the earliest
+    // time the team can make) cannot make up the lag each corner at the turn-rate limit costs
+    // it (measured: up to 0.8 % at a tick's turn of 0.1 rad).
+    const double tol = 3.0 * r.control_period + 1e-2 * (plan.tot - r.plans.front().applied_time);
+    for (const VehiclePlan& vp : plan.vehicles) {
+      if (vp.vehicle < 0 || static_cast<size_t>(vp.vehicle) >= r.vehicles.size()) continue;
+      const VehicleMetrics& m = r.vehicles[vp.vehicle];
+      if (!m.arrival_time)
+        v.push_back(fmt::format("vehicle {} never arrives (plan TOT {} s, run ended at {} s, miss {} m, capture {} m)", m.id,
+                                vp.tot, r.end_time, m.miss_distance, capture_radius(sc, sc.vehicles[vp.vehicle])));
+      else if (!(std::abs(*m.arrival_time - vp.tot) <= tol))
+        v.push_back(fmt::format("vehicle {} arrives at {} s, its plan's TOT is {} s (tolerance {} s)", m.id,
+                                *m.arrival_time, vp.tot, tol));
+    }
+  }
+  return v;
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& prefix = "") {
+  std::string out;
+  for (const std::string& x : v) out += (out.empty() ? "" : "; ") + prefix + x;
+  return out;
+}
+
+}  // namespace
+
+CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
+  CaseResult res;
+  auto fail_with = [&res](const Classified& c) {
+    res.outcome = c.outcome;
+    res.message = c.message;
+    return res;
+  };
+  Scenario s;
+  try {
+    s = load_scenario_from_string(g.yaml, g.file);
+  } catch (...) {
+    return fail_with(classify_exception(std::current_exception(), g.file, nullptr));
+  }
+  std::unique_ptr<Formulation> f;
+  const PlanningState st = PlanningState::initial(s);
+  TeamPlan plan;
+  const auto t0 = Clock::now();
+  try {
+    f = builtin_formulations().create(o.formulation, s.formulation_options, "--formulation");
+    plan = f->plan(s, st);
+  } catch (...) {
+    res.plan_ms = ms_since(t0);
+    const Classified c = classify_exception(std::current_exception(), g.file, &s);
+    if (c.outcome == Outcome::NoPlan && c.message.find("the plan is not what the vehicles would fly") != std::string::npos)
+      res.notes = "self-check";  // the formulation's own plan check refused its plan (exit 3)
+    return fail_with(c);
+  }
+  res.plan_ms = ms_since(t0);
+
+  // The plan as it would exit 0: the planner's own check and the independent walk.
+  std::vector<std::string> broken;
+  const bool coordinated = o.formulation != "independent";
+  PlanCheckOptions pc;
+  pc.simultaneous = coordinated;
+  const PlanCheck check = check_plan(s, st, plan, pc);
+  if (!check.ok()) broken.push_back("check_plan: " + check.summary(s));
+  testing_support::WalkOptions wo;
+  wo.simultaneous = coordinated;
+  wo.check_exposure = o.check_exposure && static_cast<int>(st.known_threats.size()) <= o.max_exposure_threats;
+  const testing_support::WalkResult walk = testing_support::walk_plan(s, st, plan, wo);
+  if (!walk.ok()) broken.push_back("walk: " + walk.summary());
+  if (!broken.empty()) {
+    res.outcome = Outcome::InvariantBroken;
+    res.message = join(broken);
+    return res;
+  }
+  if (!o.simulate) return res;
+
+  // The closed loop, short: the driver's bound on ticks unless the family set the simulation
+  // options to extremes that must be flown as given.
+  SimulationOptions so = s.simulation;
+  bool cut_short = false;
+  bool popups = false;
+  for (const Threat& t : s.threats) popups = popups || t.detection != Detection::Known;
+  if (g.bound_simulation && std::isfinite(plan.tot) && plan.tot > 0.0) {
+    const double horizon = so.time_limit > 0.0 ? so.time_limit : (popups ? 4.0 : 2.0) * plan.tot / so.speed_scale;
+    double psi = 0.0;
+    for (const VehicleSpec& v : s.vehicles) psi = std::max(psi, v.psi_dot_max);
+    if (horizon * so.control_rate_hz > static_cast<double>(o.max_ticks)) {
+      const double rate = o.max_ticks / horizon;
+      if (rate >= 5.0 * psi) {
+        so.control_rate_hz = rate;
+        res.notes += fmt::format("control rate lowered to {:.6g} Hz; ", rate);
+      } else {
+        so.time_limit = o.max_ticks / so.control_rate_hz;
+        cut_short = true;
+        res.notes += fmt::format("simulation cut short at {:.6g} s; ", so.time_limit);
+      }
+    } else if (popups && so.time_limit == 0.0) {
+      so.time_limit = horizon;  // replans may move the TOT later: the bound holds regardless
+    }
+  }
+  // Extreme simulation options (a time limit of 1e-300 s) may end the run before anyone arrives.
+  const bool arrival_expected = g.bound_simulation && !popups && so.position_noise_std == 0.0 && !cut_short;
+  const auto t1 = Clock::now();
+  SimulationResult r;
+  try {
+    r = simulate(s, *f, so);
+  } catch (...) {
+    res.simulate_ms = ms_since(t1);
+    Classified c = classify_exception(std::current_exception(), g.file, &s);
+    c.message = "simulate: " + c.message;
+    return fail_with(c);
+  }
+  res.simulate_ms = ms_since(t1);
+  for (const ReplanEvent& e : r.replans)
+    if (e.status == ReplanStatus::Error) {
+      res.outcome = Outcome::InternalError;
+      res.message = fmt::format("simulate: the replan at {} s failed with an internal error: {}", e.requested_time, e.message);
+      return res;
+    }
+  const std::vector<std::string> sim = check_simulation(r, arrival_expected);
+  if (!sim.empty()) {
+    res.outcome = Outcome::InvariantBroken;
+    res.message = join(sim, "simulate: ");
+    return res;
+  }
+  if (r.total_hits > 0) res.notes += fmt::format("{} hits in the closed loop; ", r.total_hits);
+  if (r.replan_failures > 0) res.notes += fmt::format("{} replans failed; ", r.replan_failures);
+  return res;
+}
+
+}  // namespace cti::fuzz
