@@ -13,3 +13,32 @@ add_test(NAME fuzz_smoke
   COMMAND cti_fuzz --seed 2026 --count ${CTI_FUZZ_SMOKE_COUNT} --jobs 2 --timeout-s 120 --quiet
           --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_smoke)
 set_tests_properties(fuzz_smoke PROPERTIES LABELS slow PROCESSORS 2 TIMEOUT 1200)
+
+# The harness must see what it is there to see: each deliberate fault (--inject) in a mission
+# that otherwise plans and flies (magicc_lab) gets its class, or the fuzz counts mean nothing.
+# A broken plan must be seen by the independent walk too (tests/plan_walk.hpp), not only by
+# check_plan: FAULT=CLASS+walk asks for "walk:" in the message.
+set(fuzz_faults
+  speed=invariant_broken+walk tot=invariant_broken+walk cost=invariant_broken+walk
+  threat=invariant_broken+walk sim_nan=invariant_broken throw=internal_error bad_alloc=internal_error
+  exit=internal_error index_message=bad_message keyless_input=bad_message crash=crash abort=crash
+  hang=timeout memory=oom)
+if(CTI_SANITIZE)
+  list(APPEND fuzz_faults heap_overflow=sanitizer signed_overflow=sanitizer)
+endif()
+foreach(entry IN LISTS fuzz_faults)
+  string(REGEX MATCH "^[a-z_]+" fault "${entry}")
+  string(REGEX REPLACE "^[a-z_]+=([a-z_]+).*" "\\1" class "${entry}")
+  set(expect "magicc_lab.yaml ${class} \\[file\\]")
+  if(entry MATCHES "\\+walk$")
+    string(APPEND expect ".*walk:")
+  endif()
+  add_test(NAME fuzz_detects_${fault}
+    COMMAND cti_fuzz --scenario ${PROJECT_SOURCE_DIR}/experiments/scenarios/magicc_lab.yaml --inject ${fault}
+            --timeout-s 3 --memory-mb 300 --quiet)
+  set_tests_properties(fuzz_detects_${fault} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${expect}")
+endforeach()
+# And a mission that plans and flies is ok: the checks do not fail everything.
+add_test(NAME fuzz_passes_magicc_lab
+  COMMAND cti_fuzz --scenario ${PROJECT_SOURCE_DIR}/experiments/scenarios/magicc_lab.yaml --quiet)
+set_tests_properties(fuzz_passes_magicc_lab PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "magicc_lab.yaml ok \\[file\\]")

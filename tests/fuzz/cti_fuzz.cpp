@@ -73,6 +73,7 @@ struct Args {
                "                [--memory-mb M] [--out DIR] [--family F[,F...]] [--time-budget-s B]\n"
                "                [--max-ticks K] [--formulation NAME] [--threads N] [--no-simulate]\n"
                "                [--no-exposure-check] [--scenario FILE] [--print-yaml] [--no-fork] [--quiet]\n"
+               "                [--inject FAULT] (a deliberate fault, to test the harness)\n"
                "                [--list-families]\n",
                problem.c_str());
   std::exit(64);
@@ -104,6 +105,12 @@ Args parse(int argc, char** argv) {
     else if (k == "--max-ticks") a.cases.max_ticks = static_cast<long>(number_arg("max-ticks", value()));
     else if (k == "--time-budget-s") a.gen.time_budget_s = number_arg("time-budget-s", value());
     else if (k == "--formulation") a.cases.formulation = value();
+    else if (k == "--inject") {
+      a.cases.inject = value();
+      const auto& known = injections();
+      if (std::find(known.begin(), known.end(), a.cases.inject) == known.end())
+        usage("no injection '" + a.cases.inject + "'");
+    }
     else if (k == "--out") a.out = value();
     else if (k == "--scenario") a.scenario_file = value(), a.replay = true, a.count = 1;
     else if (k == "--family") {

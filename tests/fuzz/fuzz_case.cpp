@@ -9,6 +9,10 @@
 #include <memory>
 #include <new>
 #include <regex>
+#include <thread>
+#include <csignal>
+#include <cstdlib>
+#include <limits>
 
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
@@ -208,6 +212,71 @@ std::string join(const std::vector<std::string>& v, const std::string& prefix = 
 
 }  // namespace
 
+const std::vector<std::string>& injections() {
+  static const std::vector<std::string> names = {"speed", "tot", "cost", "threat", "sim_nan", "throw", "bad_alloc",
+                                                 "index_message", "keyless_input", "crash", "abort", "hang", "memory",
+                                                 "exit", "heap_overflow", "signed_overflow"};
+  return names;
+}
+
+namespace {
+
+// Faults in the process itself, at the planning stage.
+void inject_process_fault(const std::string& what, const Scenario& s) {
+  if (what == "throw") throw std::runtime_error("injected: an internal check failed");
+  if (what == "bad_alloc") throw std::bad_alloc();
+  if (what == "index_message") throw PlanningError("injected: vehicles 0 and 1 have no common TOT");
+  if (what == "keyless_input") throw InputError(s.source_file, 0, "", "injected: a problem without a key");
+  if (what == "crash") std::raise(SIGSEGV);
+  if (what == "abort") std::abort();
+  if (what == "exit") std::exit(1);  // library code that exits
+  if (what == "hang")
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  if (what == "memory") {  // grows until the parent's limit stops it
+    std::vector<std::vector<char>> hog;
+    for (;;) {
+      hog.emplace_back(16 << 20, 'x');
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  if (what == "heap_overflow") {  // AddressSanitizer: heap-buffer-overflow
+    volatile char* p = new char[8];
+    volatile int i = 8;
+    p[i] = 1;
+    delete[] p;
+  }
+  if (what == "signed_overflow") {  // UndefinedBehaviorSanitizer: signed integer overflow
+    volatile int big = std::numeric_limits<int>::max();
+    volatile int one = 1;
+    volatile int sum = big + one;
+    (void)sum;
+  }
+}
+
+// Faults in a plan that exits 0: each must break an invariant the checks see.
+void inject_plan_fault(const std::string& what, TeamPlan& plan, PlanningState& st) {
+  if (plan.vehicles.empty()) return;
+  VehiclePlan& v = plan.vehicles.front();
+  if (what == "speed") {  // 10 % over v_max, arriving early
+    v.speed *= 1.1;
+    v.trajectory = Trajectory(v.trajectory.segments(), v.trajectory.speed() * 1.1, v.trajectory.start_time());
+  } else if (what == "tot") {  // the team told one time, the trajectories another
+    plan.tot += 1e-3 * (plan.tot - st.time) + 1e-9;
+  } else if (what == "cost") {  // a cost that is not J(L, E, v) of the trajectory
+    v.cost *= 1.01;
+    plan.team_cost += 0.01 * v.cost / 1.01;
+  } else if (what == "threat") {  // a known threat on the path, as if the planner ignored it
+    const PathSegment& mid = v.trajectory.segments()[v.trajectory.segments().size() / 2];
+    Threat t;
+    t.id = "INJECTED";
+    t.position = segment_point(mid, 0.5 * segment_length(mid));
+    t.lethal_radius = 1e-6 * std::max(1.0, v.length);
+    st.known_threats.push_back(t);
+  }
+}
+
+}  // namespace
+
 CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
   CaseResult res;
   auto fail_with = [&res](const Classified& c) {
@@ -222,11 +291,12 @@ CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
     return fail_with(classify_exception(std::current_exception(), g.file, nullptr));
   }
   std::unique_ptr<Formulation> f;
-  const PlanningState st = PlanningState::initial(s);
+  PlanningState st = PlanningState::initial(s);
   TeamPlan plan;
   const auto t0 = Clock::now();
   try {
     f = builtin_formulations().create(o.formulation, s.formulation_options, "--formulation");
+    inject_process_fault(o.inject, s);
     plan = f->plan(s, st);
   } catch (...) {
     res.plan_ms = ms_since(t0);
@@ -236,6 +306,7 @@ CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
     return fail_with(c);
   }
   res.plan_ms = ms_since(t0);
+  if (!o.inject.empty()) inject_plan_fault(o.inject, plan, st);
 
   // The plan as it would exit 0: the planner's own check and the independent walk.
   std::vector<std::string> broken;
@@ -293,6 +364,7 @@ CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
     return fail_with(c);
   }
   res.simulate_ms = ms_since(t1);
+  if (o.inject == "sim_nan" && !r.samples.empty()) r.samples.back().position.x() = std::nan("");
   for (const ReplanEvent& e : r.replans)
     if (e.status == ReplanStatus::Error) {
       res.outcome = Outcome::InternalError;

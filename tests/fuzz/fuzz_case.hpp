@@ -21,6 +21,7 @@
 //
 // No printing and no exit here: the driver's main does both.
 #include <string>
+#include <vector>
 
 #include "fuzz/scenario_generator.hpp"
 
@@ -54,7 +55,16 @@ struct CaseOptions {
   bool simulate = true;
   bool check_exposure = true;    // the walk's quadrature oracle (every threat at every point)
   int max_exposure_threats = 200;  // above this many known threats the oracle is skipped
+  // A deliberate fault, to show that the harness classifies it (tests/fuzz/CMakeLists.txt):
+  // "speed", "tot", "cost", "threat" (a plan that breaks an invariant), "sim_nan" (a
+  // non-finite closed-loop sample), "throw", "bad_alloc", "index_message" (exit 3 naming
+  // vehicles by index), "keyless_input" (exit 2 naming no key), "crash", "abort", "hang",
+  // "memory", "exit", "heap_overflow", "signed_overflow". Empty: none.
+  std::string inject;
 };
+
+// The faults `inject` knows.
+const std::vector<std::string>& injections();
 
 struct CaseResult {
   Outcome outcome = Outcome::Ok;
