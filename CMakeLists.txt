@@ -52,8 +52,12 @@ include(CMakePackageConfigHelpers)
 
 set(CTI_WARNINGS -Wall -Wextra -Wpedantic)
 if(CTI_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not part of "undefined": a double too large for its integer is
+  # undefined behaviour all the same (GCC 12 drops the check at -O1 where it folds the cast, as
+  # for static_cast<long>(std::ceil(x)); it keeps it elsewhere).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 find_program(CTI_CCACHE ccache)
 if(CTI_CCACHE AND PROJECT_IS_TOP_LEVEL AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

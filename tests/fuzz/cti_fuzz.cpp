@@ -30,7 +30,6 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -233,7 +232,8 @@ Report finish(Running& c, int status) {
     r.outcome = Outcome::Crash;
     r.message = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
   } else if (WIFEXITED(status) && WEXITSTATUS(status) == kSanitizerExit) {
-    r.outcome = Outcome::Sanitizer;
+    // AddressSanitizer catches SIGSEGV, SIGBUS and SIGFPE itself: a crash all the same.
+    r.outcome = c.err.find("AddressSanitizer:DEADLYSIGNAL") != std::string::npos ? Outcome::Crash : Outcome::Sanitizer;
     r.message = sanitizer_line(c.err);
   } else {
     parse_report(c.report, r);
@@ -360,10 +360,15 @@ int main(int argc, char** argv) {
     const std::string failures = a.out + "/failures";
     mkdir(failures.c_str(), 0755);
     // Failures of an earlier run into the same folder would read as this one's.
-    static const std::regex ours(R"([0-9]+-[0-9]+-[a-z_]+\.(yaml|txt))");
+    auto ours = [](const std::string& n) {  // SEED-INDEX-CLASS.yaml or .txt
+      const size_t a = n.find('-'), b = a == std::string::npos ? a : n.find('-', a + 1);
+      const bool ext = n.size() > 5 && (n.compare(n.size() - 5, 5, ".yaml") == 0 || n.compare(n.size() - 4, 4, ".txt") == 0);
+      return b != std::string::npos && ext && a > 0 && n.find_first_not_of("0123456789") == a &&
+             n.find_first_not_of("0123456789", a + 1) == b;
+    };
     if (DIR* d = opendir(failures.c_str())) {
       while (const dirent* e = readdir(d))
-        if (std::regex_match(e->d_name, ours)) unlink((failures + "/" + e->d_name).c_str());
+        if (ours(e->d_name)) unlink((failures + "/" + e->d_name).c_str());
       closedir(d);
     }
   }

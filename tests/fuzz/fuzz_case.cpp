@@ -8,7 +8,8 @@
 #include <cmath>
 #include <memory>
 #include <new>
-#include <regex>
+#include <sstream>
+#include <cstring>
 #include <thread>
 #include <csignal>
 #include <cstdlib>
@@ -87,16 +88,37 @@ bool mentions(const std::string& text, const std::string& id) {
   return false;
 }
 
+std::string strip(std::string w) {
+  while (!w.empty() && std::strchr("([{\"'", w.front())) w.erase(0, 1);
+  while (!w.empty() && std::strchr(",;:.)]}\"'", w.back())) w.pop_back();
+  return w;
+}
+
+bool all_digits(const std::string& w) {
+  return !w.empty() && std::all_of(w.begin(), w.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+}
+
 // Empty when an exit-3 message names vehicles as it should: by id, at least one of them, and
-// never by an index ("vehicles 0 and 1", "vehicle #2") that is no vehicle's id.
+// never by an index ("vehicles 0 and 1", "vehicle #2", "vehicle index 3") that is no
+// vehicle's id.
 std::string vehicle_naming_problem(const std::string& msg, const Scenario& s) {
-  static const std::regex by_number(R"((?:vehicles?|UAVs?|robots?)\s+(?:index\s+|#)?(\d+)((?:\s*(?:,|and)\s*\d+)*))",
-                                    std::regex::icase);
-  for (auto it = std::sregex_iterator(msg.begin(), msg.end(), by_number); it != std::sregex_iterator(); ++it) {
-    const std::string all = (*it)[0].str();
-    static const std::regex digits(R"(\d+)");
-    for (auto d = std::sregex_iterator(all.begin(), all.end(), digits); d != std::sregex_iterator(); ++d)
-      if (!s.find_vehicle((*d)[0].str())) return fmt::format("names a vehicle by the number {} (\"{}\"), no vehicle's id", (*d)[0].str(), all);
+  std::vector<std::string> words;
+  std::istringstream in(msg);
+  for (std::string w; in >> w;) words.push_back(w);
+  for (size_t i = 0; i < words.size(); ++i) {
+    std::string w = strip(words[i]);
+    std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (w != "vehicle" && w != "vehicles" && w != "uav" && w != "uavs" && w != "robot" && w != "robots") continue;
+    size_t j = i + 1;
+    if (j < words.size() && (strip(words[j]) == "index" || strip(words[j]) == "#")) ++j;
+    while (j < words.size()) {
+      std::string t = strip(words[j]);
+      if (!t.empty() && t.front() == '#') t.erase(0, 1);
+      if (!all_digits(t)) break;
+      if (!s.find_vehicle(t)) return "names a vehicle by the number " + t + ", no vehicle's id (\"" + words[i] + " ... " + words[j] + "\")";
+      ++j;
+      if (j < words.size() && strip(words[j]) == "and") ++j;
+    }
   }
   for (const VehicleSpec& v : s.vehicles)
     if (mentions(msg, v.id)) return "";

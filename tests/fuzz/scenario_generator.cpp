@@ -239,14 +239,17 @@ void weights(Rng& g, Spec& s) {
   }
 }
 
-// A control rate that keeps a tick's turn under 0.05 rad and the mission at a few hundred ticks.
+// A control rate that keeps a tick's turn under 0.05 rad, a tick's travel under a tenth of the
+// capture radius (coarser, the tracking error can exceed the capture radius and the vehicle
+// fly past its target) and the mission at a few hundred ticks at least.
 void simulation(Rng& g, Spec& s) {
-  double T = 0.0, psi = 0.0;
+  double T = 0.0, rate = 0.0;
+  const double default_capture = 0.01 * std::hypot(s.width(), s.height());
   for (const VehicleG& v : s.vehicles) {
     T = std::max(T, (1.5 * dist(v.start, v.target) + kPi * v.v_max / v.psi) / v.v_min);
-    psi = std::max(psi, v.psi);
+    rate = std::max({rate, 20.0 * v.psi, 10.0 * v.v_max / (v.capture > 0.0 ? v.capture : default_capture)});
   }
-  const double rate = std::max(300.0 / T, 20.0 * psi);
+  rate = std::max(rate, 300.0 / T);
   s.rate = std::stod(fmt::format("{:.6g}", rate));
   s.sim_seed = static_cast<unsigned>(g.integer(0, 1000));
   if (g.chance(0.1)) s.noise = 1e-3 * s.spacing();
