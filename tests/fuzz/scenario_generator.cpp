@@ -94,6 +94,7 @@ struct Spec {
   double latency_s = 0.0;
   std::string tot_method;  // decoupled.tot_method, "" = default
   Raw raw;
+  double time_budget_s = 0.0;
   bool bound_simulation = true;
   P grid_origin, grid_step;  // the last lattice add_grid laid (cell centres are origin + (i + 1/2) step)
 
@@ -195,18 +196,26 @@ void kinematics(Rng& g, Spec& s, double ratio, double rr) {
 double default_rr(Rng& g) { return g.log_uniform(0.02, 1.0); }
 double default_ratio(Rng& g) { return g.pick(std::vector<double>{1.1, 1.3, 1.5, 2.0}); }
 
-// Starts and targets inside the field, outside every lethal radius, apart from each other.
+// Starts and targets inside the field, outside every lethal radius, the target outside the
+// start's capture radius (1.5 times it: a vehicle that starts inside it has arrived).
 void make_valid(Spec& s) {
+  const double diagonal = std::hypot(s.width(), s.height());
   for (VehicleG& v : s.vehicles) {
     for (P* p : {&v.start, &v.target}) {
       p->x = std::clamp(p->x, s.x0, s.x1);
       p->y = std::clamp(p->y, s.y0, s.y1);
+    }
+    const double capture = v.capture > 0.0 ? v.capture : 0.01 * diagonal;
+    if (!(dist(v.start, v.target) > 1.5 * capture)) {
+      // The far corner of the field from the start, a third of the way there.
+      const P corner = {v.start.x - s.x0 < s.x1 - v.start.x ? s.x1 : s.x0, v.start.y - s.y0 < s.y1 - v.start.y ? s.y1 : s.y0};
+      v.target = lerp(v.start, corner, 0.34);
+    }
+    for (P* p : {&v.start, &v.target})
       for (ThreatG& t : s.threats) {
         const double d = dist(*p, t.pos);
         if (t.lethal >= d) t.lethal = d * 0.999;
       }
-    }
-    if (dist(v.start, v.target) == 0.0) v.target = s.at(0.5, 0.5).x == v.start.x ? s.at(0.9, 0.9) : s.at(0.5, 0.5);
   }
 }
 
@@ -231,6 +240,12 @@ void weights(Rng& g, Spec& s) {
   s.w_L = g.chance(0.9) ? 1.0 : 0.0;
   const double a = s.spacing();
   s.w_T = std::pow(a, 4) / 32.0 * g.log_uniform(0.1, 10.0);
+  // Weights stay within cti's limit (1e12, core/model/input_limits.hpp): in the largest fields
+  // w_L shrinks instead (as magicc_full_scale.yaml's does), the balance of the two kept.
+  if (s.w_T > 1e11) {
+    s.w_L *= 1e11 / s.w_T;
+    s.w_T = 1e11;
+  }
   if (s.w_L == 0.0 && s.w_T == 0.0) s.w_L = 1.0;
   if (g.chance(0.1)) {
     double vmid = 0.0;
@@ -706,6 +721,7 @@ std::string entries(std::vector<std::pair<std::string, std::string>> base,
 std::string point(P p) { return "[" + num(p.x) + ", " + num(p.y) + "]"; }
 
 std::string to_yaml(const Spec& s, const std::string& name, double time_budget_s) {
+  if (s.time_budget_s > 0.0) time_budget_s = s.time_budget_s;
   std::string description = s.family;
   for (const std::string& n : s.notes) description += "; " + n;
   std::string y;
@@ -801,6 +817,12 @@ GeneratedScenario generate_scenario(std::uint64_t seed, std::uint64_t index, con
       if (e.touches_simulation) s.bound_simulation = false;
     }
     make_valid(s);
+  }
+  // Its own stream, so that the budget leaves the rest of the scenario as it was.
+  Rng budget(seed ^ 0x5bd1e995ULL, index);
+  if (o.time_budget_s <= 0.0 && budget.chance(o.random_budget_share)) {
+    s.time_budget_s = budget.log_uniform(1e-5, 0.1);
+    s.note(fmt::format("time budget {:.3g} s", s.time_budget_s));
   }
   GeneratedScenario out;
   out.seed = seed;

@@ -32,7 +32,11 @@ namespace cti::fuzz {
 
 struct GeneratorOptions {
   std::vector<std::string> families;  // empty: every family
-  double time_budget_s = 0.0;         // > 0: written as planner.time_budget_s
+  double time_budget_s = 0.0;         // > 0: written as planner.time_budget_s into every scenario
+  // Without time_budget_s, this share of the scenarios gets a small random budget (1e-5 to
+  // 0.1 s), so that running out of it is exercised too; such a case's outcome depends on the
+  // machine's speed (budget or not), no other.
+  double random_budget_share = 0.05;
 };
 
 struct GeneratedScenario {
