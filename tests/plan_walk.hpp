@@ -23,6 +23,9 @@ struct WalkOptions {
   // dearest check: every threat at every quadrature point).
   bool check_exposure = true;
   double exposure_rel_tol = 1e-6;  // plus the planner's tail tolerance below the oracle
+  // Threat evaluations (points x threats) the oracle may spend on one vehicle; past them its
+  // exposure is not checked and a note says so. 0: no limit.
+  double max_oracle_threat_evaluations = 0.0;
   double time_rel_tol = 1e-9;      // arrival, length = speed x time
   double position_rel_tol = 1e-9;  // joins, start and end, relative to max(1, field diagonal)
   double heading_tol = 1e-6;       // rad, at joins of segments longer than a micro-metre share
@@ -32,6 +35,7 @@ struct WalkOptions {
 
 struct WalkResult {
   std::vector<std::string> violations;
+  std::vector<std::string> notes;  // checks that could not be made (the oracle over its budget)
   int loops = 0;  // loiter loops flown, over the team
   bool ok() const { return violations.empty(); }
   std::string summary() const {
@@ -127,6 +131,11 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
     const double t0 = st.time;
     const double r_min = speed / spec.psi_dot_max;
     double length = 0.0, exposure = 0.0, clearance = INFINITY;
+    const long oracle_budget =
+        o.max_oracle_threat_evaluations > 0.0
+            ? std::max(1000L, static_cast<long>(o.max_oracle_threat_evaluations /
+                                               std::max<size_t>(1, st.known_threats.size()) / segs.size()))
+            : 0L;
     std::string nearest;
     bool finite = true;
     for (size_t k = 0; k < segs.size(); ++k) {
@@ -155,7 +164,7 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
         const double c = distance_to_segment(segs[k], t.position) - t.lethal_radius;
         if (c < clearance) clearance = c, nearest = t.id;
       }
-      if (o.check_exposure) exposure += segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor());
+      if (o.check_exposure) exposure += segment_exposure_oracle(segs[k], st.known_threats, s.distance_floor(), oracle_budget);
     }
     if (!finite) continue;
     if (!((segment_start(segs.front()) - vs.position).norm() <= pos_tol)) fail(who, "does not start at its position");
@@ -198,7 +207,9 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
     }
     if (early > 2.0 * std::max(step, length * 1e-5))
       fail(who, "passes within its capture radius " + num(early) + " m before its end");
-    if (o.check_exposure) {
+    if (o.check_exposure && std::isnan(exposure)) {
+      r.notes.push_back(who + ": exposure not checked (the quadrature oracle ran over its budget)");
+    } else if (o.check_exposure) {
       const double tail = s.planner.exposure.tail_tol;
       const double hi = exposure * (1 + o.exposure_rel_tol), lo = exposure * (1 - o.exposure_rel_tol - tail);
       if (!(v.exposure <= hi && v.exposure >= lo))

@@ -72,11 +72,25 @@ inline double exposure_intensity(const std::vector<Threat>& threats, const Vec2&
 // integrand is positive, so that pass needs no scale). A rough total from a few fixed samples
 // instead can miss the peak next to a threat by orders of magnitude and then ask for a
 // tolerance that the peak's panels reach only at enormous depth.
-inline double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>& threats, double floor) {
-  const auto f = [&](double s) { return exposure_intensity(threats, segment_point(seg, s), floor); };
+// With `max_evaluations` > 0 it gives up after that many evaluations of the integrand and
+// returns NaN: far from the origin (coordinates 1e9 m, a field 1e4 m across) rounding makes the
+// integrand noisy at the scale the tolerance asks for, and the recursion runs to its depth
+// limit in every panel.
+inline double segment_exposure_oracle(const PathSegment& seg, const std::vector<Threat>& threats, double floor,
+                                      long max_evaluations = 0) {
+  struct OverBudget {};
+  long evaluations = 0;
+  const auto f = [&](double s) {
+    if (max_evaluations > 0 && ++evaluations > max_evaluations) throw OverBudget();
+    return exposure_intensity(threats, segment_point(seg, s), floor);
+  };
   const double L = segment_length(seg);
-  const double rough = integrate_adaptive(f, 0.0, L, 0.0, 1e-4);
-  return integrate_adaptive(f, 0.0, L, 1e-10 * rough);
+  try {
+    const double rough = integrate_adaptive(f, 0.0, L, 0.0, 1e-4);
+    return integrate_adaptive(f, 0.0, L, 1e-10 * rough);
+  } catch (const OverBudget&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 // A random mission in a 100 m x 100 m field from the one generator (core/model/random_scenario):

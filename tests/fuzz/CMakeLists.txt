@@ -6,9 +6,12 @@ target_link_libraries(cti_fuzz PRIVATE cti::formulations cti::core fmt::fmt TBB:
 target_compile_definitions(cti_fuzz PRIVATE CTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(cti_fuzz PRIVATE ${CTI_WARNINGS})
 
-# A few hundred scenarios with a fixed seed: about a minute in Release on 2 cores (the
-# sanitizer build runs the same cases, slower). Its two jobs are two processors to ctest.
-set(CTI_FUZZ_SMOKE_COUNT 300 CACHE STRING "Scenarios the fuzz_smoke test runs")
+# Generated scenarios with a fixed seed: a case takes about 10 ms in Release and 60 ms under
+# ASan on 2 cores, so 2000 of them take about 20 s and 2 minutes (scripts/test_sanitize.sh).
+# Its two jobs are two processors to ctest.
+if(NOT DEFINED CTI_FUZZ_SMOKE_COUNT)  # -DCTI_FUZZ_SMOKE_COUNT=N to change it
+  set(CTI_FUZZ_SMOKE_COUNT 2000)
+endif()
 add_test(NAME fuzz_smoke
   COMMAND cti_fuzz --seed 2026 --count ${CTI_FUZZ_SMOKE_COUNT} --jobs 2 --timeout-s 120 --quiet
           --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_smoke)

@@ -269,7 +269,7 @@ void write_atomic(const std::string& path, const std::string& text) {
 struct Tally {
   std::map<std::string, std::array<long, kOutcomeCount>> by_family;
   std::array<long, kOutcomeCount> total{};
-  long self_checks = 0, cut_short = 0, hits = 0;
+  long self_checks = 0, cut_short = 0, hits = 0, oracle_skips = 0;
   double slowest_ms = 0;
   std::uint64_t slowest_index = 0;
   std::uint64_t done = 0;
@@ -281,6 +281,7 @@ struct Tally {
     self_checks += r.notes.find("self-check") != std::string::npos;
     cut_short += r.notes.find("cut short") != std::string::npos;
     hits += r.notes.find("hits in the closed loop") != std::string::npos;
+    oracle_skips += r.notes.find("exposure oracle over budget") != std::string::npos;
     if (r.wall_ms > slowest_ms) slowest_ms = r.wall_ms, slowest_index = r.index;
     ++done;
   }
@@ -297,7 +298,7 @@ struct Tally {
       j += std::string(i ? ", " : "") + "\"" + to_string(static_cast<Outcome>(i)) + "\": " + std::to_string(total[i]);
     j += "},\n  \"failures\": " + std::to_string(failures()) + ",\n  \"self_check_refusals\": " + std::to_string(self_checks) +
          ",\n  \"simulations_cut_short\": " + std::to_string(cut_short) + ",\n  \"missions_with_hits\": " +
-         std::to_string(hits) + ",\n  \"by_family\": {";
+         std::to_string(hits) + ",\n  \"exposure_oracle_over_budget\": " + std::to_string(oracle_skips) + ",\n  \"by_family\": {";
     bool first = true;
     for (const auto& [f, row] : by_family) {
       j += std::string(first ? "\n" : ",\n") + "    \"" + f + "\": {";
@@ -322,8 +323,9 @@ struct Tally {
     for (const auto& [f, row] : by_family) row_out(f, row);
     row_out("total", total);
     std::printf("%llu cases in %.1f s; %ld failures; %ld exit-3 refusals by the planner's own plan check; "
-                "%ld simulations cut short; %ld missions with hits; slowest case %llu (%.0f ms)\n",
-                static_cast<unsigned long long>(done), seconds, failures(), self_checks, cut_short, hits,
+                "%ld simulations cut short; %ld missions with hits; %ld plans whose exposure the oracle could not check;"
+                " slowest case %llu (%.0f ms)\n",
+                static_cast<unsigned long long>(done), seconds, failures(), self_checks, cut_short, hits, oracle_skips,
                 static_cast<unsigned long long>(slowest_index), slowest_ms);
   }
 };

@@ -109,15 +109,24 @@ std::string vehicle_naming_problem(const std::string& msg, const Scenario& s) {
     std::string w = strip(words[i]);
     std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (w != "vehicle" && w != "vehicles" && w != "uav" && w != "uavs" && w != "robot" && w != "robots") continue;
+    // The numbers right after the word: "vehicles 0, 1 and 2", "vehicle #3", "vehicle index 4"
+    // (not the numbers of what follows, "vehicles 10 ([133, 146.3] s) and 13").
     size_t j = i + 1;
-    if (j < words.size() && (strip(words[j]) == "index" || strip(words[j]) == "#")) ++j;
+    if (j < words.size() && (words[j] == "index" || words[j] == "#")) ++j;
     while (j < words.size()) {
-      std::string t = strip(words[j]);
+      std::string t = words[j];
+      const bool comma = !t.empty() && t.back() == ',';
+      while (!t.empty() && std::strchr(",;:.)", t.back())) t.pop_back();
       if (!t.empty() && t.front() == '#') t.erase(0, 1);
       if (!all_digits(t)) break;
-      if (!s.find_vehicle(t)) return "names a vehicle by the number " + t + ", no vehicle's id (\"" + words[i] + " ... " + words[j] + "\")";
+      if (!s.find_vehicle(t)) return "names a vehicle by the number " + t + ", no vehicle's id (\"" + words[i] + " " + words[j] + "\")";
       ++j;
-      if (j < words.size() && strip(words[j]) == "and") ++j;
+      if (comma) continue;
+      if (j < words.size() && words[j] == "and") {
+        ++j;
+        continue;
+      }
+      break;
     }
   }
   for (const VehicleSpec& v : s.vehicles)
@@ -340,7 +349,9 @@ CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
   testing_support::WalkOptions wo;
   wo.simultaneous = coordinated;
   wo.check_exposure = o.check_exposure && static_cast<int>(st.known_threats.size()) <= o.max_exposure_threats;
+  wo.max_oracle_threat_evaluations = 2e7;  // about 0.1 s per vehicle
   const testing_support::WalkResult walk = testing_support::walk_plan(s, st, plan, wo);
+  if (!walk.notes.empty()) res.notes += "exposure oracle over budget; ";
   if (!walk.ok()) broken.push_back("walk: " + walk.summary());
   if (!broken.empty()) {
     res.outcome = Outcome::InvariantBroken;
