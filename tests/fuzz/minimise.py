@@ -4,7 +4,7 @@ cti_fuzz writes them) while cti_fuzz --scenario still reports the same class and
 --match, a message matching the regular expression.
 
   tests/fuzz/minimise.py build/tests/fuzz/cti_fuzz FAILING.yaml OUT.yaml [--match REGEX] [--frame FUNCTION] [--no-simulate]
-                     [--timeout-s T]
+                     [--timeout-s T] [--formulation NAME]
 """
 import argparse
 import re
@@ -31,10 +31,13 @@ def main():
     p.add_argument("--no-simulate", action="store_true")
     p.add_argument("--frame", default="", help="a crash must show this function in gdb's top frames")
     p.add_argument("--timeout-s", default="", help="cti_fuzz's wall-clock limit per try (for timeouts)")
+    p.add_argument("--formulation", default="", help="plan with this formulation (cti_fuzz --formulation)")
     a = p.parse_args()
     extra = ["--no-simulate"] if a.no_simulate else []
     if a.timeout_s:
         extra += ["--timeout-s", a.timeout_s]
+    if a.formulation:
+        extra += ["--formulation", a.formulation]
     lines = open(a.scenario).read().splitlines(keepends=True)
     want, message = outcome(a.fuzz, "".join(lines), extra)
     if want == "ok":
