@@ -723,7 +723,11 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
       nlp_ms += ms_since(tc);
       // Its last iterate is no plan, but often close to one: a fresh solve from there (Ipopt
       // restarts its barrier) usually converges. Once only, and never from nonsense.
-      if (restarted || !sol.x.allFinite() || max_constraint_violation(nlp, sol.x) > 1e-2) break;
+      // No iterate at all (Ipopt stops before its first one when, say, every speed is fixed by
+      // v_min == v_max and too few variables are left) is nonsense too.
+      if (restarted || sol.x.size() != nlp.num_variables() || !sol.x.allFinite() ||
+          max_constraint_violation(nlp, sol.x) > 1e-2)
+        break;
       restarted = retry = true;
       theta = nlp.theta(sol.x);
       for (int i = 0; i < nlp.n_veh(); ++i) {

@@ -1,8 +1,10 @@
 // Every scenario and experiment under tests/data gives the outcome its header states, through
 // the same command functions the cti program calls. A header line
 //   # expect: COMMAND EXIT ["text the message must contain"]... [!"text it must not"]... [hits=N]
+//             [formulation=NAME]
 // names a command (validate, plan, simulate, run), its exit code and what its messages say;
-// hits=N (simulate) is the flight's number of lethal-radius entries. A failing command must
+// hits=N (simulate) is the flight's number of lethal-radius entries; plan and simulate use the
+// decoupled formulation unless formulation= says otherwise. A failing command must
 // leave no output behind.
 #include <gtest/gtest.h>
 
@@ -31,6 +33,7 @@ struct Expectation {
   int exit_code = 0;
   std::vector<std::string> contains, lacks;
   int hits = -1;  // -1: not checked
+  std::string formulation = "decoupled";  // formulation=NAME (plan, simulate)
   std::string line;  // as written, for messages
 };
 
@@ -70,8 +73,9 @@ std::vector<Expectation> expectations(const fs::path& file) {
       } else {
         const size_t end = rest.find(' ', i);
         const std::string word = rest.substr(i, end == std::string::npos ? std::string::npos : end - i);
-        if (word.rfind("hits=", 0) != 0) throw std::runtime_error("unknown word '" + word + "' in: " + line);
-        e.hits = std::stoi(word.substr(5));
+        if (word.rfind("hits=", 0) == 0) e.hits = std::stoi(word.substr(5));
+        else if (word.rfind("formulation=", 0) == 0) e.formulation = word.substr(12);
+        else throw std::runtime_error("unknown word '" + word + "' in: " + line);
         i = end == std::string::npos ? rest.size() : end;
       }
     }
@@ -102,12 +106,14 @@ Result run_command(const Expectation& e, const std::string& file, const fs::path
   } else if (e.command == "plan") {
     PlanArgs a;
     a.scenario = file;
+    a.formulation = e.formulation;
     a.json_out = (work / "plan.json").string();
     a.figures_dir = (work / "figures").string();
     r.rc = run_guarded(io, [&] { return cmd_plan(a, io); });
   } else if (e.command == "simulate") {
     SimulateArgs a;
     a.scenario = file;
+    a.formulation = e.formulation;
     a.out_dir = (work / "flight").string();
     r.rc = run_guarded(io, [&] { return cmd_simulate(a, io); });
   } else if (e.command == "run") {

@@ -20,7 +20,9 @@ constexpr double kMaxSpeed = 1e6;   // m/s
 constexpr double kMinTurnRadiusDiagonals = 1e-9;
 constexpr double kMaxTurnRadiusDiagonals = 1e3;
 constexpr double kMaxStrength = 1e12;  // threat strength
-constexpr double kMaxWeight = 1e12;    // each of w_L, w_T, w_F
+// Each of w_L, w_T, w_F. w_T balances exposures that fall as 1/d^4, so fields of 100 km need
+// w_T of 1e15 and more; 1e100 keeps every cost finite with every other limit at its worst.
+constexpr double kMaxWeight = 1e100;
 constexpr int kMaxK = 1000;            // planner.k: candidate paths per vehicle
 constexpr int kMaxM = 1000;            // planner.m: graph vertices joined to each start and target
 constexpr double kMinGlRelTol = 1e-12; // planner.gl_rel_tol (adaptive quadrature)

@@ -84,6 +84,9 @@ VehicleSpec read_vehicle(const YamlMap& v, size_t index) {
   s.id = v.string_or("id", fmt::format("{}", index + 1));
   s.start = v.point("start");
   s.start_heading = angle(v, "heading").value_or(0.0);
+  // Any finite heading means its angle in (-pi, pi]; one far out of that range (450 deg, or 1e300
+  // deg) is wrapped here, once, so that every stage compares the same angle.
+  if (std::abs(s.start_heading) > M_PI) s.start_heading = wrap_angle(s.start_heading);
   s.v_min = v.number("v_min");
   s.v_max = v.number("v_max");
   if (!(s.v_min > 0.0)) v.fail("v_min", fmt::format("must be > 0, got {}", s.v_min));
