@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/model/version.hpp"
+#include "tests/file_text.hpp"
 #include "tests/subprocess.hpp"
 
 namespace cti {
@@ -38,19 +39,9 @@ Outcome cti(const std::vector<std::string>& args, double timeout_s = 30.0) {
   return test::run_program(kCti, args, timeout_s);
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using test::contains;
+using test::read_text;
+using test::write_text;
 
 // The names in a folder, so that a leftover temporary file shows up.
 std::set<std::string> entries(const fs::path& dir) {

@@ -22,6 +22,7 @@
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/run_command.hpp"
 #include "experiments/cli/simulate_command.hpp"
+#include "tests/file_text.hpp"
 
 namespace cti {
 namespace {
@@ -37,12 +38,7 @@ struct Expectation {
   std::string line;  // as written, for messages
 };
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 std::vector<Expectation> expectations(const fs::path& file) {
   std::vector<Expectation> out;

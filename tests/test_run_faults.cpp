@@ -30,6 +30,7 @@
 #include "experiments/runner/experiment.hpp"
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/runner.hpp"
+#include "tests/file_text.hpp"
 #include "tests/subprocess.hpp"
 
 namespace cti {
@@ -66,19 +67,9 @@ case_figures: {{kinds: [map]}}
                      kSeeds);
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using test::contains;
+using test::read_text;
+using test::write_text;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
