@@ -306,18 +306,13 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     const int u = end(v0, c.side_in, c.t_in), v = end(v1, c.side_out, c.t_out);
     if (u != v) candidates.push_back({u, v, site_p, site_q});
   };
-  // The piece of the bisector of sites p and q (threat indices sp, sq; -1 for a helper site)
-  // between parameters t0 and t1 along it. Every Voronoi edge lies on such a line; built from
-  // the sites, the line is as accurate as they are however far away a thin face's
-  // circumcentre lies, and the circumcentres only say where along the line the edge ends.
-  auto add_bisector_piece = [&](const Vec2& p, const Vec2& q, double t0, double t1, int v0, int v1, int sp,
-                                int sq) {
-    const Vec2 mid = 0.5 * (p + q);
-    const Vec2 d = perp(q - p).normalized();
-    add_piece(mid, d, t0, t1, v0, v1, sp, sq);
-  };
-  auto along = [](const Vec2& p, const Vec2& q, const Vec2& x) {
-    return (x - 0.5 * (p + q)).dot(perp(q - p).normalized());
+  // The bisector of sites p and q. Every Voronoi edge lies on one; built from the sites, the
+  // line is as accurate as they are however far away a thin face's circumcentre lies, and the
+  // circumcentres only say where along it (at()) the edge ends.
+  struct Bisector {
+    Vec2 mid, dir;
+    Bisector(const Vec2& p, const Vec2& q) : mid(0.5 * (p + q)), dir(perp(q - p).normalized()) {}
+    double at(const Vec2& x) const { return (x - mid).dot(dir); }
   };
 
   if (dt.dimension() == 1) {
@@ -329,9 +324,10 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     std::sort(line.begin(), line.end(), [](const auto& l, const auto& r) {
       return l.first.x() < r.first.x() || (l.first.x() == r.first.x() && l.first.y() < r.first.y());
     });
-    for (size_t i = 1; i < line.size(); ++i)
-      add_bisector_piece(line[i - 1].first, line[i].first, -kInf, kInf, -1, -1, line[i - 1].second,
-                         line[i].second);
+    for (size_t i = 1; i < line.size(); ++i) {
+      const Bisector b(line[i - 1].first, line[i].first);
+      add_piece(b.mid, b.dir, -kInf, kInf, -1, -1, line[i - 1].second, line[i].second);
+    }
   } else if (dt.dimension() == 2) {
     std::vector<Vec2> centre;
     for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
@@ -352,19 +348,19 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
         const auto vp = f->vertex(Delaunay::cw(i));
         const auto vq = f->vertex(Delaunay::ccw(i));
         const int sp = vp->info(), sq = vq->info();
-        const Vec2 p = to_vec(vp->point()), q = to_vec(vq->point());
-        const double ta = along(p, q, centre[f->info()]);
+        const Bisector b(to_vec(vp->point()), to_vec(vq->point()));
+        const double ta = b.at(centre[f->info()]);
         const int va = face_vertex[f->info()];
         if (g_finite) {
-          const double tb = along(p, q, centre[g->info()]);
+          const double tb = b.at(centre[g->info()]);
           const int vb = face_vertex[g->info()];
-          if (ta <= tb) add_bisector_piece(p, q, ta, tb, va, vb, sp, sq);
-          else add_bisector_piece(p, q, tb, ta, vb, va, sp, sq);
+          if (ta <= tb) add_piece(b.mid, b.dir, ta, tb, va, vb, sp, sq);
+          else add_piece(b.mid, b.dir, tb, ta, vb, va, sp, sq);
         } else {
           // Hull edge: a ray from the circumcentre away from the face's third site. Faces are
           // counter-clockwise, so that site lies right of p -> q and the ray runs along
           // perp(q - p), the bisector's own direction: no rounding can turn it round.
-          add_bisector_piece(p, q, ta, kInf, va, -1, sp, sq);
+          add_piece(b.mid, b.dir, ta, kInf, va, -1, sp, sq);
         }
       }
     }

@@ -258,9 +258,13 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
   return s;
 }
 
+std::string scenario_file_label(const Scenario& s) {
+  return s.source_file.empty() ? std::string("<scenario>") : s.source_file;
+}
+
 void validate_scenario(const Scenario& s) {
   namespace L = limits;
-  const std::string& file = s.source_file.empty() ? std::string("<scenario>") : s.source_file;
+  const std::string file = scenario_file_label(s);
   auto fail = [&](const std::string& key, const std::string& problem) {
     throw InputError(file, 0, key, problem);
   };

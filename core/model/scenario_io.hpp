@@ -22,6 +22,9 @@ Scenario scenario_from_yaml(const YAML::Node& root, const std::string& file);
 // built in code (random generators, tests) go through the same checks.
 void validate_scenario(const Scenario& s);
 
+// The file a scenario was read from, or "<scenario>" for one built in code: what its errors name.
+std::string scenario_file_label(const Scenario& s);
+
 const char* to_string(ExposureRule r);
 const char* to_string(Detection d);
 const char* to_string(LatencyModel m);

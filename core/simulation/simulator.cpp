@@ -104,7 +104,7 @@ class MissionRun {
     check_simulation_options(o);
     r_.scenario = scale_speeds(s, o.speed_scale);
     if (o.position_noise_std > limits::kMaxReachDiagonals * s.field.diagonal())
-      throw InputError(s.source_file.empty() ? std::string("<scenario>") : s.source_file, 0, "simulation.position_noise_std",
+      throw InputError(scenario_file_label(s), 0, "simulation.position_noise_std",
                        fmt::format("{:g} m is more than {:g} field diagonals", o.position_noise_std,
                                    limits::kMaxReachDiagonals));
     if (o.speed_scale != 1.0) {
@@ -282,7 +282,7 @@ class MissionRun {
     const double samples = static_cast<double>(sc.vehicles.size()) * std::ceil(r_.time_limit / r_.control_period);
     const bool automatic = !(r_.options.time_limit > 0.0);
     if (r_.time_limit < r_.control_period)
-      throw InputError(sc.source_file.empty() ? std::string("<scenario>") : sc.source_file, 0,
+      throw InputError(scenario_file_label(sc), 0,
                        automatic ? "simulation.control_rate_hz" : "simulation.time_limit",
                        fmt::format("the time limit ({:g} s{}) is shorter than one control period (1 / {:g} Hz): the "
                                    "simulation would end before its first step",
@@ -290,7 +290,7 @@ class MissionRun {
                                    r_.options.control_rate_hz));
     if (samples <= limits::kMaxSimulationSamples) return;
     throw InputError(
-        sc.source_file.empty() ? std::string("<scenario>") : sc.source_file, 0,
+        scenario_file_label(sc), 0,
         automatic ? "simulation.control_rate_hz" : "simulation.time_limit",
         fmt::format("{} vehicles x {:g} s x {:g} Hz is {:.3g} samples, more than the {:g} a simulation records; "
                     "lower control_rate_hz{}",
