@@ -55,6 +55,7 @@ if(CTI_SANITIZE)
 endif()
 cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL integration)
 cti_add_test(test_records test_records.cpp LABEL unit)
+cti_add_test(test_replay test_replay.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
 cti_add_test(test_input_cases test_input_cases.cpp LABEL integration)
@@ -105,3 +106,15 @@ endif()
 
 # The fuzz harness: cti_fuzz and the fuzz_smoke test (tests/fuzz).
 add_subdirectory(fuzz)
+
+# Mission replays in a real browser (Debian's chromium, headless, driven over WebDriver by the
+# standard library): the magicc_lab replay is loaded, seeked and checked pixel by pixel against
+# its trajectory.csv; screenshots go to tests/artifacts in the build folder. Skipped (77)
+# without chromium, unless CTI_REQUIRE_BROWSER=1 (.ci/run sets it).
+if(CTI_PYTHON3)
+  add_test(NAME replay_browser COMMAND ${CTI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay.py
+           --cti $<TARGET_FILE:cti> --scenario ${PROJECT_SOURCE_DIR}/experiments/scenarios/magicc_lab.yaml
+           --artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  set_tests_properties(replay_browser PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()

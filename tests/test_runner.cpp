@@ -334,9 +334,11 @@ TEST(Runner, SimulateExperimentRecordsTheSimulatorsMetrics) {
   EXPECT_FALSE(fs::exists(dir / "out/figures/case_latency-1.5_map.svg"));
   EXPECT_NE(read(dir / "out/summary.md").find("## Per vehicle"), std::string::npos);
   // The representative case's flight, as `cti simulate --out` writes it, for later figures.
-  for (const char* f : {"summary.json", "trajectory.csv", "events.csv"})
+  for (const char* f : {"summary.json", "trajectory.csv", "events.csv", "replay.html"})
     EXPECT_TRUE(fs::exists(dir / "out/cases/latency-none" / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "out/cases/latency-1.5"));
+  // summary.md links the replay next to the case's figures.
+  EXPECT_NE(read(dir / "out/summary.md").find("[replay](cases/latency-none/replay.html)"), std::string::npos);
   const nlohmann::json flight = nlohmann::json::parse(read(dir / "out/cases/latency-none/summary.json"));
   EXPECT_EQ(flight["experiment"], "tiny_sim");
   EXPECT_EQ(flight["scenario_file"], "<generated scenario>");

@@ -16,6 +16,7 @@
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/simulation_csv.hpp"
 #include "experiments/figures/simulation_figures.hpp"
+#include "experiments/replay/replay_html.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
 
@@ -83,9 +84,11 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
 
   const SimulationResult r = simulate(s, *f, o);
   // Everything is rendered before anything is written.
-  std::vector<std::pair<std::string, std::string>> files = simulation_data_files(r, {{"scenario_file", a.scenario}});
+  const nlohmann::json source = {{"scenario_file", a.scenario}};
+  std::vector<std::pair<std::string, std::string>> files = simulation_data_files(r, source);
   files.emplace_back("map.svg", simulation_map_figure(r));
   files.emplace_back("range.svg", simulation_range_figure(r));
+  files.emplace_back("replay.html", replay_html(r, source));
 
   ensure_directory(a.out_dir);  // before the summary: a failed command prints no results
   print_summary(r, a.scenario, io.out);

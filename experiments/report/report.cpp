@@ -581,7 +581,9 @@ Report build_report(const ReportInput& in) {
   }
   if (!e.case_figures.kinds.empty()) {
     const std::vector<size_t> reps = representative_cases(e, cases);
-    add("Case figures (the first seed of each group):\n\n");
+    add(e.mode == ExperimentMode::Simulate
+            ? "Case figures and mission replays (the first seed of each group; a replay is one HTML file that plays the flight in any browser):\n\n"
+            : "Case figures (the first seed of each group):\n\n");
     const bool embed = reps.size() * e.case_figures.kinds.size() <= 12;
     for (size_t ci : reps) {
       const ExperimentCase& c = cases[ci];
@@ -589,8 +591,10 @@ Report build_report(const ReportInput& in) {
       std::string line = fmt::format("- {}:", md_escape(c.label()));
       if (!r) line += " not run yet";
       else if (!r->ok) line += " failed: " + md_escape(r->error);
-      else
+      else {
         for (const std::string& kind : e.case_figures.kinds) line += fmt::format(" [{}]({})", kind, case_figure_path(e, c, kind));
+        if (e.mode == ExperimentMode::Simulate) line += fmt::format(" [replay]({})", case_replay_path(e, c));
+      }
       add(line + "\n");
       if (embed && r && r->ok) {
         add("\n");

@@ -32,6 +32,7 @@
 #include "core/simulation/simulator.hpp"
 #include "core/model/yaml_fields.hpp"
 #include "experiments/figures/figures.hpp"
+#include "experiments/replay/replay_html.hpp"
 #include "experiments/records/csv.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/simulation_csv.hpp"
@@ -395,6 +396,8 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 
 std::string case_data_dir(const Experiment& e, const ExperimentCase& c) { return "cases/" + case_slug(e, c); }
 
+std::string case_replay_path(const Experiment& e, const ExperimentCase& c) { return case_data_dir(e, c) + "/replay.html"; }
+
 // ---------------------------------------------------------------------------------------------
 // Records.
 
@@ -532,6 +535,7 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
                                       {"case_label", c.label()}};
         for (auto& [name, content] : simulation_data_files(res, extra))
           files.emplace_back(case_data_dir(e, c) + "/" + name, std::move(content));
+        files.emplace_back(case_replay_path(e, c), replay_html(res, extra));
       }
     }
     r.ok = true;

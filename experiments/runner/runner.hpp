@@ -10,7 +10,8 @@
 //   figures/         case figures (map, range, coordination) of each group's representative case
 //                    (SVG); scripts/figures.py adds PDF and PNG figures here
 //   cases/GROUP/     simulate mode, each representative case's flight: summary.json,
-//                    trajectory.csv and events.csv as `cti simulate --out` writes them
+//                    trajectory.csv, events.csv and replay.html as `cti simulate --out`
+//                    writes them
 // One `cti run` at a time writes a folder (folder_lock.hpp); a run killed at any moment loses
 // no recorded case, and `--resume` drops a cut last line of runs.jsonl and rebuilds
 // results.csv from it.
@@ -69,6 +70,8 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 // Folder of a representative simulate case's flight data, relative to the output folder:
 // cases/<group>.
 std::string case_data_dir(const Experiment& e, const ExperimentCase& c);
+// Its replay page: cases/<group>/replay.html.
+std::string case_replay_path(const Experiment& e, const ExperimentCase& c);
 
 std::string results_csv_header(const Experiment& e);
 std::string record_to_csv_line(const Experiment& e, const CaseRecord& r);
