@@ -10,6 +10,8 @@ packages=(
   # The Python module and its tests, and the publication figures (scripts/figures.py).
   python3 python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
   python3-scipy python3-yaml
+  # The replay page's browser test (tests/browser) and scripts/replay_frame_rate.py.
+  chromium chromium-driver
 )
 
 missing=()

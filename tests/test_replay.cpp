@@ -108,24 +108,10 @@ TEST(ReplayData, TracksDecodeToEverySimulatedSample) {
   const double ox = d["origin"][0].get<double>(), oy = d["origin"][1].get<double>();
   const double dt = r.control_period;
 
-  // Decode the stream and the off-tick list into (vehicle, time) -> position.
-  const std::string bytes = base64_decode(d["tracks"]["data"].get<std::string>());
+  // Every sample, once, at its time, rounded to the quantum and no further.
   std::map<std::pair<int, long long>, Vec2> decoded;  // time in nanoseconds
   auto key = [](int v, double t) { return std::make_pair(v, std::llround(t * 1e9)); };
-  size_t pos = 0;
-  for (const nlohmann::json& run : d["tracks"]["runs"]) {
-    const int v = run[0].get<int>();
-    const long long first = run[1].get<long long>();
-    const size_t n = run[2].get<size_t>();
-    const std::vector<int64_t> xy = decode_track_run(bytes, pos, n);
-    for (size_t k = 0; k < n; ++k)
-      decoded[key(v, static_cast<double>(first + static_cast<long long>(k)) * dt)] =
-          Vec2(ox + static_cast<double>(xy[2 * k]) * q, oy + static_cast<double>(xy[2 * k + 1]) * q);
-  }
-  EXPECT_EQ(pos, bytes.size());
-  for (const nlohmann::json& e : d["tracks"]["off_tick"])
-    decoded[key(e[0].get<int>(), e[1].get<double>())] =
-        Vec2(ox + e[2].get<double>() * q, oy + e[3].get<double>() * q);
+  for (const ReplayTrackPoint& p : replay_track_points(d)) decoded[key(p.vehicle, p.time)] = p.position;
   ASSERT_EQ(decoded.size(), r.samples.size());
   double worst = 0.0;
   for (const SimulationSample& s : r.samples) {
@@ -164,16 +150,24 @@ TEST(ReplayData, TracksDecodeToEverySimulatedSample) {
       const nlohmann::json& v = vs[i];
       const VehiclePlan& vp = r.plans[p].plan.vehicles[i];
       EXPECT_EQ(v["vehicle"].get<int>(), vp.vehicle);
-      // The polyline starts and ends where the trajectory does, and its length is the arc's
-      // to within the 3-degree chords (a relative 1.2e-4).
-      const auto& pts = v["points"];
+      // The polyline starts where the trajectory does, and its length is the arc's to within
+      // its chords (at most 10 degrees each: a relative 1.3e-3) and the rounding.
+      const size_t n = v["points"][0].get<size_t>();
+      const std::string coded = base64_decode(v["points"][1].get<std::string>());
+      size_t at = 0;
+      const std::vector<int64_t> pts = decode_track_run(coded, at, n);
+      EXPECT_EQ(at, coded.size());
       double len = 0.0;
       for (size_t k = 2; k + 1 < pts.size(); k += 2)
-        len += std::hypot(pts[k].get<double>() - pts[k - 2].get<double>(), pts[k + 1].get<double>() - pts[k - 1].get<double>()) * q;
-      EXPECT_NEAR(len, vp.trajectory.length(), 2e-4 * vp.trajectory.length() + 4 * q);
+        len += std::hypot(static_cast<double>(pts[k] - pts[k - 2]), static_cast<double>(pts[k + 1] - pts[k - 1])) * q;
+      EXPECT_NEAR(len, vp.trajectory.length(), 1.3e-3 * vp.trajectory.length() + 2.0 * static_cast<double>(n) * q);
+      EXPECT_LE(len, vp.trajectory.length() + 2.0 * static_cast<double>(n) * q) << "chords are never longer than arcs";
       const Vec2 a = vp.trajectory.at(vp.trajectory.start_time()).position;
-      EXPECT_NEAR(ox + pts[0].get<double>() * q, a.x(), q);
-      EXPECT_NEAR(oy + pts[1].get<double>() * q, a.y(), q);
+      const Vec2 b = vp.trajectory.at(vp.trajectory.end_time()).position;
+      EXPECT_NEAR(ox + static_cast<double>(pts[0]) * q, a.x(), q);
+      EXPECT_NEAR(ox + static_cast<double>(pts[2 * n - 2]) * q, b.x(), q);
+      EXPECT_NEAR(oy + static_cast<double>(pts[2 * n - 1]) * q, b.y(), q);
+      EXPECT_NEAR(oy + static_cast<double>(pts[1]) * q, a.y(), q);
     }
   }
   EXPECT_EQ(d["events"].size(), simulation_events(r).size());

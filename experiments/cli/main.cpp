@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   auto* sim_scale_opt = sim->add_option("--speed-scale", sim_speed_scale, "multiply every speed range by X");
   auto* sim_seed_opt = sim->add_option("--seed", sim_seed, "seed of the position noise");
   auto* sim_noise_opt = sim->add_option("--noise", sim_noise, "position noise standard deviation (m)");
-  sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg")
+  sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg and replay.html")
       ->required();
   sim->add_option("--set", sim_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double sim_budget = 0.0;

@@ -10,7 +10,9 @@
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/simulation_overrides.hpp"
 #include "experiments/python/bindings.hpp"
+#include "experiments/replay/replay_html.hpp"
 #include "experiments/records/json_document.hpp"
+#include "experiments/records/output_files.hpp"
 #include "experiments/records/simulation_events.hpp"
 #include "experiments/records/simulation_json.hpp"
 #include "formulations/builtin.hpp"
@@ -183,6 +185,17 @@ void bind_simulation(py::module_& m) {
             return json_document_text(doc);
           },
           "The summary.json that `cti simulate` writes (text).")
+      .def(
+          "write_replay",
+          [](const H& h, const std::string& path) {
+            nlohmann::json source = nlohmann::json::object();
+            if (!h.result->scenario.source_file.empty()) source["scenario_file"] = h.result->scenario.source_file;
+            const std::string page = replay_html(*h.result, source);
+            py::gil_scoped_release unlocked;
+            write_file_atomic(path, page);
+          },
+          py::arg("path"),
+          "Writes the mission's replay page (the replay.html of `cti simulate --out`), atomically.")
       .def("to_dataframe", &data_frame, py::arg("table") = "samples",
            "A pandas DataFrame of 'samples' (the columns of trajectory.csv, vehicle by id), 'events' "
            "(those of events.csv) or 'vehicles' (the per-vehicle metrics). Needs pandas.")

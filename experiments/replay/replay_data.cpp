@@ -26,8 +26,9 @@ struct Quantiser {
   int64_t y(double v) const { return std::llround((v - oy) / q); }
 };
 
-// A trajectory as a polyline: segment ends, and arcs in steps of at most 3 degrees.
-std::vector<int64_t> trajectory_polyline(const Trajectory& tr, const Quantiser& qz) {
+// A trajectory as a polyline: segment ends, and arcs in chords that stray at most `tolerance`
+// from the arc (and turn at most 10 degrees each).
+std::vector<int64_t> trajectory_polyline(const Trajectory& tr, const Quantiser& qz, double tolerance) {
   std::vector<int64_t> out;
   auto add = [&](const Vec2& p) {
     const int64_t x = qz.x(p.x()), y = qz.y(p.y());
@@ -38,7 +39,8 @@ std::vector<int64_t> trajectory_polyline(const Trajectory& tr, const Quantiser& 
   for (const PathSegment& seg : tr.segments()) {
     add(segment_start(seg));
     if (const auto* arc = std::get_if<ArcSegment>(&seg)) {
-      const double step = 3.0 * kPi / 180.0;
+      const double sagitta = std::min(1.0, tolerance / arc->radius);
+      const double step = std::min(10.0 * kPi / 180.0, 2.0 * std::acos(1.0 - sagitta));
       const int n = std::max(1, static_cast<int>(std::ceil(std::abs(arc->sweep) / step)));
       const double len = segment_length(seg);
       for (int k = 1; k < n; ++k) add(segment_point(seg, len * k / n));
@@ -100,6 +102,13 @@ SampledTracks sampled_tracks(const SimulationResult& r, const Quantiser& qz) {
   return out;
 }
 
+// A polyline in the track codec: [point count, base64 of its run].
+nlohmann::json polyline_json(const std::vector<int64_t>& xy) {
+  std::string bytes;
+  append_track_run(xy, bytes);
+  return {xy.size() / 2, base64_encode(bytes)};
+}
+
 }  // namespace
 
 double replay_quantum(const Rect& field) {
@@ -159,6 +168,9 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
     th["detected_by"].push_back(detected_by[j] == -2 ? nlohmann::json(nullptr) : nlohmann::json(detected_by[j]));
   }
 
+  // Plans drawn as chords within 2e-5 of the field's diagonal of their arcs: a fiftieth of a
+  // pixel on a 1000-pixel view of the field.
+  const double chord_tolerance = 2e-5 * s.field.diagonal();
   nlohmann::json plans = nlohmann::json::array();
   for (const PlanInForce& p : r.plans) {
     nlohmann::json vs = nlohmann::json::array();
@@ -169,7 +181,7 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
                     {"t0", v.trajectory.start_time()},
                     {"tot", v.tot},
                     {"extended", v.extended},
-                    {"points", trajectory_polyline(v.trajectory, qz)}});
+                    {"points", polyline_json(trajectory_polyline(v.trajectory, qz, chord_tolerance))}});
     }
     plans.push_back({{"requested_time", p.requested_time},
                      {"applied_time", p.applied_time},
@@ -226,6 +238,34 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
           {"tracks", {{"runs", std::move(tracks.runs)},
                       {"data", base64_encode(tracks.bytes)},
                       {"off_tick", std::move(tracks.off_tick)}}}};
+}
+
+std::vector<ReplayTrackPoint> replay_track_points(const nlohmann::json& data) {
+  try {
+    const double q = data.at("quantum").get<double>();
+    const double ox = data.at("origin").at(0).get<double>(), oy = data.at("origin").at(1).get<double>();
+    const double dt = data.at("control_period").get<double>();
+    const nlohmann::json& tracks = data.at("tracks");
+    const std::string bytes = base64_decode(tracks.at("data").get<std::string>());
+    std::vector<ReplayTrackPoint> out;
+    size_t pos = 0;
+    for (const nlohmann::json& run : tracks.at("runs")) {
+      const int v = run.at(0).get<int>();
+      const int64_t first = run.at(1).get<int64_t>();
+      const size_t n = run.at(2).get<size_t>();
+      const std::vector<int64_t> xy = decode_track_run(bytes, pos, n);
+      for (size_t k = 0; k < n; ++k)
+        out.push_back({v, static_cast<double>(first + static_cast<int64_t>(k)) * dt,
+                       Vec2(ox + static_cast<double>(xy[2 * k]) * q, oy + static_cast<double>(xy[2 * k + 1]) * q)});
+    }
+    if (pos != bytes.size()) throw std::invalid_argument("replay: the track stream has bytes left over");
+    for (const nlohmann::json& e : tracks.at("off_tick"))
+      out.push_back({e.at(0).get<int>(), e.at(1).get<double>(),
+                     Vec2(ox + e.at(2).get<double>() * q, oy + e.at(3).get<double>() * q)});
+    return out;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("replay: malformed document: ") + e.what());
+  }
 }
 
 }  // namespace cti

@@ -665,7 +665,7 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     if (fs::is_directory(o.out_dir + "/cases"))
       for (const auto& entry : fs::directory_iterator(o.out_dir + "/cases"))
         if (entry.is_directory())
-          for (const char* name : {"summary.json", "trajectory.csv", "events.csv"}) fs::remove(entry.path() / name, ec);
+          for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "replay.html"}) fs::remove(entry.path() / name, ec);
   }
   if (o.resume && fs::exists(runs_path)) {
     RunsFile rf = read_runs_file(runs_path);

@@ -64,6 +64,7 @@ class Browser:
             self.close()
             raise WebDriverError(f"no browser session: {value}")
         self.sid = value["sessionId"]
+        self._req("POST", f"/session/{self.sid}/timeouts", {"script": timeout * 1000, "pageLoad": timeout * 1000})
 
     def _req(self, method, path, body=None):
         data = None if body is None else json.dumps(body).encode()

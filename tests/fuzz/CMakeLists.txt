@@ -2,7 +2,7 @@
 # driver that plans and flies each in a forked child and counts the outcome classes.
 add_executable(cti_fuzz cti_fuzz.cpp fuzz_case.cpp scenario_generator.cpp)
 target_include_directories(cti_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(cti_fuzz PRIVATE cti::formulations cti::core fmt::fmt TBB::tbb)
+target_link_libraries(cti_fuzz PRIVATE cti::replay cti::formulations cti::core fmt::fmt TBB::tbb)
 target_compile_definitions(cti_fuzz PRIVATE CTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(cti_fuzz PRIVATE ${CTI_WARNINGS})
 

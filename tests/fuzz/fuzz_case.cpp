@@ -14,7 +14,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <limits>
+#include <map>
 
+#include "experiments/replay/replay_data.hpp"
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
@@ -408,6 +410,32 @@ CaseResult run_case(const GeneratedScenario& g, const CaseOptions& o) {
   if (!sim.empty()) {
     res.outcome = Outcome::InvariantBroken;
     res.message = join(sim, "simulate: ");
+    return res;
+  }
+  // The mission's replay holds every sample, rounded to its quantum and no further.
+  try {
+    const nlohmann::json d = replay_data(r);
+    const double q = d.at("quantum").get<double>();
+    // (An arrival at the very start of a tick gives two samples at one time.)
+    std::multimap<std::pair<int, double>, Vec2> held;
+    for (const ReplayTrackPoint& p : replay_track_points(d)) held.insert({{p.vehicle, p.time}, p.position});
+    size_t off = 0;
+    for (const SimulationSample& smp : r.samples) {
+      const double tol = 0.5 * q * (1.0 + 1e-9) + 1e-12 * smp.position.norm();
+      bool found = false;
+      for (auto it = held.lower_bound({smp.vehicle, smp.time - 1e-9 * r.control_period});
+           it != held.end() && it->first.first == smp.vehicle && it->first.second <= smp.time + 1e-9 * r.control_period; ++it)
+        found = found || (it->second - smp.position).lpNorm<Eigen::Infinity>() <= tol;
+      if (!found) ++off;
+    }
+    if (off > 0 || held.size() != r.samples.size()) {
+      res.outcome = Outcome::InvariantBroken;
+      res.message = fmt::format("replay: {} of {} samples not held as flown ({} held)", off, r.samples.size(), held.size());
+      return res;
+    }
+  } catch (const std::exception& e) {
+    res.outcome = Outcome::InternalError;
+    res.message = std::string("replay: ") + e.what();
     return res;
   }
   if (r.total_hits > 0) res.notes += fmt::format("{} hits in the closed loop; ", r.total_hits);

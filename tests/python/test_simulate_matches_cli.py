@@ -86,3 +86,26 @@ def test_an_initial_plan_that_fails_raises(cli, tmp_path):
     with pytest.raises(cti.PlanningError) as e:
         cti.simulate(cti.load_scenario(path))
     assert str(e.value) == message
+
+
+def replay_data(path):
+    """The data embedded in a replay page, without what differs from run to run."""
+    page = path.read_text(encoding="utf-8")
+    start = page.index('id="cti-replay-data">') + len('id="cti-replay-data">')
+    data = json.loads(page[start:page.index("</script>", start)])
+    data.pop("source")
+    return without_wall_times(data)
+
+
+def test_write_replay_is_the_cli_replay(cli, magicc_lab_path, tmp_path):
+    out = tmp_path / "cli"
+    r = cli.run("simulate", magicc_lab_path, "--out", out, "--latency", "7.5")
+    assert r.returncode == 0, r.stderr
+    sim = cti.simulate(cti.load_scenario(str(magicc_lab_path)), latency=7.5)
+    sim.write_replay(str(tmp_path / "replay.html"))
+    ours, theirs = replay_data(tmp_path / "replay.html"), replay_data(out / "replay.html")
+    assert ours["tracks"] == theirs["tracks"]
+    assert ours == theirs
+    (tmp_path / "a_file").write_text("")
+    with pytest.raises(Exception, match="a_file"):
+        sim.write_replay(str(tmp_path / "a_file" / "replay.html"))

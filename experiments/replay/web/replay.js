@@ -16,6 +16,9 @@
     console.error('cti replay: ' + message);
   }
 
+  // Any error past this point is shown on the page, not only in the console.
+  window.addEventListener('error', (e) => fail(e.message));
+
   let D;
   try {
     D = JSON.parse($('cti-replay-data').textContent);
@@ -37,23 +40,47 @@
   const T = D.threats;
   const nT = T.x.length;
 
-  // Flown tracks: per vehicle, its ticks and positions (world metres).
-  const tracks = decodeTracks();
-  function decodeTracks() {
-    const bin = atob(D.tracks.data);
+  // The track codec (track_codec.hpp): zigzag varints of second differences, in base64.
+  function base64Bytes(text) {
+    const bin = atob(text);
     const bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    return bytes;
+  }
+  // Reads runs of points from `bytes`; each point goes to emit(k, X, Y) in quanta.
+  function runReader(bytes) {
     let pos = 0;
     function next() {
       let z = 0, mult = 1, b;
       do {
-        if (pos >= bytes.length) throw new Error('the track stream ends early');
+        if (pos >= bytes.length) throw new Error('a track stream ends early');
         b = bytes[pos++];
         z += (b & 127) * mult;
         mult *= 128;
       } while (b & 128);
       return z % 2 === 0 ? z / 2 : -(z + 1) / 2;
     }
+    return {
+      run(n, emit) {
+        let X0 = 0, Y0 = 0, X1 = 0, Y1 = 0;
+        for (let k = 0; k < n; ++k) {
+          const a = next(), b = next();
+          let X, Y;
+          if (k === 0) { X = a; Y = b; }
+          else if (k === 1) { X = X1 + a; Y = Y1 + b; }
+          else { X = 2 * X1 - X0 + a; Y = 2 * Y1 - Y0 + b; }
+          X0 = X1; Y0 = Y1; X1 = X; Y1 = Y;
+          emit(k, X, Y);
+        }
+      },
+      rest: () => bytes.length - pos,
+    };
+  }
+
+  // Flown tracks: per vehicle, its sample times and positions (world metres).
+  const tracks = decodeTracks();
+  function decodeTracks() {
+    const reader = runReader(base64Bytes(D.tracks.data));
     const counts = new Array(nV).fill(0);
     for (const [v, , n] of D.tracks.runs) counts[v] += n;
     for (const [v] of D.tracks.off_tick) counts[v] += 1;
@@ -62,19 +89,12 @@
       out.push({ time: new Float64Array(counts[v]), x: new Float64Array(counts[v]), y: new Float64Array(counts[v]), n: 0 });
     for (const [v, first, n] of D.tracks.runs) {
       const t = out[v];
-      let X0 = 0, Y0 = 0, X1 = 0, Y1 = 0;
-      for (let k = 0; k < n; ++k) {
-        const a = next(), b = next();
-        let X, Y;
-        if (k === 0) { X = a; Y = b; }
-        else if (k === 1) { X = X1 + a; Y = Y1 + b; }
-        else { X = 2 * X1 - X0 + a; Y = 2 * Y1 - Y0 + b; }
-        X0 = X1; Y0 = Y1; X1 = X; Y1 = Y;
+      reader.run(n, (k, X, Y) => {
         const i = t.n++;
         t.time[i] = (first + k) * dt;
         t.x[i] = ox + X * q;
         t.y[i] = oy + Y * q;
-      }
+      });
     }
     for (const [v, time, X, Y] of D.tracks.off_tick) {
       const t = out[v], i = t.n++;
@@ -90,7 +110,7 @@
       const order = Array.from({ length: t.n }, (_, i) => i).sort((a, b) => t.time[a] - t.time[b]);
       for (const key of ['time', 'x', 'y']) t[key] = Float64Array.from(order, (i) => t[key][i]);
     }
-    if (pos !== bytes.length) throw new Error('the track stream has ' + (bytes.length - pos) + ' bytes left over');
+    if (reader.rest() !== 0) throw new Error('the track stream has ' + reader.rest() + ' bytes left over');
     return out;
   }
 
@@ -125,7 +145,8 @@
     }
     const contiguous = adjacent(tr, i);
     let x = tr.x[i], y = tr.y[i];
-    const j = contiguous ? i + 1 : (i > 0 ? i - 1 : i);
+    let j = contiguous ? i + 1 : Math.max(0, i - 1);
+    while (!contiguous && j > 0 && tr.time[j] === tr.time[i]) --j;  // an arrival at a tick's start repeats its time
     const dx = contiguous ? tr.x[i + 1] - x : x - tr.x[j];
     const dy = contiguous ? tr.y[i + 1] - y : y - tr.y[j];
     const span = contiguous ? tr.time[i + 1] - tr.time[i] : tr.time[i] - tr.time[j];
@@ -143,11 +164,10 @@
   for (let v = 0; v < nV; ++v) plansByVehicle.push([]);
   D.plans.forEach((p, pi) => {
     for (const pv of p.vehicles) {
-      const pts = new Float64Array(pv.points.length);
-      for (let k = 0; k < pv.points.length; k += 2) {
-        pts[k] = ox + pv.points[k] * q;
-        pts[k + 1] = oy + pv.points[k + 1] * q;
-      }
+      const [n, coded] = pv.points;
+      const pts = new Float64Array(2 * n);
+      const reader = runReader(base64Bytes(coded));
+      reader.run(n, (k, X, Y) => { pts[2 * k] = ox + X * q; pts[2 * k + 1] = oy + Y * q; });
       const cum = new Float64Array(pts.length / 2);
       for (let k = 1; k < cum.length; ++k)
         cum[k] = cum[k - 1] + Math.hypot(pts[2 * k] - pts[2 * k - 2], pts[2 * k + 1] - pts[2 * k - 1]);
@@ -691,7 +711,7 @@
   speedSel.value = String(speeds.find((s) => endTime / s <= 40) || speeds[speeds.length - 1]);
 
   let now = 0, playing = false, lastFrame = 0, lastPanel = 0;
-  const stats = { frames: 0, drawMs: [] };
+  const stats = { frames: 0, drawMs: [], frameAt: [] };
   function render(t, full) {
     const t0 = performance.now();
     drawPlans(t);
@@ -716,6 +736,7 @@
     if (!playing) return;
     const wall = lastFrame ? (ts - lastFrame) / 1000 : 0;
     lastFrame = ts;
+    if (stats.frameAt.length < 100000) stats.frameAt.push(ts);
     now = Math.min(endTime, now + wall * Number(speedSel.value));
     render(now, now >= endTime);
     if (now >= endTime) { pause(); return; }
@@ -802,7 +823,17 @@
     seek: (t) => { pause(); seek(t); return now; },
     play,
     pause,
-    setSpeed: (s) => { speedSel.value = String(s); return Number(speedSel.value); },
+    setSpeed: (s) => {
+      if (!(s > 0)) throw new Error('speed must be a positive number, got ' + s);
+      if (!Array.from(speedSel.options).some((o) => Number(o.value) === s)) {
+        const o = document.createElement('option');
+        o.value = String(s);
+        o.textContent = s + '\u00d7';
+        speedSel.appendChild(o);
+      }
+      speedSel.value = String(s);
+      return Number(speedSel.value);
+    },
     time: () => now,
     // Device pixels of the canvases for world point (x, y).
     canvasPixel: (x, y) => [px(x) * view.dpr, py(y) * view.dpr],
@@ -812,8 +843,10 @@
       plan: teamPlanAt(now),
       vehicles: V.map((v, i) => { const s = vehicleAt(i, now); return { id: v.id, x: s.x, y: s.y, color: v.color }; }),
     }),
-    stats: () => ({ frames: stats.frames, drawMs: stats.drawMs.slice() }),
-    resetStats: () => { stats.frames = 0; stats.drawMs = []; },
+    // Per rendered frame its drawing time (ms), and per animation frame while playing its time stamp.
+    stats: () => ({ frames: stats.frames, drawMs: stats.drawMs.slice(), frameAt: stats.frameAt.slice() }),
+    resetStats: () => { stats.frames = 0; stats.drawMs = []; stats.frameAt = []; },
+    loadMs: performance.now(),  // from navigation start to the first frame drawn
     samples: () => tracks.reduce((a, tr) => a + tr.n, 0),
   };
 })();
