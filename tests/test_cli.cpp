@@ -442,7 +442,7 @@ TEST_F(Cli, SimulateWritesItsFilesAndSummaryJson) {
       << r;
   EXPECT_TRUE(contains(r.out, "detected P1 (by vehicle 2)")) << r;
   EXPECT_TRUE(contains(r.out, "TOT spread")) << r;
-  const std::set<std::string> files = {"summary.json", "trajectory.csv", "events.csv", "map.svg", "range.svg"};
+  const std::set<std::string> files = {"summary.json", "trajectory.csv", "events.csv", "map.svg", "range.svg", "replay.html"};
   EXPECT_EQ(entries(out), files);
   for (const std::string& f : files) EXPECT_TRUE(contains(r.out, "wrote " + (out / f).string())) << f;
   const nlohmann::json j = nlohmann::json::parse(read_text(out / "summary.json"));

@@ -775,6 +775,13 @@
     resetTracks();
     render(now, true);
   }
+  // Zoom and pan events come faster than a large mission redraws: at most one redraw a frame.
+  let redrawPending = false;
+  function requestRedraw() {
+    if (redrawPending) return;
+    redrawPending = true;
+    requestAnimationFrame(() => { redrawPending = false; redrawAll(); });
+  }
 
   // Zoom about the cursor, pan by dragging, fit on double-click.
   mapBox.addEventListener('wheel', (e) => {
@@ -785,7 +792,7 @@
     view.scale *= Math.exp(-e.deltaY * 0.0015);
     view.x0 = wx - (mx - margin.left) / view.scale;
     view.y0 = wy - (view.h - margin.bottom - my) / view.scale;
-    redrawAll();
+    requestRedraw();
   }, { passive: false });
   let drag = null;
   mapBox.addEventListener('mousedown', (e) => { drag = { x: e.clientX, y: e.clientY, x0: view.x0, y0: view.y0 }; mapBox.classList.add('dragging'); });
@@ -793,7 +800,7 @@
     if (!drag) return;
     view.x0 = drag.x0 - (e.clientX - drag.x) / view.scale;
     view.y0 = drag.y0 + (e.clientY - drag.y) / view.scale;
-    redrawAll();
+    requestRedraw();
   });
   window.addEventListener('mouseup', () => { drag = null; mapBox.classList.remove('dragging'); });
   mapBox.addEventListener('dblclick', () => { fit(); redrawAll(); });
