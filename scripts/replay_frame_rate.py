@@ -61,8 +61,10 @@ def measure(page, speeds, seconds):
         for speed in speeds:
             b.run("window.ctiReplay.seek(0); window.ctiReplay.setSpeed(arguments[0]);"
                   " window.ctiReplay.resetStats(); window.ctiReplay.play();", speed)
-            st = b.run_async("const done = arguments[0]; setTimeout(() => { window.ctiReplay.pause();"
-                             " done(window.ctiReplay.stats()); }, arguments[1]);", int(seconds * 1000))
+            # WebDriver passes the callback last.
+            st = b.run_async("const done = arguments[arguments.length - 1]; setTimeout(() => {"
+                             " window.ctiReplay.pause(); done(window.ctiReplay.stats()); }, arguments[0]);",
+                             int(seconds * 1000))
             at = st["frameAt"]
             gaps = [b2 - a2 for a2, b2 in zip(at, at[1:])]
             span_s = (at[-1] - at[0]) / 1000 if len(at) > 1 else float("nan")

@@ -195,7 +195,7 @@ def main():
             b.run("const m = document.getElementById('map'), r = m.getBoundingClientRect();"
                   "m.dispatchEvent(new WheelEvent('wheel', {deltaY: -400, clientX: r.left + r.width / 2,"
                   " clientY: r.top + r.height / 2, bubbles: true, cancelable: true}));")
-            b.run_async("requestAnimationFrame(() => requestAnimationFrame(() => arguments[0]()));")
+            b.run_async("const done = arguments[arguments.length - 1]; requestAnimationFrame(() => requestAnimationFrame(() => done()));")
             zoomed = b.run("return window.ctiReplay.canvasPixel(arguments[0], arguments[1]);", 0.0, 0.0)
             check(abs(zoomed[0] - before[0]) > 10, f"the wheel did not zoom (origin at {before} px, then {zoomed} px)")
             b.run("document.getElementById('map').dispatchEvent(new MouseEvent('dblclick', {bubbles: true}));")
@@ -203,7 +203,7 @@ def main():
             check(max(abs(fitted[0] - before[0]), abs(fitted[1] - before[1])) < 1e-6,
                   f"a double click did not fit the field again ({before} px before, {fitted} px after)")
             b.run("window.ctiReplay.seek(0); window.ctiReplay.setSpeed(1); window.ctiReplay.play();")
-            t_played = b.run_async("const done = arguments[0]; setTimeout(() => { window.ctiReplay.pause();"
+            t_played = b.run_async("const done = arguments[arguments.length - 1]; setTimeout(() => { window.ctiReplay.pause();"
                                    " done(window.ctiReplay.time()); }, 1000);")
             check(t_played > 0.5, f"played 1 s at 1x, the clock reads {t_played} s")
             for entry in b.console():

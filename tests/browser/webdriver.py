@@ -87,7 +87,8 @@ class Browser:
         return self._req("POST", f"/session/{self.sid}/execute/sync", {"script": script, "args": list(args)})
 
     def run_async(self, script, *args):
-        """Runs `script` with a callback as its last argument; returns what it is called with."""
+        """Runs `script` with a callback after `args` (arguments[arguments.length - 1]); returns
+        what it is called with."""
         return self._req("POST", f"/session/{self.sid}/execute/async", {"script": script, "args": list(args)})
 
     def wait_for(self, expression, timeout=30):
