@@ -26,7 +26,7 @@ Closed loop
     simulate(scenario, formulation="decoupled", latency=..., speed_scale=..., seed=...,
              noise=..., options=..., settings=...) -> SimulationResult
         samples, events (NumPy structured arrays), vehicles (metrics), plans, tot_spread [s],
-        to_dataframe("samples" | "events" | "vehicles"), to_json()
+        to_dataframe("samples" | "events" | "vehicles"), to_json(), write_replay(path)
 
 Experiments
     run_experiment(config_path, out_dir, jobs=0, resume=False, force=False) -> ExperimentRun
