@@ -13,7 +13,9 @@ events.csv from the same run:
   - the pop-ups shown: the count the page gives equals the threats detected by then in
     events.csv, each detected pop-up is drawn at its position in the screenshot, and none that is
     still undetected is.
-Then it plays for a second and checks that time moved. Screenshots go to --artifacts.
+Then it zooms with the wheel and fits with a double click, plays for a second and checks that
+time moved, opens the page at #t=100, and opens a copy whose data is in another format, which
+must say so on the page and in the console. Screenshots go to --artifacts.
 Exit 0: passed; 1: a check failed; 77: no chromium (skipped), unless CTI_REQUIRE_BROWSER=1.
 """
 import argparse
@@ -208,6 +210,22 @@ def main():
             check(t_played > 0.5, f"played 1 s at 1x, the clock reads {t_played} s")
             for entry in b.console():
                 check(entry["level"] not in ("SEVERE", "WARNING"), f"console: {entry['message']}")
+
+            # A link with #t= opens at that time.
+            b.open("file://" + os.path.abspath(page) + "#t=100")
+            b.wait_for("window.ctiReplay && window.ctiReplay.ready")
+            opened = b.run("return window.ctiReplay.time();")
+            check(abs(opened - 100) < 1e-9, f"#t=100 opened the replay at t = {opened} s")
+
+            # Data the page cannot read is said on the page, not drawn.
+            broken = os.path.join(out, "broken.html")
+            with open(broken, "w", encoding="utf-8") as f:
+                f.write(html.replace('"format":"cti-replay-1"', '"format":"cti-replay-0"', 1))
+            b.console()
+            b.open(broken)
+            shown = b.run("const e = document.getElementById('error'); return e.hidden ? '' : e.textContent;")
+            check("cti-replay-0" in shown, f"a replay in another format shows no error (error box: {shown!r})")
+            check(any(e["level"] == "SEVERE" for e in b.console()), "a replay in another format logs no error")
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

@@ -819,9 +819,16 @@
   fit();
   drawBase();
   drawRangeChart();
-  const hash = new URLSearchParams(location.hash.replace(/^#/, ''));
-  seek(hash.has('t') ? Number(hash.get('t')) : 0);
-  if (hash.get('play') === '1') play();
+  // #t=SECONDS opens (or, edited, moves) the replay at that time; &play=1 starts it.
+  function followHash() {
+    const hash = new URLSearchParams(location.hash.replace(/^#/, ''));
+    const t = Number(hash.get('t'));
+    pause();
+    seek(hash.has('t') && Number.isFinite(t) ? t : 0);
+    if (hash.get('play') === '1') play();
+  }
+  followHash();
+  window.addEventListener('hashchange', followHash);
 
   // For scripts and tests: seek, play, read what is drawn, and where a world point is drawn.
   window.ctiReplay = {
