@@ -115,6 +115,10 @@ if(CTI_PYTHON3)
   add_test(NAME replay_browser COMMAND ${CTI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay.py
            --cti $<TARGET_FILE:cti> --scenario ${PROJECT_SOURCE_DIR}/experiments/scenarios/magicc_lab.yaml
            --artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
-  set_tests_properties(replay_browser PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
+  # At ten times the speed with 5 s of latency, robots enter lethal radii: the hits drawn.
+  add_test(NAME replay_browser_hits COMMAND ${CTI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay.py
+           --cti $<TARGET_FILE:cti> --scenario ${PROJECT_SOURCE_DIR}/experiments/scenarios/magicc_lab.yaml
+           --simulate-args "--speed-scale 10 --latency 5" --artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  set_tests_properties(replay_browser replay_browser_hits PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()

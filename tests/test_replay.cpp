@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "core/model/geometry.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
 #include "experiments/records/simulation_events.hpp"
@@ -171,6 +172,47 @@ TEST(ReplayData, TracksDecodeToEverySimulatedSample) {
     }
   }
   EXPECT_EQ(d["events"].size(), simulation_events(r).size());
+}
+
+// At ten times the lab robots' speed with 5 s of latency two robots enter lethal radii: the
+// replay marks each entry where and when the simulator scored it.
+TEST(ReplayData, MarksEveryHitTheSimulatorCounted) {
+  const Scenario s = load_scenario(std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/magicc_lab.yaml");
+  SimulationOptions o = s.simulation;
+  o.speed_scale = 10.0;
+  o.latency = LatencyModel::Fixed;
+  o.latency_s = 5.0;
+  const SimulationResult r = simulate(s, *builtin_formulations().create("decoupled"), o);
+  ASSERT_GT(r.total_hits, 0) << "the mission this test needs";
+  const nlohmann::json hits = replay_data(r)["hits_at"];
+  ASSERT_EQ(hits.size(), static_cast<size_t>(r.total_hits));
+  std::map<int, std::multiset<std::string>> expected, marked;
+  for (size_t i = 0; i < r.vehicles.size(); ++i)
+    for (const std::string& id : r.vehicles[i].hit_threats) expected[static_cast<int>(i)].insert(id);
+  double last = -1.0;
+  for (const nlohmann::json& h : hits) {
+    const int v = h[0].get<int>();
+    const double t = h[1].get<double>();
+    const Vec2 p(h[2].get<double>(), h[3].get<double>());
+    const Threat& th = r.scenario.threats.at(h[4].get<size_t>());
+    marked[v].insert(th.id);
+    EXPECT_GE(t, last) << "in time order";
+    last = t;
+    EXPECT_NEAR((p - th.position).norm(), th.lethal_radius, 1e-9 * th.lethal_radius)
+        << "the entry point is on the lethal circle (the vehicle came from outside)";
+    // Between the two samples of its chord, and on it.
+    const SimulationSample* before = nullptr;
+    const SimulationSample* after = nullptr;
+    for (const SimulationSample& smp : r.samples) {
+      if (smp.vehicle != v) continue;
+      if (smp.time <= t) before = &smp;
+      if (smp.time >= t && !after) after = &smp;
+    }
+    ASSERT_TRUE(before && after);
+    EXPECT_LE(after->time - before->time, r.control_period * (1 + 1e-9));
+    EXPECT_LT(point_segment_distance(p, before->position, after->position), 1e-9 * r.scenario.field.diagonal());
+  }
+  EXPECT_EQ(marked, expected);
 }
 
 // The JSON between the data element's tags.

@@ -1,10 +1,14 @@
 #include "experiments/replay/replay_data.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <set>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "core/model/geometry.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/version.hpp"
 #include "experiments/figures/svg.hpp"
@@ -99,6 +103,49 @@ SampledTracks sampled_tracks(const SimulationResult& r, const Quantiser& qz) {
       a = b;
     }
   }
+  return out;
+}
+
+// Each entry into a lethal radius as the simulator scores it: a chord between consecutive
+// samples of a vehicle that passes within the radius, from a sample outside it. Only the
+// threats a vehicle was scored as hitting are walked. [vehicle, time, x, y, threat], by time.
+nlohmann::json hit_events(const SimulationResult& r) {
+  const Scenario& s = r.scenario;
+  std::map<std::string, int> threat_index;
+  for (size_t j = 0; j < s.threats.size(); ++j) threat_index[s.threats[j].id] = static_cast<int>(j);
+  std::vector<std::vector<const SimulationSample*>> flown(s.vehicles.size());
+  for (const SimulationSample& smp : r.samples) flown[smp.vehicle].push_back(&smp);
+  std::vector<std::array<double, 5>> hits;
+  for (size_t i = 0; i < r.vehicles.size() && i < flown.size(); ++i) {
+    std::set<int> threats;
+    for (const std::string& id : r.vehicles[i].hit_threats)
+      if (const auto it = threat_index.find(id); it != threat_index.end()) threats.insert(it->second);
+    const auto& f = flown[i];
+    for (int j : threats) {
+      const Vec2 c = s.threats[j].position;
+      const double radius = s.threats[j].lethal_radius;
+      bool inside = (s.vehicles[i].start - c).norm() < radius;
+      for (size_t k = 1; k < f.size(); ++k) {
+        const Vec2 a = f[k - 1]->position, b = f[k]->position, d = b - a;
+        if (point_segment_distance(c, a, b) < radius && !inside) {
+          // The first point of the chord on the circle: |a + u d - c| = radius.
+          const double A = d.squaredNorm(), B = d.dot(a - c), C = (a - c).squaredNorm() - radius * radius;
+          const double disc = B * B - A * C;
+          double u = 0.0;
+          if (A > 0.0 && C > 0.0) u = disc > 0.0 ? (-B - std::sqrt(disc)) / A : -B / A;
+          u = std::clamp(u, 0.0, 1.0);
+          const Vec2 p = a + u * d;
+          hits.push_back({static_cast<double>(i), f[k - 1]->time + u * (f[k]->time - f[k - 1]->time), p.x(), p.y(),
+                          static_cast<double>(j)});
+        }
+        inside = (b - c).norm() < radius;
+      }
+    }
+  }
+  std::sort(hits.begin(), hits.end(), [](const auto& x, const auto& y) { return x[1] < y[1]; });
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& h : hits)
+    out.push_back({static_cast<int>(h[0]), h[1], h[2], h[3], static_cast<int>(h[4])});
   return out;
 }
 
@@ -234,6 +281,7 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
           {"plans", std::move(plans)},
           {"replans", std::move(replans)},
           {"events", std::move(events)},
+          {"hits_at", hit_events(r)},
           {"latency_ticks", std::move(tracks.latency)},
           {"tracks", {{"runs", std::move(tracks.runs)},
                       {"data", base64_encode(tracks.bytes)},

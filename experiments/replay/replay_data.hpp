@@ -7,7 +7,8 @@
 // Samples on the control ticks go in the track stream as runs [vehicle, first tick, count];
 // the few off the ticks (each arrival, interpolated within its tick) are listed apart as
 // [vehicle, time, X, Y] in the same quanta. A plan's trajectory is a polyline coded the same
-// way, as [point count, base64 of one run].
+// way, as [point count, base64 of one run]. "hits_at" lists each entry into a lethal radius
+// as [vehicle, time, x, y, threat], found on the samples' chords as the simulator scores them.
 #include <nlohmann/json.hpp>
 #include <vector>
 

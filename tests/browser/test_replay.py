@@ -13,7 +13,8 @@ events.csv from the same run:
   - the pop-ups shown: the count the page gives equals the threats detected by then in
     events.csv, each detected pop-up is drawn at its position in the screenshot, and none that is
     still undetected is.
-Then it zooms with the wheel and fits with a double click, plays for a second and checks that
+At the end it checks that every hit summary.json counts is marked on the lethal circle of a
+threat the vehicle is scored as hitting. Then it zooms with the wheel and fits with a double click, plays for a second and checks that
 time moved, opens the page at #t=100, and opens a copy whose data is in another format, which
 must say so on the page and in the console. Screenshots go to --artifacts.
 Exit 0: passed; 1: a check failed; 77: no chromium (skipped), unless CTI_REQUIRE_BROWSER=1.
@@ -89,6 +90,7 @@ def main():
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--artifacts", required=True)
     ap.add_argument("--pixel-tolerance", type=int, default=2)
+    ap.add_argument("--simulate-args", default="", help="more `cti simulate` options, one string")
     a = ap.parse_args()
     if not webdriver.find_browser():
         msg = "chromium and chromedriver are not installed (scripts/setup.sh installs them)"
@@ -101,7 +103,10 @@ def main():
     stem = os.path.splitext(os.path.basename(a.scenario))[0]
 
     with tempfile.TemporaryDirectory(prefix="cti-replay-") as out:
-        subprocess.run([a.cti, "simulate", a.scenario, "--out", out], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run([a.cti, "simulate", a.scenario, "--out", out, *a.simulate_args.split()], check=True,
+                       stdout=subprocess.DEVNULL)
+        if a.simulate_args:
+            stem += "_" + "_".join(x.strip("-") for x in a.simulate_args.split())
         samples, events, summary = load_flight(out)
         page = os.path.join(out, "replay.html")
         with open(page, encoding="utf-8") as f:
@@ -192,6 +197,36 @@ def main():
                           f" but {'detected' if p['id'] in expected else 'not detected yet'}")
                 print(f"  vehicles at {', '.join(f'{k} ({x:.0f}, {y:.0f}) px' for k, (x, y) in screens.items())};"
                       f" pop-ups shown {len(expected)} of {len(popups)}")
+            # At the end every hit summary.json counts is marked: a red cross on the lethal circle
+            # of a threat the vehicle is scored as hitting.
+            b.run("window.ctiReplay.seek(window.ctiReplay.endTime);")
+            state = b.run("return window.ctiReplay.state();")
+            img_w, img_h, img = webdriver.read_png(b.screenshot())
+            check(len(state["hits"]) == summary["hits"],
+                  f"the page marks {len(state['hits'])} hits, summary.json counts {summary['hits']}")
+            hit_threats = {v["id"]: list(v["hit_threats"]) for v in summary["vehicles"]}
+            ends = {v["id"]: b.run("return window.ctiReplay.canvasPixel(arguments[0], arguments[1]);", v["x"], v["y"])
+                    for v in state["vehicles"]}
+            for h in state["hits"]:
+                th = threats[h["threat"]]
+                check(h["threat"] in hit_threats[h["vehicle"]],
+                      f"hit of {h['vehicle']} on {h['threat']}, which summary.json does not score")
+                dist = ((h["x"] - th["position"][0]) ** 2 + (h["y"] - th["position"][1]) ** 2) ** 0.5
+                check(abs(dist - th["lethal_radius"]) <= 1e-6 * th["lethal_radius"],
+                      f"hit of {h['vehicle']} on {h['threat']} marked {dist} m from it, lethal radius {th['lethal_radius']} m")
+                cx, cy = b.run("return window.ctiReplay.canvasPixel(arguments[0], arguments[1]);", h["x"], h["y"])
+                sx, sy = rect[0] + cx / rect[2], rect[1] + cy / rect[2]
+                if any(abs(cx - ex) + abs(cy - ey) < 14 for ex, ey in ends.values()):
+                    continue
+                red = any(near(img[round(sy) + dy][round(sx) + dx], hex_rgb("#c00000"), 30)
+                          for dy in range(-2, 3) for dx in range(-2, 3)
+                          if 0 <= round(sy) + dy < img_h and 0 <= round(sx) + dx < img_w)
+                check(red, f"hit of {h['vehicle']} on {h['threat']} not drawn at ({sx:.1f}, {sy:.1f}) px")
+            if state["hits"]:
+                with open(os.path.join(a.artifacts, f"replay_{stem}_end.png"), "wb") as f:
+                    f.write(b.screenshot())
+                print(f"  {len(state['hits'])} hits marked at the end")
+
             # Zoom in about the map's centre with the wheel, then fit again with a double click.
             before = b.run("return window.ctiReplay.canvasPixel(arguments[0], arguments[1]);", 0.0, 0.0)
             b.run("const m = document.getElementById('map'), r = m.getBoundingClientRect();"

@@ -525,6 +525,17 @@
         g.beginPath(); g.arc(px(d[0]), py(d[1]), 4, 0, 2 * Math.PI); g.stroke();
       }
     }
+    // Hits so far: a cross where the vehicle entered the lethal radius.
+    for (const [v, time, x, y] of hits) {
+      if (time > t + 1e-9) continue;
+      const X = px(x), Y = py(y);
+      g.lineWidth = 4;
+      g.strokeStyle = '#ffffff';
+      g.beginPath(); g.moveTo(X - 6, Y - 6); g.lineTo(X + 6, Y + 6); g.moveTo(X - 6, Y + 6); g.lineTo(X + 6, Y - 6); g.stroke();
+      g.lineWidth = 2;
+      g.strokeStyle = '#c00000';
+      g.stroke();
+    }
     // Markers last, on top of everything: a triangle pointing along the heading.
     g.font = '11px system-ui, sans-serif';
     g.textBaseline = 'bottom';
@@ -627,8 +638,14 @@
   }
 
   // ---------------------------------------------------------------- panel
+  // The mission's events with each entry into a lethal radius among them.
+  const hits = D.hits_at || [];
+  const events = D.events.concat(hits.map(([v, time, , , j]) => ({
+    time, type: 'hit', vehicle: V[v].id, threats: T.id[j], planner_ms: null, latency_s: null,
+    detail: 'entered the lethal radius' })));
+  events.sort((a, b) => a.time - b.time);  // stable: a hit after the events of its instant
   const eventList = $('events');
-  const eventRows = D.events.map((e) => {
+  const eventRows = events.map((e) => {
     const li = document.createElement('li');
     const parts = [e.type];
     if (e.vehicle) parts.push(e.vehicle);
@@ -637,6 +654,7 @@
     if (e.planner_ms !== null) text += ' planner ' + e.planner_ms.toFixed(1) + ' ms';
     if (e.latency_s !== null) text += ', latency ' + e.latency_s.toFixed(2) + ' s';
     li.innerHTML = '<span class="t"></span><span class="ty"></span><span class="d"></span>';
+    if (e.type === 'hit') li.classList.add('hit');
     li.children[0].textContent = e.time.toFixed(2) + ' s';
     li.children[1].textContent = parts.join(' ');
     li.children[2].textContent = text + (e.detail ? ' \u2014 ' + e.detail : '');
@@ -647,11 +665,12 @@
   let currentEvent = -2;
   function updateEvents(t) {
     let k = -1;
-    D.events.forEach((e, i) => { if (e.time <= t + 1e-9) k = i; });
+    events.forEach((e, i) => { if (e.time <= t + 1e-9) k = i; });
     if (k === currentEvent) return;
     currentEvent = k;
     eventRows.forEach((li, i) => {
-      li.className = i === k ? 'current' : i > k ? 'future' : '';
+      li.classList.toggle('current', i === k);
+      li.classList.toggle('future', i > k);
     });
     if (k >= 0) {
       const li = eventRows[k];
@@ -812,7 +831,7 @@
   $('subtitle').textContent = [D.formulation, 'latency ' + D.latency.model + (D.latency.model === 'fixed' ? ' ' + D.latency.latency_s + ' s' : ''),
     'speed \u00d7' + D.speed_scale, 'seed ' + D.seed, nV + ' vehicles', nT + ' threats (' + popups.length + ' pop-up)',
     src.case_label || src.scenario_file || ''].filter((s) => s).join(' \u00b7 ');
-  $('legend').textContent = 'Squares: starts; crosses in dashed circles: targets and capture radii; grey discs: known threats\u2019 lethal radii; orange: pop-ups once detected. Thin lines: the plan in force (dashed: superseded); small circles: where the plan puts each vehicle now; bold: flown tracks, hollow where the team held its last commands while replanning. '
+  $('legend').textContent = 'Squares: starts; crosses in dashed circles: targets and capture radii; grey discs: known threats\u2019 lethal radii; orange: pop-ups once detected. Thin lines: the plan in force (dashed: superseded); small circles: where the plan puts each vehicle now; bold: flown tracks, hollow where the team held its last commands while replanning; red crosses: entries into a lethal radius. '
     + 'Mission: ' + D.termination + ' at ' + endTime.toFixed(2) + ' s, TOT spread ' + (D.tot_spread_s === null ? '-' : D.tot_spread_s.toFixed(3) + ' s') + ', ' + D.hits + ' hits. cti ' + D.cti_version + '.';
 
   resize();
@@ -854,6 +873,7 @@
     state: () => ({
       time: now,
       popups_shown: popupsShownAt(now).map((j) => T.id[j]),
+      hits: hits.filter((h) => h[1] <= now + 1e-9).map(([v, time, x, y, j]) => ({ vehicle: V[v].id, threat: T.id[j], time, x, y })),
       plan: teamPlanAt(now),
       vehicles: V.map((v, i) => { const s = vehicleAt(i, now); return { id: v.id, x: s.x, y: s.y, color: v.color }; }),
     }),
