@@ -410,10 +410,38 @@
     g.restore();
   }
 
-  // Flown tracks, drawn from each vehicle's last drawn sample up to time t; a step back in
-  // time or a new view redraws them from the start. A point closer than 0.8 px to the last one
-  // drawn is skipped, so an hour at 10 Hz costs what its pixels cost.
-  const drawn = { upTo: new Int32Array(nV).fill(-1), lx: new Float64Array(nV), ly: new Float64Array(nV), t: -1, hold: new Uint8Array(nV) };
+  // Flown tracks. What is drawn of a track is decimated to the zoom: a sample is kept when it
+  // lies 0.8 px or more (in x plus y) from the last kept one, starts a run, changes the team's
+  // hold state, or ends the track. The kept samples depend on the scale only, so they are
+  // computed once per vehicle and zoom, and panning and seeking only stroke them: an hour at
+  // 10 Hz costs what its pixels cost.
+  const kept = { scale: -1, idx: new Array(nV).fill(null), gap: new Array(nV).fill(null) };
+  function keptSamples(v) {
+    if (kept.scale !== view.scale) {
+      kept.scale = view.scale;
+      kept.idx.fill(null);
+      kept.gap.fill(null);
+    }
+    if (kept.idx[v]) return kept.idx[v];
+    const tr = tracks[v], tol = 0.8 / view.scale;
+    const idx = [], gap = [];
+    let lx = 0, ly = 0, lh = -1;
+    for (let k = 0; k < tr.n; ++k) {
+      const h = holding[tickOf(tr.time[k])];
+      const starts = k === 0 || !adjacent(tr, k - 1);
+      if (starts || h !== lh || k === tr.n - 1 || Math.abs(tr.x[k] - lx) + Math.abs(tr.y[k] - ly) >= tol) {
+        idx.push(k);
+        gap.push(starts ? 1 : 0);
+        lx = tr.x[k]; ly = tr.y[k]; lh = h;
+      }
+    }
+    kept.idx[v] = Int32Array.from(idx);
+    kept.gap[v] = Uint8Array.from(gap);
+    return kept.idx[v];
+  }
+  // The tracks are drawn incrementally up to time t: from each vehicle's last drawn kept
+  // sample on. A step back in time or a new view redraws them from the start.
+  const drawn = { upTo: new Int32Array(nV).fill(-1), lx: new Float64Array(nV), ly: new Float64Array(nV), t: -1 };
   function resetTracks() {
     drawn.upTo.fill(-1);
     drawn.t = -1;
@@ -433,30 +461,37 @@
     for (let v = 0; v < nV; ++v) {
       const tr = tracks[v];
       const last = sampleIndex(v, t);
+      if (last < 0) continue;
+      const idx = keptSamples(v), gap = kept.gap[v];
+      // The kept samples at or before `last`: idx[0 .. upto].
+      let lo = 0, hi = idx.length - 1;
+      while (lo < hi) { const m = (lo + hi + 1) >> 1; if (idx[m] <= last) lo = m; else hi = m - 1; }
+      const upto = lo;
       let i = drawn.upTo[v];
-      if (last <= i) continue;
+      if (upto <= i) continue;
       if (i < 0) {
         i = 0;
-        drawn.lx[v] = px(tr.x[0]);
-        drawn.ly[v] = py(tr.y[0]);
-        drawn.hold[v] = holding[tickOf(tr.time[0])];
+        drawn.lx[v] = px(tr.x[idx[0]]);
+        drawn.ly[v] = py(tr.y[idx[0]]);
       }
-      // Two paths per vehicle: stretches under control, and those flown blind (hollow).
+      // Two paths per vehicle: stretches under control, and those flown blind (hollow). Each
+      // is a polyline that lifts the pen only where the other takes over or a run starts.
       const flown = new Path2D(), blind = new Path2D();
-      let lx = drawn.lx[v], ly = drawn.ly[v], hold = drawn.hold[v];
-      for (let k = i + 1; k <= last; ++k) {
+      let lx = drawn.lx[v], ly = drawn.ly[v], pen = null;
+      for (let m = i + 1; m <= upto; ++m) {
+        const k = idx[m];
         const X = px(tr.x[k]), Y = py(tr.y[k]);
-        const h = holding[tickOf(tr.time[k])];
-        const gap = !adjacent(tr, k - 1);
-        if (gap) { lx = X; ly = Y; hold = h; continue; }
-        if (Math.abs(X - lx) + Math.abs(Y - ly) < 0.8 && h === hold && k !== last) continue;
-        const p = h ? blind : flown;
-        p.moveTo(lx, ly);
-        p.lineTo(X, Y);
-        lx = X; ly = Y; hold = h;
+        if (gap[m]) {
+          pen = null;
+        } else {
+          const p = holding[tickOf(tr.time[k])] ? blind : flown;
+          if (p !== pen) { p.moveTo(lx, ly); pen = p; }
+          p.lineTo(X, Y);
+        }
+        lx = X; ly = Y;
       }
-      drawn.upTo[v] = last;
-      drawn.lx[v] = lx; drawn.ly[v] = ly; drawn.hold[v] = hold;
+      drawn.upTo[v] = upto;
+      drawn.lx[v] = lx; drawn.ly[v] = ly;
       g.strokeStyle = V[v].color;
       g.lineWidth = 2.5;
       g.stroke(flown);
@@ -662,16 +697,19 @@
     eventList.appendChild(li);
     return li;
   });
-  let currentEvent = -2;
+  let currentEvent = -1;
+  eventRows.forEach((li) => li.classList.add('future'));
   function updateEvents(t) {
-    let k = -1;
-    events.forEach((e, i) => { if (e.time <= t + 1e-9) k = i; });
+    let lo = 0, hi = events.length;  // k: the last event at or before t
+    while (lo < hi) { const m = (lo + hi) >> 1; if (events[m].time <= t + 1e-9) lo = m + 1; else hi = m; }
+    const k = lo - 1;
     if (k === currentEvent) return;
+    // Only the rows between the old and the new current event change.
+    for (let i = Math.max(0, Math.min(k, currentEvent)); i <= Math.max(k, currentEvent); ++i) {
+      eventRows[i].classList.toggle('current', i === k);
+      eventRows[i].classList.toggle('future', i > k);
+    }
     currentEvent = k;
-    eventRows.forEach((li, i) => {
-      li.classList.toggle('current', i === k);
-      li.classList.toggle('future', i > k);
-    });
     if (k >= 0) {
       const li = eventRows[k];
       const top = li.offsetTop - eventList.offsetTop;
@@ -738,8 +776,8 @@
     const states = drawTop(t);
     drawRangeCursor(t);
     if (full || t0 - lastPanel > 200) {  // the DOM panel at 5 Hz while playing
+      updateEvents(t);  // first: its scroll position reads the layout, which the table's writes dirty
       updateTable(t, states);
-      updateEvents(t);
       updateStatus(t);
       lastPanel = t0;
     }
