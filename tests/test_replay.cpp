@@ -215,6 +215,33 @@ TEST(ReplayData, MarksEveryHitTheSimulatorCounted) {
   EXPECT_EQ(marked, expected);
 }
 
+// An arrival a hair before a tick (seen in the fuzz at 200 Hz) keeps its own time: only a time
+// that is the tick's to the bit goes into the tick runs.
+TEST(ReplayData, ASampleNearlyOnATickKeepsItsTime) {
+  SimulationResult r;
+  r.scenario.field = {0.0, 0.0, 100.0, 100.0};
+  r.control_period = 1.0 / 200.822;
+  VehicleSpec v;
+  v.id = "A";
+  r.scenario.vehicles.push_back(v);
+  r.vehicles.push_back(VehicleMetrics{});
+  for (int k = 0; k < 5; ++k) {
+    SimulationSample smp;
+    smp.vehicle = 0;
+    smp.time = static_cast<double>(k) * r.control_period;
+    smp.position = Vec2(1.0 + k, 2.0);
+    r.samples.push_back(smp);
+  }
+  SimulationSample arrival = r.samples.back();
+  arrival.time = 5.0 * r.control_period * (1.0 - 1e-12);
+  arrival.position = Vec2(6.0, 2.0);
+  r.samples.push_back(arrival);
+  const std::vector<ReplayTrackPoint> held = replay_track_points(replay_data(r));
+  ASSERT_EQ(held.size(), r.samples.size());
+  for (size_t i = 0; i < held.size(); ++i) EXPECT_EQ(held[i].time, r.samples[i].time) << i;
+  EXPECT_EQ(held.back().time, arrival.time);
+}
+
 // The JSON between the data element's tags.
 std::string embedded_data(const std::string& page) {
   const std::string open = "<script type=\"application/json\" id=\"cti-replay-data\">";

@@ -73,8 +73,10 @@ SampledTracks sampled_tracks(const SimulationResult& r, const Quantiser& qz) {
   SampledTracks out;
   for (const SimulationSample& s : r.samples) {
     if (s.vehicle < 0 || static_cast<size_t>(s.vehicle) >= nv) throw std::invalid_argument("replay: sample of no vehicle");
+    // On a tick only when the time is the tick's to the bit (the simulator's k * dt, which the
+    // page computes the same way); anything else, however close, is listed with its time.
     const int64_t tick = std::llround(s.time / dt);
-    if (std::abs(s.time - static_cast<double>(tick) * dt) > 1e-6 * dt) {
+    if (s.time != static_cast<double>(tick) * dt) {
       // Off the control ticks: the arrival sample, interpolated within its tick.
       out.off_tick.push_back({s.vehicle, s.time, qz.x(s.position.x()), qz.y(s.position.y())});
       continue;
