@@ -112,6 +112,8 @@ SampledTracks sampled_tracks(const SimulationResult& r, const Quantiser& qz) {
 // samples of a vehicle that passes within the radius, from a sample outside it. Only the
 // threats a vehicle was scored as hitting are walked. [vehicle, time, x, y, threat], by time.
 nlohmann::json hit_events(const SimulationResult& r) {
+  nlohmann::json out = nlohmann::json::array();
+  if (r.total_hits == 0) return out;  // (the walk below reads every sample)
   const Scenario& s = r.scenario;
   std::map<std::string, int> threat_index;
   for (size_t j = 0; j < s.threats.size(); ++j) threat_index[s.threats[j].id] = static_cast<int>(j);
@@ -145,7 +147,6 @@ nlohmann::json hit_events(const SimulationResult& r) {
     }
   }
   std::sort(hits.begin(), hits.end(), [](const auto& x, const auto& y) { return x[1] < y[1]; });
-  nlohmann::json out = nlohmann::json::array();
   for (const auto& h : hits)
     out.push_back({static_cast<int>(h[0]), h[1], h[2], h[3], static_cast<int>(h[4])});
   return out;
@@ -179,17 +180,8 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
                         {"target", {v.target.x(), v.target.y()}},
                         {"capture_radius", s.capture_radius_of(v)},
                         {"sensor_range", v.sensor_range},
-                        {"v_min", v.v_min},
-                        {"v_max", v.v_max}};
-    if (i < r.vehicles.size()) {
-      const VehicleMetrics& m = r.vehicles[i];
-      j["arrival_time"] = m.arrival_time ? nlohmann::json(*m.arrival_time) : nlohmann::json(nullptr);
-      j["planned_tot"] = m.planned_tot;
-      j["tot_error"] = finite_or_null(m.tot_error);
-      j["hits"] = m.hits;
-      j["min_threat_distance"] = finite_or_null(m.min_threat_distance);
-      j["exposure"] = finite_or_null(m.exposure);
-    }
+                        {"arrival_time", nullptr}};
+    if (i < r.vehicles.size() && r.vehicles[i].arrival_time) j["arrival_time"] = *r.vehicles[i].arrival_time;
     vehicles.push_back(std::move(j));
   }
 
@@ -202,7 +194,7 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
       detected_by[d.threat] = d.vehicle;
     }
   nlohmann::json th = {{"id", nlohmann::json::array()}, {"x", nlohmann::json::array()}, {"y", nlohmann::json::array()},
-                       {"lethal_radius", nlohmann::json::array()}, {"strength", nlohmann::json::array()},
+                       {"lethal_radius", nlohmann::json::array()},
                        {"popup", nlohmann::json::array()}, {"detected", nlohmann::json::array()},
                        {"detected_by", nlohmann::json::array()}};
   for (size_t j = 0; j < s.threats.size(); ++j) {
@@ -211,7 +203,6 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
     th["x"].push_back(t.position.x());
     th["y"].push_back(t.position.y());
     th["lethal_radius"].push_back(t.lethal_radius);
-    th["strength"].push_back(t.strength);
     th["popup"].push_back(t.detection != Detection::Known);
     th["detected"].push_back(finite_or_null(detected[j]));
     th["detected_by"].push_back(detected_by[j] == -2 ? nlohmann::json(nullptr) : nlohmann::json(detected_by[j]));
@@ -228,25 +219,10 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
       vs.push_back({{"vehicle", v.vehicle},
                     {"speed", v.trajectory.speed()},
                     {"t0", v.trajectory.start_time()},
-                    {"tot", v.tot},
-                    {"extended", v.extended},
                     {"points", polyline_json(trajectory_polyline(v.trajectory, qz, chord_tolerance))}});
     }
-    plans.push_back({{"requested_time", p.requested_time},
-                     {"applied_time", p.applied_time},
-                     {"tot", p.plan.tot},
-                     {"team_cost", finite_or_null(p.plan.team_cost)},
-                     {"vehicles", std::move(vs)}});
+    plans.push_back({{"applied_time", p.applied_time}, {"tot", p.plan.tot}, {"vehicles", std::move(vs)}});
   }
-
-  nlohmann::json replans = nlohmann::json::array();
-  for (const ReplanEvent& e : r.replans)
-    replans.push_back({{"requested_time", e.requested_time},
-                       {"applied_time", finite_or_null(e.applied_time)},
-                       {"planner_ms", e.planner_ms},
-                       {"latency_s", e.latency_s},
-                       {"status", to_string(e.status)},
-                       {"plan", e.plan}});
 
   nlohmann::json events = nlohmann::json::array();
   for (const SimulationEvent& e : simulation_events(r))
@@ -268,7 +244,6 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
           {"control_period", r.control_period},
           {"end_time", r.end_time},
           {"termination", to_string(r.termination)},
-          {"planned_tot", r.planned_tot},
           {"final_planned_tot", r.final_planned_tot},
           {"tot_spread_s", finite_or_null(r.tot_spread)},
           {"hits", r.total_hits},
@@ -281,7 +256,6 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
           {"vehicles", std::move(vehicles)},
           {"threats", std::move(th)},
           {"plans", std::move(plans)},
-          {"replans", std::move(replans)},
           {"events", std::move(events)},
           {"hits_at", hit_events(r)},
           {"latency_ticks", std::move(tracks.latency)},
