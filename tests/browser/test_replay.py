@@ -243,6 +243,16 @@ def main():
             t_played = b.run_async("const done = arguments[arguments.length - 1]; setTimeout(() => { window.ctiReplay.pause();"
                                    " done(window.ctiReplay.time()); }, 1000);")
             check(t_played > 0.5, f"played 1 s at 1x, the clock reads {t_played} s")
+            # A pause and a play within one frame must not leave two frame loops running.
+            b.run("window.ctiReplay.seek(0); window.ctiReplay.setSpeed(1); window.ctiReplay.play();")
+            b.run_async("const done = arguments[arguments.length - 1]; requestAnimationFrame(() => {"
+                        " window.ctiReplay.pause(); window.ctiReplay.resetStats(); window.ctiReplay.play();"
+                        " setTimeout(() => done(), 0); });")
+            t_twice = b.run_async("const done = arguments[arguments.length - 1]; setTimeout(() => {"
+                                  " window.ctiReplay.pause(); done(window.ctiReplay.time()); }, 1000);")
+            frames = b.run("return window.ctiReplay.stats().frameAt.length;")
+            check(t_twice < 1.5 and frames < 70,
+                  f"after a pause and a play in one frame, 1 s at 1x reads {t_twice} s with {frames} frames")
             for entry in b.console():
                 check(entry["level"] not in ("SEVERE", "WARNING"), f"console: {entry['message']}")
 

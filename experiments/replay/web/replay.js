@@ -789,15 +789,18 @@
     now = Math.min(endTime, Math.max(0, t));
     render(now, true);
   }
-  function frame(ts) {
-    if (!playing) return;
+  // Each play() starts its own chain of animation frames; a pause and a play within one frame
+  // leave the old chain's callback pending, so a chain runs only while it is the current one.
+  let chain = 0;
+  function frame(id, ts) {
+    if (!playing || id !== chain) return;
     const wall = lastFrame ? (ts - lastFrame) / 1000 : 0;
     lastFrame = ts;
     if (stats.frameAt.length < 100000) stats.frameAt.push(ts);
     now = Math.min(endTime, now + wall * Number(speedSel.value));
     render(now, now >= endTime);
     if (now >= endTime) { pause(); return; }
-    requestAnimationFrame(frame);
+    requestAnimationFrame((t) => frame(id, t));
   }
   function play() {
     if (playing) return;
@@ -805,7 +808,8 @@
     playing = true;
     lastFrame = 0;
     $('play').innerHTML = '&#10074;&#10074; pause';
-    requestAnimationFrame(frame);
+    const id = ++chain;
+    requestAnimationFrame((t) => frame(id, t));
   }
   function pause() {
     playing = false;
