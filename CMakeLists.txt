@@ -47,6 +47,20 @@ elseif(PROJECT_IS_TOP_LEVEL AND NOT CTI_SANITIZE AND NOT (Python_FOUND AND pybin
   message(STATUS "cti: no Python module (needs python3-dev and pybind11-dev)")
 endif()
 
+# MPI (Open MPI: libopenmpi-dev) lets `cti run` spread one experiment over the ranks of an
+# mpirun or srun launch (experiments/cluster). Optional: on when found; without it `cti run`
+# runs on one machine's cores.
+# Only MPI's C interface is used (no C++ bindings), compiled as C++.
+set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "cti uses MPI's C interface only")
+find_package(MPI COMPONENTS CXX QUIET)
+option(CTI_WITH_MPI "Build cti run for MPI launches (mpirun, srun)" ${MPI_CXX_FOUND})
+if(CTI_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "CTI_WITH_MPI needs an MPI library (Debian: libopenmpi-dev openmpi-bin)")
+elseif(CTI_WITH_MPI)
+  message(STATUS "cti: MPI ${MPI_CXX_VERSION} (cti run across the ranks of mpirun or srun)")
+  find_program(CTI_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -12,6 +12,8 @@ packages=(
   python3-scipy python3-yaml
   # The replay page's browser test (tests/browser) and scripts/replay_frame_rate.py.
   chromium chromium-driver
+  # `cti run` across the ranks of mpirun or srun (experiments/cluster; optional: CTI_WITH_MPI).
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -122,3 +122,16 @@ if(CTI_PYTHON3)
   set_tests_properties(replay_browser replay_browser_hits PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# `cti run` under mpirun (tests/cluster): three ranks give the one-process records; a rank
+# killed, a lost rank under --enable-recovery and a SIGTERM to the launcher lose no case and
+# record none twice. Registered when cti is built with MPI and mpirun is there.
+if(CTI_WITH_MPI AND CTI_MPIEXEC AND CTI_PYTHON3)
+  add_test(NAME mpi_run COMMAND ${CTI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_mpi_run.py
+           --cti $<TARGET_FILE:cti> --mpirun ${CTI_MPIEXEC}
+           --sweep ${CMAKE_CURRENT_SOURCE_DIR}/cluster/sweep.yaml --long ${CMAKE_CURRENT_SOURCE_DIR}/cluster/long_sweep.yaml
+           --work ${CMAKE_CURRENT_BINARY_DIR}/mpi_run)
+  set_tests_properties(mpi_run PROPERTIES LABELS integration TIMEOUT 900 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+elseif(CTI_WITH_MPI)
+  message(STATUS "cti: mpirun or python3 not found: the MPI test (tests/cluster) is not registered")
+endif()

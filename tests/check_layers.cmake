@@ -6,7 +6,8 @@ set(layers
   core/model core/threats core/graph core/trajectory core/coordination core/planning
   core/simulation
   formulations
-  experiments/records experiments/figures experiments/replay experiments/runner experiments/report
+  experiments/records experiments/figures experiments/replay experiments/runner experiments/cluster
+  experiments/report
   experiments/cli experiments/python experiments/benchmarks
   tests)
 

@@ -417,6 +417,114 @@ TEST(Runner, ResumeAfterAnInterruptionGivesTheUninterruptedRows) {
   EXPECT_EQ(records_by_id(dir / "cut/runs.jsonl").size(), full.size());
 }
 
+// Stands in for the other ranks of an MPI launch: takes cases, runs some of them, loses the
+// others (gives them back), and sends one record twice, the second time late, as a rank taken
+// as lost would. Its records come back with their swept values out of order (JSON orders them
+// by name) and one too many: the grid's own case says what they are.
+class FakeRemoteRunners final : public RemoteCaseRunners {
+ public:
+  FakeRemoteRunners(const Experiment& e, const std::vector<ExperimentCase>& cases) : e_(e), cases_(cases) {}
+  int runners() const override { return 1; }
+  void serve(CaseHandout& h, const std::function<void(const std::string&)>& note) override {
+    std::optional<CaseOutput> late;
+    for (int n = 0;; ++n) {
+      const std::optional<size_t> k = h.take();
+      if (!k) break;
+      if (n % 3 == 2) {  // lost: handed out again, to this process's own jobs or to us
+        h.give_back(*k);
+        ++given_back;
+        note(fmt::format("case {} lost", *k));
+        continue;
+      }
+      CaseOutput out = run_case_output(e_, cases_.at(*k), h.figure_kinds(*k), false);
+      out.record.params.emplace_back("a.key.sorted.first", "1");
+      std::reverse(out.record.params.begin(), out.record.params.end());
+      if (!late) late = out;
+      if (h.record(std::move(out))) ++recorded;
+    }
+    if (late) duplicate_recorded = h.record(std::move(*late));  // recorded already: dropped
+  }
+  int given_back = 0, recorded = 0;
+  bool duplicate_recorded = true;
+
+ private:
+  const Experiment& e_;
+  const std::vector<ExperimentCase>& cases_;
+};
+
+TEST(Runner, RemoteRunnersRecordEachCaseOnceAsIfRunHere) {
+  const fs::path dir = scratch("remote");
+  write(dir / "exp.yaml", kPlanExperiment);
+  ASSERT_EQ(run(dir / "exp.yaml", dir / "here", 1).rc, kExitOk);
+
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  FakeRemoteRunners remote(e, cases);
+  std::vector<std::string> notes;
+  RunOptions o;
+  o.out_dir = (dir / "remote").string();
+  o.jobs = 1;
+  o.remote = &remote;
+  o.on_note = [&](const std::string& n) { notes.push_back(n); };
+  fs::create_directories(o.out_dir);
+  const RunOutcome out = run_experiment(e, cases, o);
+  EXPECT_TRUE(out.complete());
+  EXPECT_EQ(out.ran, cases.size());
+  EXPECT_GT(remote.recorded, 0);
+  EXPECT_GT(remote.given_back, 0);
+  EXPECT_EQ(notes.size(), static_cast<size_t>(remote.given_back));
+  EXPECT_FALSE(remote.duplicate_recorded);
+
+  const auto here = records_by_id(dir / "here/runs.jsonl");
+  const auto there = records_by_id(dir / "remote/runs.jsonl");  // also checks for duplicates
+  ASSERT_EQ(there.size(), here.size());
+  EXPECT_EQ(lines(read(dir / "remote/results.csv")).size(), here.size() + 1);
+  for (const auto& [id, j] : here) {
+    ASSERT_EQ(there.count(id), 1u) << id;
+    EXPECT_EQ(reproducible_part(j, ExperimentMode::Plan), reproducible_part(there.at(id), ExperimentMode::Plan));
+  }
+  // In memory too, the swept values are back in sweep order.
+  for (const CaseRecord& r : out.records) {
+    ASSERT_EQ(r.params.size(), cases[r.index].params.size());
+    for (size_t i = 0; i < r.params.size(); ++i) EXPECT_EQ(r.params[i].first, cases[r.index].params[i].first);
+  }
+  // The representative cases' figures, whoever ran them.
+  EXPECT_EQ(read(dir / "remote/figures/case_decoupled_k-3_map.svg"), read(dir / "here/figures/case_decoupled_k-3_map.svg"));
+}
+
+// A record from another process for a case not of this grid stops the run with an error.
+class WrongRecordRunners final : public RemoteCaseRunners {
+ public:
+  int runners() const override { return 1; }
+  void serve(CaseHandout& h, const std::function<void(const std::string&)>&) override {
+    const std::optional<size_t> k = h.take();
+    ASSERT_TRUE(k);
+    CaseOutput out;
+    out.record.index = *k;
+    out.record.id = "0123456789abcdef";
+    h.record(std::move(out));
+  }
+};
+
+TEST(Runner, ARecordOfAnotherGridIsAnError) {
+  const fs::path dir = scratch("remote_wrong");
+  write(dir / "exp.yaml", kPlanExperiment);
+  const Experiment e = load_experiment((dir / "exp.yaml").string());
+  const std::vector<ExperimentCase> cases = expand_cases(e);
+  WrongRecordRunners remote;
+  RunOptions o;
+  o.out_dir = (dir / "out").string();
+  o.jobs = 1;
+  o.remote = &remote;
+  fs::create_directories(o.out_dir);
+  try {
+    run_experiment(e, cases, o);
+    FAIL() << "a record of another grid was accepted";
+  } catch (const std::runtime_error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("not a case of this grid"), std::string::npos) << ex.what();
+  }
+}
+
 TEST(Runner, ChangedExperimentRunsOnlyTheChangedCases) {
   const fs::path dir = scratch("changed");
   write(dir / "exp.yaml", kPlanExperiment);

@@ -3,7 +3,7 @@
 cti_add_library(cli STATIC
   SOURCES commands.cpp simulate_command.cpp simulation_overrides.cpp compare_command.cpp run_command.cpp publication_figures.cpp
   PUBLIC cti::report
-  PRIVATE fmt::fmt)
+  PRIVATE cti::cluster fmt::fmt)
 # Where `cti run` looks for scripts/figures.py (publication_figures.hpp).
 set_source_files_properties(publication_figures.cpp PROPERTIES COMPILE_DEFINITIONS
   "CTI_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CTI_INSTALL_DATADIR=\"${CMAKE_INSTALL_DATADIR}\"")

@@ -161,6 +161,10 @@ int main(int argc, char** argv) {
                                          "seconds each case's planning may take (sets planner.time_budget_s for every "
                                          "case); a case past it is recorded as failed")
                             ->check(at_least(0));
+  run->add_option("--rank-timeout", run_args.rank_timeout_s,
+                  "under mpirun or srun: seconds a rank may stay silent before it is taken as lost and its cases "
+                  "are handed out again (default 30)")
+      ->check(CLI::PositiveNumber);
   run->callback([&] {
     if (run_max_opt->count()) run_args.max_cases = run_max_cases;
     if (run_budget_opt->count()) run_args.time_budget = run_budget;

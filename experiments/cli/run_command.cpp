@@ -5,12 +5,14 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -25,6 +27,7 @@
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/timestamp.hpp"
+#include "experiments/cluster/cluster.hpp"
 #include "experiments/report/report.hpp"
 #include "experiments/runner/folder_lock.hpp"
 #include "experiments/runner/runner.hpp"
@@ -69,19 +72,26 @@ std::string clock_text(double s) {
   return fmt::format("{}:{:02}", t / 60, t % 60);
 }
 
-// ---- Ctrl-C: the first one stops starting cases, the second one ends the process.
+// ---- Ctrl-C or SIGTERM (a launcher's or a batch system's stop): the first one stops starting
+// cases, the second one ends the process. Every case recorded stays recorded either way.
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_interrupts{0};
+std::atomic<bool> g_quiet{false};  // the other ranks of an MPI launch: rank 0 speaks for them
 
-extern "C" void on_interrupt(int) {
+extern "C" void on_interrupt(int sig) {
   if (g_interrupts.fetch_add(1) == 0) {
     g_stop = true;
-    const char msg[] = "\ninterrupt: finishing the running cases, then stopping (Ctrl-C again to abort now)\n";
-    const ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    if (g_quiet) return;
+    const char msg_int[] = "\ninterrupt: finishing the running cases, then stopping (Ctrl-C again to abort now)\n";
+    const char msg_term[] =
+        "\nterminated (SIGTERM): starting no further case; every case recorded so far is kept, and --resume "
+        "finishes the run\n";
+    const bool term = sig == SIGTERM;
+    const ssize_t ignored = ::write(STDERR_FILENO, term ? msg_term : msg_int, term ? sizeof msg_term - 1 : sizeof msg_int - 1);
     (void)ignored;
   } else {
-    std::signal(SIGINT, SIG_DFL);
-    std::raise(SIGINT);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
   }
 }
 
@@ -94,17 +104,20 @@ class InterruptGuard {
     struct sigaction sa {};
     sa.sa_handler = on_interrupt;
     sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGINT, &sa, &old_);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
   }
   ~InterruptGuard() {
-    if (active_) ::sigaction(SIGINT, &old_, nullptr);
+    if (!active_) return;
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
   bool active_;
-  struct sigaction old_ {};
+  struct sigaction old_int_ {}, old_term_ {};
 };
 
 // Progress on stderr: a bar redrawn in place on a terminal, one line per case otherwise.
@@ -214,6 +227,7 @@ std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
     r.version = s.value("version", "");
     r.commit = s.value("commit", "");
     r.jobs = s.value("jobs", 1);
+    r.ranks = s.value("ranks", 1);
     r.wall_s = s.value("wall_s", 0.0);
     r.cases_run = s.value("cases_run", size_t{0});
     out.push_back(r);
@@ -231,6 +245,7 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                   {"version", s.version},
                   {"commit", s.commit},
                   {"jobs", s.jobs},
+                  {"ranks", s.ranks},
                   {"wall_s", s.wall_s},
                   {"cases_run", s.cases_run}});
   const nlohmann::json j = {{"experiment", e.name},
@@ -250,22 +265,75 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
 
 }  // namespace
 
+namespace {
+
+// The cases per process when the launch does not say: the machine's cores shared by its ranks.
+int default_jobs(const Cluster* cluster) {
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  return cluster ? std::max(1, cores / std::max(1, cluster->ranks_on_host())) : 0;
+}
+
+// A rank other than 0: run the cases rank 0 hands out, quietly (rank 0 reports the run).
+int run_as_worker(const RunArgs& a, const Experiment& e, const std::vector<ExperimentCase>& cases, Cluster& cluster) {
+  g_quiet = true;
+  const InterruptGuard guard(a.interactive);
+  cluster.work(e, cases, a.jobs > 0 ? a.jobs : default_jobs(&cluster), a.rank_timeout_s);
+  return kExitOk;
+}
+
+}  // namespace
+
 int cmd_run(const RunArgs& a, CommandIo io) {
   if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
+  if (!(a.rank_timeout_s > 0.0 && std::isfinite(a.rank_timeout_s)))
+    throw InputError("--rank-timeout", 0, "", fmt::format("must be a positive number of seconds, got {:g}", a.rank_timeout_s));
+  // Started by an MPI launcher as several processes: one run over all of them.
+  const int announced = announced_ranks();
+  if (announced > 1 && !built_with_mpi())
+    throw InputError("cti run", 0, "",
+                     fmt::format("started as one of {} processes by an MPI launcher, but this cti was built without MPI "
+                                 "(CTI_WITH_MPI=OFF), so each would run the experiment alone: rebuild cti with "
+                                 "libopenmpi-dev installed, or start one process",
+                                 announced));
+  std::unique_ptr<Cluster> cluster;
+  if (announced > 1) cluster = Cluster::join();
+  if (cluster && cluster->size() == 1) cluster.reset();  // a launch of one: an ordinary run
+  g_quiet = false;
   RunSession session;
   session.started = utc_now();
   session.host = host_name();
   session.version = cti_version();
   session.commit = cti_git_commit();
 
-  // Everything is validated before anything is written.
-  Experiment e = load_experiment(a.experiment);
-  if (a.time_budget) set_time_budget(e, *a.time_budget);
-  const std::vector<ExperimentCase> cases = expand_cases(e);
+  // Everything is validated before anything is written; under MPI every rank loads the
+  // experiment and the ranks agree on its cases before any is handed out.
+  Experiment e;
+  std::vector<ExperimentCase> cases;
+  std::exception_ptr load_failure;
+  std::string load_error;
+  try {
+    e = load_experiment(a.experiment);
+    if (a.time_budget) set_time_budget(e, *a.time_budget);
+    cases = expand_cases(e);
+  } catch (const std::exception& ex) {
+    if (!cluster) throw;
+    load_failure = std::current_exception();
+    load_error = ex.what();
+  }
+  if (cluster) {
+    const std::string disagreement = cluster->agree(load_error, cases);
+    if (cluster->rank() != 0) return disagreement.empty() ? run_as_worker(a, e, cases, *cluster) : kExitBadInput;
+    if (load_failure) std::rethrow_exception(load_failure);
+    if (!disagreement.empty()) throw InputError(a.experiment, 0, "", disagreement);
+    std::string hosts;
+    for (const std::string& h : cluster->hosts()) hosts += (hosts.empty() ? "" : ", ") + h;
+    session.host = hosts;
+    session.ranks = cluster->size();
+  }
 
   RunOptions o;
   o.out_dir = a.out_dir;
-  o.jobs = a.jobs;
+  o.jobs = a.jobs > 0 ? a.jobs : default_jobs(cluster.get());
   o.resume = a.resume;
   o.force = a.force;
   o.max_cases = a.max_cases;
@@ -290,13 +358,21 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   o.stop = a.interactive ? &g_stop : nullptr;
   // The header once the output folder is accepted: a refused run prints no results.
   o.on_start = [&](size_t to_run, size_t done, size_t total) {
-    fmt::print(io.out, "{}: {} cases ({} mode, {} formulation{}, {} seed{}), results in {}\n", e.name, cases.size(),
+    fmt::print(io.out, "{}: {} cases ({} mode, {} formulation{}, {} seed{}), results in {}{}\n", e.name, cases.size(),
                to_string(e.mode), e.formulations.size(), e.formulations.size() == 1 ? "" : "s", e.seeds.size(),
-               e.seeds.size() == 1 ? "" : "s", a.out_dir);
+               e.seeds.size() == 1 ? "" : "s", a.out_dir,
+               cluster ? fmt::format(", on {} MPI ranks ({} case{} at once each)", cluster->size(), o.jobs, o.jobs == 1 ? "" : "s")
+                       : std::string());
     io.out.flush();
     progress.start(to_run, done, total);
   };
   o.on_case_done = [&](const CaseProgress& p) { progress.case_done(p); };
+  std::unique_ptr<RemoteCaseRunners> remote = cluster ? cluster->runners(a.rank_timeout_s) : nullptr;
+  o.remote = remote.get();
+  o.on_note = [&](const std::string& note) {
+    fmt::print(io.err, "\nnote: {}\n", note);
+    io.err.flush();
+  };
   const RunOutcome out = run_experiment(e, cases, o);
   progress.finish();
 
@@ -340,8 +416,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
     fmt::print(io.out, "note: the experiment file differs from the copy in {} (kept as experiment.previous.yaml); "
                        "cases whose definition changed were run again\n", a.out_dir);
   if (out.orphans) fmt::print(io.out, "note: {} records in runs.jsonl belong to no case of this experiment file\n", out.orphans);
-  fmt::print(io.out, "{} of {} cases recorded ({} run now in {:.1f} s with {} jobs), {} failed{}; wrote {}/summary.md\n",
-             out.records.size(), out.total, out.ran, out.wall_s, out.jobs, out.failed,
+  fmt::print(io.out, "{} of {} cases recorded ({} run now in {:.1f} s with {} jobs{}), {} failed{}; wrote {}/summary.md\n",
+             out.records.size(), out.total, out.ran, out.wall_s, out.jobs,
+             cluster ? fmt::format(" on each of {} ranks", cluster->size()) : std::string(), out.failed,
              out.not_run ? fmt::format(", {} not run (beyond a search limit)", out.not_run) : std::string(), a.out_dir);
   if (!out.complete())
     fmt::print(io.out, "incomplete: finish with `cti run {} --out {} --resume`\n", a.experiment, a.out_dir);

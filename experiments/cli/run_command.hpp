@@ -30,6 +30,9 @@ struct RunArgs {
   // Then make the publication figures (PDF, PNG) with scripts/figures.py when Python and
   // matplotlib are there (publication_figures.hpp); a failure is a warning, never the run's.
   bool publication_figures = false;
+  // Under an MPI launch (experiments/cluster): how long a rank may stay silent before it is
+  // taken as lost and its cases are handed out again.
+  double rank_timeout_s = 30.0;
 };
 int cmd_run(const RunArgs& a, CommandIo io);
 

@@ -385,7 +385,10 @@ Report build_report(const ReportInput& in) {
   add(fmt::format("| date | {} (UTC){} |\n", last.finished,
                   in.sessions.size() > 1 ? fmt::format("; first session {}", in.sessions.front().started) : ""));
   add(fmt::format("| command | `{}` |\n", last.command));
-  add(fmt::format("| jobs | {} |\n", last.jobs));
+  if (last.ranks > 1)
+    add(fmt::format("| jobs | {} per rank, {} MPI ranks |\n", last.jobs, last.ranks));
+  else
+    add(fmt::format("| jobs | {} |\n", last.jobs));
   add(fmt::format("| wall time | {}{} |\n", fmt_duration(last.wall_s),
                   in.sessions.size() > 1 ? fmt::format(" (all {} sessions: {})", in.sessions.size(), fmt_duration(wall_total)) : ""));
   add("\nPer-case records: [runs.jsonl](runs.jsonl) (one JSON object per case) and [results.csv](results.csv).\n");

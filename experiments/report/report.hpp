@@ -30,7 +30,8 @@ struct RunSession {
   std::string command;
   std::string host;
   std::string version, commit;
-  int jobs = 1;
+  int jobs = 1;   // cases at once per process
+  int ranks = 1;  // processes of an MPI launch (host: their machines)
   double wall_s = 0.0;
   size_t cases_run = 0;
 };

@@ -19,7 +19,9 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -482,18 +484,19 @@ std::string simulation_notes(const SimulationResult& res) {
 
 }  // namespace
 
-CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
-                    const std::vector<std::string>& figure_kinds, bool measure_memory) {
+CaseOutput run_case_output(const Experiment& e, const ExperimentCase& c, const std::vector<std::string>& figure_kinds,
+                           bool measure_memory) {
   using clock = std::chrono::steady_clock;
-  CaseRecord r;
+  CaseOutput output;
+  CaseRecord& r = output.record;
   r.id = c.id;
   r.index = c.index;
   r.formulation = c.formulation;
   for (const auto& [k, v] : c.params) r.params.emplace_back(k, v.text);
   r.mc_seed = c.mc_seed;
   r.seed = c.seed;
-  std::vector<std::pair<std::string, std::string>> files;  // path relative to the output folder, content
-  const bool draw = !figures_out_dir.empty();
+  std::vector<std::pair<std::string, std::string>>& files = output.files;
+  const bool draw = !figure_kinds.empty();
   // One case at a time: the process's peak resident memory during the case is the case's.
   std::optional<double> rss_start;
   if (measure_memory && reset_peak_resident()) rss_start = resident_mb();
@@ -550,9 +553,20 @@ CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::str
   }
   if (!r.ok && !r.not_run) r.metrics.clear(), r.vehicles.clear();
   r.wall_s = std::chrono::duration<double>(clock::now() - t_run).count();
-  for (const auto& [path, content] : files) write_file_atomic(figures_out_dir + "/" + path, content);
   r.finished = utc_now();
-  return r;
+  return output;
+}
+
+void write_case_files(const std::string& out_dir, const CaseOutput& output) {
+  for (const auto& [path, content] : output.files) write_file_atomic(out_dir + "/" + path, content);
+}
+
+CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir,
+                    const std::vector<std::string>& figure_kinds, bool measure_memory) {
+  CaseOutput output =
+      run_case_output(e, c, figures_out_dir.empty() ? std::vector<std::string>{} : figure_kinds, measure_memory);
+  if (!figures_out_dir.empty()) write_case_files(figures_out_dir, output);
+  return std::move(output.record);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -723,47 +737,124 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     if (r) failed += failed_case(*r), not_run += r->not_run;
   if (o.on_start) o.on_start(pending.size(), recorded, cases.size());
 
-  std::atomic<size_t> next{0};
+  // Recording a finished case: one at a time, files first, so a recorded case has its figures.
+  auto record_locked = [&](CaseOutput&& output) {
+    CaseRecord& r = output.record;
+    const size_t index = r.index;
+    // A record from another process: of this grid's case, with its swept values in sweep order
+    // (the JSON it came as orders them by name).
+    if (index >= cases.size() || r.id != cases[index].id)
+      throw std::runtime_error(fmt::format("a record came back for case {} (id {}), which is not a case of this grid",
+                                           index, r.id));
+    r.params.clear();
+    for (const auto& [k, v] : cases[index].params) r.params.emplace_back(k, v.text);
+    if (done[index]) return false;  // a late copy of a case that was handed out again
+    write_case_files(o.out_dir, output);
+    runs_file.append(record_to_json_line(r));
+    csv_file.append(record_to_csv_line(e, r));
+    ++recorded;
+    ++out.ran;
+    failed += failed_case(r);
+    not_run += r.not_run;
+    done[index] = std::move(r);
+    if (o.on_case_done) {
+      CaseProgress p;
+      p.done = recorded;
+      p.total = cases.size();
+      p.ran = out.ran;
+      p.to_run = pending.size();
+      p.failed = failed;
+      p.not_run = not_run;
+      p.elapsed_s = std::chrono::duration<double>(clock::now() - t_start).count();
+      p.record = &*done[index];
+      o.on_case_done(p);
+    }
+    return true;
+  };
   std::atomic<bool> abort{false};
   std::exception_ptr first_error;
-  auto stopping = [&] { return abort.load() || (o.stop && o.stop->load()); };
+  auto fail = [&](std::exception_ptr ex) {
+    std::lock_guard<std::mutex> g(mu);
+    if (!first_error) first_error = ex;
+    abort = true;
+  };
+
+  // The queue of pending cases, shared by this process's jobs and the remote runners. A job
+  // finding it empty waits while remote runners hold cases: a lost runner's cases come back.
+  class Handout final : public CaseHandout {
+   public:
+    Handout(std::vector<size_t> queue, std::mutex& mu, std::function<bool()> stopping,
+            std::function<bool(CaseOutput&&)> record, std::function<std::vector<std::string>(size_t)> kinds)
+        : queue_(queue.rbegin(), queue.rend()), mu_(mu), stopping_(std::move(stopping)), record_(std::move(record)),
+          kinds_(std::move(kinds)) {}
+    std::optional<size_t> take() override {
+      std::lock_guard<std::mutex> g(mu_);
+      return take_locked();
+    }
+    // For this process's own jobs: waits while the remote runners are served, as a lost
+    // runner's cases come back.
+    std::optional<size_t> take_local() {
+      std::unique_lock<std::mutex> lk(mu_);
+      for (;;) {
+        if (std::optional<size_t> k = take_locked()) return k;
+        if (stopping_() || !serving_) return std::nullopt;
+        cv_.wait_for(lk, std::chrono::milliseconds(50));
+      }
+    }
+    void give_back(size_t index) override {
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        queue_.push_back(index);
+      }
+      cv_.notify_all();
+    }
+    bool record(CaseOutput&& output) override {
+      std::lock_guard<std::mutex> g(mu_);
+      return record_(std::move(output));
+    }
+    std::vector<std::string> figure_kinds(size_t index) const override { return kinds_(index); }
+    bool stopping() const override { return stopping_(); }
+    void serving(bool on) {
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        serving_ = on;
+      }
+      cv_.notify_all();
+    }
+
+   private:
+    std::optional<size_t> take_locked() {
+      if (stopping_() || queue_.empty()) return std::nullopt;
+      const size_t k = queue_.back();
+      queue_.pop_back();
+      return k;
+    }
+    std::vector<size_t> queue_;  // next case at the back
+    std::mutex& mu_;
+    std::condition_variable cv_;
+    std::function<bool()> stopping_;
+    std::function<bool(CaseOutput&&)> record_;
+    std::function<std::vector<std::string>(size_t)> kinds_;
+    bool serving_ = false;
+  };
+  Handout handout(
+      pending, mu, [&] { return abort.load() || (o.stop && o.stop->load()); }, record_locked,
+      [&](size_t index) { return representative.at(index) ? e.case_figures.kinds : std::vector<std::string>{}; });
+  if (o.remote) handout.serving(true);
+
   auto worker = [&] {
-    while (!stopping()) {
-      const size_t k = next.fetch_add(1);
-      if (k >= pending.size()) return;
-      const ExperimentCase& c = cases[pending[k]];
+    while (const std::optional<size_t> k = handout.take_local()) {
+      const ExperimentCase& c = cases[*k];
       try {
-        const bool draw = representative[c.index];
-        CaseRecord r = run_case(e, c, draw ? o.out_dir : "", draw ? e.case_figures.kinds : std::vector<std::string>{},
-                                out.jobs == 1);
-        std::lock_guard<std::mutex> g(mu);
-        runs_file.append(record_to_json_line(r));
-        csv_file.append(record_to_csv_line(e, r));
-        ++recorded;
-        ++out.ran;
-        failed += failed_case(r);
-        not_run += r.not_run;
-        done[c.index] = std::move(r);
-        if (o.on_case_done) {
-          CaseProgress p;
-          p.done = recorded;
-          p.total = cases.size();
-          p.ran = out.ran;
-          p.to_run = pending.size();
-          p.failed = failed;
-          p.not_run = not_run;
-          p.elapsed_s = std::chrono::duration<double>(clock::now() - t_start).count();
-          p.record = &*done[c.index];
-          o.on_case_done(p);
-        }
+        // Peak memory is the case's only when nothing else runs in this process.
+        handout.record(run_case_output(e, c, handout.figure_kinds(c.index), out.jobs == 1 && !o.remote));
       } catch (...) {
-        std::lock_guard<std::mutex> g(mu);
-        if (!first_error) first_error = std::current_exception();
-        abort = true;
+        fail(std::current_exception());
+        return;
       }
     }
   };
-  {
+  auto run_jobs = [&] {
     // More jobs than cores is allowed (e.g. for I/O-bound planners), so lift TBB's default cap.
     tbb::global_control cap(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(out.jobs));
     tbb::task_arena arena(out.jobs);
@@ -772,6 +863,19 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
       for (int w = 0; w < out.jobs; ++w) g.run(worker);
       g.wait();
     });
+  };
+  if (!o.remote) {
+    run_jobs();
+  } else {
+    // This thread serves the remote runners while a thread of its own runs this process's jobs.
+    std::thread local(run_jobs);
+    try {
+      o.remote->serve(handout, o.on_note ? o.on_note : [](const std::string&) {});
+    } catch (...) {
+      fail(std::current_exception());
+    }
+    handout.serving(false);
+    local.join();
   }
   if (first_error) std::rethrow_exception(first_error);
 

@@ -100,6 +100,47 @@ inline bool failed_case(const CaseRecord& r) { return !r.ok && !r.not_run; }
 CaseRecord run_case(const Experiment& e, const ExperimentCase& c, const std::string& figures_out_dir = "",
                     const std::vector<std::string>& figure_kinds = {}, bool measure_memory = false);
 
+// A finished case and the files it drew, not yet written: what a process that runs cases for
+// another one (an MPI rank) sends back.
+struct CaseOutput {
+  CaseRecord record;
+  std::vector<std::pair<std::string, std::string>> files;  // path relative to the output folder, content
+};
+// run_case without writing: the figures of `figure_kinds` (none when empty) are returned.
+CaseOutput run_case_output(const Experiment& e, const ExperimentCase& c, const std::vector<std::string>& figure_kinds,
+                           bool measure_memory);
+// Writes a case's files under out_dir, each atomically.
+void write_case_files(const std::string& out_dir, const CaseOutput& output);
+
+// The cases of a session as the run hands them out: to this process's own jobs and, through
+// RemoteCaseRunners::serve, to other processes. Thread-safe.
+class CaseHandout {
+ public:
+  virtual ~CaseHandout() = default;
+  // The next case to run (its grid index), or nothing when none is left to hand out now (or
+  // the run is stopping).
+  virtual std::optional<size_t> take() = 0;
+  // A case taken whose runner was lost before it reported: it is handed out again.
+  virtual void give_back(size_t index) = 0;
+  // A case run elsewhere: its files are written, then it is recorded, unless it is recorded
+  // already (false: a late duplicate of a case that was given back and run again).
+  virtual bool record(CaseOutput&& output) = 0;
+  // The figure kinds a case draws: its group's representative case draws the experiment's.
+  virtual std::vector<std::string> figure_kinds(size_t index) const = 0;
+  virtual bool stopping() const = 0;
+};
+
+// Other processes that run cases of this run (the other ranks of an MPI launch).
+class RemoteCaseRunners {
+ public:
+  virtual ~RemoteCaseRunners() = default;
+  // Hands out cases until none is left, each case handed out is recorded or given back, and
+  // each runner has been told to stop; called on the thread that called run_experiment while
+  // this process's jobs run cases of their own. A runner lost is reported through `note`.
+  virtual void serve(CaseHandout& handout, const std::function<void(const std::string&)>& note) = 0;
+  virtual int runners() const = 0;
+};
+
 struct CaseProgress {
   size_t done = 0;      // cases of the experiment now recorded (earlier sessions included)
   size_t total = 0;     // cases of the experiment
@@ -123,6 +164,10 @@ struct RunOptions {
   const OutputFolderLock* lock = nullptr;
   std::function<void(const CaseProgress&)> on_case_done;  // called one at a time
   std::function<void(size_t to_run, size_t done, size_t total)> on_start;
+  // Other processes that run cases too; null: this process runs every case. Their records
+  // come back here and are written by this process alone.
+  RemoteCaseRunners* remote = nullptr;
+  std::function<void(const std::string&)> on_note;  // a remote runner lost, and the like
 
   bool IsValid(std::string* why) const;
 };
