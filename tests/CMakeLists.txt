@@ -47,6 +47,7 @@ cti_add_test(test_plan test_plan.cpp LABEL unit SLOW DecoupledPlan.EveryVehicleA
 cti_add_test(test_simulation test_simulation.cpp LABEL integration SLOW MagiccLab.TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission Simulator.SameSeedSameRunOtherSeedOtherRun)
 cti_add_test(test_centralized test_centralized.cpp LABEL unit SLOW CentralizedTrajectory.SubdivisionsAndMoveLimitKeepThePlanSound CentralizedEnum.SameOptimumAsDecoupledOnRandomInstances CentralizedTrajectory.NeverCostsMoreThanDecoupledOnRandomInstances)
 cti_add_test(test_runner test_runner.cpp LABEL integration)
+target_link_libraries(test_runner PRIVATE cti::cluster)
 # cti run killed at random moments and two runs on one folder: the binary in child processes.
 cti_add_test(test_run_faults test_run_faults.cpp LABEL integration SLOW RunStore.KillNineAtRandomMomentsLosesNoCaseAndRecordsNoneTwice)
 add_dependencies(test_run_faults cti)

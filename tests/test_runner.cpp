@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -16,6 +17,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
+#include "experiments/cluster/cluster.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/report/report.hpp"
 #include "experiments/cli/run_command.hpp"
@@ -523,6 +525,26 @@ TEST(Runner, ARecordOfAnotherGridIsAnError) {
   } catch (const std::runtime_error& ex) {
     EXPECT_NE(std::string(ex.what()).find("not a case of this grid"), std::string::npos) << ex.what();
   }
+}
+
+// Without MPI, a launch of several processes would run the experiment once per process, all
+// on one folder: refused with the reason, before anything is written.
+TEST(Runner, AnMpiLaunchOfACtiWithoutMpiIsRefused) {
+  if (built_with_mpi()) GTEST_SKIP() << "this cti is built with MPI: tests/cluster/test_mpi_run.py runs it under mpirun";
+  const fs::path dir = scratch("no_mpi");
+  write(dir / "exp.yaml", kPlanExperiment);
+  ::setenv("OMPI_COMM_WORLD_SIZE", "3", 1);
+  const RunResult r = run(dir / "exp.yaml", dir / "out", 1);
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  EXPECT_EQ(r.rc, kExitBadInput);
+  EXPECT_NE(r.err.find("one of 3 processes by an MPI launcher, but this cti was built without MPI"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out/runs.jsonl"));
+  // One process is an ordinary run.
+  ::setenv("OMPI_COMM_WORLD_SIZE", "1", 1);
+  const RunResult one = run(dir / "exp.yaml", dir / "out", 1);
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  EXPECT_EQ(one.rc, kExitOk) << one.err;
 }
 
 TEST(Runner, ChangedExperimentRunsOnlyTheChangedCases) {

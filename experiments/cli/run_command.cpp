@@ -228,6 +228,9 @@ std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
     r.commit = s.value("commit", "");
     r.jobs = s.value("jobs", 1);
     r.ranks = s.value("ranks", 1);
+    if (s.contains("notes") && s["notes"].is_array())
+      for (const auto& n : s["notes"])
+        if (n.is_string()) r.notes.push_back(n.get<std::string>());
     r.wall_s = s.value("wall_s", 0.0);
     r.cases_run = s.value("cases_run", size_t{0});
     out.push_back(r);
@@ -246,6 +249,7 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                   {"commit", s.commit},
                   {"jobs", s.jobs},
                   {"ranks", s.ranks},
+                  {"notes", s.notes},
                   {"wall_s", s.wall_s},
                   {"cases_run", s.cases_run}});
   const nlohmann::json j = {{"experiment", e.name},
@@ -322,7 +326,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   }
   if (cluster) {
     const std::string disagreement = cluster->agree(load_error, cases);
-    if (cluster->rank() != 0) return disagreement.empty() ? run_as_worker(a, e, cases, *cluster) : kExitBadInput;
+    // When the ranks disagree, rank 0 says why and exits 2; the others end quietly with 0, so
+    // that the launcher does not stop rank 0 before it has said it.
+    if (cluster->rank() != 0) return disagreement.empty() ? run_as_worker(a, e, cases, *cluster) : kExitOk;
     if (load_failure) std::rethrow_exception(load_failure);
     if (!disagreement.empty()) throw InputError(a.experiment, 0, "", disagreement);
     std::string hosts;
@@ -380,6 +386,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   session.jobs = out.jobs;
   session.wall_s = out.wall_s;
   session.cases_run = out.ran;
+  session.notes = out.notes;
   std::vector<RunSession> sessions = a.resume ? earlier_sessions(a.out_dir + "/manifest.json") : std::vector<RunSession>{};
   sessions.push_back(session);
   write_file_atomic(a.out_dir + "/manifest.json", manifest_json(e, out, sessions));
@@ -408,6 +415,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
     }
   }
 
+  if (cluster && e.max_jobs)
+    fmt::print(io.out, "note: the experiment's max_jobs ({}) caps the cases at once on each of the {} ranks, not in all\n",
+               *e.max_jobs, cluster->size());
   if (out.jobs_capped)
     fmt::print(io.out, "note: ran {} case{} at a time, the experiment's max_jobs (its wall times are measurements)\n",
                out.jobs, out.jobs == 1 ? "" : "s");

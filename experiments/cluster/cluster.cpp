@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
@@ -380,6 +381,8 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
   if (s_->rank == 0) throw std::logic_error("Cluster::work: rank 0 hands out cases");
   jobs = std::max(1, jobs);
   WorkerOutcome outcome;
+  // As in a one-process run: the jobs and their cases' parallel work share `jobs` threads.
+  tbb::global_control cap(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
   // The jobs take cases from `inbox` and put what they finish in `outbox`; this thread talks MPI.
   std::mutex mu;
   std::condition_variable cv;

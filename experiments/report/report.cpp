@@ -391,6 +391,8 @@ Report build_report(const ReportInput& in) {
     add(fmt::format("| jobs | {} |\n", last.jobs));
   add(fmt::format("| wall time | {}{} |\n", fmt_duration(last.wall_s),
                   in.sessions.size() > 1 ? fmt::format(" (all {} sessions: {})", in.sessions.size(), fmt_duration(wall_total)) : ""));
+  for (const RunSession& s : in.sessions)
+    for (const std::string& n : s.notes) add(fmt::format("\nSession of {}: {}.\n", s.started, md_escape(n)));
   add("\nPer-case records: [runs.jsonl](runs.jsonl) (one JSON object per case) and [results.csv](results.csv).\n");
   if (out.orphans > 0)
     add(fmt::format("\n{} records in runs.jsonl belong to no case of the current experiment file (an earlier version of it); "

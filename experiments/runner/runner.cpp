@@ -870,7 +870,10 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     // This thread serves the remote runners while a thread of its own runs this process's jobs.
     std::thread local(run_jobs);
     try {
-      o.remote->serve(handout, o.on_note ? o.on_note : [](const std::string&) {});
+      o.remote->serve(handout, [&](const std::string& note) {
+        out.notes.push_back(note);
+        if (o.on_note) o.on_note(note);
+      });
     } catch (...) {
       fail(std::current_exception());
     }

@@ -183,6 +183,7 @@ struct RunOutcome {
   bool dropped_partial_line = false;
   bool experiment_changed = false;  // the copy in out_dir differed from the experiment file
   bool stopped = false;      // the stop flag ended the session early
+  std::vector<std::string> notes;  // what the remote runners reported (a rank lost), in order
   double wall_s = 0.0;
   int jobs = 1;
   bool jobs_capped = false;  // fewer jobs than asked: the experiment's max_jobs

@@ -7,6 +7,8 @@ Each check runs the real program under the real launcher (Open MPI's mpirun, as 
   same_records   mpirun -np 3 gives the records of a one-process run (wall times aside), each case
                  once, the same figures, and a manifest and summary that name the 3 ranks.
   refused        a folder holding results, without --resume: rank 0's error, and every rank ends.
+  disagreement   ranks given another experiment file, or a missing one (mpirun's MPMD form): one
+                 error, naming the rank, and nothing written.
   kill_worker    kill -9 of a rank mid-run: mpirun ends the job; --resume completes it with each
                  case once and the one-process records.
   recovery       the same kill under mpirun --enable-recovery: rank 0 takes the rank as lost, hands
@@ -179,6 +181,20 @@ def main():
     check(p.stderr.count("holds the results of an earlier run") == 1,
           f"the refusal should be said once (by rank 0): {p.stderr[-800:]}")
 
+    # ---- disagreement: ranks that see another experiment, or none (mpirun's MPMD form gives
+    # rank 0 one command line and ranks 1 and 2 another).
+    base = launcher(args, 1)
+    mpmd = lambda other: base + [cti, "run", args.sweep, "--out", w("mpmd")] + [":", "-np", "2", cti, "run", other,
+                                                                              "--out", w("mpmd")]
+    p = run(mpmd(args.long), timeout=120)
+    check(p.returncode == 2 and "rank 1 of 3" in p.stderr and "expands the experiment to other cases than rank 0" in p.stderr,
+          f"ranks with another experiment: exit {p.returncode}, stderr {p.stderr[-800:]}")
+    p = run(mpmd(w("no_such.yaml")), timeout=120)
+    check(p.returncode == 2 and "rank 1 of 3" in p.stderr and "could not load the experiment" in p.stderr
+          and "no_such.yaml" in p.stderr, f"ranks without the experiment: exit {p.returncode}, stderr {p.stderr[-800:]}")
+    check(p.stderr.count("could not load") == 1, f"the failure should be said once (by rank 0): {p.stderr[-800:]}")
+    check(not os.path.exists(w("mpmd/runs.jsonl")), "a run the ranks disagreed on wrote runs.jsonl")
+
     # ---- the long experiment, one process: the reference records.
     p = run([cti, "run", args.long, "--out", w("long_one"), "--jobs", "2", "--no-figures"])
     check(p.returncode == 0, f"one-process long run exit {p.returncode}: {p.stderr[-2000:]}")
@@ -200,7 +216,7 @@ def main():
     p = run(launcher(args, 3) + [cti, "run", args.long, "--out", out, "--jobs", "1", "--no-figures", "--resume"])
     check(p.returncode == 0, f"--resume after the kill: exit {p.returncode}: {p.stderr[-2000:]}")
     compare_records(out, w("long_one"), "kill -9 of rank 2, then --resume")
-    print(f"kill_worker: {before} of {total} cases recorded when rank 2 was killed; --resume ran the rest", flush=True)
+    print(f"kill_worker: the killed run recorded {before} of {total} cases; --resume ran the rest", flush=True)
 
     # ---- recovery: under --enable-recovery the run itself finishes without the lost rank.
     out = w("long_recover")
@@ -214,6 +230,9 @@ def main():
     check("rank 1 (on" in se and "taken as lost" in se, f"rank 0 did not report rank 1 lost: {se[-1500:]}")
     check(f"{total} of {total} cases recorded" in so, f"the run did not complete: {so[-600:]}")
     compare_records(out, w("long_one"), "rank 1 lost under --enable-recovery")
+    check("rank 1 (on" in open(os.path.join(out, "summary.md")).read(), "summary.md does not say rank 1 was lost")
+    notes = json.load(open(os.path.join(out, "manifest.json")))["sessions"][-1].get("notes", [])
+    check(any("taken as lost" in n for n in notes), f"the manifest's session notes: {notes}")
 
     # ---- sigterm: the launcher's stop; rank 0 says so; --resume completes.
     out = w("long_term")
