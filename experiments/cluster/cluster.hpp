@@ -14,7 +14,6 @@
 // recorded already is dropped, so no case is recorded twice. (Whether a job outlives a lost
 // rank is the launcher's decision: Open MPI's mpirun ends the whole job unless started with
 // --enable-recovery.) MPI itself stays in cluster.cpp.
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,8 +59,8 @@ class Cluster {
   std::unique_ptr<RemoteCaseRunners> runners(double rank_timeout_s);
 
   // The other ranks: runs the cases rank 0 hands out, `jobs` at a time, until rank 0 says stop.
-  // Throws when rank 0 stays silent for rank_timeout_s. `stop` (a signal) is not a reason to
-  // leave: rank 0, signalled too, stops handing out and releases this rank.
+  // Throws when rank 0 stays silent for rank_timeout_s. A signal to the launch is rank 0's to
+  // act on: it stops handing out and releases this rank once its running cases are back.
   WorkerOutcome work(const Experiment& e, const std::vector<ExperimentCase>& cases, int jobs, double rank_timeout_s);
 
   struct State;
