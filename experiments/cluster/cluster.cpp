@@ -102,7 +102,9 @@ CaseOutput decode_output(const std::string& in) {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 constexpr double kHeartbeatS = 1.0;
-constexpr auto kIdle = std::chrono::microseconds(500);
+constexpr auto kIdle = std::chrono::microseconds(200);     // waiting for a message that is due
+constexpr auto kIdleMin = std::chrono::microseconds(50);   // rank 0's polling, from this
+constexpr auto kIdleMax = std::chrono::microseconds(2000);  // to this
 
 }  // namespace
 
@@ -296,9 +298,14 @@ class MpiRunners final : public RemoteCaseRunners {
                                                     p.held.size() == 1 ? "" : "s", list)));
       p.held.clear();
     };
+    size_t all_slots = 0;  // of the ranks that said hello
+    // A rank holds one case more than it runs while many are left, so that it never waits for
+    // rank 0 between cases; near the end only what it runs, so that no case waits behind
+    // another while a rank is idle.
     auto fill = [&](int r) {
       Peer& p = peers[static_cast<size_t>(r)];
-      while (!p.lost && p.held.size() < p.slots) {
+      const size_t want = p.slots + (handout.remaining() > 2 * all_slots ? 1 : 0);
+      while (!p.lost && p.held.size() < want) {
         const std::optional<size_t> k = handout.take();
         if (!k) break;
         const uint64_t msg[2] = {*k, handout.figure_kinds(*k).empty() ? 0u : 1u};
@@ -310,6 +317,9 @@ class MpiRunners final : public RemoteCaseRunners {
         p.held.insert(*k);
       }
     };
+    // Polling backs off while nothing comes, to a few hundred wake-ups a second: this thread
+    // shares the machine with cases.
+    auto idle = kIdleMin;
     for (;;) {
       bool busy = false;
       Message m;
@@ -321,6 +331,7 @@ class MpiRunners final : public RemoteCaseRunners {
         if (m.tag == kHello && !p.lost) {
           p.hello = true;
           p.slots = std::max<uint64_t>(1, u64_at(m.bytes, 0));
+          all_slots += p.slots;
           fill(m.source);
         } else if (m.tag == kResult) {
           CaseOutput out = decode_output(m.bytes);
@@ -360,7 +371,12 @@ class MpiRunners final : public RemoteCaseRunners {
         open = true;
       }
       if (!open) return;
-      if (!busy) std::this_thread::sleep_for(kIdle);
+      if (busy) {
+        idle = kIdleMin;
+      } else {
+        std::this_thread::sleep_for(idle);
+        idle = std::min(kIdleMax, idle * 2);
+      }
     }
   }
 
@@ -385,7 +401,7 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
   tbb::global_control cap(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
   // The jobs take cases from `inbox` and put what they finish in `outbox`; this thread talks MPI.
   std::mutex mu;
-  std::condition_variable cv;
+  std::condition_variable cv, finished;  // a case for a job; a case back from one
   std::deque<std::pair<size_t, bool>> inbox;
   std::deque<std::string> outbox;
   bool closing = false;
@@ -412,6 +428,7 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
           std::lock_guard<std::mutex> g(mu);
           if (!job_error) job_error = std::current_exception();
         }
+        finished.notify_one();
       }
     });
   auto close_pool = [&] {
@@ -474,7 +491,15 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
       if (seconds_since(heard) > rank_timeout_s)
         throw std::runtime_error(fmt::format("rank {} (on {}): rank 0 sent nothing for {:.0f} s; stopping", s_->rank,
                                              s_->host, seconds_since(heard)));
-      if (!busy) std::this_thread::sleep_for(kIdle);
+      if (busy) continue;
+      std::unique_lock<std::mutex> lk(mu);
+      if (held >= static_cast<size_t>(jobs) || !inbox.empty()) {
+        // Every job has a case: nothing is due from rank 0 (a heartbeat at most) until one ends.
+        finished.wait_for(lk, std::chrono::milliseconds(50), [&] { return !outbox.empty() || job_error; });
+      } else {
+        lk.unlock();
+        std::this_thread::sleep_for(kIdle);  // a job is free: the next case is on its way
+      }
     }
   } catch (...) {
     close_pool();

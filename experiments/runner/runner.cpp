@@ -801,6 +801,10 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
         cv_.wait_for(lk, std::chrono::milliseconds(50));
       }
     }
+    size_t remaining() const override {
+      std::lock_guard<std::mutex> g(mu_);
+      return stopping_() ? 0 : queue_.size();
+    }
     void give_back(size_t index) override {
       {
         std::lock_guard<std::mutex> g(mu_);
@@ -846,8 +850,9 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     while (const std::optional<size_t> k = handout.take_local()) {
       const ExperimentCase& c = cases[*k];
       try {
-        // Peak memory is the case's only when nothing else runs in this process.
-        handout.record(run_case_output(e, c, handout.figure_kinds(c.index), out.jobs == 1 && !o.remote));
+        // Peak memory is the case's only when nothing else runs in this process (rank 0's
+        // serving thread allocates only the records and files that come back).
+        handout.record(run_case_output(e, c, handout.figure_kinds(c.index), out.jobs == 1));
       } catch (...) {
         fail(std::current_exception());
         return;

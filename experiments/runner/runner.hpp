@@ -120,6 +120,8 @@ class CaseHandout {
   // The next case to run (its grid index), or nothing when none is left to hand out now (or
   // the run is stopping).
   virtual std::optional<size_t> take() = 0;
+  // How many cases are left to hand out now.
+  virtual size_t remaining() const = 0;
   // A case taken whose runner was lost before it reported: it is handed out again.
   virtual void give_back(size_t index) = 0;
   // A case run elsewhere: its files are written, then it is recorded, unless it is recorded
