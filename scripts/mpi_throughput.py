@@ -153,8 +153,14 @@ def main():
         per_case = t1 / n * 1e3
         t["handout_ms_per_case"] = cost
         t["case_ms"] = per_case
-        lines += ["", f"Hand-out cost: {cost:.2f} ms per case, against {per_case:.1f} ms for a case alone "
-                  f"((t(2 ranks) - t(2 processes side by side)) x 2 / {n}; medians {m2:.3f} and {tp:.3f} s).", ""]
+        formula = (f"(t(2 ranks) - t(2 processes side by side)) x 2 / {n}; medians {m2:.3f} and {tp:.3f} s")
+        if cost > 0:
+            lines += ["", f"Hand-out cost: {cost:.2f} ms per case, against {per_case:.1f} ms for a case alone "
+                      f"({formula}).", ""]
+        else:
+            lines += ["", f"Hand-out cost: none measurable ({cost:.2f} ms per case, {formula}): the 2 ranks were as fast "
+                      "as the 2 processes side by side, whose time is their slower half's (the halves' missions differ, "
+                      "and cases handed out one at a time even that out).", ""]
     os.makedirs(a.out, exist_ok=True)
     for name, text in (("throughput.md", "\n".join(lines) + "\n"),
                        ("throughput.json", json.dumps({"cti": version, "mpi": mpi_version, "host": platform.node(),
