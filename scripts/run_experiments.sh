@@ -5,6 +5,7 @@
 #   bash scripts/run_experiments.sh                 # every experiment, replacing old results
 #   bash scripts/run_experiments.sh scaling         # only the named ones
 #   bash scripts/run_experiments.sh replay          # the replay frame-rate table (needs chromium)
+#   bash scripts/run_experiments.sh cluster         # cases per second under mpirun (MPI build)
 #   RESUME=1 bash scripts/run_experiments.sh        # finish interrupted runs instead of replacing
 #   JOBS=4 CTI=build-asan/experiments/cti bash scripts/run_experiments.sh
 set -euo pipefail
@@ -20,12 +21,16 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling tail_tolerance large_mission replay)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling tail_tolerance large_mission replay cluster)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
   if [ "$name" = replay ]; then  # not an experiment file: the replay frame-rate measurement
     python3 scripts/replay_frame_rate.py --cti "$cti" --out results/replay
+    continue
+  fi
+  if [ "$name" = cluster ]; then  # not an experiment file: throughput under mpirun
+    python3 scripts/mpi_throughput.py --cti "$cti" --out results/cluster
     continue
   fi
   "$cti" run "experiments/configs/$name.yaml" --out "results/$name" --jobs "$jobs" "$mode"
