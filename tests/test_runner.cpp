@@ -426,7 +426,7 @@ TEST(Runner, ResumeAfterAnInterruptionGivesTheUninterruptedRows) {
 class FakeRemoteRunners final : public RemoteCaseRunners {
  public:
   FakeRemoteRunners(const Experiment& e, const std::vector<ExperimentCase>& cases) : e_(e), cases_(cases) {}
-  int runners() const override { return 1; }
+  std::vector<RunnerStats> stats() const override { return {{1, static_cast<size_t>(recorded), false}}; }
   void serve(CaseHandout& h, const std::function<void(const std::string&)>& note) override {
     std::optional<CaseOutput> late;
     for (int n = 0;; ++n) {
@@ -476,6 +476,10 @@ TEST(Runner, RemoteRunnersRecordEachCaseOnceAsIfRunHere) {
   EXPECT_GT(remote.given_back, 0);
   EXPECT_EQ(notes.size(), static_cast<size_t>(remote.given_back));
   EXPECT_FALSE(remote.duplicate_recorded);
+  // Who ran what: this process first, then the remote runner; together every case once.
+  ASSERT_EQ(out.processes.size(), 2u);
+  EXPECT_EQ(out.processes[1].cases, static_cast<size_t>(remote.recorded));
+  EXPECT_EQ(out.processes[0].cases + out.processes[1].cases, cases.size());
 
   const auto here = records_by_id(dir / "here/runs.jsonl");
   const auto there = records_by_id(dir / "remote/runs.jsonl");  // also checks for duplicates
@@ -497,7 +501,7 @@ TEST(Runner, RemoteRunnersRecordEachCaseOnceAsIfRunHere) {
 // A record from another process for a case not of this grid stops the run with an error.
 class WrongRecordRunners final : public RemoteCaseRunners {
  public:
-  int runners() const override { return 1; }
+  std::vector<RunnerStats> stats() const override { return {}; }
   void serve(CaseHandout& h, const std::function<void(const std::string&)>&) override {
     const std::optional<size_t> k = h.take();
     ASSERT_TRUE(k);

@@ -228,6 +228,10 @@ std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
     r.commit = s.value("commit", "");
     r.jobs = s.value("jobs", 1);
     r.ranks = s.value("ranks", 1);
+    if (s.contains("processes") && s["processes"].is_array())
+      for (const auto& p : s["processes"])
+        if (p.is_object())
+          r.processes.push_back({p.value("jobs", 1), p.value("cases", size_t{0}), p.value("lost", false)});
     if (s.contains("notes") && s["notes"].is_array())
       for (const auto& n : s["notes"])
         if (n.is_string()) r.notes.push_back(n.get<std::string>());
@@ -236,6 +240,13 @@ std::vector<RunSession> earlier_sessions(const std::string& manifest_path) {
     out.push_back(r);
   }
   return out;
+}
+
+nlohmann::json processes_json(const std::vector<RunnerStats>& ps) {
+  nlohmann::json j = nlohmann::json::array();
+  for (size_t r = 0; r < ps.size(); ++r)
+    j.push_back({{"rank", r}, {"jobs", ps[r].jobs}, {"cases", ps[r].cases}, {"lost", ps[r].lost}});
+  return j;
 }
 
 std::string manifest_json(const Experiment& e, const RunOutcome& out, const std::vector<RunSession>& sessions) {
@@ -250,6 +261,7 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                   {"jobs", s.jobs},
                   {"ranks", s.ranks},
                   {"notes", s.notes},
+                  {"processes", processes_json(s.processes)},
                   {"wall_s", s.wall_s},
                   {"cases_run", s.cases_run}});
   const nlohmann::json j = {{"experiment", e.name},
@@ -387,6 +399,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   session.wall_s = out.wall_s;
   session.cases_run = out.ran;
   session.notes = out.notes;
+  session.processes = out.processes;
   std::vector<RunSession> sessions = a.resume ? earlier_sessions(a.out_dir + "/manifest.json") : std::vector<RunSession>{};
   sessions.push_back(session);
   write_file_atomic(a.out_dir + "/manifest.json", manifest_json(e, out, sessions));

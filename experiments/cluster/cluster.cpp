@@ -113,6 +113,9 @@ constexpr auto kIdleMax = std::chrono::microseconds(2000);  // to this
 namespace {
 
 enum Tag : int { kHello = 1, kCase = 2, kResult = 3, kHeartbeat = 4, kStop = 5 };
+// A stop's flags: the run ended early (an error on rank 0); leave without MPI_Finalize (a rank
+// was lost, see ~Cluster).
+constexpr int kStopAbort = 1, kStopWithoutFinalize = 2;
 
 void check(int rc, const char* what) {
   if (rc == MPI_SUCCESS) return;
@@ -174,6 +177,8 @@ struct Cluster::State {
   std::string host;
   std::vector<std::string> hosts;
   std::vector<bool> released;  // rank 0: the ranks told to stop (or lost, or never waiting)
+  bool lost_a_rank = false;    // rank 0: messages to it may never complete
+  bool skip_finalize = false;  // a rank was lost: MPI_Finalize could wait for it forever
 };
 
 Cluster::Cluster() : s_(std::make_unique<State>()) {}
@@ -209,9 +214,13 @@ Cluster::~Cluster() {
   if (s.rank == 0)
     for (int r = 1; r < s.size; ++r)
       if (!s.released[static_cast<size_t>(r)]) {
-        const int abort = 1;
-        send_within(&abort, sizeof abort, r, kStop, 5.0);
+        const int flags = kStopAbort | (s.lost_a_rank ? kStopWithoutFinalize : 0);
+        send_within(&flags, sizeof flags, r, kStop, 5.0);
       }
+  // In a launch that outlives a rank (mpirun --enable-recovery) MPI_Finalize can wait forever:
+  // for messages sent to the dead rank to complete, or in its closing fence. Once a rank is
+  // lost, every rank leaves without it: rank 0 after its last file, the others when released.
+  if (s.lost_a_rank || s.skip_finalize) return;
   MPI_Finalize();
 }
 
@@ -268,7 +277,7 @@ namespace {
 class MpiRunners final : public RemoteCaseRunners {
  public:
   MpiRunners(Cluster::State& s, double timeout_s) : s_(s), timeout_s_(timeout_s) {}
-  int runners() const override { return s_.size - 1; }
+  std::vector<RunnerStats> stats() const override { return stats_; }
 
   void serve(CaseHandout& handout, const std::function<void(const std::string&)>& note) override {
     struct Peer {
@@ -279,6 +288,8 @@ class MpiRunners final : public RemoteCaseRunners {
     };
     const auto t0 = Clock::now();
     std::vector<Peer> peers(static_cast<size_t>(s_.size));
+    stats_.assign(static_cast<size_t>(std::max(0, s_.size - 1)), RunnerStats{});
+    auto stat = [&](int r) -> RunnerStats& { return stats_[static_cast<size_t>(r - 1)]; };
     for (int r = 1; r < s_.size; ++r) {
       Peer& p = peers[static_cast<size_t>(r)];
       p.heard = p.beat = t0;
@@ -288,6 +299,8 @@ class MpiRunners final : public RemoteCaseRunners {
     auto lose = [&](int r, const std::string& why) {
       Peer& p = peers[static_cast<size_t>(r)];
       p.lost = true;
+      stat(r).lost = true;
+      s_.lost_a_rank = true;
       s_.released[static_cast<size_t>(r)] = true;
       std::string list;
       for (size_t k : p.held) list += (list.empty() ? "" : ", ") + std::to_string(k);
@@ -332,45 +345,50 @@ class MpiRunners final : public RemoteCaseRunners {
           p.hello = true;
           p.slots = std::max<uint64_t>(1, u64_at(m.bytes, 0));
           all_slots += p.slots;
+          stat(m.source).jobs = static_cast<int>(p.slots);
           fill(m.source);
         } else if (m.tag == kResult) {
           CaseOutput out = decode_output(m.bytes);
           const size_t index = out.record.index;
           // From a rank taken as lost, the record still counts unless the case was recorded since.
           if (p.held.erase(index) == 0 && !p.lost) continue;
-          handout.record(std::move(out));
+          if (handout.record(std::move(out))) ++stat(m.source).cases;
           fill(m.source);
         }
       }
-      bool open = false;
+      // Ranks are released together, once no case is left anywhere: until then an idle rank
+      // may still get a lost rank's cases, and the stop can say whether a rank was lost.
+      bool done = handout.remaining() == 0;
       for (int r = 1; r < s_.size; ++r) {
         Peer& p = peers[static_cast<size_t>(r)];
         if (p.stopped || p.lost) continue;
-        if (p.hello && p.held.empty()) {
-          fill(r);
-          if (p.held.empty() && !p.lost) {
-            const int abort = 0;
-            if (send_within(&abort, sizeof abort, r, kStop, timeout_s_)) {
-              p.stopped = true;
-              s_.released[static_cast<size_t>(r)] = true;
-            } else {
-              lose(r, "did not take the stop");
-            }
-            continue;
-          }
-        }
+        if (p.hello && p.held.empty()) fill(r);
         if (p.lost) continue;
         if (seconds_since(p.heard) > timeout_s_) {
           lose(r, fmt::format("sent nothing for {:.0f} s", seconds_since(p.heard)));
+          done = false;  // its cases are back in the queue
           continue;
         }
         if (seconds_since(p.beat) >= kHeartbeatS) {
           p.beat = Clock::now();
           send_within(nullptr, 0, r, kHeartbeat, 0.5);  // silence is what the peer checks
         }
-        open = true;
+        done = done && p.hello && p.held.empty();
       }
-      if (!open) return;
+      if (done) {
+        const int flags = s_.lost_a_rank ? kStopWithoutFinalize : 0;
+        for (int r = 1; r < s_.size; ++r) {
+          Peer& p = peers[static_cast<size_t>(r)];
+          if (p.stopped || p.lost) continue;
+          if (!send_within(&flags, sizeof flags, r, kStop, timeout_s_)) {
+            lose(r, "did not take the stop");
+            continue;
+          }
+          p.stopped = true;
+          s_.released[static_cast<size_t>(r)] = true;
+        }
+        return;
+      }
       if (busy) {
         idle = kIdleMin;
       } else {
@@ -383,6 +401,7 @@ class MpiRunners final : public RemoteCaseRunners {
  private:
   Cluster::State& s_;
   double timeout_s_;
+  std::vector<RunnerStats> stats_;
 };
 
 }  // namespace
@@ -463,9 +482,10 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
           cv.notify_one();
           ++held;
         } else if (m.tag == kStop) {
-          int abort = 0;
-          if (m.bytes.size() >= sizeof abort) std::memcpy(&abort, m.bytes.data(), sizeof abort);
-          outcome.aborted = abort != 0 || held > 0;
+          int flags = 0;
+          if (m.bytes.size() >= sizeof flags) std::memcpy(&flags, m.bytes.data(), sizeof flags);
+          outcome.aborted = (flags & kStopAbort) != 0 || held > 0;
+          s_->skip_finalize = (flags & kStopWithoutFinalize) != 0;
           close_pool();
           return outcome;
         }

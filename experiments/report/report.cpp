@@ -385,8 +385,14 @@ Report build_report(const ReportInput& in) {
   add(fmt::format("| date | {} (UTC){} |\n", last.finished,
                   in.sessions.size() > 1 ? fmt::format("; first session {}", in.sessions.front().started) : ""));
   add(fmt::format("| command | `{}` |\n", last.command));
-  if (last.ranks > 1)
-    add(fmt::format("| jobs | {} per rank, {} MPI ranks |\n", last.jobs, last.ranks));
+  if (last.ranks > 1) {
+    std::string per_rank;
+    for (size_t r = 0; r < last.processes.size(); ++r)
+      per_rank += fmt::format("{}{} ({} job{}{})", r ? ", " : "", last.processes[r].cases, last.processes[r].jobs,
+                              last.processes[r].jobs == 1 ? "" : "s", last.processes[r].lost ? ", lost" : "");
+    add(fmt::format("| jobs | {} per rank, {} MPI ranks{} |\n", last.jobs, last.ranks,
+                    per_rank.empty() ? "" : "; cases run by rank 0, 1, ...: " + per_rank));
+  }
   else
     add(fmt::format("| jobs | {} |\n", last.jobs));
   add(fmt::format("| wall time | {}{} |\n", fmt_duration(last.wall_s),

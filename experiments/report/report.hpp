@@ -33,6 +33,7 @@ struct RunSession {
   int jobs = 1;   // cases at once per process
   int ranks = 1;  // processes of an MPI launch (host: their machines)
   std::vector<std::string> notes;  // ranks lost during the session, and the like
+  std::vector<RunnerStats> processes;  // under MPI, per rank: jobs, cases recorded, lost
   double wall_s = 0.0;
   size_t cases_run = 0;
 };

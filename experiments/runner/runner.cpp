@@ -884,6 +884,11 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     }
     handout.serving(false);
     local.join();
+    size_t remote_cases = 0;
+    std::vector<RunnerStats> remote = o.remote->stats();
+    for (const RunnerStats& r : remote) remote_cases += r.cases;
+    out.processes.push_back({out.jobs, out.ran - std::min(out.ran, remote_cases), false});
+    out.processes.insert(out.processes.end(), remote.begin(), remote.end());
   }
   if (first_error) std::rethrow_exception(first_error);
 

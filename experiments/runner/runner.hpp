@@ -132,6 +132,13 @@ class CaseHandout {
   virtual bool stopping() const = 0;
 };
 
+// What one process of a run did: its jobs and the cases it recorded this session.
+struct RunnerStats {
+  int jobs = 1;
+  size_t cases = 0;
+  bool lost = false;  // taken as lost (its cases were handed out again)
+};
+
 // Other processes that run cases of this run (the other ranks of an MPI launch).
 class RemoteCaseRunners {
  public:
@@ -140,7 +147,8 @@ class RemoteCaseRunners {
   // each runner has been told to stop; called on the thread that called run_experiment while
   // this process's jobs run cases of their own. A runner lost is reported through `note`.
   virtual void serve(CaseHandout& handout, const std::function<void(const std::string&)>& note) = 0;
-  virtual int runners() const = 0;
+  // Per remote runner, in order (rank 1, 2, ...): after serve.
+  virtual std::vector<RunnerStats> stats() const = 0;
 };
 
 struct CaseProgress {
@@ -186,6 +194,7 @@ struct RunOutcome {
   bool experiment_changed = false;  // the copy in out_dir differed from the experiment file
   bool stopped = false;      // the stop flag ended the session early
   std::vector<std::string> notes;  // what the remote runners reported (a rank lost), in order
+  std::vector<RunnerStats> processes;  // with remote runners: this process, then each of them
   double wall_s = 0.0;
   int jobs = 1;
   bool jobs_capped = false;  // fewer jobs than asked: the experiment's max_jobs

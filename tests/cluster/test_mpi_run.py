@@ -158,6 +158,9 @@ def main():
         check("on 3 MPI ranks" in p.stdout, f"the header does not name the ranks: {p.stdout[:300]}")
         manifest = json.load(open(w("three/manifest.json")))
         check(manifest["sessions"][-1].get("ranks") == 3, f"manifest ranks: {manifest['sessions'][-1]}")
+        procs = manifest["sessions"][-1].get("processes", [])
+        check(len(procs) == 3 and sum(p["cases"] for p in procs) == 12 and not any(p["lost"] for p in procs),
+              f"the manifest's cases per rank: {procs}")
         check("3 MPI ranks" in open(w("three/summary.md")).read(), "summary.md does not name the 3 ranks")
         # The figures and flights the representative cases drew, sent by whichever rank ran them.
         def files(d):
@@ -233,6 +236,9 @@ def main():
     check("rank 1 (on" in open(os.path.join(out, "summary.md")).read(), "summary.md does not say rank 1 was lost")
     notes = json.load(open(os.path.join(out, "manifest.json")))["sessions"][-1].get("notes", [])
     check(any("taken as lost" in n for n in notes), f"the manifest's session notes: {notes}")
+    procs = json.load(open(os.path.join(out, "manifest.json")))["sessions"][-1].get("processes", [])
+    check(len(procs) == 3 and procs[1]["lost"] and sum(p["cases"] for p in procs) == total,
+          f"the manifest's cases per rank after losing rank 1: {procs}")
 
     # ---- sigterm: the launcher's stop; rank 0 says so; --resume completes.
     out = w("long_term")
