@@ -88,7 +88,7 @@ int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   std::vector<std::pair<std::string, std::string>> files = simulation_data_files(r, source);
   files.emplace_back("map.svg", simulation_map_figure(r));
   files.emplace_back("range.svg", simulation_range_figure(r));
-  files.emplace_back("replay.html", replay_html(r, source));
+  files.emplace_back(kReplayFileName, replay_html(r, source));
 
   ensure_directory(a.out_dir);  // before the summary: a failed command prints no results
   print_summary(r, a.scenario, io.out);

@@ -33,13 +33,16 @@ std::string simulation_events_csv(const SimulationResult& r) {
   return out;
 }
 
+std::vector<std::string> simulation_data_file_names() { return {"summary.json", "trajectory.csv", "events.csv"}; }
+
 std::vector<std::pair<std::string, std::string>> simulation_data_files(const SimulationResult& r,
                                                                        const nlohmann::json& extra) {
   nlohmann::json summary = r;
   for (const auto& [key, value] : extra.items()) summary[key] = value;
-  return {{"summary.json", json_document_text(summary)},
-          {"trajectory.csv", simulation_trajectory_csv(r)},
-          {"events.csv", simulation_events_csv(r)}};
+  const std::vector<std::string> names = simulation_data_file_names();
+  return {{names[0], json_document_text(summary)},
+          {names[1], simulation_trajectory_csv(r)},
+          {names[2], simulation_events_csv(r)}};
 }
 
 }  // namespace cti

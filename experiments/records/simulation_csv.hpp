@@ -27,5 +27,7 @@ std::string simulation_events_csv(const SimulationResult& r);
 // (file name, content) in that order.
 std::vector<std::pair<std::string, std::string>> simulation_data_files(const SimulationResult& r,
                                                                        const nlohmann::json& extra);
+// Their names, in that order.
+std::vector<std::string> simulation_data_file_names();
 
 }  // namespace cti

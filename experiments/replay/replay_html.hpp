@@ -10,6 +10,9 @@
 namespace cti {
 
 // `extra` (scenario file, experiment, case) is shown in the page and kept under "source".
+// The page's file name in an output folder (cti simulate --out, a cti run case's flight).
+inline constexpr const char* kReplayFileName = "replay.html";
+
 std::string replay_html(const SimulationResult& r, const nlohmann::json& extra = nlohmann::json::object());
 
 // The page for an already built replay_data document.

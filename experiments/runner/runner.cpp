@@ -398,7 +398,15 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 
 std::string case_data_dir(const Experiment& e, const ExperimentCase& c) { return "cases/" + case_slug(e, c); }
 
-std::string case_replay_path(const Experiment& e, const ExperimentCase& c) { return case_data_dir(e, c) + "/replay.html"; }
+std::vector<std::string> case_flight_file_names() {
+  std::vector<std::string> names = simulation_data_file_names();
+  names.push_back(kReplayFileName);
+  return names;
+}
+
+std::string case_replay_path(const Experiment& e, const ExperimentCase& c) {
+  return case_data_dir(e, c) + "/" + kReplayFileName;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Records.
@@ -679,7 +687,7 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
     if (fs::is_directory(o.out_dir + "/cases"))
       for (const auto& entry : fs::directory_iterator(o.out_dir + "/cases"))
         if (entry.is_directory())
-          for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "replay.html"}) fs::remove(entry.path() / name, ec);
+          for (const std::string& name : case_flight_file_names()) fs::remove(entry.path() / name, ec);
   }
   if (o.resume && fs::exists(runs_path)) {
     RunsFile rf = read_runs_file(runs_path);

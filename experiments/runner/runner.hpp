@@ -70,6 +70,8 @@ std::string case_figure_path(const Experiment& e, const ExperimentCase& c, const
 // Folder of a representative simulate case's flight data, relative to the output folder:
 // cases/<group>.
 std::string case_data_dir(const Experiment& e, const ExperimentCase& c);
+// The files of a case's flight in that folder: simulation_data_files' and the replay page.
+std::vector<std::string> case_flight_file_names();
 // Its replay page: cases/<group>/replay.html.
 std::string case_replay_path(const Experiment& e, const ExperimentCase& c);
 
