@@ -24,6 +24,7 @@
 #include "core/model/version.hpp"
 #include "experiments/cli/publication_figures.hpp"
 #include "experiments/runner/experiment.hpp"
+#include "experiments/records/host_name.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/timestamp.hpp"
@@ -57,12 +58,6 @@ void set_time_budget(Experiment& e, double budget) {
       return;
     }
   e.fixed.push_back(f);
-}
-
-std::string host_name() {
-  char buf[256] = {0};
-  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
 }
 
 std::string clock_text(double s) {

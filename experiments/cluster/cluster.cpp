@@ -1,7 +1,5 @@
 #include "experiments/cluster/cluster.hpp"
 
-#include <unistd.h>
-
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
@@ -19,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "experiments/records/host_name.hpp"
 #include "experiments/records/run_record_json.hpp"
 
 #ifdef CTI_HAVE_MPI
@@ -48,12 +47,6 @@ int announced_ranks() {
 }
 
 namespace {
-
-std::string this_host() {
-  char buf[256] = {0};
-  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
-}
 
 // FNV-1a over the case ids in order: two ranks that expand the experiment alike agree on it.
 uint64_t cases_digest(const std::vector<ExperimentCase>& cases) {
@@ -192,7 +185,7 @@ std::unique_ptr<Cluster> Cluster::join() {
   State& s = *c->s_;
   check(MPI_Comm_rank(MPI_COMM_WORLD, &s.rank), "MPI_Comm_rank");
   check(MPI_Comm_size(MPI_COMM_WORLD, &s.size), "MPI_Comm_size");
-  s.host = this_host();
+  s.host = host_name();
   MPI_Comm local;
   check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &local), "MPI_Comm_split_type");
   check(MPI_Comm_size(local, &s.on_host), "MPI_Comm_size");
@@ -411,11 +404,10 @@ std::unique_ptr<RemoteCaseRunners> Cluster::runners(double rank_timeout_s) {
   return std::make_unique<MpiRunners>(*s_, rank_timeout_s);
 }
 
-WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCase>& cases, int jobs,
+void Cluster::work(const Experiment& e, const std::vector<ExperimentCase>& cases, int jobs,
                             double rank_timeout_s) {
   if (s_->rank == 0) throw std::logic_error("Cluster::work: rank 0 hands out cases");
   jobs = std::max(1, jobs);
-  WorkerOutcome outcome;
   // As in a one-process run: the jobs and their cases' parallel work share `jobs` threads.
   tbb::global_control cap(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
   // The jobs take cases from `inbox` and put what they finish in `outbox`; this thread talks MPI.
@@ -484,10 +476,9 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
         } else if (m.tag == kStop) {
           int flags = 0;
           if (m.bytes.size() >= sizeof flags) std::memcpy(&flags, m.bytes.data(), sizeof flags);
-          outcome.aborted = (flags & kStopAbort) != 0 || held > 0;
           s_->skip_finalize = (flags & kStopWithoutFinalize) != 0;
           close_pool();
-          return outcome;
+          return;
         }
       }
       std::string bytes;
@@ -501,7 +492,6 @@ WorkerOutcome Cluster::work(const Experiment& e, const std::vector<ExperimentCas
         if (!send_within(bytes.data(), bytes.size(), 0, kResult, rank_timeout_s))
           throw std::runtime_error(fmt::format("rank {}: rank 0 did not take a case's record in {:g} s", s_->rank, rank_timeout_s));
         --held;
-        ++outcome.cases_run;
         beat = Clock::now();
       }
       if (seconds_since(beat) >= kHeartbeatS) {
@@ -538,14 +528,14 @@ std::unique_ptr<Cluster> Cluster::join() {
 int Cluster::rank() const { return 0; }
 int Cluster::size() const { return 1; }
 const std::string& Cluster::host() const {
-  static const std::string h = this_host();
+  static const std::string h = host_name();
   return h;
 }
 int Cluster::ranks_on_host() const { return 1; }
 std::vector<std::string> Cluster::hosts() const { return {host()}; }
 std::string Cluster::agree(const std::string&, const std::vector<ExperimentCase>&) { return ""; }
 std::unique_ptr<RemoteCaseRunners> Cluster::runners(double) { return nullptr; }
-WorkerOutcome Cluster::work(const Experiment&, const std::vector<ExperimentCase>&, int, double) { return {}; }
+void Cluster::work(const Experiment&, const std::vector<ExperimentCase>&, int, double) {}
 
 #endif
 

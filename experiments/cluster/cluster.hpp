@@ -29,11 +29,6 @@ bool built_with_mpi();
 // srun); 1 when no launcher started this process.
 int announced_ranks();
 
-struct WorkerOutcome {
-  size_t cases_run = 0;
-  bool aborted = false;  // rank 0 ended the run before this rank's cases were all back
-};
-
 class Cluster {
  public:
   // Joins the launch (MPI_Init). Throws std::runtime_error when cti was built without MPI.
@@ -61,7 +56,7 @@ class Cluster {
   // The other ranks: runs the cases rank 0 hands out, `jobs` at a time, until rank 0 says stop.
   // Throws when rank 0 stays silent for rank_timeout_s. A signal to the launch is rank 0's to
   // act on: it stops handing out and releases this rank once its running cases are back.
-  WorkerOutcome work(const Experiment& e, const std::vector<ExperimentCase>& cases, int jobs, double rank_timeout_s);
+  void work(const Experiment& e, const std::vector<ExperimentCase>& cases, int jobs, double rank_timeout_s);
 
   struct State;
 

@@ -788,7 +788,7 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
   };
 
   // The queue of pending cases, shared by this process's jobs and the remote runners. A job
-  // finding it empty waits while remote runners hold cases: a lost runner's cases come back.
+  // finding it empty waits while the remote runners are served: a lost runner's cases come back.
   class Handout final : public CaseHandout {
    public:
     Handout(std::vector<size_t> queue, std::mutex& mu, std::function<bool()> stopping,
@@ -825,7 +825,6 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
       return record_(std::move(output));
     }
     std::vector<std::string> figure_kinds(size_t index) const override { return kinds_(index); }
-    bool stopping() const override { return stopping_(); }
     void serving(bool on) {
       {
         std::lock_guard<std::mutex> g(mu_);

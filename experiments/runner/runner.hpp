@@ -131,7 +131,6 @@ class CaseHandout {
   virtual bool record(CaseOutput&& output) = 0;
   // The figure kinds a case draws: its group's representative case draws the experiment's.
   virtual std::vector<std::string> figure_kinds(size_t index) const = 0;
-  virtual bool stopping() const = 0;
 };
 
 // What one process of a run did: its jobs and the cases it recorded this session.
