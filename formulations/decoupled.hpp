@@ -3,13 +3,25 @@
 // phi_i(theta); only those cross the network; the team-optimal TOT minimises their sum, and
 // each vehicle inverts it into its own path and speed.
 #include "core/coordination/team_tot.hpp"
+#include "core/network/agreement.hpp"
 #include "core/planning/formulation.hpp"
 #include "core/planning/option_values.hpp"
+#include "core/planning/team_coordination.hpp"
+#include "core/model/deadline.hpp"
 
 namespace cti {
 
+// How the vehicles' coordination functions meet: `ideal`, every vehicle hears every function
+// at once (the scenario's network is not used); otherwise an agreement protocol over the
+// scenario's network (core/network/agreement.hpp).
+enum class CoordinationExchange { Ideal, Leader, Flooding, Consensus };
+
 struct DecoupledOptions {
   TotMethod method = TotMethod::Auto;
+  CoordinationExchange exchange = CoordinationExchange::Ideal;
+  int max_rounds = AgreementOptions{}.max_rounds;
+  double consensus_tol = AgreementOptions{}.consensus_tol;
+  int consensus_settle_rounds = AgreementOptions{}.consensus_settle_rounds;
   // COBYLA rather than the library default BOBYQA: at a kink of the sum of minima BOBYQA
   // stops with NLOPT_ROUNDOFF_LIMITED even on the right point.
   ScalarMinimizerOptions nlopt = [] {
@@ -18,7 +30,8 @@ struct DecoupledOptions {
     return o;
   }();
 
-  // Declared options (defaults from this struct): tot_method.
+  // Declared options (defaults from this struct): tot_method, protocol, max_rounds,
+  // consensus_tol, consensus_settle_rounds.
   static std::vector<OptionDeclaration> declarations();
   static DecoupledOptions from(const OptionValues& values);
 };
@@ -30,6 +43,9 @@ class DecoupledFormulation : public Formulation {
   TeamPlan plan(const Scenario& s, const PlanningState& state) const override;
 
  private:
+  // The TOTs agreed over the scenario's network and each vehicle's plan for its own.
+  void plan_over_network(const Scenario& s, const PlanningState& state, const TeamCoordination& coordination,
+                         const Deadline& deadline, const std::vector<std::string>& names, TeamPlan& plan) const;
   DecoupledOptions options_;
 };
 

@@ -3,7 +3,7 @@
 # the CMake files). Run as: cmake -DSOURCE_DIR=<cti> -P tests/check_layers.cmake
 set(layers
   solvers
-  core/model core/threats core/graph core/trajectory core/coordination core/planning
+  core/model core/threats core/graph core/trajectory core/coordination core/network core/planning
   core/simulation
   formulations
   experiments/records experiments/figures experiments/replay experiments/runner experiments/cluster

@@ -97,6 +97,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"TargetInsideLethalRadius", "target: [9, 9]", "target: [5.2, 5.1]", 17,
                      "vehicles[0].target", "inside the lethal radius of threat 'T1'"},
         BadInputCase{"DuplicateThreatIds", "id: P2", "id: T1", 8, "threats[2].id", "duplicate threat id 'T1'"},
+        BadInputCase{"NetworkLossOutOfRange", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {loss: 1.5}", 5, "network.loss", "in [0, 1)"},
+        BadInputCase{"NetworkBadTopology", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {topology: mesh}", 5, "network.topology", "must be 'all-to-all', 'range' or 'edges'"},
+        BadInputCase{"NetworkRangeWithoutRadius", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {topology: range}", 5, "network.topology", "needs 'range'"},
+        BadInputCase{"NetworkNonPositiveRange", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {range: 0}", 5, "network.range", "must be > 0"},
+        BadInputCase{"NetworkEdgeToAnUnknownVehicle", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {topology: edges, edges: [[A, Z]]}", 5, "network.edges[0]", "'Z' is not a vehicle"},
+        BadInputCase{"NetworkEdgeNotAPair", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {topology: edges, edges: [[A]]}", 5, "network.edges", "not a pair of vehicle ids"},
+        BadInputCase{"NetworkDelayRangeReversed", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {delay_s: 0.5, delay_max_s: 0.1}", 5, "network.delay_max_s", "must be >= delay_s"},
+        BadInputCase{"NetworkNegativeBandwidth", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {bandwidth_bytes_per_s: -1}", 5, "network.bandwidth_bytes_per_s", "must be >= 0"},
+        BadInputCase{"NetworkUnknownKey", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: 4, m: 2, exposure: gauss_legendre}\nnetwork: {los: 0.1}", 5, "network.los", "did you mean 'loss'"},
         BadInputCase{"BadPopupRule", "detect: sensor", "detect: radar", 8, "threats[2].popup.detect",
                      "must be 'sensor' or 'scheduled'"},
         BadInputCase{"BadExposureRule", "exposure: gauss_legendre", "exposure: simpson", 4, "planner.exposure",
@@ -118,6 +136,26 @@ TEST(Scenario, DuplicateVehicleIdsAreRejected) {
     EXPECT_EQ(e.line(), 18);
     EXPECT_NE(e.problem().find("duplicate vehicle id 'A'"), std::string::npos);
   }
+}
+
+TEST(Scenario, ReadsTheNetworkSection) {
+  const Scenario plain = load_scenario_from_string(kValid, "plain.yaml");
+  EXPECT_EQ(plain.network.topology, NetworkTopology::AllToAll);  // the default: a perfect network
+  EXPECT_EQ(plain.network.loss, 0.0);
+  EXPECT_EQ(plain.network.bandwidth, 0.0);
+  std::string text = kValid;
+  text.replace(text.find("planner:"), 0,
+               "network: {topology: range, range: 250, loss: 0.25, delay_s: 0.01, delay_max_s: 0.05, "
+               "bandwidth_bytes_per_s: 1e5, seed: 7}\n");
+  const Scenario s = load_scenario_from_string(text, "net.yaml");
+  EXPECT_EQ(s.network.topology, NetworkTopology::Range);
+  EXPECT_EQ(s.network.range, 250.0);
+  EXPECT_EQ(s.network.loss, 0.25);
+  EXPECT_EQ(s.network.delay_s, 0.01);
+  EXPECT_EQ(s.network.delay_max_s, 0.05);
+  EXPECT_TRUE(s.network.random_delay());
+  EXPECT_EQ(s.network.bandwidth, 1e5);
+  EXPECT_EQ(s.network.seed, 7u);
 }
 
 TEST(Scenario, MissingFileIsAnInputError) {

@@ -102,9 +102,14 @@ void piece_crossings(const CoordinationPiece& p, const CoordinationPiece& q, dou
   }
 }
 
-// The minimum of the team cost on [lo, hi] when every vehicle's active piece is fixed there:
-// a sum of convex terms b tau + c / tau^2, so its derivative only increases; bisect it.
-double convex_minimiser(const std::vector<const CoordinationPiece*>& active,
+void fill_active(const std::vector<CoordinationFunction>& functions, TotSolution& s) {
+  s.active_pieces.clear();
+  for (const CoordinationFunction& f : functions) s.active_pieces.push_back(f.active_piece(s.theta));
+}
+
+}  // namespace
+
+double minimise_convex_cell(const std::vector<const CoordinationPiece*>& active,
                         const std::vector<double>& t0, double lo, double hi) {
   auto slope = [&](double theta) {
     double d = 0.0;
@@ -124,12 +129,23 @@ double convex_minimiser(const std::vector<const CoordinationPiece*>& active,
   return lo;
 }
 
-void fill_active(const std::vector<CoordinationFunction>& functions, TotSolution& s) {
-  s.active_pieces.clear();
-  for (const CoordinationFunction& f : functions) s.active_pieces.push_back(f.active_piece(s.theta));
+std::vector<double> local_breakpoints(const CoordinationFunction& f) {
+  std::vector<double> out;
+  const auto& ps = f.pieces();
+  for (const CoordinationPiece& p : ps)
+    for (double x : {p.tot_min, p.tot_max})
+      if (std::isfinite(x)) out.push_back(x);
+  for (size_t a = 0; a < ps.size(); ++a)
+    for (size_t b = a + 1; b < ps.size(); ++b) {
+      const double lo = std::max(ps[a].tot_min, ps[b].tot_min);
+      const double hi = std::min(ps[a].tot_max, ps[b].tot_max);
+      if (!(hi > lo)) continue;
+      piece_crossings(ps[a], ps[b], f.t0(), lo, std::isfinite(hi) ? hi : lo + 1e6 * (lo - f.t0() + 1.0), out);
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
-
-}  // namespace
 
 TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, TotMethod method,
                            const ScalarMinimizerOptions& nlopt, const std::vector<std::string>& names) {
@@ -174,20 +190,10 @@ TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, T
     // convex, and its minimum has the closed-form slope condition solved below. With w_F = 0
     // every piece increases and the minimum is always a left end, the paper's rule.
     const size_t n_interval_breaks = breaks.size();
-    for (const CoordinationFunction& f : functions) {
-      const auto& ps = f.pieces();
-      for (size_t a = 0; a < ps.size(); ++a)
-        for (size_t b = a + 1; b < ps.size(); ++b) {
-          const double lo = std::max(ps[a].tot_min, ps[b].tot_min);
-          const double hi = std::min(ps[a].tot_max, ps[b].tot_max);
-          if (!(hi > lo)) continue;
-          std::vector<double> x;
-          piece_crossings(ps[a], ps[b], f.t0(), lo, std::isfinite(hi) ? hi : lo + 1e6 * (lo - f.t0() + 1.0), x);
-          for (double c : x)
-            for (const Interval& i : sol.feasible_set)
-              if (i.contains(c)) breaks.push_back(c);
-        }
-    }
+    for (const CoordinationFunction& f : functions)
+      for (double c : local_breakpoints(f))
+        for (const Interval& i : sol.feasible_set)
+          if (i.contains(c)) breaks.push_back(c);
     std::sort(breaks.begin(), breaks.end());
     breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
     for (double x : breaks) consider(x);
@@ -207,7 +213,7 @@ TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, T
       }
       if (active.size() != functions.size()) continue;
       ++cells;
-      if (!monotone) consider(convex_minimiser(active, t0, lo, hi));
+      if (!monotone) consider(minimise_convex_cell(active, t0, lo, hi));
     }
     sol.report.solver = "exact";
     sol.report.status = SolverStatus::Converged;

@@ -38,6 +38,18 @@ double team_cost(const std::vector<CoordinationFunction>& functions, double thet
 TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, TotMethod method,
                            const ScalarMinimizerOptions& nlopt = {}, const std::vector<std::string>& names = {});
 
+// Where the exact method looks for theta* on one vehicle's account: its pieces' finite
+// interval ends and every time where two of its pieces cost the same (its cheapest piece may
+// change there), sorted, without repeats. Between consecutive points of the union over the
+// team every phi_i is one fixed piece. A vehicle computes it alone: the consensus protocol
+// agrees on the union.
+std::vector<double> local_breakpoints(const CoordinationFunction& f);
+
+// The minimum on [lo, hi] of the sum of the pieces `active` (vehicle i's with start time
+// t0[i]): a sum of convex terms b tau + c / tau^2, so its derivative only increases; bisected.
+double minimise_convex_cell(const std::vector<const CoordinationPiece*>& active, const std::vector<double>& t0,
+                            double lo, double hi);
+
 // A readable account of why the team-feasible set is empty: each vehicle's TOT ranges and the
 // pair of vehicles whose ranges do not overlap. `names` are the vehicles' ids (indices when
 // empty). What the user could change is the caller's to say.

@@ -98,6 +98,29 @@ struct SimulationOptions {
   double speed_scale = 1.0;         // multiplies every vehicle's speed range (the paper's x3)
 };
 
+// The links the vehicles coordinate over (the decoupled formulation's agreement protocols use
+// them; its default `ideal` exchange and the other formulations do not). The default is a
+// perfect network: every vehicle hears every other at once.
+enum class NetworkTopology {
+  AllToAll,  // every pair of vehicles is linked
+  Range,     // vehicles within `range` metres of each other when planning are linked
+  Edges,     // the listed pairs only
+};
+
+struct NetworkOptions {
+  NetworkTopology topology = NetworkTopology::AllToAll;
+  double range = 0.0;  // m, for Range (read with any topology, used by Range only)
+  std::vector<std::pair<std::string, std::string>> edges;  // vehicle ids, for Edges (undirected)
+  double loss = 0.0;         // probability that a receiver loses a message, each independently
+  double delay_s = 0.0;      // s from the end of a transmission to its arrival
+  double delay_max_s = 0.0;  // > delay_s: each transmission's delay uniform in [delay_s, delay_max_s]
+  double bandwidth = 0.0;    // bytes/s a vehicle transmits; 0: unlimited
+  // With simulation.seed (set per Monte Carlo seed by an experiment) and the planning time.
+  unsigned seed = 1;
+
+  bool random_delay() const { return delay_max_s > delay_s; }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -108,6 +131,7 @@ struct Scenario {
   CostWeights weights;
   PlannerOptions planner;
   SimulationOptions simulation;
+  NetworkOptions network;
   // `formulation_options: {NAME: {OPTION: value}}`, as given (FormulationRegistry checks them).
   std::vector<FormulationSetting> formulation_options;
 

@@ -31,6 +31,15 @@ const char* to_string(LatencyModel m) {
   return "none";
 }
 
+const char* to_string(NetworkTopology t) {
+  switch (t) {
+    case NetworkTopology::AllToAll: return "all-to-all";
+    case NetworkTopology::Range: return "range";
+    case NetworkTopology::Edges: return "edges";
+  }
+  return "all-to-all";
+}
+
 namespace {
 
 // Reads an angle given either in radians under `key` or in degrees under `key_deg`.
@@ -214,6 +223,48 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     m->reject_unknown_keys();
   }
 
+  if (auto m = root.optional_map("network")) {
+    NetworkOptions& o = s.network;
+    const std::string topo = m->string_or("topology", to_string(o.topology));
+    if (topo == "all-to-all") o.topology = NetworkTopology::AllToAll;
+    else if (topo == "range") o.topology = NetworkTopology::Range;
+    else if (topo == "edges") o.topology = NetworkTopology::Edges;
+    else m->fail("topology", fmt::format("must be 'all-to-all', 'range' or 'edges', got '{}'", topo));
+    o.range = m->number_or("range", o.range);
+    if (o.topology == NetworkTopology::Range) {
+      if (!m->has("range")) m->fail("topology", "a range topology needs 'range' (m): how far apart two linked vehicles may be");
+    }
+    // Read with any topology, so that an experiment can sweep the topology with one range.
+    if (m->has("range")) positive(*m, "range", o.range);
+    if (m->has("edges")) {
+      if (o.topology != NetworkTopology::Edges)
+        m->fail("edges", fmt::format("is only read with topology: edges (the topology is '{}')", topo));
+      const YAML::Node e = m->raw("edges");
+      if (!e.IsSequence()) m->fail("edges", "expected a list of vehicle id pairs, [[A, B], [B, C]]");
+      for (size_t i = 0; i < e.size(); ++i) {
+        if (!e[i].IsSequence() || e[i].size() != 2 || !e[i][0].IsScalar() || !e[i][1].IsScalar())
+          m->fail("edges", fmt::format("entry {} is not a pair of vehicle ids [A, B]", i));
+        o.edges.emplace_back(e[i][0].as<std::string>(), e[i][1].as<std::string>());
+      }
+    } else if (o.topology == NetworkTopology::Edges) {
+      m->fail("topology", "an edges topology needs 'edges': the linked pairs of vehicle ids, [[A, B], [B, C]]");
+    }
+    o.loss = m->number_or("loss", o.loss);
+    if (!(o.loss >= 0.0 && o.loss < 1.0))
+      m->fail("loss", fmt::format("is a probability per message and receiver, in [0, 1), got {}", o.loss));
+    o.delay_s = m->number_or("delay_s", o.delay_s);
+    non_negative(*m, "delay_s", o.delay_s);
+    o.delay_max_s = m->number_or("delay_max_s", o.delay_s);
+    if (o.delay_max_s < o.delay_s)
+      m->fail("delay_max_s", fmt::format("must be >= delay_s ({} < {})", o.delay_max_s, o.delay_s));
+    o.bandwidth = m->number_or("bandwidth_bytes_per_s", o.bandwidth);
+    non_negative(*m, "bandwidth_bytes_per_s", o.bandwidth);
+    const int seed = m->integer_or("seed", static_cast<int>(o.seed));
+    if (seed < 0) m->fail("seed", "must be >= 0");
+    o.seed = static_cast<unsigned>(seed);
+    m->reject_unknown_keys();
+  }
+
   if (root.has("formulation_options")) s.formulation_options = read_formulation_options(root);
 
   const auto threats = root.sequence_of_maps("threats", /*allow_missing=*/true);
@@ -386,6 +437,13 @@ void validate_scenario(const Scenario& s) {
     fail("weights.v_ref", fmt::format("{:g} m/s is outside the speeds cti plans for, [{:g}, {:g}] m/s", *s.weights.v_ref,
                                       L::kMinSpeed, L::kMaxSpeed));
   within_reach("simulation.position_noise_std", s.simulation.position_noise_std, "the position noise");
+  for (size_t i = 0; i < s.network.edges.size(); ++i) {
+    const auto& [a, b] = s.network.edges[i];
+    for (const std::string& id : {a, b})
+      if (!s.find_vehicle(id))
+        fail(fmt::format("network.edges[{}]", i), fmt::format("'{}' is not a vehicle of the scenario", id));
+    if (a == b) fail(fmt::format("network.edges[{}]", i), fmt::format("links vehicle '{}' to itself", a));
+  }
   if (s.planner.k < 1) fail("planner.k", "must be >= 1");
   if (s.planner.m < 1) fail("planner.m", "must be >= 1");
 }

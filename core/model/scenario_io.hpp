@@ -28,5 +28,6 @@ std::string scenario_file_label(const Scenario& s);
 const char* to_string(ExposureRule r);
 const char* to_string(Detection d);
 const char* to_string(LatencyModel m);
+const char* to_string(NetworkTopology t);
 
 }  // namespace cti

@@ -11,6 +11,7 @@
 #include "core/graph/candidate_paths.hpp"
 #include "core/coordination/coordination_function.hpp"
 #include "core/graph/road_graph.hpp"
+#include "core/network/agreement.hpp"
 #include "core/model/scenario.hpp"
 #include "core/planning/vehicle_plan.hpp"
 #include "solvers/solver_report.hpp"
@@ -64,6 +65,10 @@ struct TeamPlan {
   std::vector<std::vector<CandidatePath>> candidates;
   std::vector<CoordinationFunction> coordination;
   std::string notes;              // what had to give (extension used, waypoints removed, ...)
+  // Set when the vehicles agreed on their TOTs over the scenario's network (the decoupled
+  // formulation's leader, flooding and consensus protocols); each vehicle then flies to the
+  // TOT it adopted, agreement->theta[i], and `tot` is the latest of them.
+  std::optional<AgreementReport> agreement;
   // Some vehicle's trajectory enters a known lethal radius: only with
   // planner.allow_lethal_crossing, and named in the notes.
   bool lethal_crossing = false;

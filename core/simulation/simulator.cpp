@@ -300,7 +300,7 @@ class MissionRun {
                               : " or time_limit"));
   }
 
-  void install(TeamPlan plan, double requested, double applied) {
+  void install(TeamPlan plan, double requested, double applied, std::vector<std::string>* kept = nullptr) {
     r_.communication_bytes += plan.communication_bytes;
     r_.final_planned_tot = plan.tot;
     // The automatic limit follows a replan that moves the TOT later: twice the latest TOT.
@@ -311,8 +311,14 @@ class MissionRun {
     r_.plans.push_back({requested, applied, std::move(plan)});
     const int idx = static_cast<int>(r_.plans.size()) - 1;
     const TeamPlan& p = r_.plans.back().plan;
+    const bool replan = idx > 0;
     for (size_t e = 0; e < p.vehicles.size(); ++e) {
       const int i = p.vehicles[e].vehicle;
+      // A vehicle that did not agree on a replan has not heard it: it keeps its last plan.
+      if (replan && p.agreement && e < p.agreement->agreed.size() && !p.agreement->agreed[e]) {
+        if (kept) kept->push_back(p.vehicles[e].id);
+        continue;
+      }
       runs_[i].plan = {idx, static_cast<int>(e)};
       r_.vehicles[i].planned_tot = p.vehicles[e].tot;
     }
@@ -388,8 +394,9 @@ class MissionRun {
       case LatencyModel::Fixed: ev.latency_s = r_.options.latency_s; break;
       case LatencyModel::Measured: ev.latency_s = 1e-3 * ev.planner_ms * r_.options.latency_factor; break;
     }
+    if (pr.plan && pr.plan->agreement) ev.agreement_s = pr.plan->agreement->agreement_s;
     pr.event = static_cast<int>(r_.replans.size());
-    pr.apply_time = t + ev.latency_s;
+    pr.apply_time = t + ev.latency_s + ev.agreement_s;
     r_.replans.push_back(std::move(ev));
     pending_ = std::move(pr);
     if (pending_->apply_time <= t + 1e-9 * r_.control_period) apply_pending(t);
@@ -399,8 +406,9 @@ class MissionRun {
     ReplanEvent& ev = r_.replans[pending_->event];
     ev.applied_time = t;
     if (pending_->plan) {
-      install(std::move(*pending_->plan), ev.requested_time, t);
+      install(std::move(*pending_->plan), ev.requested_time, t, &ev.kept_previous);
       ev.plan = static_cast<int>(r_.plans.size()) - 1;
+      r_.kept_previous_plans += static_cast<int>(ev.kept_previous.size());
     }
     pending_.reset();
   }

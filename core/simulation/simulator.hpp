@@ -12,6 +12,9 @@
 //      states at this tick, with every threat detected so far);
 //   3. detect pop-ups at the true positions; a detection with the planner idle starts a
 //      replan now (all detections of one tick share it); with the planner busy it is queued;
+//      With an agreement protocol the plan takes over after the latency and the network time
+//      the vehicles took to agree; a vehicle that had not agreed by the round limit keeps
+//      flying its previous plan;
 //   4. command: while a replan is pending every vehicle holds its last command, otherwise the
 //      tracking controller follows the plan in force;
 //   5. record the samples, stop at the time limit, then integrate each vehicle over the
@@ -67,6 +70,12 @@ struct ReplanEvent {
   int known_threats = 0;     // threats the planner knew
   double planner_ms = 0.0;   // wall time of Formulation::plan
   double latency_s = 0.0;    // delay of the latency model
+  // Network time the vehicles took to agree on the new plan's TOTs (agreement protocols; 0
+  // otherwise), after the latency: the plan takes over once both have passed.
+  double agreement_s = 0.0;
+  // Vehicles that had not agreed on the new plan by the protocol's round limit and kept
+  // flying their previous plan.
+  std::vector<std::string> kept_previous;
   double applied_time = 0.0; // first tick at or after requested + latency; NaN if the run ended first
   ReplanStatus status = ReplanStatus::Ok;
   std::string message;       // the solver's or planner's message on failure, notes on success
@@ -130,6 +139,9 @@ struct SimulationResult {
   double planner_ms_mean = 0.0;    // over replans (0 without replans)
   double planner_ms_max = 0.0;
   size_t communication_bytes = 0;  // over every plan computed, the initial one included
+  // Over the replans: vehicles that kept their previous plan because they had not agreed on
+  // the new one (agreement protocols), counted once per replan.
+  int kept_previous_plans = 0;
   int total_hits = 0;
 
   bool all_arrived() const { return termination == Termination::AllArrived; }

@@ -179,8 +179,20 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
     fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
                v.length, v.speed, v.tot, v.exposure, v.cost, (v.extended ? fmt::format("  ({} loop{})", v.loops, v.loops == 1 ? "" : "s") : std::string()) +
                    (v.lethal_crossing ? "  LETHAL CROSSING" : ""));
-  fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
-             plan.communication_bytes);
+  if (const auto& a = plan.agreement) {
+    fmt::print(io.out, "{} = {:.3f} s, team cost {:.6g}, {} bytes communicated\n",
+               a->disagreement_s == 0.0 ? "agreed TOT" : "latest adopted TOT", plan.tot, plan.team_cost,
+               plan.communication_bytes);
+    fmt::print(io.out, "network ({}): {} rounds, {} messages ({} of {} receptions lost), {} bytes, {:.6g} s to agree; "
+                       "adopted TOTs span {:.6g} s{}{}\n",
+               to_string(a->protocol), a->rounds, a->messages, a->losses, a->losses + a->receptions, a->bytes,
+               a->agreement_s, a->disagreement_s,
+               a->unagreed ? fmt::format("; {} vehicle(s) did not agree", a->unagreed) : std::string(),
+               a->components > 1 ? fmt::format("; split into {}", a->groups) : std::string());
+  } else {
+    fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
+               plan.communication_bytes);
+  }
   fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, check {:.2f} ms, total {:.2f} ms\n",
              plan.timing.graph_ms, plan.timing.paths_ms, plan.timing.coordination_ms,
              plan.timing.trajectory_ms, plan.timing.check_ms, plan.timing.total_ms);

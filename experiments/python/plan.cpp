@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "core/coordination/team_tot.hpp"
+#include "core/network/agreement.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/python/bindings.hpp"
 #include "experiments/records/json_document.hpp"
@@ -144,6 +145,30 @@ py::dict timing_dict(const PlanTiming& t) {
   d["search"] = t.search_ms;
   d["total"] = t.total_ms;
   return d;
+}
+
+// The agreement on the team's TOT over the scenario's network (core/network/agreement.hpp),
+// as a dict; None without one (the ideal exchange, the other formulations).
+py::object agreement_object(const TeamPlan& p) {
+  if (!p.agreement) return py::none();
+  const AgreementReport& r = *p.agreement;
+  py::dict d;
+  d["protocol"] = to_string(r.protocol);
+  d["rounds"] = r.rounds;
+  d["messages"] = r.messages;
+  d["receptions"] = r.receptions;
+  d["losses"] = r.losses;
+  d["bytes"] = r.bytes;
+  d["agreement_s"] = r.agreement_s;
+  d["disagreement_s"] = r.disagreement_s;
+  d["components"] = r.components;
+  d["groups"] = r.groups;
+  d["unagreed"] = r.unagreed;
+  d["theta"] = py::cast(r.theta);
+  d["agreed"] = py::cast(r.agreed);
+  d["adopted_s"] = py::cast(r.adopted_s);
+  d["adopted_round"] = py::cast(r.adopted_round);
+  return std::move(d);
 }
 
 PlanHandle run_plan(const std::shared_ptr<Scenario>& scenario, const std::string& formulation,
@@ -322,6 +347,13 @@ void bind_plan(py::module_& m) {
                              "stage wall times, ms (search: NaN when the formulation has no such step)")
       .def_property_readonly("communication_bytes", [](const PlanHandle& p) { return p.plan->communication_bytes; })
       .def_property_readonly("solver_calls", [](const PlanHandle& p) { return p.plan->solver_calls; })
+      .def_property_readonly(
+          "agreement", [](const PlanHandle& p) { return agreement_object(*p.plan); },
+          "how the vehicles agreed on their TOTs over the scenario's network (decoupled with protocol "
+          "leader, flooding or consensus), None otherwise: a dict with protocol, rounds, messages, "
+          "receptions, losses, bytes, agreement_s [s of network time], disagreement_s [s], components, "
+          "groups, unagreed, and per vehicle (vehicles' order) theta [s, the TOT it adopted and flies "
+          "to], agreed, adopted_s [s after planning], adopted_round")
       .def_property_readonly("notes", [](const PlanHandle& p) { return p.plan->notes; })
       .def_property_readonly("lethal_crossing", [](const PlanHandle& p) { return p.plan->lethal_crossing; })
       .def_property_readonly("graph_edges", [](const PlanHandle& p) { return graph_edges_array(*p.plan); },

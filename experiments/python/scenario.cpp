@@ -64,6 +64,25 @@ py::dict vehicle_dict(const VehicleSpec& v) {
   return d;
 }
 
+// The network section, with the keys of the YAML file: range only for a range topology and
+// edges only for an edges one (the reader takes them with no other).
+py::dict network_dict(const NetworkOptions& o) {
+  py::dict d;
+  d["topology"] = to_string(o.topology);
+  if (o.topology == NetworkTopology::Range) d["range"] = o.range;
+  if (o.topology == NetworkTopology::Edges) {
+    py::list edges;
+    for (const auto& [a, b] : o.edges) edges.append(py::cast(std::vector<std::string>{a, b}));
+    d["edges"] = edges;
+  }
+  d["loss"] = o.loss;
+  d["delay_s"] = o.delay_s;
+  d["delay_max_s"] = o.delay_max_s;
+  d["bandwidth_bytes_per_s"] = o.bandwidth;
+  d["seed"] = o.seed;
+  return d;
+}
+
 // An option's value typed as its declaration says, when the registry knows the option; its
 // text otherwise (the registry reports unknown names and bad values when the scenario is planned).
 py::object option_value(const FormulationSetting& s) {
@@ -101,6 +120,7 @@ py::dict scenario_dict(const Scenario& s) {
   d["weights"] = weights_dict(s.weights);
   d["planner"] = planner_dict(s.planner);
   d["simulation"] = simulation_dict(s.simulation);
+  d["network"] = network_dict(s.network);
   if (!s.formulation_options.empty()) d["formulation_options"] = formulation_options_dict(s.formulation_options);
   py::list threats, vehicles;
   for (const Threat& t : s.threats) threats.append(threat_dict(t));
@@ -179,6 +199,8 @@ void bind_scenario(py::module_& m) {
       .def_property_readonly("weights", [](const Scenario& s) { return weights_dict(s.weights); })
       .def_property_readonly("planner", [](const Scenario& s) { return planner_dict(s.planner); })
       .def_property_readonly("simulation", [](const Scenario& s) { return simulation_dict(s.simulation); })
+      .def_property_readonly("network", [](const Scenario& s) { return network_dict(s.network); },
+                             "the links the vehicles agree over (decoupled's protocols), YAML keys")
       .def_property_readonly("formulation_options",
                              [](const Scenario& s) { return formulation_options_dict(s.formulation_options); })
       .def("to_dict", &scenario_dict,

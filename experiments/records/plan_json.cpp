@@ -176,6 +176,17 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
        {"notes", plan.notes}};
   if (const auto& c = plan.combination_search)
     j["combination_search"] = {{"combinations", c->combinations}, {"evaluated", c->evaluated}, {"nodes", c->nodes}};
+  if (const auto& a = plan.agreement) {
+    nlohmann::json theta = nlohmann::json::array(), at = nlohmann::json::array();
+    for (double x : a->theta) theta.push_back(number_to_json(x));
+    for (double x : a->adopted_s) at.push_back(number_to_json(x));
+    j["agreement"] = {{"protocol", to_string(a->protocol)}, {"rounds", a->rounds}, {"messages", a->messages},
+                      {"receptions", a->receptions}, {"losses", a->losses}, {"bytes", a->bytes},
+                      {"agreement_s", number_to_json(a->agreement_s)},
+                      {"disagreement_s", number_to_json(a->disagreement_s)}, {"components", a->components},
+                      {"groups", a->groups}, {"unagreed", a->unagreed}, {"theta", theta},
+                      {"agreed", a->agreed}, {"adopted_s", at}, {"adopted_round", a->adopted_round}};
+  }
 }
 
 void from_json(const nlohmann::json& j, TeamPlan& plan) {
@@ -204,6 +215,29 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   plan.solver_calls = j.at("solver_calls").get<int>();
   plan.solver_reports = j.at("solver_reports").get<std::vector<SolverReport>>();
   plan.notes = j.at("notes").get<std::string>();
+  if (j.contains("agreement")) {
+    const nlohmann::json& a = j.at("agreement");
+    AgreementReport r;
+    const std::string p = a.at("protocol").get<std::string>();
+    r.protocol = p == "leader" ? AgreementProtocol::Leader
+                 : p == "consensus" ? AgreementProtocol::Consensus
+                                    : AgreementProtocol::Flooding;
+    r.rounds = a.at("rounds").get<int>();
+    r.messages = a.at("messages").get<long long>();
+    r.receptions = a.at("receptions").get<long long>();
+    r.losses = a.at("losses").get<long long>();
+    r.bytes = a.at("bytes").get<size_t>();
+    r.agreement_s = number_from_json(a.at("agreement_s"));
+    r.disagreement_s = number_from_json(a.at("disagreement_s"));
+    r.components = a.at("components").get<int>();
+    r.groups = a.at("groups").get<std::string>();
+    r.unagreed = a.at("unagreed").get<int>();
+    for (const auto& x : a.at("theta")) r.theta.push_back(number_from_json(x));
+    r.agreed = a.at("agreed").get<std::vector<bool>>();
+    for (const auto& x : a.at("adopted_s")) r.adopted_s.push_back(number_from_json(x));
+    r.adopted_round = a.at("adopted_round").get<std::vector<int>>();
+    plan.agreement = std::move(r);
+  }
 }
 
 }  // namespace cti

@@ -96,8 +96,8 @@ constexpr const char* kLabelChars = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQ
 
 // Where each key path may point: the scenario document's sections, or the generator.
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "threats", "vehicles", "generator",
-                                              "formulation_options"};
+  static const std::vector<std::string> s = {"field", "weights", "planner", "simulation", "network", "threats", "vehicles",
+                                              "generator", "formulation_options"};
   return s;
 }
 

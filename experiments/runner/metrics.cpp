@@ -39,6 +39,13 @@ double search_count(const MetricInput& in, T CombinationSearchCounts::*field) {
   return c ? static_cast<double>((*c).*field) : kNaN;
 }
 
+// A figure of the plan's agreement over the network; empty for plans made without one.
+template <class F>
+double agreement_value(const MetricInput& in, F f) {
+  const auto& a = plan(in).agreement;
+  return a ? static_cast<double>(f(*a)) : kNaN;
+}
+
 const std::vector<MetricInfo>& plan_team() {
   static const std::vector<MetricInfo> m = {
       team("team_cost", "", "sum of the vehicles' costs of the plan", [](const MetricInput& in) { return plan(in).team_cost; }),
@@ -76,6 +83,25 @@ const std::vector<MetricInfo>& plan_team() {
            [](const MetricInput& in) { return search_count(in, &CombinationSearchCounts::evaluated); }),
       team("search_nodes", "", "search-tree nodes the joint search entered (one vehicle's piece chosen), leaves included",
            [](const MetricInput& in) { return search_count(in, &CombinationSearchCounts::nodes); }),
+      team("agreement_rounds", "", "network rounds until the last vehicle adopted its TOT (agreement protocols)",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.rounds; }); }),
+      team("agreement_s", "s", "network time until the last vehicle adopted its TOT, under the delay and bandwidth",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.agreement_s; }); }),
+      team("disagreement_s", "s", "max - min of the TOTs the vehicles adopted",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.disagreement_s; }); }),
+      team("network_messages", "", "transmissions of the agreement protocol",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.messages; }); }),
+      team("network_loss_share", "", "share of the protocol's receptions that were lost",
+           [](const MetricInput& in) {
+             return agreement_value(in, [](const AgreementReport& a) {
+               const double all = static_cast<double>(a.losses + a.receptions);
+               return all > 0.0 ? static_cast<double>(a.losses) / all : 0.0;
+             });
+           }),
+      team("unagreed_vehicles", "", "vehicles that reached the round limit without agreeing and planned with what they knew",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.unagreed; }); }),
+      team("network_components", "", "connected groups of the communication graph (1: every vehicle can reach every other)",
+           [](const MetricInput& in) { return agreement_value(in, [](const AgreementReport& a) { return a.components; }); }),
       team("extended_vehicles", "", "vehicles whose path is lengthened by loiter loops",
            [](const MetricInput& in) {
              return static_cast<double>(std::count_if(plan(in).vehicles.begin(), plan(in).vehicles.end(),
@@ -186,6 +212,16 @@ const std::vector<MetricInfo>& simulate_team() {
            }),
       team("communication_bytes", "bytes", "exchanged over every plan computed",
            [](const MetricInput& in) { return static_cast<double>(sim(in).communication_bytes); }),
+      team("kept_previous_plans", "",
+           "vehicles that had not agreed on a replan by the protocol's round limit and flew on their previous plan, "
+           "summed over the replans",
+           [](const MetricInput& in) { return static_cast<double>(sim(in).kept_previous_plans); }),
+      team("agreement_s_max", "s", "network time the vehicles took to agree on a replan, max over the replans",
+           [](const MetricInput& in) {
+             double m = 0.0;
+             for (const ReplanEvent& e : sim(in).replans) m = std::max(m, e.agreement_s);
+             return m;
+           }),
       team("team_cost", "", "cost of the initial plan",
            [](const MetricInput& in) { return sim(in).plans.empty() ? kNaN : sim(in).plans.front().plan.team_cost; }),
   };

@@ -7,6 +7,7 @@ Scenarios
     load_scenario(path) -> Scenario            a scenario file (YAML)
     scenario_from_dict(d) -> Scenario          the same schema as Python values
     Scenario.to_dict()                         back to a dict: edit it, read it again
+    Scenario.weights, planner, simulation, network, formulation_options: dicts, YAML keys
 
 Planning
     formulations() -> [Formulation]            name, summary, options (name, type, default,
@@ -14,7 +15,11 @@ Planning
     plan(scenario, formulation="decoupled", options={...}, settings=[...]) -> Plan
         Plan.tot [s] (as `cti plan --json`'s "tot"), team_cost, feasible_tot (k, 2),
         vehicles [VehiclePlan], coordination [CoordinationFunction], graph_edges (m, 2, 2),
-        team_cost_at(theta), timing [ms], to_json()
+        team_cost_at(theta), timing [ms], communication_bytes, agreement, to_json()
+        Plan.agreement: None, or (decoupled with options={"protocol": "leader" | "flooding" |
+        "consensus"}, over the scenario's network) a dict: protocol, rounds, messages,
+        receptions, losses, bytes, agreement_s [s], disagreement_s [s], components, groups,
+        unagreed, and per vehicle theta [s] (the TOT it flies to), agreed, adopted_s, adopted_round
         VehiclePlan: id, index, speed [m/s], cost, arrival_time [s], start_time [s], length [m],
         waypoints (n, 2) [m], candidate, pieces, piece, segments, candidates,
         sample(rate_hz) -> (n, 6) float64, columns TRAJECTORY_COLUMNS =

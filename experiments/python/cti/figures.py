@@ -116,6 +116,13 @@ METRICS: dict[str, Quantity] = {
     "combinations_evaluated": Quantity("Combinations solved (Ipopt)"),
     "search_nodes": Quantity("Search-tree nodes"),
     "extended_vehicles": Quantity("Vehicles with loiter loops"),
+    "agreement_rounds": Quantity("Network rounds to agree"),
+    "agreement_s": Quantity("Network time to agree", "s"),
+    "disagreement_s": Quantity("Disagreement (max − min adopted TOT)", "s"),
+    "network_messages": Quantity("Messages transmitted"),
+    "network_loss_share": Quantity("Receptions lost (fraction)"),
+    "unagreed_vehicles": Quantity("Vehicles that did not agree"),
+    "network_components": Quantity("Groups of the communication graph"),
     "vehicles": Quantity("Vehicles"),
     "threats": Quantity("Known threats"),
     # simulate mode, team
@@ -136,6 +143,8 @@ METRICS: dict[str, Quantity] = {
     "planner_ms_max": Quantity("Replan time, max", "ms"),
     "latency_s_mean": Quantity("Planning latency, mean", "s"),
     "latency_s_max": Quantity("Planning latency, max", "s"),
+    "kept_previous_plans": Quantity("Vehicles that flew on their previous plan (per replan)"),
+    "agreement_s_max": Quantity("Network time to agree on a replan, max", "s"),
 }
 
 # Per-vehicle metrics where they differ from the team ones of the same name (simulate mode's,
