@@ -27,9 +27,9 @@ std::vector<OptionDeclaration> DecoupledOptions::declarations() {
           OptionDeclaration::integer("max_rounds", d.max_rounds, 1, 1'000'000,
                                      "network rounds after which a vehicle that has not agreed plans with what it knows"),
           OptionDeclaration::real("consensus_tol", d.consensus_tol, 1e-15, 1e-2,
-                                  "consensus stops once no estimate moves by more than this share of its size"),
+                                  "consensus stops once no estimate moves by more than this share of its size ..."),
           OptionDeclaration::integer("consensus_settle_rounds", d.consensus_settle_rounds, 1, 10'000,
-                                     "... in this many rounds in a row")};
+                                     "... over this many windows in a row (a window ends once every neighbour has been heard from)")};
 }
 
 DecoupledOptions DecoupledOptions::from(const OptionValues& values) {

@@ -162,6 +162,39 @@ TEST(Agreement, ConnectedGraphsWithoutLossReachTheOptimum) {
       }
 }
 
+NetworkOptions lossy(double loss);
+
+// Push-sum over running sums loses no mass to a lost message: given the rounds, consensus
+// still reaches the optimum (a plain neighbour average would settle on a biased one).
+TEST(Agreement, ConsensusUnderLossStillReachesTheOptimum) {
+  int runs = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed)
+    for (int n : {4, 9})
+      for (bool fuel : {false, true}) {
+        const Mission m = mission(seed, n, fuel);
+        const double best = team_cost(m.ideal.coordination, m.ideal.tot);
+        auto graphs = sparse_graphs(n, seed);
+        graphs.emplace_back("complete graph", all_to_all(n));
+        for (const auto& [gname, g] : graphs)
+          for (double loss : {0.3, 0.5}) {
+            SCOPED_TRACE(m.label + " over a " + gname + ", loss " + std::to_string(loss));
+            AgreementOptions o;
+            o.max_rounds = 200000;
+            const AgreementReport r = run_agreement(AgreementProtocol::Consensus, o, m.ideal.coordination, g, lossy(loss), seed);
+            ASSERT_EQ(r.unagreed, 0);
+            EXPECT_GT(r.losses, 0);
+            for (int i = 0; i < n; ++i) {
+              const double cost = team_cost(m.ideal.coordination, r.theta[i]);
+              ASSERT_TRUE(std::isfinite(cost)) << "vehicle " << i << " adopted " << r.theta[i];
+              EXPECT_LE((cost - best) / std::abs(best), 1e-6) << "vehicle " << i << " adopted " << r.theta[i]
+                                                              << ", theta* " << m.ideal.tot;
+            }
+            ++runs;
+          }
+      }
+  EXPECT_EQ(runs, 5 * 2 * 2 * 5 * 2);
+}
+
 NetworkOptions lossy(double loss) {
   NetworkOptions o;
   o.loss = loss;
@@ -386,17 +419,16 @@ TEST(MessageCodec, RoundTripsAndRejectsTruncatedBytes) {
   EXPECT_EQ(g2.functions, g.functions);
   ConsensusMessage c;
   c.sender = 1;
-  c.degree = 4;
   c.heard = {true, false, true};
   c.feasible = {{1.0, 2.0}, {3.0, 4.5}};
-  c.entries = {{1.5, 1.0, 10.0, 1.0, 2.0, 3.0, 4.0}};
+  c.entries = {{1.5, 1.0, 10.0, 1.0, 2.0, 3.0, 4.0, 5.0}};
   const std::vector<std::uint8_t> cb = encode(c);
   const ConsensusMessage c2 = decode_consensus(cb);
-  EXPECT_EQ(c2.degree, 4);
   EXPECT_EQ(c2.heard, c.heard);
   EXPECT_EQ(c2.feasible, c.feasible);
   ASSERT_EQ(c2.entries.size(), 1u);
   EXPECT_EQ(c2.entries[0].c, 4.0);
+  EXPECT_EQ(c2.entries[0].weight, 5.0);
   for (const auto* bytes : {&gb, &cb})
     for (size_t cut = 0; cut < bytes->size(); ++cut) {
       const std::vector<std::uint8_t> part(bytes->begin(), bytes->begin() + static_cast<long>(cut));

@@ -46,19 +46,25 @@ std::vector<AgentSetup> agent_setups(const AgreementOptions& options, const std:
     throw std::invalid_argument("agent_setups: one coordination function per vehicle of the graph");
   const int leader = 0;
   const std::vector<int> parent = graph.parents(leader);
+  std::vector<int> diameter(static_cast<size_t>(n), 0);
+  for (const std::vector<int>& group : graph.components()) {
+    int d = 0;
+    for (int v : group) d = std::max(d, graph.eccentricity(v));
+    for (int v : group) diameter[static_cast<size_t>(v)] = d;
+  }
   std::vector<AgentSetup> out(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     AgentSetup& a = out[static_cast<size_t>(i)];
     a.self = i;
     a.team_size = n;
     a.neighbours = graph.neighbours(i);
-    for (int j : a.neighbours) a.neighbour_degrees.push_back(static_cast<int>(graph.neighbours(j).size()));
     if (functions[static_cast<size_t>(i)].vehicle() != i)
       throw std::invalid_argument(fmt::format("agent_setups: function {} is vehicle {}'s", i, functions[static_cast<size_t>(i)].vehicle()));
     a.own_message = encode_coordination_function(functions[static_cast<size_t>(i)]);
     a.own = decode_coordination_function(a.own_message);
     a.leader = leader;
     a.parent = parent[static_cast<size_t>(i)];
+    a.diameter = diameter[static_cast<size_t>(i)];
     for (int j : a.neighbours)
       if (parent[static_cast<size_t>(j)] == i) a.children.push_back(j);
     a.options = options;

@@ -8,9 +8,9 @@
 //   flooding   every vehicle passes on every function it holds to the neighbours that (by
 //              their last message) lack it, until it holds all; then it solves for theta*
 //              itself;
-//   consensus  no function leaves its vehicle: neighbours average their estimates of the
-//              team's cost terms at the times where theta* can lie (consensus_agent.hpp),
-//              and each vehicle picks theta from its own estimate.
+//   consensus  no function leaves its vehicle: neighbours average the team's cost terms at
+//              the times where theta* can lie (push-sum over running sums, exact despite
+//              loss; consensus_agent.hpp), and each vehicle picks theta from its estimate.
 // A vehicle that has not agreed when the round limit comes plans with what it knows (the
 // functions it holds; consensus: its estimate, else its own function alone).
 #include <memory>
@@ -31,10 +31,11 @@ struct AgreementOptions {
   TotMethod method = TotMethod::Auto;
   ScalarMinimizerOptions nlopt;
   // Consensus stops at a vehicle once its estimates moved by less than `consensus_tol`
-  // (relative to their size) in each of `consensus_settle_rounds` rounds in a row, with no
-  // new time learnt meanwhile.
+  // (relative to their size) over each of `consensus_settle_rounds` windows in a row (a
+  // window ends when every neighbour has been heard from), with nothing new heard of
+  // (consensus_agent.hpp has the whole rule).
   double consensus_tol = 1e-9;
-  int consensus_settle_rounds = 2;
+  int consensus_settle_rounds = 5;
 };
 
 // What an agent starts from.
@@ -47,7 +48,7 @@ struct AgentSetup {
   int leader = 0;
   int parent = -1;            // next hop towards the leader (-1: the leader, or out of reach)
   std::vector<int> children;  // neighbours whose next hop is this vehicle
-  std::vector<int> neighbour_degrees;  // the links of each neighbour (consensus weights)
+  int diameter = 0;           // hops across the widest part of its group of the graph
   AgreementOptions options;
 };
 

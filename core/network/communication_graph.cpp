@@ -52,6 +52,21 @@ std::vector<int> CommunicationGraph::parents(int root) const {
   return parent;
 }
 
+int CommunicationGraph::eccentricity(int v) const {
+  std::vector<int> hops(neighbours_.size(), -1);
+  std::deque<int> queue{v};
+  hops[static_cast<size_t>(v)] = 0;
+  int most = 0;
+  while (!queue.empty()) {
+    const int u = queue.front();
+    queue.pop_front();
+    most = std::max(most, hops[static_cast<size_t>(u)]);
+    for (int w : neighbours(u))
+      if (hops[static_cast<size_t>(w)] < 0) hops[static_cast<size_t>(w)] = hops[static_cast<size_t>(u)] + 1, queue.push_back(w);
+  }
+  return most;
+}
+
 CommunicationGraph communication_graph(const NetworkOptions& network, const std::vector<VehicleSpec>& vehicles,
                                        const std::vector<Vec2>& positions) {
   const int n = static_cast<int>(vehicles.size());

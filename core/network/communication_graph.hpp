@@ -22,6 +22,8 @@ class CommunicationGraph {
   // Each vehicle's next hop towards `root` on a shortest path (lowest index first on ties);
   // -1 for the root and for vehicles that cannot reach it.
   std::vector<int> parents(int root) const;
+  // The most hops from v to a vehicle it can reach.
+  int eccentricity(int v) const;
 
  private:
   std::vector<std::vector<int>> neighbours_;

@@ -107,13 +107,12 @@ std::vector<std::uint8_t> encode(const ConsensusMessage& m) {
   Writer w;
   w.put(kConsensus);
   w.put(static_cast<std::int32_t>(m.sender));
-  w.put(static_cast<std::int32_t>(m.degree));
   put_bits(w, m.heard);
   w.put(static_cast<std::int32_t>(m.feasible.size()));
   for (const auto& [lo, hi] : m.feasible) w.put(lo), w.put(hi);
   w.put(static_cast<std::int32_t>(m.entries.size()));
   for (const ConsensusEntry& e : m.entries)
-    for (double v : {e.time, e.feasible, e.cost, e.feasible_after, e.a, e.b, e.c}) w.put(v);
+    for (double v : {e.time, e.feasible, e.cost, e.feasible_after, e.a, e.b, e.c, e.weight}) w.put(v);
   return std::move(w.out);
 }
 
@@ -122,7 +121,6 @@ ConsensusMessage decode_consensus(const std::vector<std::uint8_t>& bytes) {
   if (r.get<std::uint8_t>() != kConsensus) throw std::invalid_argument("not a consensus message");
   ConsensusMessage m;
   m.sender = r.get<std::int32_t>();
-  m.degree = r.get<std::int32_t>();
   m.heard = get_bits(r);
   const std::int32_t intervals = r.get<std::int32_t>();
   if (intervals < 0 || static_cast<size_t>(intervals) * 16 > bytes.size())
@@ -132,10 +130,10 @@ ConsensusMessage decode_consensus(const std::vector<std::uint8_t>& bytes) {
     m.feasible.emplace_back(lo, r.get<double>());
   }
   const std::int32_t count = r.get<std::int32_t>();
-  if (count < 0 || static_cast<size_t>(count) * 56 > bytes.size()) throw std::invalid_argument("consensus message: bad entry count");
+  if (count < 0 || static_cast<size_t>(count) * 64 > bytes.size()) throw std::invalid_argument("consensus message: bad entry count");
   m.entries.resize(static_cast<size_t>(count));
   for (ConsensusEntry& e : m.entries)
-    for (double* v : {&e.time, &e.feasible, &e.cost, &e.feasible_after, &e.a, &e.b, &e.c}) *v = r.get<double>();
+    for (double* v : {&e.time, &e.feasible, &e.cost, &e.feasible_after, &e.a, &e.b, &e.c, &e.weight}) *v = r.get<double>();
   r.end();
   return m;
 }

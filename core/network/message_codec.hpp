@@ -16,20 +16,22 @@ struct GossipMessage {
   std::vector<std::vector<std::uint8_t>> functions;  // encode_coordination_function's bytes
 };
 
-// Consensus: the sender's estimates of the team's averages at each time it knows of.
+// Consensus: at each time the sender knows of, its running sums of the mass it has sent
+// (push-sum over running sums: a receiver adds what grew since the last message it got, so a
+// lost message delays mass and loses none).
 struct ConsensusEntry {
   double time = 0.0;
-  // Averages over the team of: 1 if the vehicle can arrive at `time`; its phi there (0 if it
-  // cannot); 1 if it can arrive just after `time`; and a, b, c of its cheapest piece there.
-  double feasible = 0.0, cost = 0.0, feasible_after = 0.0, a = 0.0, b = 0.0, c = 0.0;
+  // Of: 1 if the vehicle can arrive at `time`; its phi there (0 if it cannot); 1 if it can
+  // arrive just after `time`; a, b, c of its cheapest piece there; and the weight (1 per
+  // vehicle), whose ratio to the others gives the averages.
+  double feasible = 0.0, cost = 0.0, feasible_after = 0.0, a = 0.0, b = 0.0, c = 0.0, weight = 0.0;
 };
 
 struct ConsensusMessage {
   int sender = -1;
-  int degree = 0;  // the sender's neighbour count (for the receiver's averaging weight)
   std::vector<bool> heard;  // per vehicle: the sender has heard of it, directly or not
-  // The times all the vehicles the sender has heard of (directly or not) can make: the
-  // intersection of their feasible sets, as far as it knows; sorted intervals.
+  // The times all the vehicles the sender has heard of can make: the intersection of their
+  // feasible sets, as far as it knows; sorted intervals.
   std::vector<std::pair<double, double>> feasible;
   std::vector<ConsensusEntry> entries;  // sorted by time, inside `feasible`
 };
