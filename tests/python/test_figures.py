@@ -155,6 +155,7 @@ def test_parameter_values_are_shown_with_units():
     assert fig.value_label("simulation.latency", "measured:2") == "measured ×2"
     assert fig.value_label("simulation.latency", "none") == "none"
     assert fig.value_label("simulation.speed_scale", "3") == "×3"
+    assert fig.value_label("network.loss", "0.3") == "30 %"
     assert fig.parameter_quantity("generator.vehicles").axis_label() == "Team size N (vehicles)"
 
 

@@ -177,6 +177,9 @@ PARAMETERS: dict[str, Quantity] = {
     "generator.popups": Quantity("Pop-up threats"),
     "planner.k": Quantity("Candidate paths per vehicle k", symbol="k"),
     "planner.m": Quantity("Graph attachments m", symbol="m"),
+    "network.loss": Quantity("Message loss probability"),  # values shown as 30 %
+    "network.topology": Quantity("Network topology"),
+    "network.range": Quantity("Link range", "m"),
 }
 
 _SUFFIX_UNITS = [("_ms", "ms"), ("_s", "s"), ("_bytes", "bytes"), ("_m", "m")]
@@ -215,6 +218,8 @@ def value_label(key: str, text: str) -> str:
             return f"{text} s"
     if key == "simulation.speed_scale" and _number(text) is not None:
         return f"×{text}"
+    if key == "network.loss" and _number(text) is not None:
+        return f"{100 * float(text):g} %"
     if re.fullmatch(r"\d{4,}", text):  # 10000 -> 10,000
         return f"{int(text):,}"
     return text
