@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/network/agreement.hpp"
+#include "core/network/held_functions.hpp"
 
 namespace cti {
 
@@ -23,8 +24,7 @@ class FloodingAgent : public AgreementAgent {
   void try_solve();
 
   AgentSetup s_;
-  std::map<int, std::vector<std::uint8_t>> held_bytes_;
-  std::map<int, CoordinationFunction> held_;
+  HeldFunctions held_;
   std::map<int, std::vector<bool>> neighbour_holds_;
   bool grew_ = true;       // holds more than its last message said
   bool repeated_ = false;  // was sent a function it held: its report was lost

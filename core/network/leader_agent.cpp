@@ -6,9 +6,7 @@
 
 namespace cti {
 
-LeaderAgent::LeaderAgent(AgentSetup setup) : s_(std::move(setup)) {
-  held_bytes_[s_.self] = s_.own_message;
-  held_[s_.self] = s_.own;
+LeaderAgent::LeaderAgent(AgentSetup setup) : s_(std::move(setup)), held_(s_.own, s_.own_message, s_.team_size) {
   parent_holds_.assign(static_cast<size_t>(s_.team_size), false);
   if (s_.parent >= 0) parent_holds_[static_cast<size_t>(s_.parent)] = true;
   try_solve();
@@ -17,7 +15,7 @@ LeaderAgent::LeaderAgent(AgentSetup setup) : s_(std::move(setup)) {
 std::vector<int> LeaderAgent::unacknowledged() const {
   std::vector<int> out;
   if (s_.parent < 0 || adopted()) return out;  // with theta known, gathering is over
-  for (const auto& [v, b] : held_bytes_)
+  for (int v : held_.vehicles())
     if (!parent_holds_[static_cast<size_t>(v)]) out.push_back(v);
   return out;
 }
@@ -32,8 +30,7 @@ std::vector<int> LeaderAgent::children_to_answer() const {
 GossipMessage LeaderAgent::message() const {
   GossipMessage m;
   m.sender = s_.self;
-  m.holds.assign(static_cast<size_t>(s_.team_size), false);
-  for (const auto& [v, f] : held_) m.holds[static_cast<size_t>(v)] = true;
+  m.holds = held_.mask();
   m.has_theta = adopted();
   m.theta = adopted() ? theta() : 0.0;
   return m;
@@ -44,7 +41,7 @@ std::vector<Transmission> LeaderAgent::send(int) {
   const std::vector<int> up = unacknowledged();
   if (s_.parent >= 0 && (!up.empty() || ack_parent_)) {
     GossipMessage m = message();
-    for (int v : up) m.functions.push_back(held_bytes_.at(v));
+    for (int v : up) m.functions.push_back(held_.bytes(v));
     out.push_back({{s_.parent}, std::make_shared<const std::vector<std::uint8_t>>(encode(m))});
     ack_parent_ = false;
   }
@@ -68,13 +65,7 @@ void LeaderAgent::receive(int, const std::vector<Reception>& inbox) {
     if (std::find(s_.children.begin(), s_.children.end(), r.from) == s_.children.end()) continue;
     heard_from_.insert(r.from);
     if (m.has_theta) children_with_theta_.insert(r.from);
-    for (const auto& bytes : m.functions) {
-      CoordinationFunction f = decode_coordination_function(bytes);
-      const int v = f.vehicle();
-      if (v < 0 || v >= s_.team_size || held_.count(v)) continue;
-      held_bytes_[v] = bytes;
-      held_[v] = std::move(f);
-    }
+    for (const auto& bytes : m.functions) held_.add(bytes);
   }
   // A child that has theta and sent nothing new needs no answer.
   for (auto it = heard_from_.begin(); it != heard_from_.end();)
@@ -85,16 +76,9 @@ void LeaderAgent::receive(int, const std::vector<Reception>& inbox) {
 bool LeaderAgent::quiet() const { return unacknowledged().empty() && !ack_parent_ && children_to_answer().empty(); }
 
 void LeaderAgent::try_solve() {
-  if (adopted() || s_.self != s_.leader || held_.size() != static_cast<size_t>(s_.team_size)) return;
-  std::vector<CoordinationFunction> all;
-  for (const auto& [v, f] : held_) all.push_back(f);
-  adopt(solve_held(all, s_.options), true);
+  if (!adopted() && s_.self == s_.leader && held_.all()) adopt(held_.solve(s_.options), true);
 }
 
-void LeaderAgent::give_up() {
-  std::vector<CoordinationFunction> some;
-  for (const auto& [v, f] : held_) some.push_back(f);
-  adopt(solve_held(some, s_.options), false);
-}
+void LeaderAgent::give_up() { adopt(held_.solve(s_.options), false); }
 
 }  // namespace cti

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/network/agreement.hpp"
+#include "core/network/held_functions.hpp"
 #include "core/network/message_codec.hpp"
 
 namespace cti {
@@ -28,8 +29,7 @@ class LeaderAgent : public AgreementAgent {
   void try_solve();
 
   AgentSetup s_;
-  std::map<int, std::vector<std::uint8_t>> held_bytes_;
-  std::map<int, CoordinationFunction> held_;
+  HeldFunctions held_;
   std::vector<bool> parent_holds_;
   bool parent_knows_theta_ = false;  // the parent heard our acknowledgement of theta
   bool ack_parent_ = false;          // theta came (again) from the parent: acknowledge it
