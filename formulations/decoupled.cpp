@@ -90,11 +90,10 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
     plan.vehicles = realise_team(s, state, local, tot.active_pieces, tot.theta, deadline);
     plan.timing.trajectory_ms = ms_since(tt);
   }
-  const bool simultaneous = !plan.agreement || plan.agreement->disagreement_s == 0.0;
   finish_plan(plan, std::move(stage), std::move(local), start);
+  // Vehicles that adopted different TOTs over the network are each checked against their own.
   PlanCheckOptions check;
-  check.simultaneous = simultaneous;
-  for (const VehiclePlan& v : plan.vehicles) check.simultaneous = check.simultaneous && v.tot == plan.tot;
+  check.simultaneous = !plan.agreement || plan.agreement->common_tot;
   enforce_plan_invariants(s, state, plan, check);
   return plan;
 }
@@ -118,6 +117,7 @@ void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningSt
   for (const VehicleState& v : state.vehicles) positions.push_back(v.position);
   const CommunicationGraph graph = communication_graph(s.network, s.vehicles, positions);
   AgreementReport rep = run_agreement(protocol, ao, local, graph, s.network, network_seed(s, state.time), names);
+  rep.common_tot = rep.disagreement_s == 0.0;
   plan.timing.search_ms = ms_since(tc);
   plan.communication_bytes += rep.bytes;
 
@@ -158,6 +158,7 @@ void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningSt
                            notes.empty() ? "" : "; ", names[i], theta, at);
       theta = at;
       p = local[i].active_piece(theta);
+      rep.common_tot = false;
     }
     plan.vehicles.push_back(realise_piece(s, static_cast<int>(i), state.time, local[i].pieces()[static_cast<size_t>(p)], theta));
     plan.tot = std::max(plan.tot, theta);

@@ -15,6 +15,7 @@
 //    vehicles that did not agree keep flying their previous plan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -26,6 +27,7 @@
 #include "core/network/communication_graph.hpp"
 #include "core/network/lossy_channel.hpp"
 #include "core/network/message_codec.hpp"
+#include "core/planning/plan_check.hpp"
 #include "core/simulation/simulator.hpp"
 #include "formulations/decoupled.hpp"
 #include "test_support.hpp"
@@ -102,6 +104,8 @@ TEST(Agreement, PerfectNetworkPlansEqualTheIdealExchange) {
       o.exchange = e;
       const TeamPlan p = DecoupledFormulation(o).plan(m.s, PlanningState::initial(m.s));
       ASSERT_TRUE(p.agreement.has_value());
+      EXPECT_TRUE(p.agreement->common_tot);
+      EXPECT_TRUE(check_plan(m.s, PlanningState::initial(m.s), p).ok());  // simultaneous arrival checked
       EXPECT_NEAR(p.tot, m.ideal.tot, 1e-12 * m.ideal.tot) << m.label;
       EXPECT_NEAR(p.team_cost, m.ideal.team_cost, 1e-9 * std::abs(m.ideal.team_cost)) << m.label;
       ASSERT_EQ(p.vehicles.size(), m.ideal.vehicles.size());
@@ -357,6 +361,20 @@ TEST(Agreement, ADisconnectedTeamIsReportedAndEachGroupAgreesWithinItself) {
       << p.notes;
   ASSERT_TRUE(p.agreement);
   EXPECT_EQ(p.agreement->unagreed, 6);
+  // The groups fly to their own TOTs: each vehicle's trajectory, walked, arrives at the one
+  // it adopted, and the plan says the team does not share one.
+  EXPECT_FALSE(p.agreement->common_tot);
+  const PlanningState st = PlanningState::initial(m.s);
+  PlanCheckOptions own;
+  own.simultaneous = false;
+  const PlanCheck c = check_plan(m.s, st, p, own);
+  EXPECT_TRUE(c.ok()) << c.summary(m.s);
+  EXPECT_FALSE(check_plan(m.s, st, p).ok());  // and they do not arrive together
+  for (const VehiclePlan& v : p.vehicles) {
+    const double arrival = v.trajectory.start_time() + v.trajectory.duration();
+    EXPECT_NEAR(arrival, p.agreement->theta[static_cast<size_t>(v.vehicle)], 1e-9 * arrival) << v.id;
+  }
+  EXPECT_EQ(p.tot, *std::max_element(p.agreement->theta.begin(), p.agreement->theta.end()));
 }
 
 TEST(LossyChannel, LosesTheStatedShareAndTimesTransmissions) {

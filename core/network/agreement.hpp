@@ -92,6 +92,9 @@ struct AgreementReport {
   std::size_t bytes = 0;
   double agreement_s = 0.0;       // network time until the last vehicle adopted its TOT
   double disagreement_s = 0.0;    // max - min of the adopted TOTs
+  // Every vehicle flies to one TOT: they adopted the same and each can make it (set by the
+  // planner that flies them).
+  bool common_tot = true;
   int components = 1;             // connected groups of the communication graph
   std::string groups;             // "{A, B} | {C}" when components > 1
   // Vehicles that planned with what they knew: the round limit came first, or (consensus) no

@@ -161,6 +161,7 @@ py::object agreement_object(const TeamPlan& p) {
   d["bytes"] = r.bytes;
   d["agreement_s"] = r.agreement_s;
   d["disagreement_s"] = r.disagreement_s;
+  d["common_tot"] = r.common_tot;
   d["components"] = r.components;
   d["groups"] = r.groups;
   d["unagreed"] = r.unagreed;
@@ -351,7 +352,7 @@ void bind_plan(py::module_& m) {
           "agreement", [](const PlanHandle& p) { return agreement_object(*p.plan); },
           "how the vehicles agreed on their TOTs over the scenario's network (decoupled with protocol "
           "leader, flooding or consensus), None otherwise: a dict with protocol, rounds, messages, "
-          "receptions, losses, bytes, agreement_s [s of network time], disagreement_s [s], components, "
+          "receptions, losses, bytes, agreement_s [s of network time], disagreement_s [s], common_tot (every vehicle flies to one TOT), components, "
           "groups, unagreed, and per vehicle (vehicles' order) theta [s, the TOT it adopted and flies "
           "to], agreed, adopted_s [s after planning], adopted_round")
       .def_property_readonly("notes", [](const PlanHandle& p) { return p.plan->notes; })

@@ -183,7 +183,8 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
     j["agreement"] = {{"protocol", to_string(a->protocol)}, {"rounds", a->rounds}, {"messages", a->messages},
                       {"receptions", a->receptions}, {"losses", a->losses}, {"bytes", a->bytes},
                       {"agreement_s", number_to_json(a->agreement_s)},
-                      {"disagreement_s", number_to_json(a->disagreement_s)}, {"components", a->components},
+                      {"disagreement_s", number_to_json(a->disagreement_s)}, {"common_tot", a->common_tot},
+                      {"components", a->components},
                       {"groups", a->groups}, {"unagreed", a->unagreed}, {"theta", theta},
                       {"agreed", a->agreed}, {"adopted_s", at}, {"adopted_round", a->adopted_round}};
   }
@@ -229,6 +230,7 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
     r.bytes = a.at("bytes").get<size_t>();
     r.agreement_s = number_from_json(a.at("agreement_s"));
     r.disagreement_s = number_from_json(a.at("disagreement_s"));
+    r.common_tot = a.at("common_tot").get<bool>();
     r.components = a.at("components").get<int>();
     r.groups = a.at("groups").get<std::string>();
     r.unagreed = a.at("unagreed").get<int>();

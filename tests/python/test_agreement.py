@@ -62,7 +62,7 @@ def test_flooding_over_a_lossy_network(lossy):
     assert isinstance(a, dict)
     n = len(p.vehicles)
     assert n == len(lossy.vehicles) == 3
-    expected = {"protocol", "rounds", "messages", "receptions", "losses", "bytes", "agreement_s", "disagreement_s",
+    expected = {"protocol", "rounds", "messages", "receptions", "losses", "bytes", "agreement_s", "disagreement_s", "common_tot",
                 "components", "groups", "unagreed", "theta", "agreed", "adopted_s", "adopted_round"}
     assert set(a) == expected
     assert a["protocol"] == "flooding"
