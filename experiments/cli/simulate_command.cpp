@@ -69,6 +69,14 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
              r.planned_tot, r.final_planned_tot,
              std::isfinite(r.tot_spread) ? fmt::format("{:.3f} s", r.tot_spread) : std::string("- (not all arrived)"),
              r.replans.size(), r.replan_failures, r.planner_ms_mean, r.planner_ms_max, r.communication_bytes);
+  double agreeing = 0.0;
+  bool over_network = false;
+  for (const ReplanEvent& e : r.replans) agreeing = std::max(agreeing, e.agreement_s);
+  for (const PlanInForce& p : r.plans) over_network = over_network || p.plan.agreement.has_value();
+  if (over_network)
+    fmt::print(out, "network: replans agreed within {:.3g} s of network time at most; {} vehicle(s) flew on their "
+                    "previous plan, not having agreed on a replan\n",
+               agreeing, r.kept_previous_plans);
   fmt::print(out, "ended at {:.2f} s: {}\n", r.end_time, to_string(r.termination));
 }
 

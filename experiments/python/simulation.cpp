@@ -177,6 +177,9 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("planner_ms_mean", [](const H& h) { return h.result->planner_ms_mean; })
       .def_property_readonly("planner_ms_max", [](const H& h) { return h.result->planner_ms_max; })
       .def_property_readonly("communication_bytes", [](const H& h) { return h.result->communication_bytes; })
+      .def_property_readonly("kept_previous_plans", [](const H& h) { return h.result->kept_previous_plans; },
+                             "vehicles that flew on their previous plan, not having agreed on a replan over the "
+                             "network (summed over the replans)")
       .def(
           "to_json",
           [](const H& h) {

@@ -93,3 +93,18 @@ def test_perfect_network_agrees_on_the_ideal_tot(perfect, protocol):
     assert p.tot == pytest.approx(ideal.tot, rel=1e-9, abs=0)
     for v in p.vehicles:
         assert v.arrival_time == pytest.approx(ideal.tot, rel=1e-9, abs=0), v.id
+
+
+def test_closed_loop_counts_vehicles_that_kept_their_previous_plan(tmp_path):
+    """Over a network that loses most messages and 2 rounds to agree, some replan is missed by
+    some vehicle; over a perfect one none is."""
+    perfect_run = cti.simulate(magicc_lab_with_network(tmp_path, "  loss: 0.0\n"), "decoupled",
+                               options={"protocol": "leader"})
+    assert perfect_run.kept_previous_plans == 0
+    kept = 0
+    for seed in range(1, 7):
+        s = magicc_lab_with_network(tmp_path, f"  loss: 0.6\n  delay_s: 0.05\n  seed: {seed}\n")
+        r = cti.simulate(s, "decoupled", options={"protocol": "leader", "max_rounds": 2})
+        assert isinstance(r.kept_previous_plans, int) and r.kept_previous_plans >= 0
+        kept += r.kept_previous_plans
+    assert kept > 0
