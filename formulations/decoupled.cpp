@@ -125,8 +125,10 @@ void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningSt
   sr.solver = std::string("agreement:") + to_string(protocol);
   sr.status = rep.unagreed == 0 ? SolverStatus::Converged : SolverStatus::MaxIterations;
   sr.iterations = rep.rounds;
-  sr.message = fmt::format("{} rounds, {} messages ({} lost), {} bytes, {:.6g} s of network time; adopted TOTs span {:.6g} s",
-                           rep.rounds, rep.messages, rep.losses, rep.bytes, rep.agreement_s, rep.disagreement_s);
+  sr.message = fmt::format("{} rounds, {} messages ({} of {} receptions lost), {} bytes, {:.6g} s of network time; "
+                           "adopted TOTs span {:.6g} s",
+                           rep.rounds, rep.messages, rep.losses, rep.losses + rep.receptions, rep.bytes, rep.agreement_s,
+                           rep.disagreement_s);
   if (rep.unagreed > 0)
     sr.message += fmt::format("; {} of {} vehicles did not agree within {} rounds and planned with what they knew",
                               rep.unagreed, local.size(), ao.max_rounds);
