@@ -36,11 +36,7 @@ DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
   DecoupledOptions o;
   const std::string& m = values.choice("tot_method");
   o.method = m == "exact" ? TotMethod::Exact : m == "nlopt" ? TotMethod::NLopt : TotMethod::Auto;
-  const std::string& p = values.choice("protocol");
-  o.exchange = p == "leader"      ? CoordinationExchange::Leader
-               : p == "flooding"  ? CoordinationExchange::Flooding
-               : p == "consensus" ? CoordinationExchange::Consensus
-                                  : CoordinationExchange::Ideal;
+  o.protocol = agreement_protocol_from(values.choice("protocol"));  // "ideal": none
   o.max_rounds = static_cast<int>(values.integer("max_rounds"));
   o.consensus_tol = values.real("consensus_tol");
   o.consensus_settle_rounds = static_cast<int>(values.integer("consensus_settle_rounds"));
@@ -62,7 +58,7 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
 
   std::vector<std::string> names;
   for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
-  if (options_.exchange != CoordinationExchange::Ideal) {
+  if (options_.protocol) {
     plan_over_network(s, state, coordination, deadline, names, plan);
     plan.timing.coordination_ms = ms_since(tc) - plan.timing.trajectory_ms;
   } else {
@@ -110,9 +106,7 @@ void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningSt
   ao.nlopt = options_.nlopt;
   ao.consensus_tol = options_.consensus_tol;
   ao.consensus_settle_rounds = options_.consensus_settle_rounds;
-  const AgreementProtocol protocol = options_.exchange == CoordinationExchange::Leader     ? AgreementProtocol::Leader
-                                     : options_.exchange == CoordinationExchange::Flooding ? AgreementProtocol::Flooding
-                                                                                          : AgreementProtocol::Consensus;
+  const AgreementProtocol protocol = *options_.protocol;
   std::vector<Vec2> positions;
   for (const VehicleState& v : state.vehicles) positions.push_back(v.position);
   const CommunicationGraph graph = communication_graph(s.network, s.vehicles, positions);

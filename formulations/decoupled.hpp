@@ -11,14 +11,12 @@
 
 namespace cti {
 
-// How the vehicles' coordination functions meet: `ideal`, every vehicle hears every function
-// at once (the scenario's network is not used); otherwise an agreement protocol over the
-// scenario's network (core/network/agreement.hpp).
-enum class CoordinationExchange { Ideal, Leader, Flooding, Consensus };
-
 struct DecoupledOptions {
   TotMethod method = TotMethod::Auto;
-  CoordinationExchange exchange = CoordinationExchange::Ideal;
+  // How the vehicles' coordination functions meet: unset (`ideal`), every vehicle hears every
+  // function at once and the scenario's network is not used; otherwise an agreement protocol
+  // over the scenario's network (core/network/agreement.hpp).
+  std::optional<AgreementProtocol> protocol;
   int max_rounds = AgreementOptions{}.max_rounds;
   double consensus_tol = AgreementOptions{}.consensus_tol;
   int consensus_settle_rounds = AgreementOptions{}.consensus_settle_rounds;

@@ -98,10 +98,9 @@ TEST(Agreement, PerfectNetworkEveryProtocolAdoptsTheCentralizedTot) {
 TEST(Agreement, PerfectNetworkPlansEqualTheIdealExchange) {
   for (unsigned seed : {3u, 11u}) {
     const Mission m = mission(seed, 6, false);
-    for (CoordinationExchange e : {CoordinationExchange::Leader, CoordinationExchange::Flooding,
-                                   CoordinationExchange::Consensus}) {
+    for (AgreementProtocol e : kProtocols) {
       DecoupledOptions o;
-      o.exchange = e;
+      o.protocol = e;
       const TeamPlan p = DecoupledFormulation(o).plan(m.s, PlanningState::initial(m.s));
       ASSERT_TRUE(p.agreement.has_value());
       EXPECT_TRUE(p.agreement->common_tot);
@@ -355,7 +354,7 @@ TEST(Agreement, ADisconnectedTeamIsReportedAndEachGroupAgreesWithinItself) {
   }
   // Through the formulation: the plan says so.
   DecoupledOptions o;
-  o.exchange = CoordinationExchange::Flooding;
+  o.protocol = AgreementProtocol::Flooding;
   const TeamPlan p = DecoupledFormulation(o).plan(m.s, PlanningState::initial(m.s));
   EXPECT_NE(p.notes.find("split into 2 groups out of each other's reach: {V0, V1, V2} | {V3, V4, V5}"), std::string::npos)
       << p.notes;
@@ -467,9 +466,9 @@ TEST(AgreementInClosedLoop, APerfectNetworkFliesAsTheIdealExchange) {
   const Scenario s = popup_mission();
   const SimulationResult ideal = simulate(s, DecoupledFormulation());
   ASSERT_FALSE(ideal.replans.empty()) << "the mission should replan";
-  for (CoordinationExchange e : {CoordinationExchange::Leader, CoordinationExchange::Flooding}) {
+  for (AgreementProtocol e : {AgreementProtocol::Leader, AgreementProtocol::Flooding}) {
     DecoupledOptions o;
-    o.exchange = e;
+    o.protocol = e;
     const SimulationResult r = simulate(s, DecoupledFormulation(o));
     ASSERT_EQ(r.vehicles.size(), ideal.vehicles.size());
     for (size_t i = 0; i < r.vehicles.size(); ++i) {
@@ -487,7 +486,7 @@ TEST(AgreementInClosedLoop, VehiclesThatDidNotAgreeKeepTheirPreviousPlan) {
   s.network.loss = 0.6;
   s.network.delay_s = 0.05;
   DecoupledOptions o;
-  o.exchange = CoordinationExchange::Leader;
+  o.protocol = AgreementProtocol::Leader;
   o.max_rounds = 2;  // too few for some vehicles at this loss
   int kept = 0, agreed = 0;
   for (unsigned seed = 1; seed <= 6; ++seed) {

@@ -21,6 +21,12 @@ const char* to_string(AgreementProtocol p) {
   return "flooding";
 }
 
+std::optional<AgreementProtocol> agreement_protocol_from(const std::string& name) {
+  for (AgreementProtocol p : {AgreementProtocol::Leader, AgreementProtocol::Flooding, AgreementProtocol::Consensus})
+    if (name == to_string(p)) return p;
+  return std::nullopt;
+}
+
 std::unique_ptr<AgreementAgent> make_agent(AgreementProtocol protocol, AgentSetup setup) {
   switch (protocol) {
     case AgreementProtocol::Leader: return std::make_unique<LeaderAgent>(std::move(setup));

@@ -14,6 +14,7 @@
 // A vehicle that has not agreed when the round limit comes plans with what it knows (the
 // functions it holds; consensus: its estimate, else its own function alone).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ namespace cti {
 
 enum class AgreementProtocol { Leader, Flooding, Consensus };
 const char* to_string(AgreementProtocol p);
+// The protocol to_string names; nullopt for any other text.
+std::optional<AgreementProtocol> agreement_protocol_from(const std::string& name);
 
 struct AgreementOptions {
   int max_rounds = 200;

@@ -38,33 +38,33 @@ std::vector<std::vector<int>> CommunicationGraph::components() const {
   return out;
 }
 
-std::vector<int> CommunicationGraph::parents(int root) const {
-  std::vector<int> parent(neighbours_.size(), -1);
-  std::vector<bool> seen(neighbours_.size(), false);
+void CommunicationGraph::breadth_first(int root, std::vector<int>& parent, std::vector<int>& hops) const {
+  parent.assign(neighbours_.size(), -1);
+  hops.assign(neighbours_.size(), -1);
   std::deque<int> queue{root};
-  seen[static_cast<size_t>(root)] = true;
+  hops[static_cast<size_t>(root)] = 0;
   while (!queue.empty()) {
     const int v = queue.front();
     queue.pop_front();
     for (int w : neighbours(v))
-      if (!seen[static_cast<size_t>(w)]) seen[static_cast<size_t>(w)] = true, parent[static_cast<size_t>(w)] = v, queue.push_back(w);
+      if (hops[static_cast<size_t>(w)] < 0) {
+        hops[static_cast<size_t>(w)] = hops[static_cast<size_t>(v)] + 1;
+        parent[static_cast<size_t>(w)] = v;
+        queue.push_back(w);
+      }
   }
+}
+
+std::vector<int> CommunicationGraph::parents(int root) const {
+  std::vector<int> parent, hops;
+  breadth_first(root, parent, hops);
   return parent;
 }
 
 int CommunicationGraph::eccentricity(int v) const {
-  std::vector<int> hops(neighbours_.size(), -1);
-  std::deque<int> queue{v};
-  hops[static_cast<size_t>(v)] = 0;
-  int most = 0;
-  while (!queue.empty()) {
-    const int u = queue.front();
-    queue.pop_front();
-    most = std::max(most, hops[static_cast<size_t>(u)]);
-    for (int w : neighbours(u))
-      if (hops[static_cast<size_t>(w)] < 0) hops[static_cast<size_t>(w)] = hops[static_cast<size_t>(u)] + 1, queue.push_back(w);
-  }
-  return most;
+  std::vector<int> parent, hops;
+  breadth_first(v, parent, hops);
+  return *std::max_element(hops.begin(), hops.end());
 }
 
 CommunicationGraph communication_graph(const NetworkOptions& network, const std::vector<VehicleSpec>& vehicles,

@@ -26,6 +26,9 @@ class CommunicationGraph {
   int eccentricity(int v) const;
 
  private:
+  // Shortest-path tree from root (neighbours in index order): each vehicle's predecessor and
+  // hop count, -1 where unreachable.
+  void breadth_first(int root, std::vector<int>& parent, std::vector<int>& hops) const;
   std::vector<std::vector<int>> neighbours_;
 };
 

@@ -17,10 +17,7 @@ ConsensusAgent::ConsensusAgent(AgentSetup setup) : s_(std::move(setup)) {
       x.mass = local(t);
       for (size_t k = 0; k < 6; ++k) x.estimate[k] = x.at_window[k] = x.mass[k];
     }
-  if (s_.team_size == 1) {
-    const double th = estimate_theta();
-    adopt(std::isfinite(th) ? th : solve_held({s_.own}, s_.options), true);
-  }
+  if (s_.team_size == 1) adopt(or_own(estimate_theta()), true);
 }
 
 bool ConsensusAgent::in_feasible(double t) const {
@@ -124,8 +121,7 @@ void ConsensusAgent::receive(int, const std::vector<Reception>& inbox) {
   if (!adopted() && settled_ >= s_.options.consensus_settle_rounds && rounds_since_learnt_ >= s_.diameter) {
     const double th = estimate_theta();
     const bool everyone = std::count(heard_.begin(), heard_.end(), true) == s_.team_size;
-    if (std::isfinite(th)) adopt(th, everyone);
-    else adopt(solve_held({s_.own}, s_.options), false);  // no time they can all make
+    adopt(or_own(th), everyone && std::isfinite(th));  // no time they can all make: not agreed
   }
 }
 
@@ -152,9 +148,10 @@ double ConsensusAgent::estimate_theta() const {
   return best_x;
 }
 
-void ConsensusAgent::give_up() {
-  const double th = estimate_theta();
-  adopt(std::isfinite(th) ? th : solve_held({s_.own}, s_.options), false);
+double ConsensusAgent::or_own(double theta) const {
+  return std::isfinite(theta) ? theta : solve_held({s_.own}, s_.options);
 }
+
+void ConsensusAgent::give_up() { adopt(or_own(estimate_theta()), false); }
 
 }  // namespace cti

@@ -43,10 +43,11 @@ class ConsensusAgent : public AgreementAgent {
   bool quiet() const override { return adopted(); }
   void give_up() override;
 
+ private:
   // theta from the current estimates; NaN when no time looks feasible to all it has heard of.
   double estimate_theta() const;
-
- private:
+  // theta when it is finite; otherwise the best time for this vehicle alone.
+  double or_own(double theta) const;
   using Mass = std::array<double, 7>;  // feasible, cost, feasible_after, a, b, c, weight
   struct Time {
     Mass mass{};                  // this vehicle's share

@@ -53,7 +53,6 @@ class LossyChannel {
   void idle_round();
 
   const ChannelTotals& totals() const { return totals_; }
-  const CommunicationGraph& graph() const { return graph_; }
 
  private:
   double uniform01();

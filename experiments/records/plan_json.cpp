@@ -220,9 +220,9 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
     const nlohmann::json& a = j.at("agreement");
     AgreementReport r;
     const std::string p = a.at("protocol").get<std::string>();
-    r.protocol = p == "leader" ? AgreementProtocol::Leader
-                 : p == "consensus" ? AgreementProtocol::Consensus
-                                    : AgreementProtocol::Flooding;
+    const std::optional<AgreementProtocol> protocol = agreement_protocol_from(p);
+    if (!protocol) throw std::invalid_argument("plan JSON: unknown agreement protocol '" + p + "'");
+    r.protocol = *protocol;
     r.rounds = a.at("rounds").get<int>();
     r.messages = a.at("messages").get<long long>();
     r.receptions = a.at("receptions").get<long long>();
