@@ -313,7 +313,10 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
     if (value < best) {
       best = value;
       out.found = true;
-      out.theta = nlp.theta(sol.x);
+      // Ipopt meets the bounds to its tolerance: where the combination's common interval
+      // [lo, hi] is a point or nearly, its theta can land a rounding step outside, at a speed
+      // just out of range. The interval is exact, so theta is put back into it.
+      out.theta = std::clamp(nlp.theta(sol.x), lo, hi);
       out.team_cost = value;
       out.pieces = chosen;
       out.report = sol.report;

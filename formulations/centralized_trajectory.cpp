@@ -657,9 +657,14 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   const Deadline deadline(s.planner.time_budget_s);
   // The starting point: the decoupled plan (its time counts towards this formulation's, and
   // so does the budget).
-  TeamPlan base = DecoupledFormulation().plan(s, state);
+  // Everything runs with the clock at 0 at the planning time (the decoupled start included),
+  // and the plan is moved to the planning time at the end: Ipopt and the passes' decisions
+  // see the same numbers whenever a mission is planned, so the plan shifts exactly with it.
+  PlanningState rel = state;
+  rel.time = 0.0;
+  const double t0 = 0.0;
+  TeamPlan base = DecoupledFormulation().plan(s, rel);
   const FlightEnvironment env = flight_environment(s, state.known_threats);
-  const double t0 = state.time;
 
   std::vector<TrajectoryNlpVehicle> vs;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
@@ -701,7 +706,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
   // Every pass's flown plan is evaluated by the scenario's rule; the cheapest usable one that
   // beats the decoupled plan is returned.
   std::vector<SolverReport> reports;
-  double theta = base.tot, best_theta = base.tot, nlp_ms = 0.0, realise_ms = 0.0;
+  double theta = base.tot, best_theta = theta, nlp_ms = 0.0, realise_ms = 0.0;
   double extra_change = kInf;
   bool violated = false, limited = false, restarted = false, retry = false;
   int passes = 0, best_pass = 0;
@@ -751,7 +756,7 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
     nlp_ms += ms_since(tc);
 
     const auto tt = std::chrono::steady_clock::now();
-    RealisedPass r = realise_pass(s, state, vs, theta, env);
+    RealisedPass r = realise_pass(s, rel, vs, theta, env);
     if (r.reject.empty() && !(r.team_cost < best.team_cost))
       r.reject = fmt::format(
           "the continuous optimum costs {:.10g} under the scenario's exposure "
@@ -782,16 +787,21 @@ TeamPlan CentralizedTrajectoryFormulation::plan(const Scenario& s,
 
   TeamPlan plan;
   if (best_pass == 0) {
-    // Honest fallback: the decoupled plan, labelled as such.
-    const std::string base_notes = base.notes;
-    plan = std::move(base);
+    // Honest fallback: the decoupled plan, labelled as such (planned at the planning time:
+    // its functions and times are the vehicles' own).
+    plan = DecoupledFormulation().plan(s, state);
+    const std::string base_notes = plan.notes;
     plan.formulation = name();
     plan.notes = "returned the decoupled plan: no pass gave a cheaper plan with equal TOTs (" +
                  last_reject + ")" + (base_notes.empty() ? "" : "; " + base_notes);
   } else {
     plan.formulation = name();
     plan.vehicles = std::move(best.vehicles);
-    plan.tot = best_theta;
+    for (VehiclePlan& v : plan.vehicles) {
+      v.trajectory = Trajectory(v.trajectory.segments(), v.speed, state.time);
+      v.tot += state.time;
+    }
+    plan.tot = state.time + best_theta;
     total_team_cost(plan);
     plan.graph = base.graph;
     plan.candidates = std::move(base.candidates);

@@ -7,6 +7,7 @@
 
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
+#include "core/planning/fallback_candidate.hpp"
 #include "core/planning/plan_check.hpp"
 #include <cmath>
 
@@ -28,8 +29,10 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
     o.interrupt = [&] { deadline.check("paths", v.id); };
     const CostParameters w = cost_parameters(s, v);
     std::vector<RejectedCandidate> rejected;
-    const CoordinationFunction f = build_coordination_function(
+    CoordinationFunction f = build_coordination_function(
         static_cast<int>(i), v, state.vehicles[i], state.time, stage.candidates[i], w, env, o, &rejected);
+    const FallbackSearch search = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                                         stage.candidates[i], f, o.interrupt);
     const double speed = std::clamp(s.weights.v_ref_for(v), v.v_min, v.v_max);
     int best = -1;
     double best_cost = INFINITY;
@@ -37,11 +40,7 @@ TeamPlan IndependentFormulation::plan(const Scenario& s, const PlanningState& st
       const double c = path_cost(w, f.pieces()[k].length, f.pieces()[k].exposure, speed);
       if (c < best_cost) best_cost = c, best = static_cast<int>(k);
     }
-    if (best < 0) {
-      std::string why;
-      for (const RejectedCandidate& r : rejected) why += fmt::format("; candidate {}: {}", r.candidate, r.why);
-      throw PlanningError(fmt::format("vehicle {} has no candidate path it can fly safely{}", v.id, why));
-    }
+    if (best < 0) throw PlanningError(no_safe_path_message(s, static_cast<int>(i), rejected, search));
     plan.vehicles.push_back(realise_piece_at_speed(s, static_cast<int>(i), state.time, f.pieces()[best], speed));
   }
   plan.timing.trajectory_ms = ms_since(tt);

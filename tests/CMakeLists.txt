@@ -60,6 +60,7 @@ cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL
 cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_replay test_replay.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
+cti_add_test(test_completeness test_completeness.cpp LABEL integration SLOW Completeness.NoSafePathRefusalsAreConfirmedByAnIndependentSearch)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
 cti_add_test(test_agreement test_agreement.cpp LABEL integration)
 cti_add_test(test_input_cases test_input_cases.cpp LABEL integration)

@@ -160,6 +160,20 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
             fail(who, "the heading jumps by " + num(dh) + " rad at join " + std::to_string(k));
         }
       }
+      if (!s.planner.allow_leaving_field) {
+        // Sampled every 1/64 of a turn on arcs (the ends of lines suffice): an excursion of
+        // less than R (1 - cos(pi/128)) ~ 3e-4 R between two samples goes unseen, far below
+        // the bulge of any transition or turn that a planner could leave out by mistake.
+        const auto* a = std::get_if<ArcSegment>(&segs[k]);
+        const int n = a ? std::max(2, static_cast<int>(std::ceil(std::abs(a->sweep) / (M_PI / 64.0)))) : 1;
+        for (int j = 0; j <= n; ++j) {
+          const Vec2 p = segment_point(segs[k], Lk * j / n);
+          if (!s.field.contains(p, pos_tol)) {
+            fail(who, "leaves the field at (" + num(p.x()) + ", " + num(p.y()) + ") on segment " + std::to_string(k));
+            break;
+          }
+        }
+      }
       for (const Threat& t : st.known_threats) {
         const double c = distance_to_segment(segs[k], t.position) - t.lethal_radius;
         if (c < clearance) clearance = c, nearest = t.id;

@@ -149,7 +149,7 @@ TEST(CentralizedEnum, SameOptimumAsDecoupledOnRandomInstances) {
                  << "seed " << seed << " (" << vehicles << " vehicles, k = " << k
                  << ", w_F = " << w_F << (short_first ? ", short first path" : "") << ")");
     const PlanningState st = PlanningState::initial(s);
-    const CandidateStage stage = build_candidate_stage(s, st);
+    CandidateStage stage = build_candidate_stage(s, st);
     const TeamCoordination tc = build_team_coordination(s, st, stage);
     const std::string notes = tc.notes;
     const std::vector<CoordinationFunction>& fs = tc.functions;
@@ -314,7 +314,8 @@ TEST(CentralizedEnum, CombinationLimitGivesClearError) {
     // The exact size of the search declined: the product of the pieces' counts, loiter-loop
     // pieces included.
     const PlanningState st = PlanningState::initial(s);
-    const TeamCoordination tc = build_team_coordination(s, st, build_candidate_stage(s, st));
+    CandidateStage stage = build_candidate_stage(s, st);
+    const TeamCoordination tc = build_team_coordination(s, st, stage);
     double product = 1.0;
     for (const CoordinationFunction& f : tc.functions) product *= static_cast<double>(f.pieces().size());
     EXPECT_EQ(e.combinations(), product);

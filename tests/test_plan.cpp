@@ -269,8 +269,9 @@ TEST(DecoupledPlan, CommunicationBytesAreTheMessagesSent) {
   const TeamPlan plan = DecoupledFormulation().plan(s, PlanningState::initial(s));
   size_t expected = 0;
   for (const CoordinationFunction& f : plan.coordination) expected += encode_coordination_function(f).size();
-  // With extension allowed, one max-consensus double per vehicle counts the loiter loops.
-  if (s.planner.allow_extension) expected += 8 * s.vehicles.size();
+  // With extension allowed, one max-consensus double per vehicle counts the loiter loops, and
+  // three per vehicle give the bound on the loop counts that can still pay.
+  if (s.planner.allow_extension) expected += (8 + 3 * 8) * s.vehicles.size();
   EXPECT_EQ(plan.communication_bytes, expected);
 }
 

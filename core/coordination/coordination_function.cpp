@@ -91,9 +91,19 @@ void set_closed_form(CoordinationPiece& p, const VehicleSpec& spec, const CostPa
   p.c = w.w_F * L * L * L / (w.v_ref * w.v_ref);
 }
 
-CoordinationPiece extended_piece(const CoordinationPiece& p, const VehicleSpec& spec,
-                                 const CostParameters& w, double t0, const LoiterLoop& loop,
-                                 int loops) {
+}  // namespace
+
+CoordinationPiece path_piece(int candidate, const VehicleSpec& spec, const CostParameters& w, double t0,
+                             std::shared_ptr<const FlownPath> flown) {
+  CoordinationPiece p;
+  p.candidate = candidate;
+  set_closed_form(p, spec, w, t0, flown->length, flown->exposure);
+  p.flown = std::move(flown);
+  return p;
+}
+
+CoordinationPiece looped_piece(const CoordinationPiece& p, const VehicleSpec& spec, const CostParameters& w,
+                               double t0, const LoiterLoop& loop, int loops) {
   CoordinationPiece x = p;
   set_closed_form(x, spec, w, t0, p.length + loops * loop.length, p.exposure + loops * loop.exposure);
   x.extension = true;
@@ -101,8 +111,6 @@ CoordinationPiece extended_piece(const CoordinationPiece& p, const VehicleSpec& 
   x.loop = loop;
   return x;
 }
-
-}  // namespace
 
 double earliest_looped_tot(const CoordinationFunction& f, const VehicleSpec& spec) {
   double best = std::numeric_limits<double>::infinity();
@@ -132,7 +140,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
     if ((p.length + 2.0 * M_PI * radius) / tau > spec.v_max) continue;
     const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius, target_keep_away(spec, env), env.exposure_cache.get());
     if (!loop) continue;
-    pieces.push_back(extended_piece(p, spec, w, t0, *loop, 1));
+    pieces.push_back(looped_piece(p, spec, w, t0, *loop, 1));
   }
   return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }
@@ -152,6 +160,7 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
   o.tail_tol = env.tail_tol;
   o.w_L = cost.w_L;
   o.w_T = cost.w_T;
+  o.keep_in_field = env.keep_in_field;
   if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
   waypoints.front() = state.position;
   return build_flown_path(waypoints, state.heading, *env.threats, env.field, o, env.exposure_cache.get());
@@ -167,12 +176,6 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
   std::vector<CoordinationPiece> pieces;
   auto reject = [rejected](size_t ci, std::string why) {
     if (rejected != nullptr) rejected->push_back({static_cast<int>(ci), std::move(why)});
-  };
-  auto piece_for = [&](size_t ci, double L, double E) {
-    CoordinationPiece p;
-    p.candidate = static_cast<int>(ci);
-    set_closed_form(p, spec, w, t0, L, E);
-    return p;
   };
   for (size_t ci = 0; ci < candidates.size(); ++ci) {
     if (options.interrupt) options.interrupt();
@@ -202,7 +205,7 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
         std::vector<Vec2> wps(cand.waypoints.begin(), cand.waypoints.begin() + j + 1);
         wps.push_back(cand.waypoints.back());
         auto f = std::make_shared<const FlownPath>(flown_path_for(spec, state, wps, w, env));
-        if (f->flyable && f->length > 0.0 && !early(*f) &&
+        if (f->flyable && f->length > 0.0 && !early(*f) && (f->inside_field || !env.keep_in_field) &&
             (f->clearance >= env.clearance_margin || options.allow_lethal_crossing))
           cut = f;
       }
@@ -223,13 +226,15 @@ CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec&
                                    fp->clearance, fp->nearest_threat, env.clearance_margin));
       continue;
     }
+    if (!fp->inside_field && env.keep_in_field) {
+      reject(ci, "the flown path leaves the field (planner.allow_leaving_field: true would allow it)");
+      continue;
+    }
     if (!(fp->length > 0.0)) {
       reject(ci, "the flown path has no length");
       continue;
     }
-    CoordinationPiece p = piece_for(ci, fp->length, fp->exposure);
-    p.flown = fp;
-    pieces.push_back(p);
+    pieces.push_back(path_piece(static_cast<int>(ci), spec, w, t0, fp));
   }
   CoordinationFunction f(vehicle, t0, std::move(pieces));
   return options.with_extension
@@ -260,7 +265,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
       loops = std::max(1, static_cast<int>(std::ceil(need / loop->length)) + 1);
     }
     loops = std::min(loops, max_loops);
-    for (int n = 1; n <= loops; ++n) pieces.push_back(extended_piece(p, spec, w, t0, *loop, n));
+    for (int n = 1; n <= loops; ++n) pieces.push_back(looped_piece(p, spec, w, t0, *loop, n));
   }
   return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }

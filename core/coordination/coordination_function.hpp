@@ -114,6 +114,7 @@ struct FlightEnvironment {
   double tail_tol = 0.0;  // share of a segment's exposure far threats may be left out for
   double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
   double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
+  bool keep_in_field = true;            // flown paths stay inside the field (!planner.allow_leaving_field)
   // Exposure of segments already computed for these threats (optional; flight_environment
   // makes one): candidates share most corners and lines.
   std::shared_ptr<SegmentExposureCache> exposure_cache;
@@ -156,6 +157,15 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
 CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const VehicleSpec& spec,
                                          const CostParameters& cost, const FlightEnvironment& env,
                                          double theta);
+
+// The piece of candidate `candidate` flown along `flown` (flyable, positive length).
+CoordinationPiece path_piece(int candidate, const VehicleSpec& spec, const CostParameters& cost, double t0,
+                             std::shared_ptr<const FlownPath> flown);
+
+// The base piece p (a path without loops) with `loop` flown `loops` times: the same exact
+// closed form at length L + loops l and exposure E + loops e.
+CoordinationPiece looped_piece(const CoordinationPiece& p, const VehicleSpec& spec, const CostParameters& cost,
+                               double t0, const LoiterLoop& loop, int loops);
 
 // The earliest time a vehicle can make with some loop: t0 + (L + 2 pi R) / v_max for its
 // shortest flown path; every later time is then reachable by a loop of a larger radius.

@@ -17,6 +17,9 @@ struct CandidatePath {
   double length = 0.0;          // polyline length
   double exposure = 0.0;        // spatial exposure E(P)
   double cost = 0.0;            // sum of edge weights (cost flown at v_ref)
+  // Found by the curvature-bounded search of the plane (no road-graph vertices): flown as
+  // found, not rebuilt from its waypoints.
+  bool from_search = false;
 };
 
 // The road graph of a scenario for the given threats, with every vehicle attached from

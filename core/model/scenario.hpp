@@ -76,6 +76,13 @@ struct PlannerOptions {
   // error and measurement noise); 0 only forbids entering.
   double clearance_margin = 0.0;
   bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
+  // Flown paths may leave the field (candidates, corner transitions, start turns); the plan
+  // then notes it. By default the field is a constraint that every flown path honours.
+  bool allow_leaving_field = false;
+  // A vehicle none of whose candidates can be flown safely gets one from a curvature-bounded
+  // search of the plane (core/trajectory/curvature_search.hpp); a refusal then says that
+  // search found no path at its stated resolution.
+  bool fallback_search = true;
   // s of wall time planning may take; past it planning stops with TimeBudgetExceeded (exit 3).
   // 0: no budget.
   double time_budget_s = 0.0;

@@ -83,6 +83,8 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
         if (std::abs(dh) > o.heading_tol && !tiny)
           fail(i, fmt::format("its heading jumps by {:.3g} rad between segments {} and {}", dh, k - 1, k));
       }
+      if (!s.planner.allow_leaving_field && !segment_inside(s.field, segs[k], pos_tol))
+        fail(i, fmt::format("its trajectory leaves the field at segment {} (planner.allow_leaving_field is off)", k));
       const ThreatGrid::Nearest n = nearest_threat(grid, segs[k]);
       if (n.index >= 0 && n.value < clearance) clearance = n.value, nearest = state.known_threats[n.index].id;
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/coordination/loop_bound.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/per_vehicle.hpp"
@@ -12,8 +13,40 @@
 
 namespace cti {
 
-TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state,
-                                         const CandidateStage& stage, const Deadline& deadline) {
+namespace {
+
+// Pieces per vehicle at most once loop counts are added (base paths included). The exact TOT
+// solve grows with the square of a vehicle's pieces; where exposure dominates and loops are
+// quiet, the bound can pass thousands of counts. Past the limit the plan says the optimum
+// over loop counts is not certified.
+constexpr int kMaxPiecesPerVehicle = 256;
+
+// Offers every loop count that could still lower the team cost (loop_bound.hpp): the team
+// optimum over what is offered is the incumbent, and every count that passes the bound's
+// test against it is added. The optimum over the model uses only passing counts (it costs no
+// more than the incumbent), so one round suffices. What it takes from the network: each
+// vehicle's three bound terms; the pieces it adds are sent with the others.
+void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc, const std::vector<std::string>& names,
+                              const Deadline& deadline) {
+  deadline.check("coordination functions");
+  std::vector<CostParameters> costs;
+  for (const VehicleSpec& v : s.vehicles) costs.push_back(cost_parameters(s, v));
+  const TotSolution incumbent = solve_team_tot(tc.functions, TotMethod::Exact, {}, names);
+  if (!incumbent.report.ok()) return;
+  const TeamCostBound bound(tc.functions, s.vehicles, costs);
+  tc.consensus_bytes += 3 * sizeof(double) * s.vehicles.size();
+  for (size_t i = 0; i < tc.functions.size(); ++i) {
+    bool capped = false;
+    tc.functions[i] = with_useful_loop_counts(tc.functions[i], i, s.vehicles[i], costs[i], bound, incumbent.team_cost,
+                                              kMaxPiecesPerVehicle, &capped);
+    tc.loop_counts_capped = tc.loop_counts_capped || capped;
+  }
+}
+
+}  // namespace
+
+TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state, CandidateStage& stage,
+                                         const Deadline& deadline) {
   constexpr const char* kStage = "coordination functions";
   const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
   const bool parallel = worth_parallel(s.vehicles.size(), stage.graph.known_threats().size());
@@ -31,20 +64,27 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
         static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
         cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
   }, parallel);
-  std::string no_safe;
+  // The fallback search for vehicles left without a safe candidate (in parallel, each into
+  // its own candidate list).
+  tc.fallback.assign(s.vehicles.size(), {});
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    if (!tc.functions[i].pieces().empty()) return;
+    const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+    tc.fallback[i] = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                            stage.candidates[i], tc.functions[i],
+                                            deadline.unlimited() ? std::function<void()>() : interrupt);
+  }, parallel);
+  std::string no_safe, searched;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    if (tc.fallback[i].ran && tc.fallback[i].report.found)
+      searched += fmt::format("{}vehicle {}", searched.empty() ? "" : ", ", s.vehicles[i].id);
     if (!tc.functions[i].pieces().empty()) continue;
-    std::string why;
-    for (const RejectedCandidate& r : tc.rejected[i])
-      why += fmt::format("{}candidate {}: {}", why.empty() ? "" : "; ", r.candidate, r.why);
-    no_safe += fmt::format("{}vehicle {} has no candidate path it can fly safely ({})",
-                           no_safe.empty() ? "" : "; ", s.vehicles[i].id,
-                           why.empty() ? "no candidate path at all" : why);
+    no_safe += (no_safe.empty() ? "" : "; ") + no_safe_path_message(s, static_cast<int>(i), tc.rejected[i], tc.fallback[i]);
   }
-  if (!no_safe.empty())
-    throw PlanningError(no_safe + (s.planner.allow_lethal_crossing
-                                       ? ""
-                                       : " (set planner.allow_lethal_crossing: true to plan through lethal radii, flagged)"));
+  if (!no_safe.empty()) throw PlanningError(no_safe);
+  if (!searched.empty())
+    tc.notes = "no road-graph candidate could be flown safely by " + searched +
+               ": a path found by the curvature-bounded search of the plane";
   const bool feasible = !team_feasible_set(tc.functions).empty();
   std::vector<std::string> names;
   for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
@@ -71,7 +111,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
                                         env, earliest, CoordinationOptions{}.max_loops);
   }, parallel);
   tc.extended = true;
-  if (!feasible) tc.notes = "loiter loops needed: " + why;
+  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("loiter loops needed: " + why);
   if (team_feasible_set(tc.functions).empty()) {
     // Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge; a
     // loop of any larger radius reaches every time after each vehicle's earliest looped
@@ -99,6 +139,11 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     throw PlanningError(still + "; with planner.allow_extension on, no loiter loop fits where it is needed (inside the field, outside every lethal "
                         "radius by planner.clearance_margin and outside twice the target's capture radius)");
   }
+  offer_useful_loop_counts(s, tc, names, deadline);
+  if (tc.loop_counts_capped)
+    tc.notes += (tc.notes.empty() ? "" : "; ") +
+                fmt::format("loop counts capped at {} pieces per vehicle: the optimum over loop counts is not certified",
+                            kMaxPiecesPerVehicle);
   return tc;
 }
 

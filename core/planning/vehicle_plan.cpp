@@ -21,6 +21,7 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.distance_floor = s.distance_floor();
   env.default_capture_radius = s.default_capture_radius();
   env.clearance_margin = s.planner.clearance_margin;
+  env.keep_in_field = !s.planner.allow_leaving_field;
   env.tail_tol = s.planner.exposure.tail_tol;
   env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol, env.tail_tol);
   return env;
@@ -99,6 +100,8 @@ VehiclePlan realise_waypoints(const Scenario& s, int vehicle, const VehicleState
   if (fp->clearance < env.clearance_margin && !s.planner.allow_lethal_crossing)
     throw PlanningError(fmt::format("vehicle {}: the flown path enters the lethal radius of threat {} by {:.6g} m",
                                     spec.id, fp->nearest_threat, -fp->clearance));
+  if (!fp->inside_field && env.keep_in_field)
+    throw PlanningError(fmt::format("vehicle {}: the flown path leaves the field", spec.id));
   CoordinationPiece piece;
   piece.length = fp->length;
   piece.exposure = fp->exposure;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "core/threats/arc_exposure.hpp"
 #include "core/threats/line_exposure.hpp"
@@ -40,7 +41,10 @@ struct Attempt {
   int reduced = 0;
 };
 
-Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side) {
+// field: when given, a corner whose transition would leave it takes the inscribed arc where
+// that fits; the inscribed arc lies in the triangle of the corner and its tangent points, so
+// inside the field whenever the polyline is (the field is convex).
+Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side, const Rect* field) {
   Attempt at;
   const size_t n = wps.size();
   const auto interior = [n](int i) { return i >= 1 && static_cast<size_t>(i) + 1 < n; };
@@ -123,6 +127,21 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       }
     }
     at.lambda[c - 1] = lo;
+  }
+  if (field != nullptr && worst < 0) {
+    double size = 1.0;
+    for (const Vec2& p : pts) size = std::max(size, p.cwiseAbs().maxCoeff());
+    for (size_t c = 1; c <= m; ++c) {
+      const FilletCorner& k = corners[c - 1];
+      if (!k.has_transition() || at.lambda[c - 1] == 0.0) continue;
+      bool inside = true;
+      for (const ArcSegment& a : k.arcs(at.lambda[c - 1])) inside = inside && segment_inside(*field, a, 1e-9 * size);
+      // The inscribed arc fits where the transition did when its D is no longer (true below
+      // a turn of 134 deg, fillet_corner.hpp); sharper corners keep theirs.
+      if (inside || k.tangent_distance(0.0) > k.tangent_distance(at.lambda[c - 1])) continue;
+      if (at.lambda[c - 1] == k.lambda_star()) ++at.reduced;
+      at.lambda[c - 1] = 0.0;
+    }
   }
   if (worst >= 0) {
     for (int i : {worst, worst - 1, worst + 1})
@@ -328,7 +347,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   const ThreatGrid& grid = cache.grid();
   Attempt at;
   for (;;) {
-    at = lay_out(wps, start_heading, options.radius, side);
+    at = lay_out(wps, start_heading, options.radius, side, options.keep_in_field ? &field : nullptr);
     if (at.ok) break;
     // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
     // every lethal radius.
@@ -402,21 +421,80 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
   if (!std::isfinite(start_heading)) throw std::invalid_argument("build_flown_path: the start heading is not finite");
   for (const Vec2& p : waypoints)
     if (!p.allFinite()) throw std::invalid_argument("build_flown_path: a waypoint is not finite");
-  // The start turn goes the shorter way unless that way enters a lethal radius and the other
-  // does not (a vehicle replanning mid-mission may have to turn away from a threat).
+  // The start turn goes the shorter way unless that way enters a lethal radius (or leaves the
+  // field) and the other does not (a vehicle replanning mid-mission may have to turn away
+  // from a threat or from the border).
+  const bool keep = options.keep_in_field;
   FlownPath shorter = build_with_start_side(waypoints, start_heading, field, options, 0, cache);
-  if (shorter.safe() || !shorter.flyable || shorter.segments.empty() ||
+  if (shorter.acceptable(keep) || !shorter.flyable || shorter.segments.empty() ||
       !std::holds_alternative<ArcSegment>(shorter.segments.front()))
     return shorter;
   const int other = std::get<ArcSegment>(shorter.segments.front()).sweep > 0.0 ? -1 : 1;
   FlownPath alternative = build_with_start_side(waypoints, start_heading, field, options, other, cache);
-  if (alternative.flyable && alternative.clearance > shorter.clearance) {
+  const auto rank = [keep](const FlownPath& f) {  // acceptable first, then by clearance
+    return std::make_pair(f.acceptable(keep), f.clearance);
+  };
+  if (alternative.flyable && rank(alternative) > rank(shorter)) {
     alternative.message += std::string(alternative.message.empty() ? "" : "; ") +
-                           "the start turn goes the longer way, clear of the threats";
+                           (alternative.clearance > shorter.clearance
+                                ? "the start turn goes the longer way, clear of the threats"
+                                : "the start turn goes the longer way, inside the field");
     return alternative;
   }
   return shorter;
 }
+
+namespace {
+
+// The positions t in [0, len] along a line (p0, unit u) where a circle of radius R whose
+// centre sits at p0 + t u + off (off: R times the line's normal, to the loop's side) keeps
+// its ring outside the band | |c - centre| - R | < reach around the point c; as sorted,
+// disjoint intervals. |c - centre(t)|^2 is a quadratic in t, so each band is exact: the
+// circle's centre must stay outside radius R + reach of c, or inside R - reach (c then lies
+// within the loop, clear of it).
+struct Span {
+  double lo = 0.0, hi = 0.0;
+  bool contains(double x) const { return x >= lo && x <= hi; }
+};
+
+void remove_band(std::vector<Span>& free, const Vec2& p0, const Vec2& u, const Vec2& off, const Vec2& c,
+                 double R, double reach) {
+  const Vec2 w = c - (p0 + off);
+  const double t_star = w.dot(u);
+  const double h2 = std::max(0.0, w.squaredNorm() - t_star * t_star);
+  auto half_width = [&](double r) { return r > 0.0 && r * r > h2 ? std::sqrt(r * r - h2) : -1.0; };
+  const double outer = half_width(R + reach);
+  if (outer < 0.0) return;
+  const double inner = half_width(R - reach);
+  std::vector<Span> banned;
+  if (inner < 0.0) {
+    banned.push_back({t_star - outer, t_star + outer});
+  } else {
+    banned.push_back({t_star - outer, t_star - inner});
+    banned.push_back({t_star + inner, t_star + outer});
+  }
+  std::vector<Span> out;
+  for (const Span& f : free) {
+    std::vector<Span> pieces{f};
+    for (const Span& b : banned) {
+      std::vector<Span> next;
+      for (const Span& q : pieces) {
+        // Open band: its ends stay allowed (touching the ring at distance reach exactly).
+        if (b.hi <= q.lo || b.lo >= q.hi) {
+          next.push_back(q);
+          continue;
+        }
+        if (b.lo > q.lo) next.push_back({q.lo, b.lo});
+        if (b.hi < q.hi) next.push_back({b.hi, q.hi});
+      }
+      pieces = std::move(next);
+    }
+    out.insert(out.end(), pieces.begin(), pieces.end());
+  }
+  free = std::move(out);
+}
+
+}  // namespace
 
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
                                            const std::vector<Threat>& threats,
@@ -427,37 +505,78 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
   std::optional<SegmentExposureCache> own;
   SegmentExposureCache& cache = cache_for(given_cache, own, threats, options, "best_loiter_loop");
   const double R = std::max(radius, options.radius);
-  // Every site's loop exposure is exact and cheap (a full turn has a closed form per
-  // threat), so sites are ranked by the exposure itself.
+  const double margin = options.clearance_margin;
+  double max_lethal = 0.0;
+  for (const Threat& t : threats) max_lethal = std::max(max_lethal, t.lethal_radius);
+  // Every position along every straight part is considered: the positions whose loop stays
+  // in the field, clear of the lethal radii by the margin and out of the keep-away circle
+  // form intervals computed exactly (remove_band), so a site is found whenever one exists.
+  // Tried are the positions at a half, quarter, three quarters, tenth and nine tenths of the
+  // line where they are free, else the middle of every free interval; the least exposed is
+  // taken (a full turn's exposure has a closed form per threat), each confirmed by the exact
+  // nearest-threat query first.
   const ThreatGrid& grid = cache.grid();
   std::optional<LoiterLoop> best;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);
     if (l == nullptr) continue;
     const Vec2 d = l->p1 - l->p0;
-    if (!(d.norm() > 0.0)) continue;
-    const Vec2 u = d.normalized(), n(-u.y(), u.x());
-    for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) {
-      for (double side : {1.0, -1.0}) {
+    const double len = d.norm();
+    if (!(len > 0.0)) continue;
+    const Vec2 u = d / len, n(-u.y(), u.x());
+    for (double side : {1.0, -1.0}) {
+      const Vec2 off = side * R * n;
+      // Inside the field: each coordinate of the centre is linear in t.
+      Span in{0.0, len};
+      const Vec2 c0 = l->p0 + off;
+      for (int axis = 0; axis < 2; ++axis) {
+        const double lo = (axis == 0 ? field.x_min : field.y_min) + R, hi = (axis == 0 ? field.x_max : field.y_max) - R;
+        const double a = c0[axis], b = u[axis];
+        if (b == 0.0) {
+          if (a < lo || a > hi) in = {1.0, 0.0};
+          continue;
+        }
+        const double t1 = (lo - a) / b, t2 = (hi - a) / b;
+        in.lo = std::max(in.lo, std::min(t1, t2));
+        in.hi = std::min(in.hi, std::max(t1, t2));
+      }
+      if (!(in.lo <= in.hi)) continue;
+      std::vector<Span> free{in};
+      const double reach = 2.0 * R + max_lethal + margin;
+      grid.for_each_in(l->p0.cwiseMin(l->p1) - Vec2::Constant(reach), l->p0.cwiseMax(l->p1) + Vec2::Constant(reach),
+                       [&](int j) {
+                         const Threat& t = threats[j];
+                         remove_band(free, l->p0, u, off, t.position, R, t.lethal_radius + margin);
+                       });
+      if (keep_away.radius > 0.0) remove_band(free, l->p0, u, off, keep_away.centre, R, keep_away.radius);
+      std::vector<double> sites;
+      for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) {
+        const double t = f * len;
+        for (const Span& iv : free)
+          if (iv.contains(t)) sites.push_back(t);
+      }
+      // Where none of those is free, the middle of every free interval: a site is then found
+      // whenever one exists, at the cost of more exposures only where it is needed.
+      if (sites.empty())
+        for (const Span& iv : free) sites.push_back(0.5 * (iv.lo + iv.hi));
+      for (double t : sites) {
         LoiterLoop c;
         c.segment = static_cast<int>(k);
-        c.fraction = f;
+        c.fraction = t / len;
         c.side = side;
-        c.point = l->p0 + f * d;
-        c.centre = c.point + side * R * n;
+        c.point = l->p0 + t * u;
+        c.centre = c.point + off;
         c.radius = R;
         c.length = 2.0 * M_PI * R;
-        // A full circle: inside the field when its box is, and its distance to a point is
-        // | |p - centre| - R |.
+        // The bands are exact up to rounding; the exact queries decide.
         if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) continue;
-        if (keep_away.radius > 0.0 &&
-            std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) continue;
+        if (keep_away.radius > 0.0 && std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) continue;
         const Vec2 box = Vec2::Constant(R);
         const ThreatGrid::Nearest near = grid.nearest(c.centre - box, c.centre + box, [&](const Vec2& p) {
           return std::abs((p - c.centre).norm() - R);
         });
         c.clearance = near.value;
-        if (c.clearance < options.clearance_margin) continue;
+        if (c.clearance < margin) continue;
         c.exposure = cache.circle(c.centre, R);
         if (!best || c.exposure < best->exposure) best = c;
       }

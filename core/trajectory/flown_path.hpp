@@ -36,6 +36,9 @@ struct FlownPathOptions {
   double tail_tol = 0.0;         // share of a segment's exposure far threats may be left out for (0: none)
   double w_L = 0.0, w_T = 1.0;   // cost of a waypoint removal: w_L length + w_T exposure
   double clearance_margin = 0.0; // m a loiter loop keeps outside every lethal radius
+  // Corner transitions and the start turn stay inside the field where a choice of theirs
+  // can: a corner that would bulge out takes the inscribed arc, the start turn the other way.
+  bool keep_in_field = true;
 
   bool IsValid(std::string* why) const;
 };
@@ -49,13 +52,15 @@ struct FlownPath {
   double exposure = 0.0;            // integral of sum_j s_j / max(d_j, floor)^4 along it
   double clearance = 0.0;           // min over threats of distance - lethal radius, m
   std::string nearest_threat;       // id of the threat that sets the clearance
-  bool inside_field = true;         // informational: a turn at a field-border vertex may bulge out
+  bool inside_field = true;         // every segment inside the field
   int removed_waypoints = 0;
   int reduced_corners = 0;          // corners flown with lambda < lambda* (not length-matched)
   std::string message;              // what had to give; empty when nothing did
 
   // Flyable and clear of every known lethal radius.
   bool safe() const { return flyable && clearance >= 0.0; }
+  // Safe and, where the field is a constraint, inside it.
+  bool acceptable(bool keep_in_field) const { return safe() && (inside_field || !keep_in_field); }
 };
 
 // waypoints[0] is the start position, waypoints.back() the target. Throws

@@ -91,7 +91,7 @@ const CoordinationCase& coordination_case(int vehicles, int k) {
   if (!slot) {
     const cti::Scenario& s = team_scenario(vehicles, k);
     const cti::PlanningState st = cti::PlanningState::initial(s);
-    const cti::CandidateStage stage = cti::build_candidate_stage(s, st);
+    cti::CandidateStage stage = cti::build_candidate_stage(s, st);
     slot = std::make_unique<CoordinationCase>(
         CoordinationCase{cti::build_team_coordination(s, st, stage).functions, s.vehicles});
   }

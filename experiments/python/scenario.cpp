@@ -34,6 +34,8 @@ py::dict planner_dict(const PlannerOptions& p) {
   d["allow_lethal_crossing"] = p.allow_lethal_crossing;
   d["clearance_margin"] = p.clearance_margin;
   d["boundary_edges"] = p.boundary_edges;
+  d["allow_leaving_field"] = p.allow_leaving_field;
+  d["fallback_search"] = p.fallback_search;
   d["time_budget_s"] = p.time_budget_s;
   return d;
 }

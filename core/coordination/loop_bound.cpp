@@ -1,0 +1,133 @@
+#include "core/coordination/loop_bound.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+namespace cti {
+
+namespace {
+
+// The least of a + b tau + c / tau^2 (convex) for tau in [lo, hi].
+double piece_minimum(const CoordinationPiece& p, double lo, double hi) {
+  double tau = lo;
+  if (p.c > 0.0) tau = p.b > 0.0 ? std::clamp(std::cbrt(2.0 * p.c / p.b), lo, hi) : hi;
+  return p.a + p.b * tau + p.c / (tau * tau);
+}
+
+}  // namespace
+
+TeamCostBound::TeamCostBound(const std::vector<CoordinationFunction>& functions,
+                             const std::vector<VehicleSpec>& specs, const std::vector<CostParameters>& costs)
+    : functions_(&functions) {
+  if (functions.size() != specs.size() || functions.size() != costs.size())
+    throw std::invalid_argument("TeamCostBound: one spec and one cost per function");
+  if (!functions.empty()) t0_ = functions.front().t0();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  earliest_ = -kInf;
+  for (size_t i = 0; i < functions.size(); ++i) {
+    double own = kInf;
+    Vehicle v;
+    v.w_L = costs[i].w_L;
+    v.w_T_v_ref = costs[i].w_T * costs[i].v_ref;
+    v.v_min = specs[i].v_min;
+    v.v_max = specs[i].v_max;
+    std::map<int, const CoordinationPiece*> base;
+    std::map<std::tuple<int, double, double, double>, const CoordinationPiece*> most;
+    for (const CoordinationPiece& p : functions[i].pieces()) {
+      own = std::min(own, p.tot_min);
+      if (!p.extension) base.emplace(p.candidate, &p);
+      if (!p.extension || !p.loop) continue;
+      const auto key = std::make_tuple(p.candidate, p.loop->centre.x(), p.loop->centre.y(), p.loop->radius);
+      auto it = most.find(key);
+      if (it == most.end() || p.loops > it->second->loops) most[key] = &p;
+    }
+    for (const auto& [key, top] : most) {
+      const auto b = base.find(top->candidate);
+      if (b == base.end()) continue;
+      v.loops.push_back({b->second->length, b->second->exposure, top->loop->length, top->loop->exposure, top->loops});
+    }
+    earliest_ = std::max(earliest_, own);
+    vehicles_.push_back(std::move(v));
+  }
+}
+
+double TeamCostBound::vehicle(size_t i, double theta) const {
+  const Vehicle& v = vehicles_.at(i);
+  double least = std::numeric_limits<double>::infinity();
+  for (const CoordinationPiece& p : (*functions_)[i].pieces()) {
+    if (p.tot_max < theta) continue;
+    least = std::min(least, piece_minimum(p, std::max(theta, p.tot_min) - t0_, p.tot_max - t0_));
+  }
+  const double tau = std::max(0.0, theta - t0_);
+  for (const Loop& g : v.loops) {
+    const double needed = std::ceil((v.v_min * tau - g.length) / g.loop_length);
+    const double n = std::max(static_cast<double>(g.offered + 1), needed);
+    least = std::min(least, v.w_L * (g.length + n * g.loop_length) + v.w_T_v_ref * (g.exposure + n * g.loop_exposure) / v.v_max);
+  }
+  return least;
+}
+
+double TeamCostBound::others(size_t i, double theta) const {
+  double sum = 0.0;
+  for (size_t j = 0; j < vehicles_.size(); ++j)
+    if (j != i) sum += vehicle(j, theta);
+  return sum;
+}
+
+CoordinationFunction with_useful_loop_counts(const CoordinationFunction& f, size_t vehicle, const VehicleSpec& spec,
+                                             const CostParameters& w, const TeamCostBound& bound, double team_cost,
+                                             int max_pieces, bool* capped) {
+  if (capped != nullptr) *capped = false;
+  const double t0 = f.t0();
+  // The extension pieces of each (path, loop site, radius), with the largest count offered,
+  // and the path's own piece they extend.
+  using Key = std::tuple<int, double, double, double>;
+  std::map<Key, const CoordinationPiece*> most;
+  std::map<int, const CoordinationPiece*> base;
+  for (const CoordinationPiece& p : f.pieces()) {
+    if (!p.extension) {
+      base.emplace(p.candidate, &p);
+      continue;
+    }
+    if (!p.loop) continue;
+    const Key key{p.candidate, p.loop->centre.x(), p.loop->centre.y(), p.loop->radius};
+    auto it = most.find(key);
+    if (it == most.end() || p.loops > it->second->loops) most[key] = &p;
+  }
+  std::vector<CoordinationPiece> pieces = f.pieces();
+  const size_t cap = static_cast<size_t>(std::max(max_pieces, 0));
+  // A relative slack so that rounding never drops the piece that reaches the incumbent.
+  const double limit = team_cost + 1e-12 * std::abs(team_cost);
+  for (const auto& [key, top] : most) {
+    const auto b = base.find(top->candidate);
+    if (b == base.end()) continue;
+    for (int n = top->loops + 1;; ++n) {
+      CoordinationPiece x = looped_piece(*b->second, spec, w, t0, *top->loop, n);
+      const double lo = std::max(x.tot_min, bound.earliest_team_tot()), hi = x.tot_max;
+      const double tau_max = hi - t0;
+      const double at_left = x.a + x.b * (x.tot_min - t0) + x.c / (tau_max * tau_max) + bound.others(vehicle, lo);
+      if (x.tot_min >= lo && !(at_left <= limit)) break;  // and so every later count
+      if (!(lo <= hi)) continue;
+      bool useful = false;
+      constexpr int kSpans = 16;
+      for (int k = 0; k < kSpans && !useful; ++k) {
+        const double ta = lo + (hi - lo) * k / kSpans, tb = k + 1 == kSpans ? hi : lo + (hi - lo) * (k + 1) / kSpans;
+        const double least = x.a + x.b * (ta - t0) + x.c / ((tb - t0) * (tb - t0)) + bound.others(vehicle, ta);
+        useful = least <= limit;
+      }
+      if (!useful) continue;
+      if (pieces.size() >= cap) {
+        if (capped != nullptr) *capped = true;
+        break;
+      }
+      pieces.push_back(std::move(x));
+    }
+  }
+  return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
+}
+
+}  // namespace cti
