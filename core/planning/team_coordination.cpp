@@ -21,23 +21,27 @@ namespace {
 // over loop counts is not certified.
 constexpr int kMaxPiecesPerVehicle = 256;
 
-// Offers every loop count that could still lower the team cost (loop_bound.hpp): the team
-// optimum over what is offered is the incumbent, and every count that passes the bound's
-// test against it is added. The optimum over the model uses only passing counts (it costs no
-// more than the incumbent), so one round suffices. What it takes from the network: each
+// Offers every loop count that could still lower the team cost (loop_bound.hpp): a team cost
+// reached over what is offered is the incumbent, and every count that passes the bound's test
+// against it is added. The optimum over the model uses only passing counts (it costs no more
+// than the incumbent), so one round suffices. What it takes from the network: each
 // vehicle's three bound terms; the pieces it adds are sent with the others.
 void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc, const std::vector<std::string>& names,
                               const Deadline& deadline) {
   deadline.check("coordination functions");
   std::vector<CostParameters> costs;
   for (const VehicleSpec& v : s.vehicles) costs.push_back(cost_parameters(s, v));
-  const TotSolution incumbent = solve_team_tot(tc.functions, TotMethod::Exact, {}, names);
-  if (!incumbent.report.ok()) return;
+  // Any team cost reached at a feasible time is an incumbent; the ends of the team-feasible
+  // intervals are cheap to evaluate and, without w_F, hold the optimum itself.
+  double incumbent = INFINITY;
+  for (const Interval& iv : team_feasible_set(tc.functions))
+    incumbent = std::min({incumbent, team_cost(tc.functions, iv.lo), team_cost(tc.functions, iv.hi)});
+  if (!std::isfinite(incumbent)) return;
   const TeamCostBound bound(tc.functions, s.vehicles, costs);
   tc.consensus_bytes += 3 * sizeof(double) * s.vehicles.size();
   for (size_t i = 0; i < tc.functions.size(); ++i) {
     bool capped = false;
-    tc.functions[i] = with_useful_loop_counts(tc.functions[i], i, s.vehicles[i], costs[i], bound, incumbent.team_cost,
+    tc.functions[i] = with_useful_loop_counts(tc.functions[i], i, s.vehicles[i], costs[i], bound, incumbent,
                                               kMaxPiecesPerVehicle, &capped);
     tc.loop_counts_capped = tc.loop_counts_capped || capped;
   }

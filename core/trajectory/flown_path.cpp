@@ -446,19 +446,18 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
 
 namespace {
 
-// The positions t in [0, len] along a line (p0, unit u) where a circle of radius R whose
-// centre sits at p0 + t u + off (off: R times the line's normal, to the loop's side) keeps
-// its ring outside the band | |c - centre| - R | < reach around the point c; as sorted,
-// disjoint intervals. |c - centre(t)|^2 is a quadratic in t, so each band is exact: the
-// circle's centre must stay outside radius R + reach of c, or inside R - reach (c then lies
-// within the loop, clear of it).
 struct Span {
   double lo = 0.0, hi = 0.0;
   bool contains(double x) const { return x >= lo && x <= hi; }
 };
 
-void remove_band(std::vector<Span>& free, const Vec2& p0, const Vec2& u, const Vec2& off, const Vec2& c,
-                 double R, double reach) {
+// A loop of radius R whose centre sits at p0 + t u + off (off: R times the line's normal, to
+// the loop's side) must keep its ring outside the band | |c - centre| - R | < reach around
+// each point c. |c - centre(t)|^2 is a quadratic in t, so the positions t it bans are exact:
+// the centre must stay outside radius R + reach of c, or inside R - reach (c then lies within
+// the loop, clear of it). Appends those open intervals of t to `banned`.
+void add_band(std::vector<Span>& banned, const Vec2& p0, const Vec2& u, const Vec2& off, const Vec2& c, double R,
+              double reach) {
   const Vec2 w = c - (p0 + off);
   const double t_star = w.dot(u);
   const double h2 = std::max(0.0, w.squaredNorm() - t_star * t_star);
@@ -466,32 +465,28 @@ void remove_band(std::vector<Span>& free, const Vec2& p0, const Vec2& u, const V
   const double outer = half_width(R + reach);
   if (outer < 0.0) return;
   const double inner = half_width(R - reach);
-  std::vector<Span> banned;
   if (inner < 0.0) {
     banned.push_back({t_star - outer, t_star + outer});
   } else {
     banned.push_back({t_star - outer, t_star - inner});
     banned.push_back({t_star + inner, t_star + outer});
   }
-  std::vector<Span> out;
-  for (const Span& f : free) {
-    std::vector<Span> pieces{f};
-    for (const Span& b : banned) {
-      std::vector<Span> next;
-      for (const Span& q : pieces) {
-        // Open band: its ends stay allowed (touching the ring at distance reach exactly).
-        if (b.hi <= q.lo || b.lo >= q.hi) {
-          next.push_back(q);
-          continue;
-        }
-        if (b.lo > q.lo) next.push_back({q.lo, b.lo});
-        if (b.hi < q.hi) next.push_back({b.hi, q.hi});
-      }
-      pieces = std::move(next);
-    }
-    out.insert(out.end(), pieces.begin(), pieces.end());
+}
+
+// The closed intervals of `in` that no (open) banned interval covers; sorts `banned`.
+std::vector<Span> free_positions(const Span& in, std::vector<Span>& banned) {
+  std::sort(banned.begin(), banned.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+  std::vector<Span> free;
+  double from = in.lo;
+  for (const Span& b : banned) {
+    if (b.hi <= from) continue;
+    if (b.lo >= in.hi) break;
+    if (b.lo > from) free.push_back({from, b.lo});
+    from = b.hi;
+    if (from >= in.hi) break;
   }
-  free = std::move(out);
+  if (from <= in.hi) free.push_back({from, in.hi});
+  return free;
 }
 
 }  // namespace
@@ -506,17 +501,17 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
   SegmentExposureCache& cache = cache_for(given_cache, own, threats, options, "best_loiter_loop");
   const double R = std::max(radius, options.radius);
   const double margin = options.clearance_margin;
-  double max_lethal = 0.0;
-  for (const Threat& t : threats) max_lethal = std::max(max_lethal, t.lethal_radius);
-  // Every position along every straight part is considered: the positions whose loop stays
-  // in the field, clear of the lethal radii by the margin and out of the keep-away circle
-  // form intervals computed exactly (remove_band), so a site is found whenever one exists.
-  // Tried are the positions at a half, quarter, three quarters, tenth and nine tenths of the
-  // line where they are free, else the middle of every free interval; the least exposed is
-  // taken (a full turn's exposure has a closed form per threat), each confirmed by the exact
-  // nearest-threat query first.
+  double max_lethal = -1.0;  // found when first needed
+  // Every position along every straight part is considered. Tried first are the positions at
+  // a half, quarter, three quarters, tenth and nine tenths of each line, on both sides; where
+  // none of them is clear, the positions whose loop stays in the field, clear of the lethal
+  // radii by the margin and out of the keep-away circle, which form intervals computed exactly
+  // (add_band), and the middle of each: a site is found whenever one exists. The least exposed
+  // is taken (a full turn's exposure has a closed form per threat); each is confirmed by the
+  // exact nearest-threat query first.
   const ThreatGrid& grid = cache.grid();
   std::optional<LoiterLoop> best;
+  std::vector<Span> banned;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);
     if (l == nullptr) continue;
@@ -526,40 +521,8 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
     const Vec2 u = d / len, n(-u.y(), u.x());
     for (double side : {1.0, -1.0}) {
       const Vec2 off = side * R * n;
-      // Inside the field: each coordinate of the centre is linear in t.
-      Span in{0.0, len};
-      const Vec2 c0 = l->p0 + off;
-      for (int axis = 0; axis < 2; ++axis) {
-        const double lo = (axis == 0 ? field.x_min : field.y_min) + R, hi = (axis == 0 ? field.x_max : field.y_max) - R;
-        const double a = c0[axis], b = u[axis];
-        if (b == 0.0) {
-          if (a < lo || a > hi) in = {1.0, 0.0};
-          continue;
-        }
-        const double t1 = (lo - a) / b, t2 = (hi - a) / b;
-        in.lo = std::max(in.lo, std::min(t1, t2));
-        in.hi = std::min(in.hi, std::max(t1, t2));
-      }
-      if (!(in.lo <= in.hi)) continue;
-      std::vector<Span> free{in};
-      const double reach = 2.0 * R + max_lethal + margin;
-      grid.for_each_in(l->p0.cwiseMin(l->p1) - Vec2::Constant(reach), l->p0.cwiseMax(l->p1) + Vec2::Constant(reach),
-                       [&](int j) {
-                         const Threat& t = threats[j];
-                         remove_band(free, l->p0, u, off, t.position, R, t.lethal_radius + margin);
-                       });
-      if (keep_away.radius > 0.0) remove_band(free, l->p0, u, off, keep_away.centre, R, keep_away.radius);
-      std::vector<double> sites;
-      for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) {
-        const double t = f * len;
-        for (const Span& iv : free)
-          if (iv.contains(t)) sites.push_back(t);
-      }
-      // Where none of those is free, the middle of every free interval: a site is then found
-      // whenever one exists, at the cost of more exposures only where it is needed.
-      if (sites.empty())
-        for (const Span& iv : free) sites.push_back(0.5 * (iv.lo + iv.hi));
-      for (double t : sites) {
+      // The loop at position t along the line, if it is clear (the exact queries decide).
+      const auto try_site = [&](double t) {
         LoiterLoop c;
         c.segment = static_cast<int>(k);
         c.fraction = t / len;
@@ -568,18 +531,48 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
         c.centre = c.point + off;
         c.radius = R;
         c.length = 2.0 * M_PI * R;
-        // The bands are exact up to rounding; the exact queries decide.
-        if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) continue;
-        if (keep_away.radius > 0.0 && std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) continue;
+        if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) return false;
+        if (keep_away.radius > 0.0 && std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) return false;
         const Vec2 box = Vec2::Constant(R);
         const ThreatGrid::Nearest near = grid.nearest(c.centre - box, c.centre + box, [&](const Vec2& p) {
           return std::abs((p - c.centre).norm() - R);
         });
         c.clearance = near.value;
-        if (c.clearance < margin) continue;
+        if (c.clearance < margin) return false;
         c.exposure = cache.circle(c.centre, R);
         if (!best || c.exposure < best->exposure) best = c;
+        return true;
+      };
+      bool found = false;
+      for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) found = try_site(f * len) || found;
+      if (found) continue;
+      // None of those is clear: the free positions, exactly. Inside the field each coordinate
+      // of the centre is linear in t; each threat (and the keep-away circle) bans a band.
+      Span in{0.0, len};
+      const Vec2 c0 = l->p0 + off;
+      for (int axis = 0; axis < 2; ++axis) {
+        const double lo = (axis == 0 ? field.x_min : field.y_min) + R, hi = (axis == 0 ? field.x_max : field.y_max) - R;
+        const double a0 = c0[axis], b0 = u[axis];
+        if (b0 == 0.0) {
+          if (a0 < lo || a0 > hi) in = {1.0, 0.0};
+          continue;
+        }
+        const double t1 = (lo - a0) / b0, t2 = (hi - a0) / b0;
+        in.lo = std::max(in.lo, std::min(t1, t2));
+        in.hi = std::min(in.hi, std::max(t1, t2));
       }
+      if (!(in.lo <= in.hi)) continue;
+      banned.clear();
+      if (max_lethal < 0.0)
+        for (const Threat& t : threats) max_lethal = std::max(max_lethal, t.lethal_radius);
+      const double reach = 2.0 * R + std::max(max_lethal, 0.0) + margin;
+      grid.for_each_in(l->p0.cwiseMin(l->p1) - Vec2::Constant(reach), l->p0.cwiseMax(l->p1) + Vec2::Constant(reach),
+                       [&](int j) {
+                         const Threat& t = threats[j];
+                         add_band(banned, l->p0, u, off, t.position, R, t.lethal_radius + margin);
+                       });
+      if (keep_away.radius > 0.0) add_band(banned, l->p0, u, off, keep_away.centre, R, keep_away.radius);
+      for (const Span& iv : free_positions(in, banned)) try_site(0.5 * (iv.lo + iv.hi));
     }
   }
   return best;
