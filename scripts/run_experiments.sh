@@ -4,6 +4,7 @@
 #
 #   bash scripts/run_experiments.sh                 # every experiment, replacing old results
 #   bash scripts/run_experiments.sh scaling         # only the named ones
+#   bash scripts/run_experiments.sh completeness    # refusals by regime and reason (refusals.md)
 #   bash scripts/run_experiments.sh replay          # the replay frame-rate table (needs chromium)
 #   bash scripts/run_experiments.sh cluster         # cases per second under mpirun (MPI build)
 #   RESUME=1 bash scripts/run_experiments.sh        # finish interrupted runs instead of replacing
@@ -21,7 +22,7 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled scaling tail_tolerance large_mission network network_closed_loop replay cluster)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled completeness scaling tail_tolerance large_mission network network_closed_loop replay cluster)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
@@ -34,4 +35,8 @@ for name in "${names[@]}"; do
     continue
   fi
   "$cti" run "experiments/configs/$name.yaml" --out "results/$name" --jobs "$jobs" "$mode"
+  if [ "$name" = completeness ]; then  # the refusals by reason, and the two planners paired
+    python3 scripts/refusal_reasons.py results/completeness --by planner.fallback_search planner.allow_extension \
+      generator.psi_dot_max --pair "planner.fallback_search,planner.allow_leaving_field"
+  fi
 done
