@@ -161,6 +161,17 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
         }
       }
       if (!s.planner.allow_leaving_field) {
+        // The field, grown where the vehicle's state forces it out (the planner's rule,
+        // core/trajectory/flown_path.hpp): as far as it is beyond a side, plus R (1 - cos a)
+        // when it heads out of that side at an angle a from the border.
+        const double R = spec.v_max / spec.psi_dot_max;
+        const auto out = [R](double w) { return w > 0.0 ? R * (1.0 - std::sqrt(1.0 - std::min(1.0, w * w))) : 0.0; };
+        const double cx = std::cos(vs.heading), cy = std::sin(vs.heading);
+        Rect field = s.field;
+        field.x_min = std::min(field.x_min, vs.position.x() - out(-cx));
+        field.x_max = std::max(field.x_max, vs.position.x() + out(cx));
+        field.y_min = std::min(field.y_min, vs.position.y() - out(-cy));
+        field.y_max = std::max(field.y_max, vs.position.y() + out(cy));
         // Sampled every 1/64 of a turn on arcs (the ends of lines suffice): an excursion of
         // less than R (1 - cos(pi/128)) ~ 3e-4 R between two samples goes unseen, far below
         // the bulge of any transition or turn that a planner could leave out by mistake.
@@ -168,7 +179,7 @@ inline WalkResult walk_plan(const Scenario& s, const PlanningState& st, const Te
         const int n = a ? std::max(2, static_cast<int>(std::ceil(std::abs(a->sweep) / (M_PI / 64.0)))) : 1;
         for (int j = 0; j <= n; ++j) {
           const Vec2 p = segment_point(segs[k], Lk * j / n);
-          if (!s.field.contains(p, pos_tol)) {
+          if (!field.contains(p, pos_tol)) {
             fail(who, "leaves the field at (" + num(p.x()) + ", " + num(p.y()) + ") on segment " + std::to_string(k));
             break;
           }

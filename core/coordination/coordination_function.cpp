@@ -163,7 +163,8 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
   o.keep_in_field = env.keep_in_field;
   if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
   waypoints.front() = state.position;
-  return build_flown_path(waypoints, state.heading, *env.threats, env.field, o, env.exposure_cache.get());
+  return build_flown_path(waypoints, state.heading, *env.threats, flight_field(env.field, state.position, state.heading, o.radius), o,
+                          env.exposure_cache.get());
 }
 
 CoordinationFunction build_coordination_function(int vehicle, const VehicleSpec& spec,

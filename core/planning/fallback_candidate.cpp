@@ -21,7 +21,8 @@ FallbackSearch add_fallback_candidate(const Scenario& s, int vehicle, const Vehi
   o.capture_radius = s.capture_radius_of(spec);
   o.keep_in_field = env.keep_in_field;
   o.interrupt = interrupt;
-  CurvatureSearchResult r = search_curvature_bounded_path(state.position, state.heading, spec.target, env.field,
+  CurvatureSearchResult r = search_curvature_bounded_path(state.position, state.heading, spec.target,
+                                                          flight_field(env.field, state.position, state.heading, o.radius),
                                                           *env.exposure_cache, o);
   out.ran = true;
   out.report = r.report;

@@ -68,6 +68,10 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
     if ((segment_end(segs.back()) - spec.target).norm() > pos_tol)
       fail(i, fmt::format("its trajectory ends {:.6g} m from its target", (segment_end(segs.back()) - spec.target).norm()));
     const double r_min = v / spec.psi_dot_max;
+    const Rect field = i < static_cast<int>(state.vehicles.size())
+                           ? flight_field(s.field, state.vehicles[i].position, state.vehicles[i].heading,
+                                          spec.v_max / spec.psi_dot_max)
+                           : s.field;
     double clearance = INFINITY;
     std::string nearest;
     for (size_t k = 0; k < segs.size(); ++k) {
@@ -83,7 +87,7 @@ PlanCheck check_plan(const Scenario& s, const PlanningState& state, const TeamPl
         if (std::abs(dh) > o.heading_tol && !tiny)
           fail(i, fmt::format("its heading jumps by {:.3g} rad between segments {} and {}", dh, k - 1, k));
       }
-      if (!s.planner.allow_leaving_field && !segment_inside(s.field, segs[k], pos_tol))
+      if (!s.planner.allow_leaving_field && !segment_inside(field, segs[k], pos_tol))
         fail(i, fmt::format("its trajectory leaves the field at segment {} (planner.allow_leaving_field is off)", k));
       const ThreatGrid::Nearest n = nearest_threat(grid, segs[k]);
       if (n.index >= 0 && n.value < clearance) clearance = n.value, nearest = state.known_threats[n.index].id;

@@ -197,6 +197,23 @@ bool line_clear(const ThreatGrid& grid, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
+Rect flight_field(const Rect& field, const Vec2& position, double heading, double radius) {
+  // Per side: how far out the vehicle already is, plus R (1 - cos a) when its heading points
+  // out of that side at an angle a from the border (sin a = the outward component): turning
+  // at radius R until it runs along the border takes it that much further.
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  const auto beyond = [&](double outward) {
+    const double w = std::clamp(outward, 0.0, 1.0);
+    return radius * w * w / (1.0 + std::sqrt(1.0 - w * w));  // R (1 - cos a), without cancellation
+  };
+  Rect f = field;
+  f.x_min = std::min(f.x_min, position.x() - beyond(-u.x()));
+  f.x_max = std::max(f.x_max, position.x() + beyond(u.x()));
+  f.y_min = std::min(f.y_min, position.y() - beyond(-u.y()));
+  f.y_max = std::max(f.y_max, position.y() + beyond(u.y()));
+  return f;
+}
+
 bool FlownPathOptions::IsValid(std::string* why) const {
   auto fail = [why](std::string m) {
     if (why != nullptr) *why = std::move(m);

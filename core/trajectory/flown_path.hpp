@@ -63,6 +63,15 @@ struct FlownPath {
   bool acceptable(bool keep_in_field) const { return safe() && (inside_field || !keep_in_field); }
 };
 
+// The rectangle a vehicle's flown path must stay in when the field is a constraint: the field,
+// grown only where the vehicle's state forces it out. On each side, as far as the vehicle
+// already is beyond it, plus R (1 - cos a) when its heading points out of that side at an
+// angle a from the border: the least any turn of radius >= R from that state goes further
+// out (a vehicle tracking a road along the border replans a hair outside it, heading a
+// fraction of a degree out). A vehicle inside the field heading along or into it gets the
+// field itself.
+Rect flight_field(const Rect& field, const Vec2& position, double heading, double radius);
+
 // waypoints[0] is the start position, waypoints.back() the target. Throws
 // std::invalid_argument on fewer than two waypoints, non-finite values or invalid options.
 // `cache`, when given, must serve (threats, options.distance_floor, options.arc_rel_tol, options.tail_tol)
