@@ -64,10 +64,11 @@ def main(argv):
         by_mission = defaultdict(dict)
         for r in rows:
             other = tuple(sorted((k, str(v)) for k, v in r["params"].items() if k not in a.pair.split(",")))
-            by_mission[(other, r["mc_seed"])][str([r["params"].get(k) for k in a.pair.split(",")])] = r
+            label = ", ".join(f"{k}={str(r['params'].get(k)).lower()}" for k in a.pair.split(","))
+            by_mission[(other, r["mc_seed"])][label] = r
         values = sorted({v for m in by_mission.values() for v in m})
         out += ["", f"## Paired by `{a.pair}`", "",
-                "| value | planned | refused | planned where the other refused |", "|---|---:|---:|---:|"]
+                "| planner | planned | refused | planned where the other refused |", "|---|---:|---:|---:|"]
         for v in values:
             planned = sum(1 for m in by_mission.values() if v in m and m[v].get("error") is None)
             refused = sum(1 for m in by_mission.values() if v in m and m[v].get("error") is not None)
@@ -84,7 +85,7 @@ def main(argv):
             if ratios:
                 ratios.sort()
                 med = ratios[len(ratios) // 2]
-                out += ["", f"Team cost of {values[0]} relative to {values[1]} on the {len(ratios)} missions both "
+                out += ["", f"Team cost with {values[0]} relative to {values[1]} on the {len(ratios)} missions both "
                         f"planned: median {100 * med:+.2f} %, min {100 * ratios[0]:+.2f} %, max {100 * ratios[-1]:+.2f} %."]
     text = "\n".join(out) + "\n"
     target = os.path.join(a.folder, "refusals.md")
