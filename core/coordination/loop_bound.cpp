@@ -53,6 +53,26 @@ TeamCostBound::TeamCostBound(const std::vector<CoordinationFunction>& functions,
     earliest_ = std::max(earliest_, own);
     vehicles_.push_back(std::move(v));
   }
+  // The grid spans from the earliest team time to twice as far as any offered piece reaches
+  // (counts not yet offered start later still; past the grid its last time is used).
+  double latest = earliest_;
+  for (const CoordinationFunction& f : functions)
+    for (const CoordinationPiece& p : f.pieces()) latest = std::max(latest, p.tot_max);
+  if (!std::isfinite(earliest_) || functions.size() < 2) return;
+  constexpr int kGrid = 512;
+  const double span = 2.0 * (latest - earliest_);
+  for (int g = 0; g < kGrid; ++g) {
+    const double theta = earliest_ + span * g / (kGrid - 1);
+    grid_times_.push_back(theta);
+    std::vector<double> row;
+    double total = 0.0;
+    for (size_t j = 0; j < vehicles_.size(); ++j) {
+      row.push_back(vehicle(j, theta));
+      total += row.back();
+    }
+    grid_bound_.push_back(std::move(row));
+    grid_total_.push_back(total);
+  }
 }
 
 double TeamCostBound::vehicle(size_t i, double theta) const {
@@ -66,16 +86,34 @@ double TeamCostBound::vehicle(size_t i, double theta) const {
   for (const Loop& g : v.loops) {
     const double needed = std::ceil((v.v_min * tau - g.length) / g.loop_length);
     const double n = std::max(static_cast<double>(g.offered + 1), needed);
-    least = std::min(least, v.w_L * (g.length + n * g.loop_length) + v.w_T_v_ref * (g.exposure + n * g.loop_exposure) / v.v_max);
+    const double L = g.length + n * g.loop_length, E = g.exposure + n * g.loop_exposure;
+    // Its time exposure is E_m tau / L_m for the count m flown at theta, at least E_n / v_max
+    // (v <= v_max, E_m >= E_n) and at least rho tau (E_m / L_m >= rho, the lesser of E / L
+    // and e / l).
+    const double rho = std::min(g.exposure / g.length, g.loop_exposure / g.loop_length);
+    least = std::min(least, v.w_L * L + v.w_T_v_ref * std::max(E / v.v_max, rho * tau));
   }
   return least;
 }
 
 double TeamCostBound::others(size_t i, double theta) const {
-  double sum = 0.0;
-  for (size_t j = 0; j < vehicles_.size(); ++j)
-    if (j != i) sum += vehicle(j, theta);
-  return sum;
+  if (grid_times_.empty() || theta < grid_times_.front()) {
+    double sum = 0.0;  // before the grid (or no grid): exactly
+    for (size_t j = 0; j < vehicles_.size(); ++j)
+      if (j != i) sum += vehicle(j, theta);
+    return sum;
+  }
+  const size_t g = static_cast<size_t>(std::upper_bound(grid_times_.begin(), grid_times_.end(), theta) -
+                                       grid_times_.begin()) - 1;
+  // The sum less vehicle i's own term; where a term is infinite (no piece can fly then) the
+  // others' sum is infinite too unless it is i's own.
+  if (std::isinf(grid_total_[g])) {
+    double sum = 0.0;
+    for (size_t j = 0; j < vehicles_.size(); ++j)
+      if (j != i) sum += grid_bound_[g][j];
+    return sum;
+  }
+  return grid_total_[g] - grid_bound_[g][i];
 }
 
 CoordinationFunction with_useful_loop_counts(const CoordinationFunction& f, size_t vehicle, const VehicleSpec& spec,

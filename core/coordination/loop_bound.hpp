@@ -8,8 +8,9 @@
 // be offered: its offered pieces exactly (their least cost at or after theta), and for each
 // loop g (path p of length L, exposure E, loop l, e, counts 1 .. N_g offered) the counts not
 // offered. Such a count n flown at theta, tau = theta - t0, has L_n = L + n l >= v_min tau
-// (it is feasible at theta) and n > N_g, and costs at least w_L L_n + w_T v_ref E_n / v_max
-// (flying at v <= v_max; c >= 0), which grows with n: at least its value at
+// (it is feasible at theta) and n > N_g, and costs at least
+// w_L L_n + w_T v_ref max(E_n / v_max, rho tau) (flying at v = L_n / tau <= v_max, E_n / L_n
+// >= rho = min(E / L, e / l); c >= 0), which grows with n: at least its value at
 // n_g(theta) = max(N_g + 1, ceil((v_min tau - L) / l)), which does not decrease in theta.
 // LB_j(theta) is the least of these, and does not decrease in theta either.
 //
@@ -31,7 +32,8 @@ class TeamCostBound {
  public:
   TeamCostBound(const std::vector<CoordinationFunction>& functions, const std::vector<VehicleSpec>& specs,
                 const std::vector<CostParameters>& costs);
-  // LB_i(theta) of vehicle i, and the sum over the others. `functions` must outlive the bound.
+  // LB_i(theta) of vehicle i, and a lower bound on the others' sum (see grid_times_).
+  // `functions` must outlive the bound.
   double vehicle(size_t i, double theta) const;
   double others(size_t i, double theta) const;
   // No team can meet before this: the latest of the vehicles' earliest times.
@@ -49,6 +51,11 @@ class TeamCostBound {
   double t0_ = 0.0;
   double earliest_ = 0.0;
   std::vector<Vehicle> vehicles_;
+  // LB_j at the times of a uniform grid, and their sum: others() reads them at the last grid
+  // time at or before its theta, a lower bound because every LB_j does not decrease.
+  std::vector<double> grid_times_;
+  std::vector<std::vector<double>> grid_bound_;  // [time][vehicle]
+  std::vector<double> grid_total_;
   const std::vector<CoordinationFunction>* functions_ = nullptr;
 };
 

@@ -16,10 +16,11 @@ namespace cti {
 namespace {
 
 // Pieces per vehicle at most once loop counts are added (base paths included). The exact TOT
-// solve grows with the square of a vehicle's pieces; where exposure dominates and loops are
-// quiet, the bound can pass thousands of counts. Past the limit the plan says the optimum
+// solve grows with the square of a vehicle's pieces, and in large teams the bound (a sum of
+// the others' lower bounds) passes counts that never win: at 100 vehicles a cap of 256 made
+// the plan three times slower for the same theta*. Past the cap the plan says the optimum
 // over loop counts is not certified.
-constexpr int kMaxPiecesPerVehicle = 256;
+constexpr int kMaxPiecesPerVehicle = 64;
 
 // Offers every loop count that could still lower the team cost (loop_bound.hpp): a team cost
 // reached over what is offered is the incumbent, and every count that passes the bound's test
