@@ -58,7 +58,9 @@ TeamCostBound::TeamCostBound(const std::vector<CoordinationFunction>& functions,
   double latest = earliest_;
   for (const CoordinationFunction& f : functions)
     for (const CoordinationPiece& p : f.pieces()) latest = std::max(latest, p.tot_max);
-  if (!std::isfinite(earliest_) || functions.size() < 2) return;
+  // Small teams query the others exactly: cheaper than building the grid, and tighter.
+  constexpr size_t kGridFromVehicles = 8;
+  if (!std::isfinite(earliest_) || functions.size() < kGridFromVehicles) return;
   constexpr int kGrid = 512;
   const double span = 2.0 * (latest - earliest_);
   for (int g = 0; g < kGrid; ++g) {

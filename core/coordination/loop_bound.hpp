@@ -51,8 +51,9 @@ class TeamCostBound {
   double t0_ = 0.0;
   double earliest_ = 0.0;
   std::vector<Vehicle> vehicles_;
-  // LB_j at the times of a uniform grid, and their sum: others() reads them at the last grid
-  // time at or before its theta, a lower bound because every LB_j does not decrease.
+  // For teams of 8 or more, LB_j at the times of a uniform grid, and their sum: others() reads
+  // them at the last grid time at or before its theta, a lower bound because every LB_j does
+  // not decrease (a query over every vehicle's pieces made large teams' plans minutes long).
   std::vector<double> grid_times_;
   std::vector<std::vector<double>> grid_bound_;  // [time][vehicle]
   std::vector<double> grid_total_;
