@@ -148,7 +148,7 @@ TEST(TeamTot, EmptyFeasibleSetNamesVehiclesAndRanges) {
   b.tot_min = 30, b.tot_max = 40;
   const std::vector<CoordinationFunction> fs = {CoordinationFunction(0, 0, {a}), CoordinationFunction(1, 0, {b})};
   const std::string msg = describe_infeasibility(fs, {"alpha", "bravo"});
-  EXPECT_NE(msg.find("alpha ([10, 20] s) and bravo ([30, 40] s) do not overlap"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("alpha ([10, 20] s) and bravo ([30, 40] s) do not overlap (gap 10 s)"), std::string::npos) << msg;
   EXPECT_THROW(solve_team_tot(fs, TotMethod::Auto), PlanningError);
 }
 

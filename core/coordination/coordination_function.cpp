@@ -145,6 +145,35 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
   return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }
 
+CoordinationFunction with_anchored_detours(const CoordinationFunction& f, const VehicleSpec& spec,
+                                           const CostParameters& w, const FlightEnvironment& env,
+                                           double theta) {
+  const double t0 = f.t0(), tau = theta - t0;
+  FlownPathOptions o;
+  o.radius = spec.v_max / spec.psi_dot_max;
+  o.distance_floor = env.distance_floor;
+  o.arc_rel_tol = env.arc_rel_tol;
+  o.tail_tol = env.tail_tol;
+  o.clearance_margin = env.clearance_margin;
+  std::vector<CoordinationPiece> pieces = f.pieces();
+  for (const CoordinationPiece& p : f.pieces()) {
+    if (p.extension || !p.flown || p.tot_max >= theta || !(tau > 0.0)) continue;
+    const double slowest = spec.v_min * tau - p.length, fastest = spec.v_max * tau - p.length;
+    if (!(slowest > 0.0) || fastest < slowest) continue;
+    // A hair above the slow end, so that rounding in the new length keeps theta inside.
+    const double extra = slowest + 1e-9 * (fastest - slowest);
+    const std::optional<DetouredPath> d =
+        best_detour(*p.flown, extra, *env.threats, env.field, o, target_keep_away(spec, env), env.exposure_cache.get());
+    if (!d) continue;
+    CoordinationPiece x = path_piece(p.candidate, spec, w, t0, std::make_shared<const FlownPath>(d->path));
+    if (!(x.tot_min <= theta && theta <= x.tot_max)) continue;
+    x.extension = true;
+    x.detour = d->path.length - p.length;
+    pieces.push_back(std::move(x));
+  }
+  return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
+}
+
 CostParameters cost_parameters(const Scenario& s, const VehicleSpec& v) {
   return {s.weights.w_L, s.weights.w_T, s.weights.w_F, s.weights.v_ref_for(v)};
 }

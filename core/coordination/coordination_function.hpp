@@ -20,6 +20,7 @@
 
 #include "core/graph/candidate_paths.hpp"
 #include "core/trajectory/flown_path.hpp"
+#include "core/trajectory/path_detour.hpp"
 #include "core/trajectory/segment_exposure_cache.hpp"
 #include "core/model/scenario.hpp"
 
@@ -42,11 +43,12 @@ struct CoordinationPiece {
   double a = 0.0, b = 0.0, c = 0.0;
   // Local to the vehicle (not transmitted).
   int candidate = -1;         // index into the vehicle's candidate paths
-  bool extension = false;     // loops > 0
+  bool extension = false;     // loops > 0 or a detour
   int loops = 0;              // loiter loops flown (extension)
+  double detour = 0.0;        // m a detour (path_detour.hpp) lengthens `flown` by (extension)
   double length = 0.0;        // flown length L, loops included
   double exposure = 0.0;      // flown exposure E, loops included
-  std::shared_ptr<const FlownPath> flown;  // the geometry (without loops)
+  std::shared_ptr<const FlownPath> flown;  // the geometry (without loops, with any detour)
   std::optional<LoiterLoop> loop;          // where the loops are flown
 
   double cost(double theta, double t0) const {
@@ -157,6 +159,15 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
 CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const VehicleSpec& spec,
                                          const CostParameters& cost, const FlightEnvironment& env,
                                          double theta);
+
+// One more extension piece per path of f that cannot reach theta: the path with the least
+// exposed detour (path_detour.hpp) that makes its length v_min (theta - t0), up to 1e-9 of
+// the speed range, so that theta is the slow end of the piece's interval. Paths that reach
+// theta already, or would need to fly faster than v_max, get none; nor do paths where no
+// detour site is clear.
+CoordinationFunction with_anchored_detours(const CoordinationFunction& f, const VehicleSpec& spec,
+                                           const CostParameters& cost, const FlightEnvironment& env,
+                                           double theta);
 
 // The piece of candidate `candidate` flown along `flown` (flyable, positive length).
 CoordinationPiece path_piece(int candidate, const VehicleSpec& spec, const CostParameters& cost, double t0,

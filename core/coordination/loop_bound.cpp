@@ -18,6 +18,32 @@ double piece_minimum(const CoordinationPiece& p, double lo, double hi) {
   return p.a + p.b * tau + p.c / (tau * tau);
 }
 
+// A path with a loop site: its own piece and the offered piece with the most loops there.
+struct LoopGroup {
+  const CoordinationPiece* base = nullptr;
+  const CoordinationPiece* most = nullptr;
+};
+
+// f's loop groups, one per (path, loop centre, radius), in that order; loop pieces whose path
+// has no piece of its own are left out. Detour pieces carry no loop and form none.
+std::vector<LoopGroup> loop_groups(const CoordinationFunction& f) {
+  std::map<int, const CoordinationPiece*> base;
+  std::map<std::tuple<int, double, double, double>, const CoordinationPiece*> most;
+  for (const CoordinationPiece& p : f.pieces()) {
+    if (!p.extension) base.emplace(p.candidate, &p);
+    if (!p.extension || !p.loop) continue;
+    const auto key = std::make_tuple(p.candidate, p.loop->centre.x(), p.loop->centre.y(), p.loop->radius);
+    auto it = most.find(key);
+    if (it == most.end() || p.loops > it->second->loops) most[key] = &p;
+  }
+  std::vector<LoopGroup> out;
+  for (const auto& [key, top] : most) {
+    const auto b = base.find(top->candidate);
+    if (b != base.end()) out.push_back({b->second, top});
+  }
+  return out;
+}
+
 }  // namespace
 
 TeamCostBound::TeamCostBound(const std::vector<CoordinationFunction>& functions,
@@ -35,21 +61,9 @@ TeamCostBound::TeamCostBound(const std::vector<CoordinationFunction>& functions,
     v.w_T_v_ref = costs[i].w_T * costs[i].v_ref;
     v.v_min = specs[i].v_min;
     v.v_max = specs[i].v_max;
-    std::map<int, const CoordinationPiece*> base;
-    std::map<std::tuple<int, double, double, double>, const CoordinationPiece*> most;
-    for (const CoordinationPiece& p : functions[i].pieces()) {
-      own = std::min(own, p.tot_min);
-      if (!p.extension) base.emplace(p.candidate, &p);
-      if (!p.extension || !p.loop) continue;
-      const auto key = std::make_tuple(p.candidate, p.loop->centre.x(), p.loop->centre.y(), p.loop->radius);
-      auto it = most.find(key);
-      if (it == most.end() || p.loops > it->second->loops) most[key] = &p;
-    }
-    for (const auto& [key, top] : most) {
-      const auto b = base.find(top->candidate);
-      if (b == base.end()) continue;
-      v.loops.push_back({b->second->length, b->second->exposure, top->loop->length, top->loop->exposure, top->loops});
-    }
+    for (const CoordinationPiece& p : functions[i].pieces()) own = std::min(own, p.tot_min);
+    for (const LoopGroup& g : loop_groups(functions[i]))
+      v.loops.push_back({g.base->length, g.base->exposure, g.most->loop->length, g.most->loop->exposure, g.most->loops});
     earliest_ = std::max(earliest_, own);
     vehicles_.push_back(std::move(v));
   }
@@ -123,30 +137,14 @@ CoordinationFunction with_useful_loop_counts(const CoordinationFunction& f, size
                                              int max_pieces, bool* capped) {
   if (capped != nullptr) *capped = false;
   const double t0 = f.t0();
-  // The extension pieces of each (path, loop site, radius), with the largest count offered,
-  // and the path's own piece they extend.
-  using Key = std::tuple<int, double, double, double>;
-  std::map<Key, const CoordinationPiece*> most;
-  std::map<int, const CoordinationPiece*> base;
-  for (const CoordinationPiece& p : f.pieces()) {
-    if (!p.extension) {
-      base.emplace(p.candidate, &p);
-      continue;
-    }
-    if (!p.loop) continue;
-    const Key key{p.candidate, p.loop->centre.x(), p.loop->centre.y(), p.loop->radius};
-    auto it = most.find(key);
-    if (it == most.end() || p.loops > it->second->loops) most[key] = &p;
-  }
+  const std::vector<LoopGroup> groups = loop_groups(f);
   std::vector<CoordinationPiece> pieces = f.pieces();
   const size_t cap = static_cast<size_t>(std::max(max_pieces, 0));
   // A relative slack so that rounding never drops the piece that reaches the incumbent.
   const double limit = team_cost + 1e-12 * std::abs(team_cost);
-  for (const auto& [key, top] : most) {
-    const auto b = base.find(top->candidate);
-    if (b == base.end()) continue;
-    for (int n = top->loops + 1;; ++n) {
-      CoordinationPiece x = looped_piece(*b->second, spec, w, t0, *top->loop, n);
+  for (const LoopGroup& g : groups) {
+    for (int n = g.most->loops + 1;; ++n) {
+      CoordinationPiece x = looped_piece(*g.base, spec, w, t0, *g.most->loop, n);
       const double lo = std::max(x.tot_min, bound.earliest_team_tot()), hi = x.tot_max;
       const double tau_max = hi - t0;
       const double at_left = x.a + x.b * (x.tot_min - t0) + x.c / (tau_max * tau_max) + bound.others(vehicle, lo);

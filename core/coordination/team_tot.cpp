@@ -48,10 +48,14 @@ std::string describe_infeasibility(const std::vector<CoordinationFunction>& func
       continue;
     }
     for (size_t j = i + 1; j < functions.size(); ++j) {
-      if (intersect(functions[i].feasible_set(), functions[j].feasible_set()).empty())
-        msg += fmt::format(" vehicles {} ({}) and {} ({}) do not overlap;", name(i),
-                           ranges(functions[i].feasible_set()), name(j),
-                           ranges(functions[j].feasible_set()));
+      const std::vector<Interval> a = functions[i].feasible_set(), b = functions[j].feasible_set();
+      if (!intersect(a, b).empty()) continue;
+      // The gap: the least time between a TOT of one and a TOT of the other.
+      double gap = std::numeric_limits<double>::infinity();
+      for (const Interval& x : a)
+        for (const Interval& y : b) gap = std::min(gap, std::max(x.lo - y.hi, y.lo - x.hi));
+      msg += fmt::format(" vehicles {} ({}) and {} ({}) do not overlap (gap {:.6g} s);", name(i), ranges(a), name(j),
+                         ranges(b), gap);
     }
   }
   if (msg.back() == ':') {

@@ -27,7 +27,7 @@ constexpr int kMaxPiecesPerVehicle = 64;
 // against it is added. The optimum over the model uses only passing counts (it costs no more
 // than the incumbent), so one round suffices. What it takes from the network: each
 // vehicle's three bound terms; the pieces it adds are sent with the others.
-void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc, const std::vector<std::string>& names,
+void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc,
                               const Deadline& deadline) {
   deadline.check("coordination functions");
   std::vector<CostParameters> costs;
@@ -45,6 +45,68 @@ void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc, const std
     tc.functions[i] = with_useful_loop_counts(tc.functions[i], i, s.vehicles[i], costs[i], bound, incumbent,
                                               kMaxPiecesPerVehicle, &capped);
     tc.loop_counts_capped = tc.loop_counts_capped || capped;
+  }
+}
+
+// Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge, and need
+// a clear disc of diameter 2R. A loop of a larger radius reaches every time after a vehicle's
+// earliest looped time, and a detour (path_detour.hpp) every time after its path's own
+// interval. Candidate times, in order: the earliest time all could make with loops (where
+// those fit), then the ends and middles of the vehicles' intervals and
+// their earliest looped times, from the latest earliest time on (no team meets before it).
+// At each, every vehicle that cannot make it offers each path with one loop or one detour
+// sized to reach it; the first time all can make is taken. One exchange per time tried:
+// each vehicle's intervals the first time, then one bit.
+void anchor_extensions(const Scenario& s, TeamCoordination& tc, const FlightEnvironment& env,
+                       const Deadline& deadline, bool parallel) {
+  constexpr const char* kStage = "coordination functions";
+  constexpr size_t kTimesTried = 32;
+  double earliest = -INFINITY;
+  std::vector<double> times;
+  // The earliest time every vehicle could make with loops of any radius, tried first.
+  std::vector<Interval> common{{-INFINITY, INFINITY}};
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    std::vector<Interval> own = tc.functions[i].feasible_set();
+    tc.consensus_bytes += sizeof(double) * (1 + 2 * own.size());
+    earliest = std::max(earliest, own.front().lo);
+    for (const Interval& iv : own) {
+      times.push_back(iv.lo);
+      if (std::isfinite(iv.hi)) times.push_back(iv.hi), times.push_back(0.5 * (iv.lo + iv.hi));
+    }
+    const double looped = earliest_looped_tot(tc.functions[i], s.vehicles[i]);
+    times.push_back(looped);
+    own.push_back({looped, INFINITY});
+    common = intersect(common, merge_intervals(own));
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  times.erase(times.begin(), std::lower_bound(times.begin(), times.end(), earliest));
+  if (times.size() > kTimesTried) times.resize(kTimesTried);
+  if (!common.empty()) times.insert(times.begin(), common.front().lo);
+  const auto covers = [](const CoordinationFunction& f, double theta) {
+    for (const Interval& iv : f.feasible_set())
+      if (iv.contains(theta)) return true;
+    return false;
+  };
+  for (const double theta : times) {
+    std::vector<CoordinationFunction> anchored = tc.functions;
+    std::vector<char> made(s.vehicles.size(), 0);
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+      deadline.check(kStage, s.vehicles[i].id);
+      if (covers(anchored[i], theta)) {
+        made[i] = 1;
+        return;
+      }
+      const CostParameters w = cost_parameters(s, s.vehicles[i]);
+      anchored[i] = with_anchored_loops(anchored[i], s.vehicles[i], w, env, theta);
+      if (!covers(anchored[i], theta)) anchored[i] = with_anchored_detours(anchored[i], s.vehicles[i], w, env, theta);
+      made[i] = covers(anchored[i], theta) ? 1 : 0;
+    }, parallel);
+    tc.consensus_bytes += s.vehicles.size();
+    if (std::all_of(made.begin(), made.end(), [](char m) { return m != 0; })) {
+      tc.functions = std::move(anchored);
+      return;
+    }
   }
 }
 
@@ -96,7 +158,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   if (!s.planner.allow_extension) {
     if (!feasible)
       throw PlanningError(describe_infeasibility(tc.functions, names) +
-                          " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops)");
+                          " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops or detours)");
     return tc;
   }
   // With extension allowed every vehicle also offers its paths with loiter loops: they open
@@ -116,35 +178,15 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
                                         env, earliest, CoordinationOptions{}.max_loops);
   }, parallel);
   tc.extended = true;
-  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("loiter loops needed: " + why);
-  if (team_feasible_set(tc.functions).empty()) {
-    // Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge; a
-    // loop of any larger radius reaches every time after each vehicle's earliest looped
-    // time. One more exchange (each vehicle's times and that bound) gives the earliest time
-    // all can make, and every path gets one loop sized to reach it.
-    std::vector<Interval> common{{-INFINITY, INFINITY}};
-    for (size_t i = 0; i < s.vehicles.size(); ++i) {
-      std::vector<Interval> own = tc.functions[i].feasible_set();
-      own.push_back({earliest_looped_tot(tc.functions[i], s.vehicles[i]), INFINITY});
-      own = merge_intervals(own);
-      tc.consensus_bytes += sizeof(double) * (1 + 2 * own.size());
-      common = intersect(common, own);
-    }
-    if (!common.empty()) {
-      const double theta = common.front().lo;
-      for_each_vehicle(s.vehicles.size(), [&](size_t i) {
-        deadline.check(kStage, s.vehicles[i].id);
-        tc.functions[i] = with_anchored_loops(tc.functions[i], s.vehicles[i],
-                                              cost_parameters(s, s.vehicles[i]), env, theta);
-      }, parallel);
-    }
-  }
+  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("extension needed: " + why);
+  if (team_feasible_set(tc.functions).empty()) anchor_extensions(s, tc, env, deadline, parallel);
   if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
-    throw PlanningError(still + "; with planner.allow_extension on, no loiter loop fits where it is needed (inside the field, outside every lethal "
-                        "radius by planner.clearance_margin and outside twice the target's capture radius)");
+    throw PlanningError(still + "; with planner.allow_extension on, no loiter loop or detour fits where it is needed "
+                        "(inside the field, outside every lethal radius by planner.clearance_margin and outside twice "
+                        "the target's capture radius)");
   }
-  offer_useful_loop_counts(s, tc, names, deadline);
+  offer_useful_loop_counts(s, tc, deadline);
   if (tc.loop_counts_capped)
     tc.notes += (tc.notes.empty() ? "" : "; ") +
                 fmt::format("loop counts capped at {} pieces per vehicle: the optimum over loop counts is not certified",

@@ -37,8 +37,9 @@ VehiclePlan fly(const Scenario& s, int vehicle, double t0, const CoordinationPie
   p.vehicle = vehicle;
   p.id = spec.id;
   p.candidate = piece.candidate;
-  p.extended = piece.loops > 0;
+  p.extended = piece.loops > 0 || piece.detour > 0.0;
   p.loops = piece.loops;
+  p.detour = piece.detour;
   p.speed = speed;
   p.waypoints = fp.waypoints;
   p.trajectory = Trajectory(piece.loops > 0 ? segments_with_loops(fp, *piece.loop, piece.loops) : fp.segments,

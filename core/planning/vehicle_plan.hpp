@@ -18,8 +18,9 @@ struct VehiclePlan {
   int vehicle = -1;          // index into Scenario::vehicles
   std::string id;
   int candidate = -1;        // index into the vehicle's candidate paths (-1: not from the list)
-  bool extended = false;     // loiter loops lengthen the path
-  int loops = 0;             // how many
+  bool extended = false;     // loiter loops or a detour lengthen the path
+  int loops = 0;             // how many loops
+  double detour = 0.0;       // m a detour adds (path_detour.hpp)
   double speed = 0.0;        // m/s, constant along the plan
   double tot = 0.0;          // absolute arrival time: t0 + length / speed
   double cost = 0.0;         // J(P, v) of the flown trajectory

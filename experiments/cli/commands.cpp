@@ -53,6 +53,13 @@ CommandIo text_io_for(CommandIo io, const std::string& json_out) {
 
 namespace {
 
+// "  (2 loops)", "  (detour +3.2 m)" or nothing.
+std::string extension_note(const VehiclePlan& v) {
+  if (!v.extended) return std::string();
+  if (v.loops > 0) return fmt::format("  ({} loop{})", v.loops, v.loops == 1 ? "" : "s");
+  return fmt::format("  (detour +{:.4g} m)", v.detour);
+}
+
 std::vector<Vec2> start_positions(const Scenario& s) {
   std::vector<Vec2> starts;
   for (const VehicleSpec& v : s.vehicles) starts.push_back(v.start);
@@ -177,7 +184,7 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
              "speed", "TOT", "exposure", "cost");
   for (const VehiclePlan& v : plan.vehicles)
     fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
-               v.length, v.speed, v.tot, v.exposure, v.cost, (v.extended ? fmt::format("  ({} loop{})", v.loops, v.loops == 1 ? "" : "s") : std::string()) +
+               v.length, v.speed, v.tot, v.exposure, v.cost, extension_note(v) +
                    (v.lethal_crossing ? "  LETHAL CROSSING" : ""));
   if (const auto& a = plan.agreement) {
     fmt::print(io.out, "{} = {:.3f} s, team cost {:.6g}, {} bytes communicated\n",

@@ -244,6 +244,7 @@ void bind_plan(py::module_& m) {
                              "index of the chosen candidate path (-1: not from the candidate list)")
       .def_property_readonly("extended", [](const VehiclePlanView& v) { return v.get().extended; })
       .def_property_readonly("loops", [](const VehiclePlanView& v) { return v.get().loops; }, "loiter loops flown")
+      .def_property_readonly("detour_m", [](const VehiclePlanView& v) { return v.get().detour; }, "metres a detour adds to the path (0: none)")
       .def_property_readonly("speed", [](const VehiclePlanView& v) { return v.get().speed; }, "m/s, constant")
       .def_property_readonly("start_time", [](const VehiclePlanView& v) { return v.get().trajectory.start_time(); }, "s")
       .def_property_readonly("arrival_time", [](const VehiclePlanView& v) { return v.get().tot; },

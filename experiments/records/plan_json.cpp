@@ -110,6 +110,7 @@ void to_json(nlohmann::json& j, const VehiclePlan& v) {
        {"chosen_candidate", v.candidate},
        {"extended", v.extended},
        {"loops", v.loops},
+       {"detour_m", v.detour},
        {"speed", v.speed},
        {"tot", v.tot},
        {"cost", v.cost},
@@ -140,6 +141,7 @@ void from_json(const nlohmann::json& j, VehiclePlan& v) {
   v.length = number_from_json(j.at("length"));
   v.exposure = number_from_json(j.at("exposure"));
   v.loops = j.value("loops", 0);  // the next four are not in files written before flown paths
+  v.detour = j.contains("detour_m") ? number_from_json(j.at("detour_m")) : 0.0;
   v.clearance = j.contains("clearance") ? number_from_json(j.at("clearance")) : 0.0;
   v.nearest_threat = j.value("nearest_threat", std::string());
   v.lethal_crossing = j.value("lethal_crossing", false);
