@@ -1,7 +1,8 @@
 // Detours (core/trajectory/path_detour.hpp): the closed forms against the segments they
 // produce, seeded random shapes; best_detour against a dense walk of the path it returns
-// (length, tangent continuity, clearance, the field, exposure by quadrature); and a team
-// whose only common TOT needs a lengthening no loiter loop can give, planned and walked.
+// (length, tangent continuity, clearance, the field, exposure by quadrature); and teams
+// whose only common TOT needs a lengthening no loiter loop can give (a bulge; a pushed
+// waypoint where no bulge fits), planned and walked.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -190,6 +191,34 @@ vehicles:
   Scenario off = s;
   off.planner.allow_extension = false;
   EXPECT_THROW(DecoupledFormulation().plan(off, st), PlanningError);
+}
+
+// A flies a 50 m line, B 62 m, at [1, 1.02] m/s: A must add 10.8 to 12 m. A bulge adding that
+// spans more than 51 m of line at A's 15 m radius, and no loop fits in the 40 m high field;
+// a waypoint pushed off the middle of A's line (a tent, its corner flown with a fillet) does.
+TEST(PathDetour, TeamMeetsThroughAPushedWaypointWhereNoBulgeFits) {
+  const char* const yaml = R"(
+name: tent_only
+field: {x_min: 0.0, y_min: 0.0, x_max: 100.0, y_max: 40.0}
+weights: {w_L: 1.0, w_T: 1.0}
+threats:
+  - {id: T1, position: [50.0, 38.0], strength: 1.0, lethal_radius: 0.5}
+planner: {k: 1, allow_extension: true}
+vehicles:
+  - {id: A, start: [25.0, 20.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [75.0, 20.0], capture_radius: 0.5}
+  - {id: B, start: [19.0, 5.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [81.0, 5.0], capture_radius: 0.5}
+)";
+  const Scenario s = load_scenario_from_string(yaml, "tent_only");
+  const PlanningState st = PlanningState::initial(s);
+  TeamPlan plan;
+  ASSERT_NO_THROW(plan = DecoupledFormulation().plan(s, st));
+  const VehiclePlan& a = plan.vehicles.at(0);
+  EXPECT_TRUE(a.extended);
+  EXPECT_EQ(a.loops, 0);
+  EXPECT_GT(a.detour, 10.7);
+  EXPECT_EQ(a.waypoints.size(), 3u);  // the pushed waypoint is flown
+  const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
+  EXPECT_TRUE(w.ok()) << w.summary();
 }
 
 }  // namespace

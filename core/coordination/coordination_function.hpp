@@ -160,11 +160,13 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
                                          const CostParameters& cost, const FlightEnvironment& env,
                                          double theta);
 
-// One more extension piece per path of f that cannot reach theta: the path with the least
-// exposed detour (path_detour.hpp) that makes its length v_min (theta - t0), up to 1e-9 of
-// the speed range, so that theta is the slow end of the piece's interval. Paths that reach
-// theta already, or would need to fly faster than v_max, get none; nor do paths where no
-// detour site is clear.
+// One more extension piece for each of the (at most three) paths of f that cannot reach
+// theta and need the least lengthening: the path with the least exposed detour
+// (path_detour.hpp) that makes its length v_min (theta - t0), up to 1e-9 of the speed range,
+// so that theta is the slow end of the piece's interval; where no bulge fits on a straight
+// part, the path with one waypoint added off a leg (or a corner pushed out) far enough that
+// its flown length lets it make theta within the speed range. Paths that reach theta
+// already, or would need to fly faster than v_max, get none; nor do paths where no site is clear.
 CoordinationFunction with_anchored_detours(const CoordinationFunction& f, const VehicleSpec& spec,
                                            const CostParameters& cost, const FlightEnvironment& env,
                                            double theta);
