@@ -187,10 +187,16 @@ vehicles:
   EXPECT_GT(a.detour, 6.0);
   const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
   EXPECT_TRUE(w.ok()) << w.summary();
-  // Without extension there is no common TOT.
+  // Without extension no plan lengthens a path (the field's corner routes, alternatives to
+  // the best path, may still meet).
   Scenario off = s;
   off.planner.allow_extension = false;
-  EXPECT_THROW(DecoupledFormulation().plan(off, st), PlanningError);
+  try {
+    const TeamPlan p = DecoupledFormulation().plan(off, st);
+    for (const VehiclePlan& v : p.vehicles) EXPECT_FALSE(v.extended) << v.id;
+  } catch (const PlanningError& e) {
+    EXPECT_NE(std::string(e.what()).find("no common time-over-target"), std::string::npos) << e.what();
+  }
 }
 
 // A flies a 50 m line, B 62 m, at [1, 1.02] m/s: A must add 10.8 to 12 m. A bulge adding that

@@ -1,6 +1,9 @@
 #include "core/graph/candidate_paths.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 #include <stdexcept>
 
 #include "core/graph/k_best_paths.hpp"
@@ -69,6 +72,55 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
     out.push_back(std::move(c));
   }
   return out;
+}
+
+double shared_length_share(const CandidatePath& a, const CandidatePath& b) {
+  if (a.vertices.size() < 2 || !(a.length > 0.0)) return 0.0;
+  std::set<std::pair<RoadVertexId, RoadVertexId>> edges;
+  for (size_t i = 1; i < b.vertices.size(); ++i)
+    edges.insert(std::minmax(b.vertices[i - 1], b.vertices[i]));
+  double shared = 0.0;
+  for (size_t i = 1; i < a.vertices.size(); ++i)
+    if (edges.count(std::minmax(a.vertices[i - 1], a.vertices[i])) != 0)
+      shared += (a.waypoints[i] - a.waypoints[i - 1]).norm();
+  return shared / a.length;
+}
+
+namespace {
+
+// From the 4k best paths, in order, those sharing at most max_overlap of their length with
+// every path of `have` and every path taken before them, up to k.
+std::vector<CandidatePath> distinct_paths(const RoadGraph& g, int vehicle, int k, double max_overlap,
+                                          const std::vector<CandidatePath>& have, KBestStats* stats,
+                                          const std::function<void()>& interrupt) {
+  constexpr int kPoolFactor = 4;
+  const std::vector<CandidatePath> pool = candidate_paths(g, vehicle, kPoolFactor * k, stats, interrupt);
+  std::vector<CandidatePath> out;
+  const auto distinct_from = [&](const CandidatePath& c, const std::vector<CandidatePath>& list) {
+    for (const CandidatePath& taken : list)
+      if (shared_length_share(c, taken) > max_overlap) return false;
+    return true;
+  };
+  for (const CandidatePath& c : pool) {
+    if (out.size() >= static_cast<size_t>(k)) break;
+    if (distinct_from(c, have) && distinct_from(c, out)) out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<CandidatePath> diverse_candidate_paths(const RoadGraph& g, int vehicle, int k, double max_overlap,
+                                                   KBestStats* stats, const std::function<void()>& interrupt) {
+  if (!(max_overlap < 1.0) || k <= 0) return candidate_paths(g, vehicle, k, stats, interrupt);
+  return distinct_paths(g, vehicle, k, max_overlap, {}, stats, interrupt);
+}
+
+std::vector<CandidatePath> alternative_candidate_paths(const RoadGraph& g, int vehicle, int k, double max_overlap,
+                                                       const std::vector<CandidatePath>& have,
+                                                       const std::function<void()>& interrupt) {
+  if (!(max_overlap < 1.0) || k <= 0) return {};
+  return distinct_paths(g, vehicle, k, max_overlap, have, nullptr, interrupt);
 }
 
 }  // namespace cti

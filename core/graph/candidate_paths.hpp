@@ -34,4 +34,22 @@ std::vector<CandidatePath> candidate_paths(const RoadGraph& g, int vehicle, int 
                                            KBestStats* stats = nullptr,
                                            const std::function<void()>& interrupt = {});
 
+// The same with a diversity rule: among the 4k best paths, in order, each is taken when it
+// shares at most `max_overlap` of its length (edges in common, either direction) with every
+// path taken before it, until k are taken; max_overlap = 1 gives the k best. Lists are nested
+// in k: the list for a smaller k is a prefix of this one. Fewer than k when fewer such paths
+// are among the 4k best.
+std::vector<CandidatePath> diverse_candidate_paths(const RoadGraph& g, int vehicle, int k, double max_overlap,
+                                                   KBestStats* stats = nullptr,
+                                                   const std::function<void()>& interrupt = {});
+
+// Up to k paths that are alternatives to `have`: the same rule, each path also sharing at most
+// `max_overlap` of its length with every path of `have` (max_overlap < 1).
+std::vector<CandidatePath> alternative_candidate_paths(const RoadGraph& g, int vehicle, int k, double max_overlap,
+                                                       const std::vector<CandidatePath>& have,
+                                                       const std::function<void()>& interrupt = {});
+
+// The share of a's polyline length on edges (vertex pairs, either direction) that b also uses.
+double shared_length_share(const CandidatePath& a, const CandidatePath& b);
+
 }  // namespace cti

@@ -83,6 +83,10 @@ struct PlannerOptions {
   // search of the plane (core/trajectory/curvature_search.hpp); a refusal then says that
   // search found no path at its stated resolution.
   bool fallback_search = true;
+  // Candidates are alternatives, not near-copies: a path is a candidate only if it shares at
+  // most this share of its length with each better candidate (the k best such paths among the
+  // 4k best). 1: the k best paths, as in the paper.
+  double candidate_overlap = 1.0;
   // s of wall time planning may take; past it planning stops with TimeBudgetExceeded (exit 3).
   // 0: no budget.
   double time_budget_s = 0.0;

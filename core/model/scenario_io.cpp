@@ -195,6 +195,10 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
     s.planner.allow_leaving_field = p->boolean_or("allow_leaving_field", s.planner.allow_leaving_field);
     s.planner.fallback_search = p->boolean_or("fallback_search", s.planner.fallback_search);
+    s.planner.candidate_overlap = p->number_or("candidate_overlap", s.planner.candidate_overlap);
+    if (!(s.planner.candidate_overlap > 0.0 && s.planner.candidate_overlap <= 1.0))
+      p->fail("candidate_overlap", fmt::format("must be in (0, 1] (a share of a path's length), got {}",
+                                               s.planner.candidate_overlap));
     s.planner.time_budget_s = p->number_or("time_budget_s", s.planner.time_budget_s);
     non_negative(*p, "time_budget_s", s.planner.time_budget_s);
     p->reject_unknown_keys();

@@ -48,6 +48,39 @@ void offer_useful_loop_counts(const Scenario& s, TeamCoordination& tc,
   }
 }
 
+// Alternatives are road-graph paths that share at most this share of their length with each
+// candidate a vehicle has (planner.candidate_overlap, where that is below 1, rules instead).
+constexpr double kAlternativeOverlap = 0.8;
+
+// Appends to vehicle i's candidates up to k alternatives from its 4k best road-graph paths
+// (candidate_paths.hpp) and their pieces to its function; the k best are often near-copies
+// that fail at the same lethal radius or span the same times. Returns how many were added.
+size_t add_alternatives(const Scenario& s, size_t i, const PlanningState& state, CandidateStage& stage,
+                        const FlightEnvironment& env, const CoordinationOptions& o, TeamCoordination& tc) {
+  const double overlap = s.planner.candidate_overlap < 1.0 ? s.planner.candidate_overlap : kAlternativeOverlap;
+  std::vector<CandidatePath>& have = stage.candidates[i];
+  const std::vector<CandidatePath> more =
+      alternative_candidate_paths(stage.graph, static_cast<int>(i), s.planner.k, overlap, have, o.interrupt);
+  if (more.empty()) return 0;
+  std::vector<RejectedCandidate> rejected;
+  const CoordinationFunction g = build_coordination_function(static_cast<int>(i), s.vehicles[i], state.vehicles[i],
+                                                             state.time, more, cost_parameters(s, s.vehicles[i]),
+                                                             env, o, &rejected);
+  const int offset = static_cast<int>(have.size());
+  have.insert(have.end(), more.begin(), more.end());
+  std::vector<CoordinationPiece> pieces = tc.functions[i].pieces();
+  for (CoordinationPiece p : g.pieces()) {
+    p.candidate += offset;
+    pieces.push_back(std::move(p));
+  }
+  for (RejectedCandidate r : rejected) {
+    r.candidate += offset;
+    tc.rejected[i].push_back(std::move(r));
+  }
+  tc.functions[i] = CoordinationFunction(tc.functions[i].vehicle(), tc.functions[i].t0(), std::move(pieces));
+  return more.size();
+}
+
 // Loops of radius R come in steps of 2 pi R, which narrow speed ranges cannot bridge, and need
 // a clear disc of diameter 2R. A loop of a larger radius reaches every time after a vehicle's
 // earliest looped time, and a detour (path_detour.hpp) every time after its path's own
@@ -110,6 +143,28 @@ void anchor_extensions(const Scenario& s, TeamCoordination& tc, const FlightEnvi
   }
 }
 
+// With extension allowed every vehicle also offers its paths with loiter loops: they open
+// its times upwards (a common TOT then exists even where the plain paths have none) and may
+// be cheaper than a longer path. The loops are counted up to the earliest common time, the
+// latest of the vehicles' earliest times, which a max-consensus round of one number per
+// vehicle gives everyone. Where that leaves no common TOT, loops of other radii and detours
+// sized to one (anchor_extensions). Extension pieces already offered are replaced.
+void extend_paths(const Scenario& s, TeamCoordination& tc, const FlightEnvironment& env, const Deadline& deadline,
+                  bool parallel) {
+  double earliest = -INFINITY;
+  for (const CoordinationFunction& f : tc.functions) {
+    earliest = std::max(earliest, f.feasible_set().front().lo);
+    tc.consensus_bytes += sizeof(double);
+  }
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    deadline.check("coordination functions", s.vehicles[i].id);
+    tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
+                                        env, earliest, CoordinationOptions{}.max_loops);
+  }, parallel);
+  tc.extended = true;
+  if (team_feasible_set(tc.functions).empty()) anchor_extensions(s, tc, env, deadline, parallel);
+}
+
 }  // namespace
 
 TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state, CandidateStage& stage,
@@ -132,7 +187,14 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
         cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
   }, parallel);
   // The fallback search for vehicles left without a safe candidate (in parallel, each into
-  // its own candidate list).
+  // its own candidate list); alternatives to its candidates for a vehicle the search cannot
+  // help (off, or nothing found). Both are last resorts: a vehicle with a safe candidate keeps
+  // the plan it had without them.
+  const auto own_options = [&](size_t i) {
+    CoordinationOptions own = o;
+    if (!deadline.unlimited()) own.interrupt = [&, i] { deadline.check(kStage, s.vehicles[i].id); };
+    return own;
+  };
   tc.fallback.assign(s.vehicles.size(), {});
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
     if (!tc.functions[i].pieces().empty()) return;
@@ -140,6 +202,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     tc.fallback[i] = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
                                             stage.candidates[i], tc.functions[i],
                                             deadline.unlimited() ? std::function<void()>() : interrupt);
+    if (tc.functions[i].pieces().empty()) add_alternatives(s, i, state, stage, env, own_options(i), tc);
   }, parallel);
   std::string no_safe, searched;
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
@@ -152,34 +215,36 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   if (!searched.empty())
     tc.notes = "no road-graph candidate could be flown safely by " + searched +
                ": a path found by the curvature-bounded search of the plane";
-  const bool feasible = !team_feasible_set(tc.functions).empty();
   std::vector<std::string> names;
   for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
+  const double overlap = s.planner.candidate_overlap < 1.0 ? s.planner.candidate_overlap : kAlternativeOverlap;
+  // Where no common TOT is found otherwise, every vehicle offers alternatives to its
+  // candidates, which span other times, and extension is tried again on them.
+  const auto add_alternatives_to_all = [&] {
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) { add_alternatives(s, i, state, stage, env, own_options(i), tc); },
+                     parallel);
+    tc.notes += fmt::format("{}no common TOT over the k best candidates{}: alternatives to them (road-graph paths sharing "
+                            "at most {:g} % of their length with each) were added",
+                            tc.notes.empty() ? "" : "; ", s.planner.allow_extension ? " and their extensions" : "",
+                            100.0 * overlap);
+  };
+  const bool feasible = !team_feasible_set(tc.functions).empty();
   if (!s.planner.allow_extension) {
-    if (!feasible)
-      throw PlanningError(describe_infeasibility(tc.functions, names) +
-                          " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops or detours)");
+    if (!feasible) {
+      add_alternatives_to_all();
+      if (team_feasible_set(tc.functions).empty())
+        throw PlanningError(describe_infeasibility(tc.functions, names) +
+                            " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops "
+                            "or detours)");
+    }
     return tc;
   }
-  // With extension allowed every vehicle also offers its paths with loiter loops: they open
-  // its times upwards (a common TOT then exists even where the plain paths have none) and may
-  // be cheaper than a longer path. The loops are counted up to the earliest common time, the
-  // latest of the vehicles' earliest times, which a max-consensus round of one number per
-  // vehicle gives everyone.
-  const std::string why = feasible ? std::string() : describe_infeasibility(tc.functions, names);
-  double earliest = -INFINITY;
-  for (const CoordinationFunction& f : tc.functions) {
-    earliest = std::max(earliest, f.feasible_set().front().lo);
-    tc.consensus_bytes += sizeof(double);
+  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("extension needed: " + describe_infeasibility(tc.functions, names));
+  extend_paths(s, tc, env, deadline, parallel);
+  if (team_feasible_set(tc.functions).empty()) {
+    add_alternatives_to_all();
+    extend_paths(s, tc, env, deadline, parallel);
   }
-  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
-    deadline.check(kStage, s.vehicles[i].id);
-    tc.functions[i] = with_loiter_loops(tc.functions[i], s.vehicles[i], cost_parameters(s, s.vehicles[i]),
-                                        env, earliest, CoordinationOptions{}.max_loops);
-  }, parallel);
-  tc.extended = true;
-  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("extension needed: " + why);
-  if (team_feasible_set(tc.functions).empty()) anchor_extensions(s, tc, env, deadline, parallel);
   if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
     throw PlanningError(still + "; with planner.allow_extension on, no loiter loop or detour fits where it is needed "

@@ -104,7 +104,7 @@ int cmd_paths(const PathsArgs& a, CommandIo std_io) {
   nlohmann::json doc;
   for (int i : which) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<CandidatePath> paths = candidate_paths(g, i, k);
+    const std::vector<CandidatePath> paths = diverse_candidate_paths(g, i, k, s.planner.candidate_overlap);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const VehicleSpec& v = s.vehicles[i];
     fmt::print(io.out, "vehicle {}: {} candidate paths ({:.2f} ms)\n", v.id, paths.size(), ms);
