@@ -4,6 +4,9 @@
 // - every "no safe path" refusal is checked against the tests' own curvature-bounded search
 //   (reachability_oracle.hpp, Dubins links over a lattice; no code shared with the planner's
 //   fallback): where it finds a safe flyable path the refusal is false;
+// - every "no common TOT" refusal is checked against the same search: where the paths it
+//   finds for the vehicles, each flown at some speed in range, share a time, the refusal is
+//   false (a one-sided check: it finds no plan that needs extension);
 // - every plan passes the walk of plan_walk.hpp, the field included;
 // - more loop counts than the planner offers find no cheaper team;
 // - the team cost does not rise with k on nested candidate lists;
@@ -112,8 +115,26 @@ TEST(Completeness, NoSafePathRefusalsAreConfirmedByAnIndependentSearch) {
       if (named) {
         ++no_path;
       } else {
-        // The other refusal: no common TOT, which extension (when on) could not reach.
+        // The other refusal: no common TOT, which extension (when on) could not reach. The
+        // independent search's path of every vehicle, flown at any speed in range, spans
+        // [L / v_max, L / v_min]; where those spans share a time, that plan exists and the
+        // refusal is false.
         EXPECT_NE(what.find("no common time-over-target"), std::string::npos) << m.tag << ": " << what;
+        double lo = -INFINITY, hi = INFINITY;
+        std::string spans;
+        for (const VehicleSpec& v : s.vehicles) {
+          const testing_support::OracleResult r = testing_support::find_safe_flyable_path(
+              v.start, v.start_heading, v.target, st.known_threats, s.field, oracle_options(s, v));
+          if (!r.found) {
+            lo = INFINITY;
+            break;
+          }
+          lo = std::max(lo, r.length / v.v_max);
+          hi = std::min(hi, r.length / v.v_min);
+          spans += " " + v.id + ": " + std::to_string(r.length / v.v_max) + "-" + std::to_string(r.length / v.v_min) + " s";
+        }
+        EXPECT_GT(lo, hi) << m.tag << ": the planner finds no common TOT, but the independent search's paths all "
+                          << "make " << lo << " s (" << spans << "); the refusal: " << what;
         ++no_tot;
       }
       std::cout << "refused (" << m.tag << "): " << what.substr(0, 200) << "\n";
