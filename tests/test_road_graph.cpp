@@ -306,13 +306,15 @@ TEST(RoadGraph, BuildIsReproducible) {
 // Lethal radii: blocked corridors and clearances.
 
 TEST(RoadGraph, EdgesCrossingALethalRadiusAreDroppedAndNoOthers) {
+  RoadGraphOptions paper;
+  paper.repair_edges = false;
   for (unsigned seed : {11u, 12u, 13u}) {
     std::vector<Threat> threats = random_threats(120, seed, 6.0);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + describe(threats));
     std::vector<Threat> harmless = threats;
     for (Threat& t : harmless) t.lethal_radius = 0.0;
-    const RoadGraph full = RoadGraph::build(kField, harmless, test_cost());
-    const RoadGraph rg = RoadGraph::build(kField, threats, test_cost());
+    const RoadGraph full = RoadGraph::build(kField, harmless, test_cost(), paper);
+    const RoadGraph rg = RoadGraph::build(kField, threats, test_cost(), paper);
 
     // Edges by endpoint positions (both builds compute the same geometry).
     auto key = [](const Vec2& a, const Vec2& b) {
@@ -344,6 +346,68 @@ TEST(RoadGraph, EdgesCrossingALethalRadiusAreDroppedAndNoOthers) {
     for (RoadVertexId v = 0; v < rg.shared_vertex_count(); ++v)
       EXPECT_GT(boost::out_degree(v, g), 0u) << describe(g[v].position);
   }
+}
+
+// Repairs (planner.repair_edges): every edge of the repaired graph is clear of every lethal radius
+// (brute force) and inside the field, the paper's graph is part of it, and where an edge was
+// dropped, detours around the disc are added, on random threats of unequal lethal radii.
+TEST(RoadGraph, RepairedGraphHasThePapersEdgesPlusClearDetours) {
+  RoadGraphOptions paper, repair;
+  paper.repair_edges = false;
+  repair.repair_edges = true;
+  size_t repaired = 0;
+  for (unsigned seed : {11u, 12u, 13u, 14u}) {
+    std::vector<Threat> threats = random_threats(120, seed, 6.0);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.2, 1.8);
+    for (Threat& t : threats) t.lethal_radius *= u(rng);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + describe(threats));
+    const RoadGraph plain = RoadGraph::build(kField, threats, test_cost(), paper);
+    const RoadGraph rg = RoadGraph::build(kField, threats, test_cost(), repair);
+    auto key = [](const Vec2& a, const Vec2& b) {
+      std::pair<double, double> p(a.x(), a.y()), q(b.x(), b.y());
+      return p < q ? std::make_pair(p, q) : std::make_pair(q, p);
+    };
+    std::set<std::pair<std::pair<double, double>, std::pair<double, double>>> edges;
+    const RoadGraphBase& g = boost_graph(rg);
+    for (auto [it, end] = boost::edges(g); it != end; ++it) {
+      const Vec2& a = g[boost::source(*it, g)].position;
+      const Vec2& b = g[boost::target(*it, g)].position;
+      EXPECT_GE(brute_clearance(threats, a, b), 0.0) << describe(a) << " - " << describe(b);
+      EXPECT_NEAR(g[*it].clearance, brute_clearance(threats, a, b), 1e-9) << describe(a) << " - " << describe(b);
+      EXPECT_TRUE(kField.contains(a, kTol) && kField.contains(b, kTol)) << describe(a) << " - " << describe(b);
+      edges.insert(key(a, b));
+    }
+    const RoadGraphBase& gp = boost_graph(plain);
+    for (auto [it, end] = boost::edges(gp); it != end; ++it)
+      EXPECT_EQ(edges.count(key(gp[boost::source(*it, gp)].position, gp[boost::target(*it, gp)].position)), 1u);
+    EXPECT_EQ(plain.stats().repaired_edges, 0u);
+    EXPECT_GT(boost::num_edges(g), boost::num_edges(gp));
+    repaired += rg.stats().repaired_edges;
+  }
+  EXPECT_GT(repaired, 4u);  // the seeds must exercise the repair
+}
+
+// Two threats whose plain bisector (x = 4) runs through the larger disc: the paper's graph has
+// no edge there; the repaired one goes around the larger disc (at 1.25 times its lethal radius,
+// 5.6 m), on both sides, one of them between the two discs.
+TEST(RoadGraph, ABisectorThroughALargerDiscIsRepairedBetweenTheDiscs) {
+  const Rect field{-10.0, -10.0, 20.0, 10.0};
+  const std::vector<Threat> threats = {make_threat(0, 0, 1.0), make_threat(8, 0, 4.5)};
+  RoadGraphOptions paper, repair;
+  paper.repair_edges = false;
+  repair.repair_edges = true;
+  const RoadGraph plain = RoadGraph::build(field, threats, test_cost(), paper);
+  const RoadGraph rg = RoadGraph::build(field, threats, test_cost(), repair);
+  EXPECT_EQ(plain.edge_count(), plain.stats().boundary_edges);  // the bisector is gone
+  EXPECT_EQ(rg.stats().repaired_edges, 2u);                     // around B on both sides
+  // Between the discs: some vertex with 1 < x < 2.4 (B's detour keeps 5.6 m from x = 8).
+  bool between = false;
+  for (RoadVertexId v = 0; v < rg.shared_vertex_count(); ++v) {
+    const Vec2& p = rg.vertex(v).position;
+    between = between || (p.x() > 1.0 && p.x() < 2.4 && std::abs(p.y()) < 3.0);
+  }
+  EXPECT_TRUE(between);
 }
 
 // A far threat with a large lethal radius blocks an edge its two sites leave open.

@@ -16,6 +16,7 @@ RoadGraph build_road_graph(const Scenario& s, const std::vector<Threat>& known,
     throw std::invalid_argument("build_road_graph: one start per vehicle is required");
   RoadGraphOptions options;
   options.join_boundary = s.planner.boundary_edges;
+  options.repair_edges = s.planner.repair_edges;
   options.deadline = &deadline;
   RoadGraph g = RoadGraph::build(s.field, known, EdgeCostModel::from(s), options);
   deadline.check("road graph");

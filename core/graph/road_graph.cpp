@@ -114,6 +114,33 @@ double segment_clearance(const std::vector<Threat>& threats, const Vec2& a, cons
   return c;
 }
 
+// The corners of a path from a to b around the disc of radius rho at c, counter-clockwise
+// (side +1) or clockwise (-1): the tangent from a, a polygon whose sides touch the circle
+// (its corners at rho / cos(delta / 2), delta at most pi/8 of turn each), the tangent to b.
+// Every side is at least rho from c. Empty when a or b is not outside the circle.
+std::vector<Vec2> detour_around_disc(const Vec2& a, const Vec2& b, const Vec2& c, double rho, double side) {
+  const Vec2 ra = a - c, rb = b - c;
+  const double da = ra.norm(), db = rb.norm();
+  if (!(da > rho) || !(db > rho)) return {};
+  // Tangent angles: where the travel direction side * (-sin, cos) leaves a (arrives at b).
+  const double pa = std::atan2(ra.y(), ra.x()), pb = std::atan2(rb.y(), rb.x());
+  const double theta_a = pa + side * std::acos(rho / da), theta_b = pb - side * std::acos(rho / db);
+  double sweep = side * (theta_b - theta_a);
+  sweep = std::fmod(sweep, 2.0 * M_PI);
+  if (sweep < 0.0) sweep += 2.0 * M_PI;
+  const int n = std::max(1, static_cast<int>(std::ceil(sweep / (M_PI / 8.0))));
+  const double delta = sweep / n;
+  // The tangent lines at theta_a + side j delta (j = 0 .. n; the last at theta_b) meet, one
+  // and the next, at the corners W_j; a, W_0 and the first tangent point lie on one line,
+  // as do W_{n-1}, the last tangent point and b.
+  std::vector<Vec2> out;
+  for (int j = 0; j < n; ++j) {
+    const double ang = theta_a + side * (j + 0.5) * delta;
+    out.push_back(c + rho / std::cos(0.5 * delta) * Vec2(std::cos(ang), std::sin(ang)));
+  }
+  return out;
+}
+
 // One side of the field rectangle: 0 x_min, 1 x_max, 2 y_min, 3 y_max; -1 none.
 struct ClippedLine {
   double t_in = 0.0, t_out = 0.0;
@@ -401,6 +428,8 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     RoadEdge e;
   };
   std::vector<KeptEdge> kept;
+  std::vector<size_t> blocked;  // candidate edges through a lethal disc
+  size_t repaired = 0;
   std::unordered_set<uint64_t> seen;
   size_t kept_voronoi = 0, kept_boundary = 0;
   for (size_t k = 0; k < candidates.size(); ++k) {
@@ -419,7 +448,10 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
       const Threat& tq = known_threats[c.site_q];
       clearance = std::min(point_segment_distance(tp.position, a, b) - tp.lethal_radius,
                            point_segment_distance(tq.position, a, b) - tq.lethal_radius);
-      if (clearance < 0.0) continue;
+      if (clearance < 0.0) {
+        if (options.repair_edges) blocked.push_back(k);
+        continue;
+      }
       const double reach = clearance + max_lethal;
       grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(reach), a.cwiseMax(b) + Vec2::Constant(reach),
                        [&](int j) {
@@ -430,11 +462,73 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
     } else {
       clearance = segment_clearance(known_threats, a, b);
     }
-    if (clearance < 0.0) continue;
+    if (clearance < 0.0) {
+      if (options.repair_edges) blocked.push_back(k);
+      continue;
+    }
     RoadEdge e;
     e.clearance = clearance;
     kept.push_back({c.u, c.v, e});
     ++(k < voronoi_candidates ? kept_voronoi : kept_boundary);
+  }
+  // Repairs: a Voronoi edge through a larger lethal disc (the plain bisector of two threats of
+  // unequal lethal radii runs into the larger) is replaced, where one is clear, by a detour
+  // around the disc on either
+  // side: the tangents from its ends and a polygon whose sides touch a circle outside the
+  // lethal radius. Every new edge is checked against every threat and the field like the others.
+  // Only discs larger than the smaller of the edge's two sites' are gone around: with equal
+  // lethal radii a Voronoi edge is blocked only where its sites' discs reach it, and a detour
+  // hugging one of them is no route a turning vehicle can fly; there the paper's graph stands.
+  for (const size_t k : blocked) {
+    const CandidateEdge& c = candidates[k];
+    if (c.site_p < 0 || c.site_q < 0) continue;
+    const double own = std::min(known_threats[c.site_p].lethal_radius, known_threats[c.site_q].lethal_radius);
+    if (!(max_lethal > own)) continue;
+    const Vec2 a = pool.positions[c.u], b = pool.positions[c.v];
+    std::vector<int> blocking;
+    grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(max_lethal), a.cwiseMax(b) + Vec2::Constant(max_lethal), [&](int j) {
+      if (known_threats[j].lethal_radius > own &&
+          point_segment_distance(known_threats[j].position, a, b) < known_threats[j].lethal_radius)
+        blocking.push_back(j);
+    });
+    std::sort(blocking.begin(), blocking.end());
+    for (const int j : blocking) {
+      const Threat& t = known_threats[j];
+      // A quarter of the lethal radius outside it: room for the corners' transitions, which
+      // cut inside the polygon's corners.
+      const double rho = t.lethal_radius * 1.25 + 1e-9 * field.diagonal();
+      for (const double side : {1.0, -1.0}) {
+        const std::vector<Vec2> around = detour_around_disc(a, b, t.position, rho, side);
+        if (around.empty()) continue;
+        std::vector<Vec2> path{a};
+        path.insert(path.end(), around.begin(), around.end());
+        path.push_back(b);
+        bool ok = true;
+        std::vector<double> clear;
+        for (size_t i = 1; i < path.size() && ok; ++i) {
+          ok = field.contains(path[i], 1e-9 * field.diagonal());
+          double cl = kInf;
+          const Vec2 lo = path[i - 1].cwiseMin(path[i]) - Vec2::Constant(max_lethal);
+          const Vec2 hi = path[i - 1].cwiseMax(path[i]) + Vec2::Constant(max_lethal);
+          grid.for_each_in(lo, hi, [&](int q) {
+            cl = std::min(cl, point_segment_distance(known_threats[q].position, path[i - 1], path[i]) -
+                                  known_threats[q].lethal_radius);
+          });
+          ok = ok && cl >= 0.0;
+          clear.push_back(cl);
+        }
+        if (!ok) continue;
+        int prev = c.u;
+        for (size_t i = 1; i < path.size(); ++i) {
+          const int id = i + 1 == path.size() ? c.v : pool.add(path[i], false);
+          RoadEdge e;
+          e.clearance = clear[i - 1];
+          kept.push_back({prev, id, e});
+          prev = id;
+        }
+        ++repaired;
+      }
+    }
   }
   // Costing an edge sums over every threat: the edges in parallel, each into its own slot
   // (the same graph at any thread count). Small graphs stay on this thread, where starting
@@ -470,6 +564,7 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   rg.stats_.voronoi_vertices = rg.shared_vertices_;
   rg.stats_.voronoi_edges = kept_voronoi;
   rg.stats_.boundary_edges = kept_boundary;
+  rg.stats_.repaired_edges = repaired;
   rg.stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin)
           .count();

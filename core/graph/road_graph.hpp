@@ -1,6 +1,7 @@
 #pragma once
 // The road graph: the Voronoi diagram of the known threats clipped to the field (shared by
-// all vehicles), plus each vehicle's start and target joined to their m nearest graph
+// all vehicles; edges through a lethal disc repaired with detours around it, or dropped), plus
+// each vehicle's start and target joined to their m nearest graph
 // vertices and to each other by a direct edge. Stored as a Boost.Graph adjacency list that
 // only the graph stage sees (road_graph_boost.hpp, not installed); CGAL stays inside
 // road_graph.cpp.
@@ -67,6 +68,7 @@ struct RoadGraphStats {
   size_t voronoi_vertices = 0; // inside the field, after clipping (boundary points included)
   size_t voronoi_edges = 0;
   size_t boundary_edges = 0;   // edges along the field border (RoadGraphOptions)
+  size_t repaired_edges = 0;   // edges through a lethal disc replaced by a detour around it
   double build_ms = 0.0;       // CGAL + clipping + edge costing
 };
 
@@ -75,6 +77,13 @@ struct RoadGraphOptions {
   // so that the pieces of a clipped diagram are connected. Only when the clipped diagram
   // reaches the border at all: with no threats the graph stays empty.
   bool join_boundary = true;
+  // Replace a Voronoi edge that passes through a lethal disc larger than its sites' smaller
+  // one (unequal lethal radii), where it can, by a detour around the disc (either side, each
+  // clear of every lethal radius and inside the field); off, such edges are dropped, as in the
+  // paper's graph (the default: on random missions with unequal radii the repaired graph's
+  // k best made a third of the plans dearer, results/road_graph_repair). With equal lethal
+  // radii both graphs are the same.
+  bool repair_edges = false;
   // Polled between the build's phases and while edges are costed (null: no budget).
   const Deadline* deadline = nullptr;
 };
@@ -91,7 +100,8 @@ class RoadGraph {
   // Builds the threat-only part: Voronoi vertices inside the field, Voronoi edges, rays and
   // lines clipped to the field boundary. Works with no, one, two, collinear or duplicate
   // threats (the diagram may then have no vertices at all). Edges whose clearance is negative
-  // are dropped, then vertices no edge reaches. Reproducible bit for bit.
+  // are repaired (RoadGraphOptions::repair_edges) or dropped, then vertices no edge reaches
+  // are dropped. Reproducible bit for bit.
   static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,
                          const EdgeCostModel& cost);
   static RoadGraph build(const Rect& field, const std::vector<Threat>& known_threats,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -30,6 +31,8 @@ bool RandomScenarioParams::IsValid(std::string* why) const {
   if (!(speed_spread >= 0.0 && speed_spread < 1.0)) return fail(fmt::format("speed_spread must be in [0, 1), got {}", speed_spread));
   if (!(psi_dot_max > 0.0)) return fail(fmt::format("heading-rate limit must be > 0, got {}", psi_dot_max));
   if (!(lethal_radius >= 0.0)) return fail(fmt::format("lethal_radius must be >= 0, got {}", lethal_radius));
+  if (!(lethal_radius_spread >= 0.0 && lethal_radius_spread < 1.0))
+    return fail(fmt::format("lethal_radius_spread must be in [0, 1), got {}", lethal_radius_spread));
   if (!(strength > 0.0)) return fail(fmt::format("strength must be > 0, got {}", strength));
   if (!(sensor_range >= 0.0)) return fail(fmt::format("sensor_range must be >= 0, got {}", sensor_range));
   if (k < 1) return fail(fmt::format("k must be >= 1, got {}", k));
@@ -65,7 +68,8 @@ Scenario random_scenario(const RandomScenarioParams& p, unsigned seed, const std
 
   // Starts and targets keep a margin of one lethal radius (and 1% of the field) beyond the
   // lethal radius of every threat. Only threats near the strips can interfere.
-  const double clear = 2.0 * p.lethal_radius + 0.01 * std::min(w, h);
+  const double largest_lethal = p.lethal_radius * (1.0 + p.lethal_radius_spread);
+  const double clear = 2.0 * largest_lethal + 0.01 * std::min(w, h);
   auto is_clear = [&](const Vec2& q) {
     for (const Vec2& t : threat_pos)
       if ((q - t).norm() < clear) return false;
@@ -92,6 +96,9 @@ Scenario random_scenario(const RandomScenarioParams& p, unsigned seed, const std
   s.planner.k = p.k;
 
   const double sensor = p.sensor_range > 0.0 ? p.sensor_range : 4.5 * p.lethal_radius;
+  // Spread radii from a stream of their own, so that a spread of 0 leaves every other draw
+  // (and so every earlier experiment) as it was.
+  std::mt19937_64 radius_rng(static_cast<std::uint64_t>(seed) ^ 0x9e3779b97f4a7c15ULL);
   for (int j = 0; j < p.threats + p.popups; ++j) {
     Threat t;
     const bool popup = j >= p.threats;
@@ -99,6 +106,8 @@ Scenario random_scenario(const RandomScenarioParams& p, unsigned seed, const std
     t.position = threat_pos[j];
     t.strength = p.strength;
     t.lethal_radius = p.lethal_radius;
+    if (p.lethal_radius_spread > 0.0)
+      t.lethal_radius *= 1.0 + p.lethal_radius_spread * (2.0 * u(radius_rng) - 1.0);
     if (popup) t.detection = Detection::Sensor;
     s.threats.push_back(t);
   }

@@ -20,6 +20,7 @@ struct RandomScenarioParams {
   double speed_spread = 0.0;             // each vehicle's range times U[1 - s, 1 + s]
   double psi_dot_max = 1.0;              // rad/s
   double lethal_radius = 2.0;            // of every threat
+  double lethal_radius_spread = 0.0;     // each threat's lethal radius times U[1 - s, 1 + s]
   double strength = 1.0;                 // of every threat
   double sensor_range = 0.0;             // m; 0: 4.5 lethal radii
   bool straight = false;                 // each target level with its start (x = 5% and 95% of the width)

@@ -76,6 +76,10 @@ struct PlannerOptions {
   // error and measurement noise); 0 only forbids entering.
   double clearance_margin = 0.0;
   bool boundary_edges = true;    // join the clipped diagram's pieces along the field border
+  // Road-graph edges through a lethal disc larger than their sites' (unequal lethal radii) are
+  // replaced by detours around it where one is clear; false (the default): dropped, the
+  // paper's graph.
+  bool repair_edges = false;
   // Flown paths may leave the field (candidates, corner transitions, start turns); the plan
   // then notes it. By default the field is a constraint that every flown path honours.
   bool allow_leaving_field = false;

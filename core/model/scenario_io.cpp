@@ -193,6 +193,7 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     s.planner.clearance_margin = p->number_or("clearance_margin", s.planner.clearance_margin);
     non_negative(*p, "clearance_margin", s.planner.clearance_margin);
     s.planner.boundary_edges = p->boolean_or("boundary_edges", s.planner.boundary_edges);
+    s.planner.repair_edges = p->boolean_or("repair_edges", s.planner.repair_edges);
     s.planner.allow_leaving_field = p->boolean_or("allow_leaving_field", s.planner.allow_leaving_field);
     s.planner.fallback_search = p->boolean_or("fallback_search", s.planner.fallback_search);
     s.planner.candidate_overlap = p->number_or("candidate_overlap", s.planner.candidate_overlap);

@@ -36,6 +36,7 @@ py::dict planner_dict(const PlannerOptions& p) {
   d["boundary_edges"] = p.boundary_edges;
   d["allow_leaving_field"] = p.allow_leaving_field;
   d["fallback_search"] = p.fallback_search;
+  d["repair_edges"] = p.repair_edges;
   d["candidate_overlap"] = p.candidate_overlap;
   d["time_budget_s"] = p.time_budget_s;
   return d;

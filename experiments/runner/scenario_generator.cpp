@@ -33,6 +33,9 @@ GeneratorParams read_generator_params(const YamlMap& m) {
     if (!(p.v_min > 0.0) || p.v_max < p.v_min)
       m.fail("speed", fmt::format("must be [v_min, v_max] with 0 < v_min <= v_max, got [{:g}, {:g}]", p.v_min, p.v_max));
   }
+  p.lethal_radius_spread = m.number_or("lethal_radius_spread", p.lethal_radius_spread);
+  if (!(p.lethal_radius_spread >= 0.0 && p.lethal_radius_spread < 1.0))
+    m.fail("lethal_radius_spread", fmt::format("must be in [0, 1), got {}", p.lethal_radius_spread));
   p.speed_spread = m.number_or("speed_spread", p.speed_spread);
   if (!(p.speed_spread >= 0.0 && p.speed_spread < 1.0))
     m.fail("speed_spread", fmt::format("must be in [0, 1), got {}", p.speed_spread));

@@ -13,6 +13,7 @@
 //   speed_spread: s          each vehicle's range times U[1 - s, 1 + s]    default 0
 //   psi_dot_max_deg | psi_dot_max   heading-rate limit                     default 1 rad/s
 //   lethal_radius, strength  of every threat                               default 2, 1
+//   lethal_radius_spread: s  each threat's lethal radius times U[1 - s, 1 + s] default 0
 //   sensor_range             m; 0: 4.5 lethal radii                        default 0
 //   crossing: any | straight any: starts and targets at random heights; straight: each
 //                            target level with its start (x = 5% and 95% of the width),
