@@ -22,7 +22,7 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled completeness scaling tail_tolerance large_mission network network_closed_loop replay cluster)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled completeness road_graph_repair scaling tail_tolerance large_mission network network_closed_loop replay cluster)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
@@ -38,5 +38,9 @@ for name in "${names[@]}"; do
   if [ "$name" = completeness ]; then  # the refusals by reason, and the two planners paired
     python3 scripts/refusal_reasons.py results/completeness --by planner.fallback_search planner.allow_extension \
       generator.psi_dot_max --pair "planner.fallback_search,planner.allow_leaving_field"
+  fi
+  if [ "$name" = road_graph_repair ]; then  # the same for the two road graphs
+    python3 scripts/refusal_reasons.py results/road_graph_repair --by planner.repair_edges \
+      generator.lethal_radius_spread planner.allow_extension --pair planner.repair_edges
   fi
 done
