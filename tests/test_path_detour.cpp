@@ -160,71 +160,70 @@ TEST(PathDetour, BestDetourIsExactAndClearOnRandomLines) {
   EXPECT_GT(found, 30);
 }
 
-// Two vehicles along the field, A 80 m and B 88 m, at [1, 1.02] m/s: TOTs [78.4, 80] s and
-// [86.3, 88] s have no common point. A needs 6.3 to 8 m more, and a loop of its radius (15 m:
-// a disc 30 m across) on its line at y = 20 does not fit in the 40 m high field. A detour
-// without legs adds 6.3 m over a 46 m chord, 10 m off the line.
-TEST(PathDetour, TeamMeetsThroughADetourWhereNoLoopFits) {
-  const char* const yaml = R"(
-name: detour_only
+// Two vehicles along a 100 m x 40 m field, A on y = 20 and B on y = 5, each flying straight
+// from its start (heading east) to its target at [1, 1.02] m/s with a 15 m turn radius; one
+// small threat near the top border.
+Scenario two_lines(const std::string& name, double a_from, double a_to, double b_from, double b_to) {
+  const std::string yaml = "name: " + name + R"(
 field: {x_min: 0.0, y_min: 0.0, x_max: 100.0, y_max: 40.0}
 weights: {w_L: 1.0, w_T: 1.0}
 threats:
   - {id: T1, position: [50.0, 38.0], strength: 1.0, lethal_radius: 0.5}
 planner: {k: 1, allow_extension: true}
 vehicles:
-  - {id: A, start: [10.0, 20.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [90.0, 20.0], capture_radius: 0.5}
-  - {id: B, start: [5.0, 5.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [93.0, 5.0], capture_radius: 0.5}
+  - {id: A, start: [)" + std::to_string(a_from) + R"(, 20.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [)" +
+                           std::to_string(a_to) + R"(, 20.0], capture_radius: 0.5}
+  - {id: B, start: [)" + std::to_string(b_from) + R"(, 5.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [)" +
+                           std::to_string(b_to) + R"(, 5.0], capture_radius: 0.5}
 )";
-  const Scenario s = load_scenario_from_string(yaml, "detour_only");
+  return load_scenario_from_string(yaml, name);
+}
+
+// The plan of s, walked; A's plan.
+VehiclePlan planned_and_walked(const Scenario& s) {
   const PlanningState st = PlanningState::initial(s);
   TeamPlan plan;
-  ASSERT_NO_THROW(plan = DecoupledFormulation().plan(s, st));
-  ASSERT_EQ(plan.vehicles.size(), 2u);
-  const VehiclePlan& a = plan.vehicles[0];
+  EXPECT_NO_THROW(plan = DecoupledFormulation().plan(s, st));
+  if (plan.vehicles.size() != 2) {
+    ADD_FAILURE() << "no plan of two vehicles";
+    return {};
+  }
+  const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
+  EXPECT_TRUE(w.ok()) << w.summary();
+  return plan.vehicles[0];
+}
+
+// A flies 80 m and B 88 m: TOTs [78.4, 80] s and [86.3, 88] s have no common point. A needs
+// 6.3 to 8 m more, and a loop of its radius (a disc 30 m across) on its line at y = 20 does
+// not fit in the 40 m high field. A detour without legs adds 6.3 m over a 46 m chord, 10 m
+// off the line.
+TEST(PathDetour, TeamMeetsThroughADetourWhereNoLoopFits) {
+  const Scenario s = two_lines("detour_only", 10.0, 90.0, 5.0, 93.0);
+  const VehiclePlan a = planned_and_walked(s);
   EXPECT_TRUE(a.extended);
   EXPECT_EQ(a.loops, 0);
   EXPECT_GT(a.detour, 6.0);
-  const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
-  EXPECT_TRUE(w.ok()) << w.summary();
   // Without extension no plan lengthens a path (the field's corner routes, alternatives to
   // the best path, may still meet).
   Scenario off = s;
   off.planner.allow_extension = false;
   try {
-    const TeamPlan p = DecoupledFormulation().plan(off, st);
+    const TeamPlan p = DecoupledFormulation().plan(off, PlanningState::initial(off));
     for (const VehiclePlan& v : p.vehicles) EXPECT_FALSE(v.extended) << v.id;
   } catch (const PlanningError& e) {
     EXPECT_NE(std::string(e.what()).find("no common time-over-target"), std::string::npos) << e.what();
   }
 }
 
-// A flies a 50 m line, B 62 m, at [1, 1.02] m/s: A must add 10.8 to 12 m. A bulge adding that
-// spans more than 51 m of line at A's 15 m radius, and no loop fits in the 40 m high field;
-// a waypoint pushed off the middle of A's line (a tent, its corner flown with a fillet) does.
+// A flies 50 m, B 62 m: A must add 10.8 to 12 m. A bulge adding that spans more than 51 m of
+// line at A's 15 m radius, and no loop fits; a waypoint pushed off the middle of A's line (a
+// tent, its corner flown with a fillet) does.
 TEST(PathDetour, TeamMeetsThroughAPushedWaypointWhereNoBulgeFits) {
-  const char* const yaml = R"(
-name: tent_only
-field: {x_min: 0.0, y_min: 0.0, x_max: 100.0, y_max: 40.0}
-weights: {w_L: 1.0, w_T: 1.0}
-threats:
-  - {id: T1, position: [50.0, 38.0], strength: 1.0, lethal_radius: 0.5}
-planner: {k: 1, allow_extension: true}
-vehicles:
-  - {id: A, start: [25.0, 20.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [75.0, 20.0], capture_radius: 0.5}
-  - {id: B, start: [19.0, 5.0], heading_deg: 0, v_min: 1.0, v_max: 1.02, psi_dot_max: 0.068, target: [81.0, 5.0], capture_radius: 0.5}
-)";
-  const Scenario s = load_scenario_from_string(yaml, "tent_only");
-  const PlanningState st = PlanningState::initial(s);
-  TeamPlan plan;
-  ASSERT_NO_THROW(plan = DecoupledFormulation().plan(s, st));
-  const VehiclePlan& a = plan.vehicles.at(0);
+  const VehiclePlan a = planned_and_walked(two_lines("tent_only", 25.0, 75.0, 19.0, 81.0));
   EXPECT_TRUE(a.extended);
   EXPECT_EQ(a.loops, 0);
   EXPECT_GT(a.detour, 10.7);
   EXPECT_EQ(a.waypoints.size(), 3u);  // the pushed waypoint is flown
-  const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
-  EXPECT_TRUE(w.ok()) << w.summary();
 }
 
 }  // namespace

@@ -79,6 +79,19 @@ KeepAway target_keep_away(const VehicleSpec& spec, const FlightEnvironment& env)
   return {spec.target, 2.0 * capture_radius_of(spec, env)};
 }
 
+// The geometry options of this vehicle's flown paths, loops and detours in `env`: its largest
+// turn radius, the exposure settings, the clearance margin and the field rule.
+FlownPathOptions flown_path_options(const VehicleSpec& spec, const FlightEnvironment& env) {
+  FlownPathOptions o;
+  o.radius = spec.v_max / spec.psi_dot_max;
+  o.distance_floor = env.distance_floor;
+  o.arc_rel_tol = env.arc_rel_tol;
+  o.tail_tol = env.tail_tol;
+  o.clearance_margin = env.clearance_margin;
+  o.keep_in_field = env.keep_in_field;
+  return o;
+}
+
 // The closed form of a flown path of length L and exposure E (see the header).
 void set_closed_form(CoordinationPiece& p, const VehicleSpec& spec, const CostParameters& w,
                      double t0, double L, double E) {
@@ -125,12 +138,7 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
                                          double theta) {
   const double t0 = f.t0(), tau = theta - t0;
   const double R = spec.v_max / spec.psi_dot_max;
-  FlownPathOptions lo;
-  lo.radius = R;
-  lo.distance_floor = env.distance_floor;
-  lo.arc_rel_tol = env.arc_rel_tol;
-  lo.tail_tol = env.tail_tol;
-  lo.clearance_margin = env.clearance_margin;
+  const FlownPathOptions lo = flown_path_options(spec, env);
   std::vector<CoordinationPiece> pieces = f.pieces();
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension || !p.flown || p.tot_max >= theta) continue;
@@ -233,12 +241,7 @@ CoordinationFunction with_anchored_detours(const CoordinationFunction& f, const 
                                            const CostParameters& w, const FlightEnvironment& env,
                                            double theta) {
   const double t0 = f.t0(), tau = theta - t0;
-  FlownPathOptions o;
-  o.radius = spec.v_max / spec.psi_dot_max;
-  o.distance_floor = env.distance_floor;
-  o.arc_rel_tol = env.arc_rel_tol;
-  o.tail_tol = env.tail_tol;
-  o.clearance_margin = env.clearance_margin;
+  const FlownPathOptions o = flown_path_options(spec, env);
   std::vector<CoordinationPiece> pieces = f.pieces();
   // Paths that need the least lengthening first; past the first few that get a detour the
   // rest would only add dearer pieces of the same kind.
@@ -282,14 +285,9 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state,
                          std::vector<Vec2> waypoints, const CostParameters& cost,
                          const FlightEnvironment& env) {
   if (env.threats == nullptr) throw std::invalid_argument("flown_path_for: no threat list");
-  FlownPathOptions o;
-  o.radius = spec.v_max / spec.psi_dot_max;
-  o.distance_floor = env.distance_floor;
-  o.arc_rel_tol = env.arc_rel_tol;
-  o.tail_tol = env.tail_tol;
+  FlownPathOptions o = flown_path_options(spec, env);
   o.w_L = cost.w_L;
   o.w_T = cost.w_T;
-  o.keep_in_field = env.keep_in_field;
   if (waypoints.empty()) throw std::invalid_argument("flown_path_for: no waypoints");
   waypoints.front() = state.position;
   return build_flown_path(waypoints, state.heading, *env.threats, flight_field(env.field, state.position, state.heading, o.radius), o,
@@ -377,12 +375,7 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
                                        double reference_tot, int max_loops) {
   const double t0 = f.t0();
   std::vector<CoordinationPiece> pieces;
-  FlownPathOptions lo;
-  lo.radius = spec.v_max / spec.psi_dot_max;
-  lo.distance_floor = env.distance_floor;
-  lo.arc_rel_tol = env.arc_rel_tol;
-  lo.tail_tol = env.tail_tol;
-  lo.clearance_margin = env.clearance_margin;
+  const FlownPathOptions lo = flown_path_options(spec, env);
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension) continue;
     pieces.push_back(p);
