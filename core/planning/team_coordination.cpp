@@ -87,8 +87,9 @@ size_t add_alternatives(const Scenario& s, size_t i, const PlanningState& state,
 // interval. Candidate times, in order: the earliest time all could make with loops (where
 // those fit), then the ends and middles of the vehicles' intervals and
 // their earliest looped times, from the latest earliest time on (no team meets before it).
-// At each, every vehicle that cannot make it offers each path with one loop or one detour
-// sized to reach it; the first time all can make is taken. One exchange per time tried:
+// At each, every path that cannot make it is offered with one loop sized to reach it, and a
+// vehicle none of whose pieces then makes it offers its paths with a detour sized to it; the
+// first time all can make is taken. One exchange per time tried:
 // each vehicle's intervals the first time, then one bit.
 void anchor_extensions(const Scenario& s, TeamCoordination& tc, const FlightEnvironment& env,
                        const Deadline& deadline, bool parallel) {
@@ -126,10 +127,8 @@ void anchor_extensions(const Scenario& s, TeamCoordination& tc, const FlightEnvi
     std::vector<char> made(s.vehicles.size(), 0);
     for_each_vehicle(s.vehicles.size(), [&](size_t i) {
       deadline.check(kStage, s.vehicles[i].id);
-      if (covers(anchored[i], theta)) {
-        made[i] = 1;
-        return;
-      }
+      // Every path that cannot make theta gets its sized loop, even where another path makes
+      // it (the loop may be cheaper); detours only where no piece makes it.
       const CostParameters w = cost_parameters(s, s.vehicles[i]);
       anchored[i] = with_anchored_loops(anchored[i], s.vehicles[i], w, env, theta);
       if (!covers(anchored[i], theta)) anchored[i] = with_anchored_detours(anchored[i], s.vehicles[i], w, env, theta);
