@@ -81,8 +81,8 @@ struct RoadGraphOptions {
   // one (unequal lethal radii), where it can, by a detour around the disc (either side, each
   // clear of every lethal radius and inside the field); off, such edges are dropped, as in the
   // paper's graph (the default: on random missions with unequal radii the repaired graph's
-  // k best made a third of the plans dearer, results/road_graph_repair). With equal lethal
-  // radii both graphs are the same.
+  // k best made 28 of 153 plans dearer and 11 cheaper, results/road_graph_repair). With equal
+  // lethal radii both graphs are the same.
   bool repair_edges = false;
   // Polled between the build's phases and while edges are costed (null: no budget).
   const Deadline* deadline = nullptr;
