@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Side-by-side speed against the Python peer pipeline (../shared/peers): the same random
+# Side-by-side speed against a Python peer pipeline (not part of this repository; PEERS names
+# the folder holding its peer_pipeline.py and make_random_scenario.py): the same random
 # scenarios, each planner run as a whole process, alternating, RUNS times each; the table
 # gives medians of wall time and their ratio. Needs python3-numpy python3-scipy
 # python3-networkx python3-yaml (apt) and a built cti.
@@ -8,7 +9,7 @@
 #   RUNS=5 SIZES="100x3 2000x3" bash scripts/compare_with_peer.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-peers=${PEERS:-../shared/peers}
+peers=${PEERS:?set PEERS to the folder of the Python peer pipeline (peer_pipeline.py, make_random_scenario.py)}
 cti=${CTI:-build/experiments/cti}
 runs=${RUNS:-3}
 sizes=${SIZES:-"100x3 500x3 2000x3"}

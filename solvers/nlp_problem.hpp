@@ -2,7 +2,7 @@
 // A smooth nonlinear program, described without any solver's headers:
 //   min f(x)  s.t.  x_lo <= x <= x_hi,  g_lo <= g(x) <= g_hi,
 // with a sparse constraint Jacobian and, optionally, the sparse Hessian of the Lagrangian.
-// The centralized joint formulations (DESIGN.md section 6) implement it; solve_with_ipopt
+// The centralized joint formulations (formulations/centralized_*.hpp) implement it; solve_with_ipopt
 // (solvers/ipopt_solver.hpp) solves it.
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Bounded minimisation of a scalar function of one variable with NLopt: the continuous TOT
-// solver of the decoupled method (DESIGN.md section 5), which minimises a sum of minima of
+// solver of the decoupled method (core/coordination/team_tot.hpp), which minimises a sum of minima of
 // smooth pieces between consecutive breakpoints.
 #include <functional>
 #include <string>

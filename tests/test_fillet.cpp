@@ -1,4 +1,4 @@
-// Length-matched fillet trajectories: the corner formulas against DESIGN.md's check values and
+// Length-matched fillet trajectories: the corner formulas against the design's check values and
 // independent oracles, trajectory invariants (continuity, turn-rate limit, length, timing),
 // the joint fit of crowded corners, the start turn, and the least-squares adapter.
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ std::string describe(const std::vector<Vec2>& pts) {
 
 Vec2 unit(double angle) { return Vec2(std::cos(angle), std::sin(angle)); }
 
-// g as DESIGN.md writes it, in long double: an oracle independent of the stable form.
+// g as the design writes it, in long double: an oracle independent of the stable form.
 long double naive_gap(long double l, long double beta) {
   return 2.0L * (2.0L * std::cos(l) - 1.0L) * std::tan(beta / 2.0L) + 4.0L * std::sin(l) -
          4.0L * l - beta;
@@ -107,7 +107,7 @@ std::vector<Vec2> polyline_from_turns(const std::vector<double>& lengths,
 }
 
 // ---------------------------------------------------------------------------------------
-// DESIGN.md section 7 check values.
+// The design's check values for the length-matched corner.
 
 struct CheckValue {
   double beta_deg, lambda_deg, D_over_R, s_over_R;

@@ -10,7 +10,7 @@
 // mid-mission state (each vehicle advanced along its trajectory) meets the same invariants
 // with its TOT intervals at or after that time. `independent` does not coordinate: its
 // contract is that each vehicle arrives at its own TOT and the plan's TOT is the latest.
-// A violation known from issue 11 (arrivals not simultaneous on the large-turn-radius
+// A known violation (arrivals not simultaneous on the large-turn-radius
 // missions) skips its instance with the measured error; any other violation fails.
 #include <gtest/gtest.h>
 
@@ -66,7 +66,7 @@ const Scenario& scenario(const std::string& name) {
     s = load_scenario(source_path("experiments/scenarios/magicc_lab.yaml"));
   } else if (name.rfind("tight_", 0) == 0) {
     // The experiments' generator with a turn radius (v / psi_dot_max ~ 11.5 m) comparable
-    // with the threat spacing (~29 m): where issue 11 reports arrivals that are not
+    // with the threat spacing (~29 m): where arrivals have been seen not to be
     // simultaneous.
     RandomScenarioParams g;
     g.threats = 12;
@@ -155,17 +155,17 @@ class FormulationConformance
     }
     EXPECT_TRUE(inside) << "TOT " << p.tot << " outside the team-feasible set";
     // Every vehicle at the plan's TOT. Known to fail where the turn radius is comparable with
-    // the threat spacing (issue 11): there the instance is skipped with the measured error,
+    // the threat spacing: there the instance is skipped with the measured error,
     // after every other invariant was checked, and runs in full once the planner is fixed.
     if (worst > kTotTol && known_not_simultaneous()) {
-      GTEST_SKIP() << "issue 11, not simultaneous: vehicle " << worst_vehicle << " arrives "
+      GTEST_SKIP() << "known large-turn-radius case, not simultaneous: vehicle " << worst_vehicle << " arrives "
                    << worst << " s from the plan's TOT " << p.tot << " s (tolerance " << kTotTol
                    << " s); turn radius comparable with the threat spacing";
     }
     EXPECT_LE(worst, kTotTol) << "not simultaneous: vehicle " << worst_vehicle;
   }
 
-  // The scenarios of issue 11 (generated with a large turn radius).
+  // The large-turn-radius scenarios (generated with a turn radius near the threat spacing).
   bool known_not_simultaneous() const { return std::get<1>(GetParam()).rfind("tight_", 0) == 0; }
 };
 

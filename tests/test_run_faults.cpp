@@ -1,4 +1,4 @@
-// The results store of `cti run` survives faults (issue 13): a run killed with SIGKILL at any
+// The results store of `cti run` survives faults: a run killed with SIGKILL at any
 // moment, also while it resumes, loses no finished case and records none twice, and `--resume`
 // then ends with the numbers of an uninterrupted run; two runs on one folder cannot interleave
 // (the folder lock, held from the first record to the last figure), and a killed holder leaves

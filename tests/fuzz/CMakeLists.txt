@@ -1,4 +1,4 @@
-# The fuzz harness (issue 13): a seeded generator of valid-but-hard scenarios and cti_fuzz, the
+# The fuzz harness: a seeded generator of valid-but-hard scenarios and cti_fuzz, the
 # driver that plans and flies each in a forked child and counts the outcome classes.
 add_executable(cti_fuzz cti_fuzz.cpp fuzz_case.cpp scenario_generator.cpp)
 target_include_directories(cti_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tests)
