@@ -337,6 +337,77 @@ TEST(CurvatureSearch, EveryPathOnRandomFieldsHoldsUp) {
   EXPECT_GE(found, cases * 3 / 4);
 }
 
+// To a circle: the path ends on it, its last segment the tangent line, heading the circle's
+// way round; and it holds up like any path (checked with the end as its target).
+TEST(CurvatureSearch, JoinsAGoalCircleTangentiallyOnRandomFields) {
+  int found = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const RandomCase rc = random_case(seed);
+    Mission m = rc.mission;
+    const double R = m.options.radius;
+    std::mt19937_64 rng(seed * 7919);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    // A clear circle of radius R (found by trying centres; none on some fields).
+    TangentGoal goal;
+    goal.radius = R;
+    goal.side = seed % 2 ? 1.0 : -1.0;
+    bool have = false;
+    for (int t = 0; t < 2000 && !have; ++t) {
+      const Vec2 c(R + (100 - 2 * R) * u(rng), R + (100 - 2 * R) * u(rng));
+      bool ok = R < 50.0;
+      for (const Threat& th : m.threats) ok = ok && (th.position - c).norm() - th.lethal_radius >= R + m.options.clearance_margin + 1e-6;
+      if (ok) goal.centre = c, have = true;
+    }
+    if (!have) continue;
+    ++cases;
+    SegmentExposureCache cache(m.threats, 1e-3, 1e-9, 1e-6);
+    const CurvatureSearchResult r =
+        search_curvature_bounded_path_to_circle(m.start, m.heading, goal, m.target, m.field, cache, m.options);
+    if (!r.report.found) continue;
+    ++found;
+    const FlownPath& p = r.path;
+    const Vec2 end = segment_end(p.segments.back());
+    const auto* line = std::get_if<LineSegment>(&p.segments.back());
+    ASSERT_NE(line, nullptr) << rc.describe;
+    const Vec2 u_dir = (line->p1 - line->p0).normalized(), to_centre = goal.centre - end;
+    EXPECT_NEAR(to_centre.norm(), R, 1e-9 * 100) << rc.describe;
+    EXPECT_NEAR(u_dir.dot(to_centre), 0.0, 1e-9 * 100) << rc.describe;
+    EXPECT_GT(goal.side * (u_dir.x() * to_centre.y() - u_dir.y() * to_centre.x()), 0.0) << "the wrong way round; " << rc.describe;
+    // The capture rule is the target's, which the path must keep out of before any end.
+    if (m.options.capture_radius > 0.0)
+      EXPECT_FALSE(remaining_at_first_capture(p.segments, m.target, m.options.capture_radius) > 1e-9 * p.length) << rc.describe;
+    Mission at_end = m;
+    at_end.target = end;
+    at_end.options.capture_radius = 0.0;
+    EXPECT_EQ(check_path(at_end, p, cache), "") << rc.describe;
+  }
+  std::printf("goal circles: %d of %d found\n", found, cases);
+  EXPECT_GE(found, cases / 2);
+}
+
+// A length window: the path returned is that long, and holds up like any path.
+TEST(CurvatureSearch, ALengthWindowGivesAPathOfThatLength) {
+  int found = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    RandomCase rc = random_case(seed);
+    Mission& m = rc.mission;
+    const Searched shortest = search_mission(m);
+    if (!shortest.result.report.found) continue;
+    ++cases;
+    const double L0 = shortest.result.path.length;
+    m.options.min_length = 1.3 * L0;
+    m.options.max_length = 1.4 * L0;
+    const Searched r = search_mission(m);
+    if (!r.result.report.found) continue;
+    ++found;
+    EXPECT_GE(r.result.path.length, m.options.min_length) << rc.describe;
+    EXPECT_LE(r.result.path.length, m.options.max_length) << rc.describe;
+    EXPECT_EQ(r.failures, "") << rc.describe;
+  }
+  std::printf("length windows [1.3, 1.4] x the shortest: %d of %d found\n", found, cases);
+  EXPECT_GE(found, cases * 2 / 3);
+}
+
 TEST(CurvatureSearch, IsDeterministic) {
   for (std::uint64_t seed : {3u, 11u, 17u}) {
     const RandomCase rc = random_case(seed);
@@ -409,6 +480,8 @@ TEST(CurvatureSearch, OptionsNameTheirWrongValue) {
   bad([](CurvatureSearchOptions& b) { b.w_T = NAN; }, "w_T");
   bad([](CurvatureSearchOptions& b) { b.capture_radius = -0.5; }, "capture_radius");
   bad([](CurvatureSearchOptions& b) { b.ranking_tail_tol = 1.0; }, "ranking_tail_tol");
+  bad([](CurvatureSearchOptions& b) { b.min_length = -1.0; }, "min_length");
+  bad([](CurvatureSearchOptions& b) { b.min_length = 5.0, b.max_length = 5.0; }, "max_length");
   // Invalid options and non-finite inputs throw.
   std::vector<Threat> none;
   SegmentExposureCache cache(none, 1e-3, 1e-9);

@@ -35,7 +35,7 @@ constexpr int kPrimitives = 5;
 // from the parent when the path is assembled: the same function of the same numbers, so bit
 // for bit the segment that was checked, at a fraction of the memory.
 struct Node {
-  double x = 0.0, y = 0.0, psi = 0.0, g = 0.0;
+  double x = 0.0, y = 0.0, psi = 0.0, g = 0.0, len = 0.0;
   std::int32_t parent = -1;
   std::int8_t primitive = -1;
 };
@@ -68,9 +68,9 @@ enum class Outcome { Found, Exhausted, OverBudget };
 class Search {
  public:
   Search(const Vec2& start, double heading, const Vec2& target, const Rect& field,
-         SegmentExposureCache& cache, const CurvatureSearchOptions& o)
+         SegmentExposureCache& cache, const CurvatureSearchOptions& o, const std::optional<TangentGoal>& goal = {})
       : start_(start), heading_(wrap_angle(heading)), target_(target), field_(field), cache_(cache),
-        grid_(cache.grid()), o_(o), R_(o.radius) {
+        grid_(cache.grid()), o_(o), R_(o.radius), goal_(goal) {
     if (o.w_T > 0.0 && o.ranking_tail_tol > cache.tail_tol())
       ranking_.emplace(cache.threats(), cache.floor(), cache.rel_tol(), o.ranking_tail_tol);
     scale_ = std::max({1.0, std::abs(field.x_min), std::abs(field.x_max), std::abs(field.y_min),
@@ -148,16 +148,24 @@ class Search {
     };
     // Looked up only, never iterated: the order of its buckets cannot reach the result.
     std::unordered_map<std::uint64_t, Seen> seen;
+    // With a length window, states are kept apart by their length too (bins of a step), so
+    // that a cell can be passed again on a longer way round.
+    const double bin = 1.5 * cell;
+    const std::uint64_t bins = timed_ ? static_cast<std::uint64_t>(std::min(1e6, std::ceil(o_.max_length / bin) + 1.0)) : 1;
+    const auto key_of = [&](double x, double y, double psi, double len) {
+      const std::uint64_t k = lat.key(x, y, psi);
+      return timed_ ? k * bins + std::min<std::uint64_t>(bins - 1, static_cast<std::uint64_t>(len / bin)) : k;
+    };
     Node s;
     s.x = start_.x(), s.y = start_.y(), s.psi = heading_;
     nodes_.push_back(s);
-    seen[lat.key(s.x, s.y, s.psi)].g = 0.0;
-    open.push({heuristic(start_), 0});
+    seen[key_of(s.x, s.y, s.psi, 0.0)].g = 0.0;
+    open.push({priority(0.0, 0.0, start_), 0});
     while (!open.empty()) {
       const Entry e = open.top();
       open.pop();
       const Node n = nodes_[e.id];
-      Seen& here = seen[lat.key(n.x, n.y, n.psi)];
+      Seen& here = seen[key_of(n.x, n.y, n.psi, n.len)];
       if (here.closed) continue;
       here.closed = true;
       if (expansions_ >= budget) return Outcome::OverBudget;
@@ -171,7 +179,9 @@ class Search {
         const Vec2 end = segment_end(seg);
         const double len = segment_length(seg);
         const double g_lower = n.g + wl_ * len;
-        const std::uint64_t key = lat.key(end.x(), end.y(), psi_end);
+        // No way on from here is short enough: every way is at least the straight line.
+        if (timed_ && !(n.len + len + (target_ - end).norm() <= o_.max_length)) continue;
+        const std::uint64_t key = key_of(end.x(), end.y(), psi_end, n.len + len);
         const auto it = seen.find(key);
         if (it != seen.end() && (it->second.closed || !(g_lower < it->second.g))) continue;
         if (!inside(seg) || !capture_ok(seg) || !clear(seg)) continue;
@@ -180,13 +190,13 @@ class Search {
         if (!(g < child.g)) continue;
         child.g = g;
         Node c;
-        c.x = end.x(), c.y = end.y(), c.psi = psi_end, c.g = g;
+        c.x = end.x(), c.y = end.y(), c.psi = psi_end, c.g = g, c.len = n.len + len;
         c.parent = e.id;
         c.primitive = static_cast<std::int8_t>(k);
         if (nodes_.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
           return Outcome::OverBudget;
         nodes_.push_back(c);
-        open.push({g + heuristic(end), static_cast<std::int32_t>(nodes_.size() - 1)});
+        open.push({priority(g, c.len, end), static_cast<std::int32_t>(nodes_.size() - 1)});
       }
     }
     return Outcome::Exhausted;
@@ -196,7 +206,18 @@ class Search {
   FlownPath take_path() { return std::move(path_); }
 
  private:
-  double heuristic(const Vec2& p) const { return wl_ * (target_ - p).norm(); }
+  // The open list's order. Without a length window A*'s g + h. With one, the states whose
+  // straight way on would come nearest to the shortest length allowed come first (a state
+  // whose straight way on is already long enough ranks by its cost): the search lengthens
+  // its way where the field lets it, instead of exhausting every shorter way first.
+  double priority(double g, double len, const Vec2& p) const {
+    if (!timed_) return g + heuristic(p);
+    return wl_ * std::max(0.0, o_.min_length - (len + (target_ - p).norm())) + 1e-6 * g;
+  }
+  double heuristic(const Vec2& p) const {
+    if (goal_) return wl_ * std::max(0.0, (goal_->centre - p).norm() - goal_->radius);
+    return wl_ * (target_ - p).norm();
+  }
   // The exposures the search ranks by (the returned path's are the caller's cache's).
   SegmentExposureCache& ranking() { return ranking_ ? *ranking_ : cache_; }
 
@@ -252,6 +273,7 @@ class Search {
   // points at the target, then straight to it (shorter turn first). On success the whole
   // path is assembled, checked once more as a whole, and kept in path_.
   bool try_shot(std::int32_t id) {
+    if (goal_) return try_circle_shot(id);
     const Node& n = nodes_[id];
     const Vec2 p(n.x, n.y);
     if (!((target_ - p).norm() > 0.0)) return false;
@@ -276,15 +298,85 @@ class Search {
       } else {
         shot = {LineSegment{p, target_}};
       }
+      if (timed_) {
+        double total = n.len;
+        for (const PathSegment& s : shot) total += segment_length(s);
+        if (!(total >= o_.min_length && total <= o_.max_length)) continue;
+      }
       bool ok = true;
       for (const PathSegment& s : shot) ok = ok && inside(s) && capture_ok(s);
       for (const PathSegment& s : shot) ok = ok && clear(s);
       if (!ok) continue;
+      // Straightened paths are shorter: with a length window the lattice's own way is tried
+      // after the straightened one, whose length assemble() checks.
       std::vector<PathSegment> smooth = shortcut(id);
       smooth.insert(smooth.end(), shot.begin(), shot.end());
       if (assemble(std::move(smooth))) return true;
       std::vector<PathSegment> segs = prefix(id);
       segs.insert(segs.end(), shot.begin(), shot.end());
+      if (assemble(std::move(segs))) return true;
+    }
+    return false;
+  }
+
+  // The shot onto the goal circle from node id: a turn of radius R either way, then the line
+  // tangent to both circles that joins the goal circle in its own direction of turn (the
+  // outer tangent when both turn the same way, the inner one otherwise). The path ends where
+  // the line touches the circle.
+  bool try_circle_shot(std::int32_t id) {
+    const Node& n = nodes_[id];
+    const Vec2 p(n.x, n.y);
+    const Vec2 nrm(-std::sin(n.psi), std::cos(n.psi));
+    const double rho = goal_->radius, s2 = goal_->side;
+    struct Option {
+      double length;
+      std::vector<PathSegment> segs;
+    };
+    std::vector<Option> options;
+    for (double s1 : {1.0, -1.0}) {
+      const Vec2 c0 = p + s1 * R_ * nrm;
+      const Vec2 D = goal_->centre - c0;
+      const double d = D.norm();
+      // Tangent direction theta of a line leaving circle (c0, R, s1) and joining (c1, rho, s2):
+      // with m its left normal, the tangent points are c0 - s1 R m and c1 - s2 rho m, so
+      // m . D = s2 rho - s1 R. Of the two normals that satisfy it, the one whose line runs
+      // forwards from the turn to the circle is the shot.
+      const double q = s2 * rho - s1 * R_;
+      if (!(d > std::abs(q)) || !(d > 0.0)) continue;
+      const double base = std::atan2(D.y(), D.x());
+      for (double sgn : {1.0, -1.0}) {
+        const double phi = base + sgn * std::acos(q / d);
+        const Vec2 m(std::cos(phi), std::sin(phi));
+        const Vec2 u(m.y(), -m.x());  // m is u's left normal
+        const Vec2 t0 = c0 - s1 * R_ * m, t1 = goal_->centre - s2 * rho * m;
+        if (!((t1 - t0).dot(u) > 1e-9 * R_)) continue;  // the line must run forwards
+        const double theta = std::atan2(u.y(), u.x());
+        double w1 = std::fmod(s1 * (theta - n.psi), 2.0 * M_PI);
+        if (w1 < 0.0) w1 += 2.0 * M_PI;
+        if (w1 > 2.0 * M_PI - 1e-9) w1 = 0.0;
+        w1 *= s1;
+        Option o;
+        const ArcSegment arc{c0, R_, n.psi - s1 * 0.5 * M_PI, w1};
+        const Vec2 from = w1 != 0.0 ? segment_end(arc) : p;
+        if (w1 != 0.0) o.segs.emplace_back(arc);
+        o.segs.emplace_back(LineSegment{from, t1});
+        o.length = 0.0;
+        for (const PathSegment& sg : o.segs) o.length += segment_length(sg);
+        options.push_back(std::move(o));
+      }
+    }
+    std::stable_sort(options.begin(), options.end(), [](const Option& x, const Option& y) { return x.length < y.length; });
+    for (Option& o : options) {
+      bool ok = true;
+      for (const PathSegment& sg : o.segs) ok = ok && inside(sg) && capture_ok(sg);
+      for (const PathSegment& sg : o.segs) ok = ok && clear(sg);
+      if (!ok) continue;
+      end_ = segment_end(o.segs.back());
+      std::vector<PathSegment> smooth = shortcut(id);
+      smooth.insert(smooth.end(), o.segs.begin(), o.segs.end());
+      if (assemble(std::move(smooth))) return true;
+      std::vector<PathSegment> segs = prefix(id);
+      segs.insert(segs.end(), o.segs.begin(), o.segs.end());
       if (assemble(std::move(segs))) return true;
     }
     return false;
@@ -455,9 +547,11 @@ class Search {
       inside_region = inside_region && segment_inside(region_, s, tol_);
     }
     if (!(clearance >= o_.clearance_margin) || !inside_region || (o_.keep_in_field && !out.inside_field)) return false;
+    if (timed_ && !(out.length >= o_.min_length && out.length <= o_.max_length)) return false;
     if (o_.capture_radius > 0.0 &&
         remaining_at_first_capture(merged, target_, o_.capture_radius) > 1e-9 * out.length)
       return false;
+    const Vec2 end = goal_ ? end_ : target_;
     for (const PathSegment& s : merged) out.exposure += cache_.segment(s);
     out.flyable = true;
     out.clearance = clearance;
@@ -468,8 +562,8 @@ class Search {
       if (const auto* l = std::get_if<LineSegment>(&s))
         for (const Vec2& q : {l->p0, l->p1})
           if ((q - out.waypoints.back()).norm() > tol_) out.waypoints.push_back(q);
-    if ((out.waypoints.back() - target_).norm() > tol_ || out.waypoints.size() == 1) out.waypoints.push_back(target_);
-    else out.waypoints.back() = target_;
+    if ((out.waypoints.back() - end).norm() > tol_ || out.waypoints.size() == 1) out.waypoints.push_back(end);
+    else out.waypoints.back() = end;
     out.segments = std::move(merged);
     path_ = std::move(out);
     return true;
@@ -483,6 +577,9 @@ class Search {
   const ThreatGrid& grid_;
   const CurvatureSearchOptions& o_;
   const double R_;
+  const std::optional<TangentGoal> goal_;
+  const bool timed_ = o_.min_length > 0.0 || std::isfinite(o_.max_length);
+  Vec2 end_ = Vec2::Zero();  // where the path found ends (the tangent point, with a goal circle)
   double scale_ = 1.0, tol_ = 0.0, margin_ = 0.0, wl_ = 1.0, step_ = 0.0;
   Rect region_;
   std::vector<Node> nodes_;
@@ -515,6 +612,8 @@ bool CurvatureSearchOptions::IsValid(std::string* why) const {
     return fail(fmt::format("capture_radius = {} m must be finite and non-negative", capture_radius));
   if (!(ranking_tail_tol >= 0.0 && ranking_tail_tol < 1.0))
     return fail(fmt::format("ranking_tail_tol = {} must be in [0, 1)", ranking_tail_tol));
+  if (!(min_length >= 0.0) || !std::isfinite(min_length) || !(max_length > min_length))
+    return fail(fmt::format("min_length = {} m and max_length = {} m must satisfy 0 <= min_length < max_length", min_length, max_length));
   if (max_lattice_states < 1000) return fail(fmt::format("max_lattice_states = {} must be at least 1000", max_lattice_states));
   return true;
 }
@@ -523,9 +622,11 @@ std::string CurvatureSearchReport::resolution() const {
   return fmt::format("cells of {:.4g} m, {} headings, turn radius {:.4g} m", cell, headings, radius);
 }
 
-CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double start_heading, const Vec2& target,
-                                                    const Rect& field, SegmentExposureCache& cache,
-                                                    const CurvatureSearchOptions& options) {
+namespace {
+
+CurvatureSearchResult run_search(const Vec2& start, double start_heading, const Vec2& target,
+                                 const std::optional<TangentGoal>& goal, const Rect& field,
+                                 SegmentExposureCache& cache, const CurvatureSearchOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("search_curvature_bounded_path: " + why);
@@ -539,7 +640,12 @@ CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double st
   CurvatureSearchReport& rep = result.report;
   rep.headings = options.headings;
   rep.radius = options.radius;
-  Search search(start, start_heading, target, field, cache, options);
+  if (goal && (!goal->centre.allFinite() || !(goal->radius >= options.radius) || !std::isfinite(goal->radius) ||
+               (goal->side != 1.0 && goal->side != -1.0)))
+    throw std::invalid_argument(fmt::format("search_curvature_bounded_path_to_circle: the circle (centre finite, radius {} >= "
+                                            "the turn radius {}, side +1 or -1, not {}) is not one it can join",
+                                            goal->radius, options.radius, goal->side));
+  Search search(start, start_heading, target, field, cache, options, goal);
   auto finish = [&](std::string message) {
     rep.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     rep.expansions = search.expansions();
@@ -554,12 +660,13 @@ CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double st
 
   // Where no path can exist at any resolution, the claim is exact.
   const double tol = 1e-9 * std::max({1.0, start.cwiseAbs().maxCoeff(), target.cwiseAbs().maxCoeff()});
-  if (!((target - start).norm() > 0.0)) return finish("the start is the target");
-  if (options.keep_in_field && (!field.contains(start, tol) || !field.contains(target, tol))) {
+  if (!goal && !((target - start).norm() > 0.0)) return finish("the start is the target");
+  if (options.keep_in_field && (!field.contains(start, tol) || (!goal && !field.contains(target, tol)))) {
     rep.exhausted = true;
     return finish("the start or the target lies outside the field");
   }
   for (const auto& [p, name] : {std::pair<Vec2, const char*>{start, "start"}, {target, "target"}}) {
+    if (goal && p == target) continue;
     if (!(search.point_clearance(p) >= options.clearance_margin)) {
       rep.exhausted = true;
       return finish(fmt::format("the {} lies within a lethal radius (plus the margin)", name));
@@ -596,6 +703,21 @@ CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double st
   }
   rep.exhausted = true;
   return finish(fmt::format("no curvature-bounded path: every reachable lattice state was expanded ({})", rep.resolution()));
+}
+
+}  // namespace
+
+CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double start_heading, const Vec2& target,
+                                                    const Rect& field, SegmentExposureCache& cache,
+                                                    const CurvatureSearchOptions& options) {
+  return run_search(start, start_heading, target, std::nullopt, field, cache, options);
+}
+
+CurvatureSearchResult search_curvature_bounded_path_to_circle(const Vec2& start, double start_heading,
+                                                              const TangentGoal& goal, const Vec2& target,
+                                                              const Rect& field, SegmentExposureCache& cache,
+                                                              const CurvatureSearchOptions& options) {
+  return run_search(start, start_heading, target, goal, field, cache, options);
 }
 
 }  // namespace cti

@@ -24,6 +24,7 @@
 // what `refinements` are for).
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "core/model/geometry.hpp"
@@ -55,6 +56,13 @@ struct CurvatureSearchOptions {
                                   // with the start and target, grown by 2 R + 10% of its diagonal
   std::size_t max_expansions = 0; // over all resolutions; 0: automatic (300,000: about 1-2 s on 2,000 threats); past it the search stops
   std::size_t max_lattice_states = 400000;  // bound on an automatic cell's finest lattice (see cell)
+  // m: the path's length must lie in [min_length, max_length] (0 and infinity: any length).
+  // With a window the lattice keys carry the length too (bins of 1.5 cells), the open list
+  // ranks states by how far their straight way on falls short of min_length, and a found
+  // path is returned as the lattice flew it where straightening would make it too short:
+  // a vehicle that must arrive later than its shortest path allows gets a longer one.
+  double min_length = 0.0;
+  double max_length = std::numeric_limits<double>::infinity();
   std::function<void()> interrupt;  // called every 256 expansions; an exception it throws ends the search (and propagates)
 
   bool IsValid(std::string* why) const;  // names the wrong value
@@ -83,5 +91,21 @@ struct CurvatureSearchResult {
 CurvatureSearchResult search_curvature_bounded_path(const Vec2& start, double start_heading, const Vec2& target,
                                                     const Rect& field, SegmentExposureCache& cache,
                                                     const CurvatureSearchOptions& options);
+
+// A circle a path is to join tangentially, turning the circle's way: a loiter circle the
+// vehicle can then fly as often as its timing needs.
+struct TangentGoal {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;  // >= the search's turn radius
+  double side = 1.0;    // +1: flown counter-clockwise (centre to the left), -1: clockwise
+};
+
+// The same search to a circle instead of a point: the path ends where it touches the circle,
+// heading along it (its last segment is the line tangent to it). `target` is the vehicle's
+// target, which the path must not pass within options.capture_radius of.
+CurvatureSearchResult search_curvature_bounded_path_to_circle(const Vec2& start, double start_heading,
+                                                              const TangentGoal& goal, const Vec2& target,
+                                                              const Rect& field, SegmentExposureCache& cache,
+                                                              const CurvatureSearchOptions& options);
 
 }  // namespace cti
