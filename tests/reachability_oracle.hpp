@@ -41,13 +41,16 @@ struct OracleOptions {
   // turn by one heading step spans at most 17 cells and the lattice holds at most 150000 states.
   double cell = 0.0;
   int headings = 8;  // heading samples (>= 4)
+  // The path must fly one full circle of radius R at some lattice state (a loiter loop, clear
+  // like the rest): a vehicle on it can then add 2 pi R of length per extra loop.
+  bool through_loop = false;
 };
 
 struct OracleResult {
   bool found = false;
   // The found path, densely sampled (spacing <= R/100 and <= cell/10), start first, target last.
   std::vector<Vec2> samples;
-  double length = 0.0;     // exact arc length of the found path
+  double length = 0.0;     // exact arc length of the found path (its loop included)
   std::string resolution;  // lattice, headings, links and check spacing of this query
   double cell = 0.0;       // the lattice spacing used
   long expanded = 0;       // lattice states expanded by the search
@@ -371,33 +374,79 @@ struct Primitive {
 constexpr double kMaxStates = 150000.0;
 constexpr double kPruneSlack = 0.02;  // a link is left out when a chain of others reaches its state within 2%
 
-}  // namespace reach_detail
+// The lattice of one query and its links (see find_safe_flyable_path for the resolution).
+struct Roadmap {
+  double R = 0.0, step = 0.0, c = 0.0, h = 0.0, reach = 0.0, start_reach = 0.0, x0 = 0.0, y0 = 0.0;
+  int K = 0;
+  long nx = 0, ny = 0, N = 0;
+  Vec2 target = Vec2::Zero();
+  std::vector<std::vector<Primitive>> prims;  // per heading
+  std::string resolution;
+  std::optional<FreeSpace> free;
 
-// A path from (start, start_heading) to `target` whose turns all have radius >= o.radius, that
-// stays o.clearance_margin outside every threat's lethal radius (every threat counts, whatever
-// its detection), inside `field` with keep_in_field, and outside o.capture_radius of the target
-// until its final straight leg; or found = false when the lattice holds none. The lattice:
-// spacing `cell` (see OracleOptions), x o.headings headings, links the Dubins shortest paths of
-// length <= R * 2 pi / headings + 3 cells (at most 24 cells) less those a chain of shorter
-// links reaches within 2%; the start is linked to every state within max(that, 2R + 2 cells);
-// checks every min(cell, R) / 8. Without keep_in_field the lattice reaches min(2R, a quarter of
-// the field) beyond the field. A start within the capture radius is found with no flight (the
-// samples {start, target}). Throws std::invalid_argument for options it cannot use, and
-// std::logic_error if its own path fails the exact check of its dense samples (a bug).
-inline OracleResult find_safe_flyable_path(const Vec2& start, double start_heading, const Vec2& target,
-                                           const std::vector<Threat>& threats, const cti::Rect& field,
-                                           const OracleOptions& o) {
-  using namespace reach_detail;
+  Pose node_pose(long n) const {
+    n %= N;
+    const long k = n % K, ij = n / K;
+    return Pose{Vec2(x0 + (ij % nx) * c, y0 + (ij / nx) * c), k * step};
+  }
+  // A link is clear when every check sample is (see FreeSpace). The goal link's straight leg
+  // is checked from the target back, where a blocked target is blocked, and without the
+  // capture disc: on it the distance to the target only falls, so it may end inside.
+  bool link_clear(const Link& l, bool goal) const {
+    Pose q = l.from;
+    for (int i = 0; i < l.count; ++i) {
+      const Piece& pc = l.pieces[i];
+      if (goal && pc.turn == 0) {
+        const Vec2 u(std::cos(q.psi), std::sin(q.psi));
+        const long n = std::max(1L, static_cast<long>(std::ceil(pc.length / h - 1e-9)));
+        for (long k = 0; k < n; ++k)
+          if (!free->ok(target - (pc.length * k / n) * u, false)) return false;
+      } else if (!for_each_sample(q, pc, R, h, [&](const Vec2& p) { return free->ok(p, true); })) {
+        return false;
+      }
+      q = along(q, pc.turn, pc.length, R);
+    }
+    return true;
+  }
+  // The start pose to every lattice state near it (reach enough for a turn about at R): for
+  // each Dubins shortest link of length <= start_reach + pi R that want(state, length)
+  // accepts and that is clear, take(state, link).
+  template <class Want, class Take>
+  void for_each_start_link(const Pose& start, Want&& want, Take&& take) const {
+    const long i0 = std::max(0L, static_cast<long>(std::floor((start.p.x() - start_reach - x0) / c)));
+    const long i1 = std::min(nx - 1, static_cast<long>(std::ceil((start.p.x() + start_reach - x0) / c)));
+    const long j0 = std::max(0L, static_cast<long>(std::floor((start.p.y() - start_reach - y0) / c)));
+    const long j1 = std::min(ny - 1, static_cast<long>(std::ceil((start.p.y() + start_reach - y0) / c)));
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i) {
+        const Vec2 p(x0 + i * c, y0 + j * c);
+        if ((p - start.p).norm() > start_reach) continue;
+        for (int k = 0; k < K; ++k) {
+          const long n = (j * nx + i) * K + k;
+          auto l = dubins_shortest(start, {p, k * step}, R);
+          if (!l || l->length > start_reach + M_PI * R) continue;
+          if (!want(n, l->length) || !link_clear(*l, false)) continue;
+          take(n, *l);
+        }
+      }
+  }
+};
+
+inline void check_oracle_options(const cti::Rect& field, const OracleOptions& o) {
   if (!(o.radius > 0.0) || !std::isfinite(o.radius)) throw std::invalid_argument("oracle: radius must be > 0");
   if (!(o.clearance_margin >= 0.0) || !(o.capture_radius >= 0.0) || !(o.cell >= 0.0))
     throw std::invalid_argument("oracle: clearance_margin, capture_radius and cell must be >= 0");
   if (o.headings < 4) throw std::invalid_argument("oracle: headings must be >= 4");
   if (!(field.width() > 0.0) || !(field.height() > 0.0)) throw std::invalid_argument("oracle: empty field");
+}
 
-  const double R = o.radius;
-  const int K = o.headings;
-  const double step = kTwoPi / K;
-  OracleResult res;
+inline Roadmap build_roadmap(const Vec2& target, const std::vector<Threat>& threats, const cti::Rect& field,
+                             const OracleOptions& o) {
+  Roadmap rm;
+  const double R = rm.R = o.radius;
+  const int K = rm.K = o.headings;
+  const double step = rm.step = kTwoPi / K;
+  rm.target = target;
 
   // The lattice covers the field, and a border around it when the path may leave the field.
   Rect lat = field;
@@ -408,20 +457,15 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
   double c = o.cell > 0.0 ? o.cell : std::max(std::min(R, field.diagonal() / 60.0), R * step / 17.0);
   const double c_states = std::sqrt(lat.width() * lat.height() * K / kMaxStates);
   c = std::max(c, c_states);
-  res.cell = c;
-  const double h = std::min(c, R) / 8.0;  // check spacing
-  const double reach = std::min(R * step + 3.0 * c, 24.0 * c);
+  rm.c = c;
+  const double h = rm.h = std::min(c, R) / 8.0;  // check spacing
+  const double reach = rm.reach = std::min(R * step + 3.0 * c, 24.0 * c);
   const int M = static_cast<int>(std::ceil(reach / c));
-  const long nx = static_cast<long>(std::floor(lat.width() / c)) + 1;
-  const long ny = static_cast<long>(std::floor(lat.height() / c)) + 1;
-  const double x0 = lat.x_min + 0.5 * (lat.width() - (nx - 1) * c);
-  const double y0 = lat.y_min + 0.5 * (lat.height() - (ny - 1) * c);
-  const long N = nx * ny * K;
-  auto node_pose = [&](long n) {
-    const long k = n % K, ij = n / K;
-    return Pose{Vec2(x0 + (ij % nx) * c, y0 + (ij / nx) * c), k * step};
-  };
-
+  const long nx = rm.nx = static_cast<long>(std::floor(lat.width() / c)) + 1;
+  const long ny = rm.ny = static_cast<long>(std::floor(lat.height() / c)) + 1;
+  rm.x0 = lat.x_min + 0.5 * (lat.width() - (nx - 1) * c);
+  rm.y0 = lat.y_min + 0.5 * (lat.height() - (ny - 1) * c);
+  rm.N = nx * ny * K;
   // Links between lattice states: every Dubins shortest path of length <= reach, less those
   // that a chain of shorter ones reaches within kPruneSlack (a DP over the candidates in order
   // of length). With K a multiple of 4 those from the first quarter of headings are turned.
@@ -458,7 +502,8 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
     return ((static_cast<int64_t>(k) * (2 * M + 1) + (di + M)) * (2 * M + 1) + (dj + M)) * K + k2;
   };
   std::unordered_map<int64_t, double> best_chain;
-  std::vector<std::vector<Primitive>> prims(static_cast<size_t>(K));
+  std::vector<std::vector<Primitive>>& prims = rm.prims;
+  prims.assign(static_cast<size_t>(K), {});
   for (const Cand& x : cands) {
     double chain = std::numeric_limits<double>::infinity();
     for (const Primitive& a : prims[static_cast<size_t>(x.k)]) {
@@ -484,15 +529,50 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
                   "lattice %.3g m x %d headings (%ldx%ld positions%s), Dubins links of <= %.3g m (%zu-%zu a state), "
                   "checks every %.3g m",
                   c, K, nx, ny, o.keep_in_field ? "" : ", field and border", reach, links_min, links_max, h);
-    res.resolution = buf;
+    rm.resolution = buf;
   }
 
-  const double start_reach = std::max(reach, 2.0 * R + 2.0 * c);
+  const double start_reach = rm.start_reach = std::max(reach, 2.0 * R + 2.0 * c);
   const double bitmap_pad = o.keep_in_field ? 2.0 * h : start_reach + 3.0 * R;
   const Rect region{lat.x_min - bitmap_pad, lat.y_min - bitmap_pad, lat.x_max + bitmap_pad, lat.y_max + bitmap_pad};
   double g = h;
   g = std::max(g, std::sqrt(region.width() * region.height() / 4e6));  // at most ~4M bitmap cells
-  const FreeSpace free(threats, field, target, o, h, region, g);
+  rm.free.emplace(threats, field, target, o, h, region, g);
+  return rm;
+
+}
+
+}  // namespace reach_detail
+
+// A path from (start, start_heading) to `target` whose turns all have radius >= o.radius, that
+// stays o.clearance_margin outside every threat's lethal radius (every threat counts, whatever
+// its detection), inside `field` with keep_in_field, and outside o.capture_radius of the target
+// until its final straight leg; or found = false when the lattice holds none. The lattice:
+// spacing `cell` (see OracleOptions), x o.headings headings, links the Dubins shortest paths of
+// length <= R * 2 pi / headings + 3 cells (at most 24 cells) less those a chain of shorter
+// links reaches within 2%; the start is linked to every state within max(that, 2R + 2 cells);
+// checks every min(cell, R) / 8. Without keep_in_field the lattice reaches min(2R, a quarter of
+// the field) beyond the field. A start within the capture radius is found with no flight (the
+// samples {start, target}). Throws std::invalid_argument for options it cannot use, and
+// std::logic_error if its own path fails the exact check of its dense samples (a bug).
+inline OracleResult find_safe_flyable_path(const Vec2& start, double start_heading, const Vec2& target,
+                                           const std::vector<Threat>& threats, const cti::Rect& field,
+                                           const OracleOptions& o) {
+  using namespace reach_detail;
+  check_oracle_options(field, o);
+  const Roadmap rm = build_roadmap(target, threats, field, o);
+  const double R = rm.R;
+  const int K = rm.K;
+  const long N = rm.N, nx = rm.nx, ny = rm.ny;
+  const double c = rm.c;
+  const auto& prims = rm.prims;
+  const FreeSpace& free = *rm.free;
+  const long layers = o.through_loop ? 2 : 1;  // layer 1: the loop has been flown
+  auto node_pose = [&](long n) { return rm.node_pose(n); };
+  auto link_clear = [&](const Link& l, bool goal) { return rm.link_clear(l, goal); };
+  OracleResult res;
+  res.cell = c;
+  res.resolution = rm.resolution;
 
   if ((start - target).norm() <= o.capture_radius) {
     // Already captured: the mission is over where it starts.
@@ -506,31 +586,20 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
     return res;
   }
 
-  // A link is clear when every check sample is (see FreeSpace). The goal link's straight leg
-  // is checked from the target back, where a blocked target is blocked, and without the
-  // capture disc: on it the distance to the target only falls, so it may end inside.
-  auto link_clear = [&](const Link& l, bool goal) {
-    Pose q = l.from;
-    for (int i = 0; i < l.count; ++i) {
-      const Piece& pc = l.pieces[i];
-      if (goal && pc.turn == 0) {
-        const Vec2 u(std::cos(q.psi), std::sin(q.psi));
-        const long n = std::max(1L, static_cast<long>(std::ceil(pc.length / h - 1e-9)));
-        for (long k = 0; k < n; ++k)
-          if (!free.ok(target - (pc.length * k / n) * u, false)) return false;
-      } else if (!for_each_sample(q, pc, R, h, [&](const Vec2& p) { return free.ok(p, true); })) {
-        return false;
-      }
-      q = along(q, pc.turn, pc.length, R);
-    }
-    return true;
-  };
-
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(static_cast<size_t>(N), inf);
-  std::vector<int> pred(static_cast<size_t>(N), -2);  // -1: linked from the start
-  std::vector<int> via(static_cast<size_t>(N), -1);   // primitive index, or start link index
-  std::vector<char> closed(static_cast<size_t>(N), 0);
+  std::vector<double> dist(static_cast<size_t>(layers * N), inf);
+  std::vector<int> pred(static_cast<size_t>(layers * N), -2);  // -1: linked from the start
+  std::vector<int> via(static_cast<size_t>(layers * N), -1);   // primitive index, start link index, or loop side
+  std::vector<char> closed(static_cast<size_t>(layers * N), 0);
+  auto loop_link = [&](const Pose& at, int side) {
+    Link l;
+    l.from = at;
+    l.pieces[0] = {side, kTwoPi * R};
+    l.count = 1;
+    l.length = kTwoPi * R;
+    l.word = "loop";
+    return l;
+  };
   std::vector<Link> start_links;
   using Entry = std::pair<double, long>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
@@ -547,30 +616,18 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
     }
   };
 
-  try_goal(start_pose, 0.0, -1);
-  // The start pose to every lattice state near it (reach enough for a turn about at R).
-  {
-    const long i0 = std::max(0L, static_cast<long>(std::floor((start.x() - start_reach - x0) / c)));
-    const long i1 = std::min(nx - 1, static_cast<long>(std::ceil((start.x() + start_reach - x0) / c)));
-    const long j0 = std::max(0L, static_cast<long>(std::floor((start.y() - start_reach - y0) / c)));
-    const long j1 = std::min(ny - 1, static_cast<long>(std::ceil((start.y() + start_reach - y0) / c)));
-    for (long j = j0; j <= j1; ++j)
-      for (long i = i0; i <= i1; ++i) {
-        const Vec2 p(x0 + i * c, y0 + j * c);
-        if ((p - start).norm() > start_reach) continue;
-        for (int k = 0; k < K; ++k) {
-          const long n = (j * nx + i) * K + k;
-          auto l = dubins_shortest(start_pose, {p, k * step}, R);
-          if (!l || l->length > start_reach + M_PI * R) continue;
-          if (l->length >= dist[static_cast<size_t>(n)] || l->length + heuristic(p) >= best_goal) continue;
-          if (!link_clear(*l, false)) continue;
-          dist[static_cast<size_t>(n)] = l->length, pred[static_cast<size_t>(n)] = -1;
-          via[static_cast<size_t>(n)] = static_cast<int>(start_links.size());
-          start_links.push_back(*l);
-          open.push({l->length + heuristic(p), n});
-        }
-      }
-  }
+  if (!o.through_loop) try_goal(start_pose, 0.0, -1);
+  rm.for_each_start_link(
+      start_pose,
+      [&](long n, double length) {
+        return length < dist[static_cast<size_t>(n)] && length + heuristic(rm.node_pose(n).p) < best_goal;
+      },
+      [&](long n, const Link& l) {
+        dist[static_cast<size_t>(n)] = l.length, pred[static_cast<size_t>(n)] = -1;
+        via[static_cast<size_t>(n)] = static_cast<int>(start_links.size());
+        start_links.push_back(l);
+        open.push({l.length + heuristic(rm.node_pose(n).p), n});
+      });
 
   while (!open.empty()) {
     const auto [f, u] = open.top();
@@ -581,17 +638,30 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
     ++res.expanded;
     const double gu = dist[static_cast<size_t>(u)];
     const Pose pu = node_pose(u);
-    try_goal(pu, gu, u);
-    const long k = u % K, iu = (u / K) % nx, ju = (u / K) / nx;
+    const long layer = u / N, base = layer * N;
+    if (!o.through_loop || layer == 1) try_goal(pu, gu, u);
+    if (o.through_loop && layer == 0) {
+      // The loop at this state, either way round, into layer 1 at the same state.
+      const long w = u + N;
+      for (int side : {1, -1}) {
+        const double gw = gu + kTwoPi * R;
+        if (closed[static_cast<size_t>(w)] || gw >= dist[static_cast<size_t>(w)] || gw + heuristic(pu.p) >= best_goal) continue;
+        if (!link_clear(loop_link(pu, side), false)) continue;
+        dist[static_cast<size_t>(w)] = gw, pred[static_cast<size_t>(w)] = static_cast<int>(u);
+        via[static_cast<size_t>(w)] = side;
+        open.push({gw + heuristic(pu.p), w});
+      }
+    }
+    const long k = u % K, iu = ((u % N) / K) % nx, ju = ((u % N) / K) / nx;
     const auto& ps = prims[static_cast<size_t>(k)];
     for (size_t pi = 0; pi < ps.size(); ++pi) {
       const Primitive& pr = ps[pi];
       const long iv = iu + pr.di, jv = ju + pr.dj;
       if (iv < 0 || jv < 0 || iv >= nx || jv >= ny) continue;
-      const long v = (jv * nx + iv) * K + pr.k2;
+      const long v = base + (jv * nx + iv) * K + pr.k2;
       if (closed[static_cast<size_t>(v)]) continue;
       const double gv = gu + pr.length;
-      const Vec2 pv(x0 + iv * c, y0 + jv * c);
+      const Vec2 pv(rm.x0 + iv * c, rm.y0 + jv * c);
       if (gv >= dist[static_cast<size_t>(v)] || gv + heuristic(pv) >= best_goal) continue;
       bool clear = true;
       for (const Vec2& off : pr.offsets)
@@ -614,6 +684,11 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
     if (p == -1) {
       chain.push_back(start_links[static_cast<size_t>(via[static_cast<size_t>(n)])]);
       break;
+    }
+    if (n >= N && p < N) {  // the loop
+      chain.push_back(loop_link(node_pose(p), via[static_cast<size_t>(n)]));
+      n = p;
+      continue;
     }
     Link l = prims[static_cast<size_t>(p % K)][static_cast<size_t>(via[static_cast<size_t>(n)])].link;
     l.from = node_pose(p);
@@ -643,6 +718,110 @@ inline OracleResult find_safe_flyable_path(const Vec2& start, double start_headi
       throw std::logic_error("reachability oracle: its path passes through the capture disc before its end");
   }
   return res;
+}
+
+// The lengths of the paths find_safe_flyable_path's lattice holds from (start, start_heading)
+// to `target`, not only the shortest: paths may wander, circle and cross themselves, under the
+// same rules (turns >= R, clear by the margin, in the field, outside the capture disc until
+// the final leg). Each length is exact (the sum of the path's links); lengths are kept to
+// one per `bin` metres at each lattice state, so two paths whose lengths differ by less than
+// that may be represented by one. Paths longer than max_length are not followed.
+struct ReachableLengths {
+  std::vector<double> lengths;  // ascending, at most one per bin
+  double bin = 0.0, max_length = 0.0;
+  std::string resolution;
+  long entries = 0;  // (state, length bin) pairs reached
+};
+
+inline ReachableLengths reachable_lengths(const Vec2& start, double start_heading, const Vec2& target,
+                                          const std::vector<Threat>& threats, const cti::Rect& field,
+                                          const OracleOptions& o, double max_length, double bin) {
+  using namespace reach_detail;
+  check_oracle_options(field, o);
+  if (!(bin > 0.0) || !(max_length > 0.0) || max_length / bin > 1e5)
+    throw std::invalid_argument("oracle: bin and max_length must be > 0, with at most 1e5 bins");
+  const Roadmap rm = build_roadmap(target, threats, field, o);
+  ReachableLengths out;
+  out.bin = bin, out.max_length = max_length;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "; lengths to %.3g m in bins of %.3g m", max_length, bin);
+  out.resolution = rm.resolution + buf;
+  const Pose start_pose{start, start_heading};
+  if (!rm.free->ok(start, true)) return out;
+  const long B = static_cast<long>(std::ceil(max_length / bin)) + 1;
+  const long N = rm.N;
+  auto bin_of = [&](double L) { return static_cast<long>(L / bin); };
+  // Per (state, bin): reached (a bit); the exact length travels with the state in its bin's
+  // bucket.
+  std::vector<std::uint64_t> seen(static_cast<size_t>((N * B + 63) / 64), 0);
+  std::vector<std::vector<std::pair<int, double>>> bucket(static_cast<size_t>(B));
+  auto reach = [&](long n, double L) {
+    if (!(L <= max_length)) return;
+    const long b = bin_of(L);
+    const size_t bit = static_cast<size_t>(n * B + b);
+    if (seen[bit / 64] >> (bit % 64) & 1U) return;
+    seen[bit / 64] |= std::uint64_t{1} << (bit % 64);
+    ++out.entries;
+    bucket[static_cast<size_t>(b)].push_back({static_cast<int>(n), L});
+  };
+  std::vector<char> goal_seen(static_cast<size_t>(B), 0);
+  auto arrive = [&](double L) {
+    if (!(L <= max_length)) return;
+    char& done = goal_seen[static_cast<size_t>(bin_of(L))];
+    if (done) return;
+    done = 1;
+    out.lengths.push_back(L);
+  };
+  // Clear links and goal links, each checked once per state.
+  size_t most = 0;
+  for (const auto& v : rm.prims) most = std::max(most, v.size());
+  std::vector<signed char> clear(static_cast<size_t>(N) * most, -1);
+  std::vector<std::array<double, 2>> goal(static_cast<size_t>(N), {std::nan(""), std::nan("")});
+  std::vector<char> goal_done(static_cast<size_t>(N), 0);
+  auto goal_lengths = [&](const Pose& p) {
+    std::array<double, 2> g{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    int i = 0;
+    for (int turn : {1, -1}) {
+      auto l = turn_then_straight(p, target, rm.R, turn);
+      if (l && rm.link_clear(*l, true)) g[static_cast<size_t>(i)] = l->length;
+      ++i;
+    }
+    return g;
+  };
+  for (double gl : goal_lengths(start_pose)) arrive(gl);
+  rm.for_each_start_link(start_pose, [](long, double) { return true; }, [&](long n, const Link& l) { reach(n, l.length); });
+  for (long b = 0; b < B; ++b) {
+    auto& here = bucket[static_cast<size_t>(b)];
+    for (size_t e = 0; e < here.size(); ++e) {
+      const long u = here[e].first;
+      const double L = here[e].second;
+      const Pose pu = rm.node_pose(u);
+      if (!goal_done[static_cast<size_t>(u)]) goal[static_cast<size_t>(u)] = goal_lengths(pu), goal_done[static_cast<size_t>(u)] = 1;
+      for (double gl : goal[static_cast<size_t>(u)]) arrive(L + gl);
+      const long k = u % rm.K, iu = (u / rm.K) % rm.nx, ju = (u / rm.K) / rm.nx;
+      const auto& ps = rm.prims[static_cast<size_t>(k)];
+      for (size_t pi = 0; pi < ps.size(); ++pi) {
+        const Primitive& pr = ps[pi];
+        const long iv = iu + pr.di, jv = ju + pr.dj;
+        if (iv < 0 || jv < 0 || iv >= rm.nx || jv >= rm.ny) continue;
+        if (!(L + pr.length <= max_length)) continue;
+        signed char& ok = clear[static_cast<size_t>(u) * most + pi];
+        if (ok < 0) {
+          ok = 1;
+          for (const Vec2& off : pr.offsets)
+            if (!rm.free->ok(pu.p + off, true)) {
+              ok = 0;
+              break;
+            }
+        }
+        if (ok) reach((jv * rm.nx + iv) * rm.K + pr.k2, L + pr.length);
+      }
+    }
+    here.clear();
+    here.shrink_to_fit();
+  }
+  std::sort(out.lengths.begin(), out.lengths.end());
+  return out;
 }
 
 }  // namespace cti::testing_support

@@ -205,6 +205,78 @@ TEST(Oracle, OpenFieldFindsAFlyablePath) {
   }
 }
 
+// With through_loop the path flies one full circle of radius R somewhere: it is as valid as
+// any path, at least 2 pi R longer than the shortest, and absent where no circle fits.
+TEST(Oracle, ThroughLoopFliesOneClearCircle) {
+  for (double R : {3.0, 10.0}) {
+    Query q;
+    q.start = Vec2(10, 50), q.heading = 0.0, q.target = Vec2(90, 50);
+    q.threats = {disc("T1", 50, 50, 8.0)};
+    q.options = options_with(R);
+    const OracleResult plain = q.run();
+    EXPECT_VALID_PATH(q, plain);
+    q.options.through_loop = true;
+    const OracleResult looped = q.run();
+    EXPECT_VALID_PATH(q, looped);
+    EXPECT_GE(looped.length, plain.length + 2.0 * M_PI * R - 1e-6) << q.describe();
+    // The samples turn through at least a full circle more than the shortest path's.
+    auto total_turn = [](const std::vector<Vec2>& s) {
+      double t = 0.0;
+      for (size_t i = 1; i + 1 < s.size(); ++i) t += std::abs(turn_between(s[i] - s[i - 1], s[i + 1] - s[i]));
+      return t;
+    };
+    EXPECT_GE(total_turn(looped.samples), 2.0 * M_PI - 1e-6) << q.describe();
+  }
+  // A corridor 1.8 R high: the straight path fits, no circle of radius R does.
+  Query q;
+  const double R = 10.0;
+  q.field = Rect{0.0, 0.0, 100.0, 1.8 * R};
+  q.start = Vec2(5, 0.9 * R), q.heading = 0.0, q.target = Vec2(95, 0.9 * R);
+  q.options = options_with(R);
+  EXPECT_VALID_PATH(q, q.run());
+  q.options.through_loop = true;
+  const OracleResult none = q.run();
+  EXPECT_FALSE(none.found) << q.describe() << "\n" << none.describe();
+}
+
+// The lengths the lattice holds: the least is the shortest path's (to the bins' rounding), an
+// open field gives every length from a little past it on, and a corridor too narrow to turn
+// in gives only the straight run.
+TEST(OracleLengths, OpenFieldReachesEveryLengthAndACorridorOnlyTheStraightRun) {
+  Query q;
+  q.start = Vec2(20, 50), q.heading = 0.0, q.target = Vec2(80, 50);
+  q.threats = {disc("T1", 50, 20, 6.0)};
+  q.options = options_with(5.0);
+  q.options.headings = 16;
+  const OracleResult shortest = q.run();
+  ASSERT_TRUE(shortest.found);
+  const double bin = 0.25, most = 200.0;
+  const ReachableLengths r = reachable_lengths(q.start, q.heading, q.target, q.threats, q.field, q.options, most, bin);
+  ASSERT_FALSE(r.lengths.empty()) << r.resolution;
+  EXPECT_GE(r.lengths.front(), shortest.length - 1e-9) << r.resolution;
+  EXPECT_LE(r.lengths.front(), shortest.length + 20 * bin) << r.resolution;
+  EXPECT_LE(r.lengths.back(), most);
+  double widest = 0.0, at = 0.0;
+  for (size_t i = 1; i < r.lengths.size(); ++i)
+    if (r.lengths[i] > shortest.length + 2.0 * M_PI * 5.0 && r.lengths[i] - r.lengths[i - 1] > widest)
+      widest = r.lengths[i] - r.lengths[i - 1], at = r.lengths[i - 1];
+  EXPECT_LE(widest, 1.0) << "a gap of " << widest << " m after " << at << " m; " << r.resolution;
+  EXPECT_GE(r.lengths.back(), most - 1.0) << r.resolution;
+
+  Query corridor;
+  const double R = 10.0;
+  corridor.field = Rect{0.0, 0.0, 100.0, 1.8 * R};
+  corridor.start = Vec2(5, 0.9 * R), corridor.heading = 0.0, corridor.target = Vec2(95, 0.9 * R);
+  corridor.options = options_with(R, 0.5, 1.0);
+  corridor.options.headings = 16;
+  const ReachableLengths c =
+      reachable_lengths(corridor.start, corridor.heading, corridor.target, corridor.threats, corridor.field,
+                        corridor.options, 400.0, bin);
+  ASSERT_FALSE(c.lengths.empty()) << c.resolution;
+  // Gentle weaves fit in 1.8 R, a turn back does not: nothing near 90 m + 2 pi R.
+  EXPECT_LE(c.lengths.back(), 90.0 + M_PI * R) << c.resolution;
+}
+
 TEST(Oracle, AutomaticCellFollowsRAndTheField) {
   Query q;
   q.start = Vec2(10, 10), q.target = Vec2(90, 90);
