@@ -5,8 +5,12 @@
 //   (reachability_oracle.hpp, Dubins links over a lattice; no code shared with the planner's
 //   fallback): where it finds a safe flyable path the refusal is false;
 // - every "no common TOT" refusal is checked against the same search: where the paths it
-//   finds for the vehicles, each flown at some speed in range, share a time, the refusal is
-//   false (a one-sided check: it finds no plan that needs extension);
+//   finds for the vehicles (the shortest, and with extension on the shortest through a
+//   loiter loop, flown once or more), each at some speed in range, share a time, the refusal
+//   is false (one-sided: it does not try detours or other lengthenings);
+// - at turn radius = threat spacing with extension on, where loops seldom fit, every "no
+//   common TOT" refusal is checked against every length the independent lattice holds for
+//   each vehicle (reachable_lengths: any safe curvature-bounded path, however it wanders);
 // - every plan passes the walk of plan_walk.hpp, the field included;
 // - more loop counts than the planner offers find no cheaper team;
 // - the team cost does not rise with k on nested candidate lists;
@@ -116,25 +120,39 @@ TEST(Completeness, NoSafePathRefusalsAreConfirmedByAnIndependentSearch) {
         ++no_path;
       } else {
         // The other refusal: no common TOT, which extension (when on) could not reach. The
-        // independent search's path of every vehicle, flown at any speed in range, spans
-        // [L / v_max, L / v_min]; where those spans share a time, that plan exists and the
-        // refusal is false.
+        // independent search's shortest path of every vehicle, flown at any speed in range,
+        // spans [L / v_max, L / v_min]; with extension on, so does its shortest path through
+        // a loiter loop of radius R, flown with 1, 2, ... loops. Where those spans share a
+        // time for every vehicle, that plan exists and the refusal is false.
         EXPECT_NE(what.find("no common time-over-target"), std::string::npos) << m.tag << ": " << what;
-        double lo = -INFINITY, hi = INFINITY;
+        std::vector<std::pair<double, double>> common{{-INFINITY, INFINITY}};
         std::string spans;
         for (const VehicleSpec& v : s.vehicles) {
-          const testing_support::OracleResult r = testing_support::find_safe_flyable_path(
-              v.start, v.start_heading, v.target, st.known_threats, s.field, oracle_options(s, v));
-          if (!r.found) {
-            lo = INFINITY;
-            break;
+          std::vector<std::pair<double, double>> own;
+          testing_support::OracleOptions oo = oracle_options(s, v);
+          const testing_support::OracleResult r =
+              testing_support::find_safe_flyable_path(v.start, v.start_heading, v.target, st.known_threats, s.field, oo);
+          if (r.found) own.push_back({r.length / v.v_max, r.length / v.v_min});
+          if (s.planner.allow_extension) {
+            oo.through_loop = true;
+            const testing_support::OracleResult l =
+                testing_support::find_safe_flyable_path(v.start, v.start_heading, v.target, st.known_threats, s.field, oo);
+            const double loop = 2.0 * M_PI * oo.radius;
+            // 200 loop counts: far past the times any other vehicle reaches.
+            for (int n = 0; l.found && n < 200; ++n) own.push_back({(l.length + n * loop) / v.v_max, (l.length + n * loop) / v.v_min});
+            if (l.found) spans += " " + v.id + " through a loop: " + std::to_string(l.length) + " m;";
           }
-          lo = std::max(lo, r.length / v.v_max);
-          hi = std::min(hi, r.length / v.v_min);
-          spans += " " + v.id + ": " + std::to_string(r.length / v.v_max) + "-" + std::to_string(r.length / v.v_min) + " s";
+          if (r.found) spans += " " + v.id + ": " + std::to_string(r.length) + " m;";
+          std::vector<std::pair<double, double>> next;
+          for (const auto& a : common)
+            for (const auto& b : own)
+              if (std::max(a.first, b.first) <= std::min(a.second, b.second))
+                next.push_back({std::max(a.first, b.first), std::min(a.second, b.second)});
+          common = std::move(next);
         }
-        EXPECT_GT(lo, hi) << m.tag << ": the planner finds no common TOT, but the independent search's paths all "
-                          << "make " << lo << " s (" << spans << "); the refusal: " << what;
+        EXPECT_TRUE(common.empty()) << m.tag << ": the planner finds no common TOT, but the independent search's "
+                                    << "paths all make " << (common.empty() ? 0.0 : common.front().first) << " s ("
+                                    << spans << "); the refusal: " << what;
         ++no_tot;
       }
       std::cout << "refused (" << m.tag << "): " << what.substr(0, 200) << "\n";
@@ -144,6 +162,103 @@ TEST(Completeness, NoSafePathRefusalsAreConfirmedByAnIndependentSearch) {
             << confirmed << " vehicles confirmed by the independent search), " << no_tot
             << " for want of a common TOT\n";
   EXPECT_GT(planned, generated / 2);
+}
+
+// The hardest regime for timing: turn radius equal to the threat spacing, lethal radius 0.25
+// to 0.4 of it, extension on. Where loops seldom fit, a refusal for want of a common TOT is
+// checked against every length the independent lattice holds for each vehicle (any
+// curvature-bounded safe path, however it wanders; reachable_lengths), within a horizon of
+// twice the slowest vehicle's shortest time: where the spans [L / v_max, L / v_min] of those
+// lengths share a time for all vehicles, a plan existed and the refusal is false.
+TEST(Completeness, NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength) {
+  std::mt19937 rng(4051);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int planned = 0, refused = 0, no_tot = 0, generated = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    RandomScenarioParams p;
+    p.threats = 30;
+    p.vehicles = 2 + trial % 2;
+    p.k = 10;
+    const double spacing = std::sqrt(p.width * p.height / p.threats);
+    const double lethal_ratio = 0.25 + 0.15 * u(rng);
+    p.lethal_radius = lethal_ratio * spacing;
+    p.v_min = 1.0;
+    p.v_max = trial % 3 == 0 ? 1.02 : 1.3;
+    p.psi_dot_max = p.v_max / spacing;
+    const unsigned seed = 9000 + static_cast<unsigned>(trial);
+    std::ostringstream tag;
+    tag << "seed " << seed << ": " << p.vehicles << " vehicles, R = spacing = " << spacing << " m, lethal / spacing "
+        << lethal_ratio << ", v_max " << p.v_max;
+    Scenario s;
+    try {
+      s = random_scenario(p, seed, "timing-" + std::to_string(trial));
+    } catch (const std::exception&) {
+      continue;
+    }
+    s.planner.allow_extension = true;
+    validate_scenario(s);
+    ++generated;
+    const PlanningState st = PlanningState::initial(s);
+    try {
+      const TeamPlan plan = DecoupledFormulation().plan(s, st);
+      ++planned;
+      const testing_support::WalkResult w = testing_support::walk_plan(s, st, plan);
+      EXPECT_TRUE(w.ok()) << tag.str() << ": " << w.summary();
+      continue;
+    } catch (const PlanningError& e) {
+      ++refused;
+      const std::string what = e.what();
+      if (what.find("no common time-over-target") == std::string::npos) {
+        // The other refusal: a vehicle with no safe path, which the independent search must confirm.
+        bool named = false;
+        for (const VehicleSpec& v : s.vehicles) {
+          if (what.find("vehicle " + v.id + " has no safe path") == std::string::npos) continue;
+          named = true;
+          const testing_support::OracleResult r = testing_support::find_safe_flyable_path(
+              v.start, v.start_heading, v.target, st.known_threats, s.field, oracle_options(s, v));
+          EXPECT_FALSE(r.found) << tag.str() << ": the planner says vehicle " << v.id
+                                << " has no safe path, the independent search found one (" << r.describe() << ")";
+        }
+        EXPECT_TRUE(named) << tag.str() << ": " << what;
+        continue;
+      }
+      ++no_tot;
+      double horizon = 0.0;
+      std::vector<double> shortest;
+      for (const VehicleSpec& v : s.vehicles) {
+        const testing_support::OracleResult r = testing_support::find_safe_flyable_path(
+            v.start, v.start_heading, v.target, st.known_threats, s.field, oracle_options(s, v));
+        shortest.push_back(r.found ? r.length : INFINITY);
+        horizon = std::max(horizon, 2.0 * (r.found ? r.length : 0.0) / v.v_min);
+      }
+      if (std::any_of(shortest.begin(), shortest.end(), [](double L) { return std::isinf(L); })) continue;
+      std::vector<std::pair<double, double>> common{{-INFINITY, INFINITY}};
+      std::string spans;
+      for (const VehicleSpec& v : s.vehicles) {
+        const double most = v.v_max * horizon;
+        const testing_support::ReachableLengths r = testing_support::reachable_lengths(
+            v.start, v.start_heading, v.target, st.known_threats, s.field, oracle_options(s, v), most,
+            std::max(0.25, most / 1000.0));
+        std::vector<std::pair<double, double>> next;
+        for (double L : r.lengths)
+          for (const auto& a : common) {
+            const double lo = std::max(a.first, L / v.v_max), hi = std::min(a.second, L / v.v_min);
+            if (lo <= hi) next.push_back({lo, hi});
+          }
+        common = std::move(next);
+        spans += " " + v.id + ": " + std::to_string(r.lengths.size()) + " lengths from " +
+                 (r.lengths.empty() ? std::string("-") : std::to_string(r.lengths.front())) + " m;";
+        if (common.empty()) break;
+      }
+      EXPECT_TRUE(common.empty()) << tag.str() << ": the planner finds no common TOT, but the independent lattice has "
+                                  << "paths for every vehicle that arrive at " << (common.empty() ? 0.0 : common.front().first)
+                                  << " s (" << spans << "); the refusal: " << what;
+      std::cout << "refused (" << tag.str() << "): " << what.substr(0, 160) << "\n";
+    }
+  }
+  std::cout << generated << " missions at R = spacing with extension: " << planned << " planned, " << refused
+            << " refused, " << no_tot << " of them for want of a common TOT\n";
+  EXPECT_GT(planned, generated / 3);
 }
 
 // The plan's functions with every loop flown up to three times as often as offered: the

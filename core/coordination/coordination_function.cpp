@@ -142,13 +142,18 @@ CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const Ve
   std::vector<CoordinationPiece> pieces = f.pieces();
   for (const CoordinationPiece& p : f.pieces()) {
     if (p.extension || !p.flown || p.tot_max >= theta) continue;
-    // Slowest first: the radius that makes the length v_min tau.
-    const double r = (spec.v_min * tau - p.length) / (2.0 * M_PI);
-    const double radius = std::max(r, R);
-    if ((p.length + 2.0 * M_PI * radius) / tau > spec.v_max) continue;
-    const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius, target_keep_away(spec, env), env.exposure_cache.get());
-    if (!loop) continue;
-    pieces.push_back(looped_piece(p, spec, w, t0, *loop, 1));
+    // Slowest first: the loops that make the length v_min tau. One loop of the radius that
+    // does it needs the widest clear disc; n loops of radius just above R the narrowest.
+    const double extra = spec.v_min * tau - p.length;
+    const int most = std::max(1, static_cast<int>(std::floor(extra / (2.0 * M_PI * R))));
+    for (const int n : {most, 1}) {
+      const double radius = std::max(extra / (2.0 * M_PI * n), R);
+      if ((p.length + 2.0 * M_PI * radius * n) / tau > spec.v_max) continue;
+      const std::optional<LoiterLoop> loop = best_loiter_loop(*p.flown, *env.threats, env.field, lo, radius,
+                                                              target_keep_away(spec, env), env.exposure_cache.get());
+      if (loop) pieces.push_back(looped_piece(p, spec, w, t0, *loop, n));
+      if (most == 1) break;
+    }
   }
   return CoordinationFunction(f.vehicle(), t0, std::move(pieces));
 }

@@ -151,11 +151,12 @@ CoordinationFunction with_loiter_loops(const CoordinationFunction& f, const Vehi
                                        const CostParameters& cost, const FlightEnvironment& env,
                                        double reference_tot, int max_loops);
 
-// One more extension piece per path of f, sized so that its interval reaches theta: the
-// path with one loiter loop whose radius (at least R = v_max / psi_dot_max) makes its length
-// v_min (theta - t0), or, when that needs a radius below R, one loop of radius R flown at
-// (L + 2 pi R) / (theta - t0). Exact pieces like the others; a path whose loop cannot reach
-// theta within the speed range, or has no clear site, gets none.
+// Extension pieces per path of f, sized so that their intervals reach theta: the path with
+// n loiter loops whose radius (at least R = v_max / psi_dot_max) makes its length
+// v_min (theta - t0), for n = 1 (the widest loop) and for the most loops that still have a
+// radius >= R (the narrowest); when even one loop needs a radius below R, one loop of radius
+// R flown at (L + 2 pi R) / (theta - t0). Exact pieces like the others; a path whose loops
+// cannot reach theta within the speed range, or have no clear site, gets none.
 CoordinationFunction with_anchored_loops(const CoordinationFunction& f, const VehicleSpec& spec,
                                          const CostParameters& cost, const FlightEnvironment& env,
                                          double theta);

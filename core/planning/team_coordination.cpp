@@ -8,6 +8,7 @@
 #include "core/coordination/loop_bound.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "core/model/planning_error.hpp"
+#include "core/planning/fallback_candidate.hpp"
 #include "core/planning/per_vehicle.hpp"
 #include "core/planning/vehicle_plan.hpp"
 
@@ -244,11 +245,89 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     add_alternatives_to_all();
     extend_paths(s, tc, env, deadline, parallel);
   }
+  // Still none: a vehicle whose times are bounded (no path of it has room for a loop) gets a
+  // path through a loiter circle from the curvature-bounded search, and extension runs again.
+  std::vector<LoiterRoute> routes(s.vehicles.size());
+  if (team_feasible_set(tc.functions).empty() && s.planner.fallback_search) {
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+      if (std::isinf(tc.functions[i].feasible_set().back().hi)) return;
+      const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+      routes[i] = add_loiter_route_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                             stage.candidates[i], tc.functions[i],
+                                             deadline.unlimited() ? std::function<void()>() : interrupt);
+    }, parallel);
+    std::string routed;
+    for (size_t i = 0; i < s.vehicles.size(); ++i)
+      if (routes[i].found) routed += fmt::format("{}vehicle {}", routed.empty() ? "" : ", ", s.vehicles[i].id);
+    if (!routed.empty()) {
+      tc.notes += (tc.notes.empty() ? "" : "; ") +
+                  ("no loop fitted on any path of " + routed + ": a path through a loiter circle from the curvature-bounded search");
+      extend_paths(s, tc, env, deadline, parallel);
+    }
+  }
+  // Still none: a vehicle whose times miss those the rest of the team shares (or, where the
+  // rest share none, those of the vehicle that arrives latest at the earliest) gets paths whose
+  // lengths reach them (add_timed_route_candidates; at most two rounds: the first may give the
+  // rest a common time that a second round can then meet).
+  std::vector<TimedRoute> timed(s.vehicles.size());
+  for (int round = 0; round < 2 && team_feasible_set(tc.functions).empty() && s.planner.fallback_search; ++round) {
+    std::vector<std::vector<Interval>> lengths(s.vehicles.size());
+    // The vehicle whose earliest time is latest: no team arrives before it. Where the rest of
+    // the team shares no time either, the others aim at its times.
+    size_t latest = 0;
+    for (size_t i = 1; i < s.vehicles.size(); ++i)
+      if (tc.functions[i].feasible_set().front().lo > tc.functions[latest].feasible_set().front().lo) latest = i;
+    for (size_t i = 0; i < s.vehicles.size(); ++i) {
+      std::vector<CoordinationFunction> rest;
+      for (size_t j = 0; j < s.vehicles.size(); ++j)
+        if (j != i) rest.push_back(tc.functions[j]);
+      std::vector<Interval> others = team_feasible_set(rest);
+      if (others.empty() && i != latest) others = tc.functions[latest].feasible_set();
+      if (others.empty() || !intersect(others, tc.functions[i].feasible_set()).empty()) continue;
+      const VehicleSpec& v = s.vehicles[i];
+      for (const Interval& iv : others) {
+        const double lo = v.v_min * (iv.lo - state.time);
+        const double hi = v.v_max * ((std::isfinite(iv.hi) ? iv.hi : 2.0 * iv.lo) - state.time);
+        if (hi > lo && hi > 0.0) lengths[i].push_back({std::max(lo, 0.0), hi});
+      }
+    }
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+      if (lengths[i].empty()) return;
+      const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+      const TimedRoute r = add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                                      lengths[i], stage.candidates[i], tc.functions[i],
+                                                      deadline.unlimited() ? std::function<void()>() : interrupt);
+      timed[i].ran = timed[i].ran || r.ran;
+      timed[i].found += r.found;
+      timed[i].waypoints_tried += r.waypoints_tried;
+      timed[i].searches += r.searches;
+    }, parallel);
+    if (std::any_of(timed.begin(), timed.end(), [](const TimedRoute& r) { return r.found > 0; }))
+      extend_paths(s, tc, env, deadline, parallel);
+  }
+  {
+    std::string routed;
+    for (size_t i = 0; i < s.vehicles.size(); ++i)
+      if (timed[i].found > 0) routed += fmt::format("{}vehicle {}", routed.empty() ? "" : ", ", s.vehicles[i].id);
+    if (!routed.empty())
+      tc.notes += (tc.notes.empty() ? "" : "; ") +
+                  ("no path, loop or detour of " + routed + " met the team's times: paths through a waypoint, "
+                   "from the curvature-bounded search, of the lengths that do");
+  }
   if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
+    std::string searched;
+    for (size_t i = 0; i < s.vehicles.size(); ++i)
+      if ((routes[i].ran && !routes[i].found) || (timed[i].ran && timed[i].found == 0))
+        searched += fmt::format("{}{} ({} loiter circle(s), {} search(es) for a length, {} waypoint(s) tried)",
+                                searched.empty() ? "" : ", ", s.vehicles[i].id, routes[i].circles_tried,
+                                timed[i].searches, timed[i].waypoints_tried);
     throw PlanningError(still + "; with planner.allow_extension on, no loiter loop or detour fits where it is needed "
                         "(inside the field, outside every lethal radius by planner.clearance_margin and outside twice "
-                        "the target's capture radius)");
+                        "the target's capture radius)" +
+                        (searched.empty() ? std::string()
+                                          : ", and the curvature-bounded search found no path through a clear loiter "
+                                            "circle, and none of a length that meets the others, for " + searched));
   }
   offer_useful_loop_counts(s, tc, deadline);
   if (tc.loop_counts_capped)
