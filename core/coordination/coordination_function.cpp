@@ -200,7 +200,19 @@ std::shared_ptr<const FlownPath> lengthened_by_waypoint(const FlownPath& base, c
   }
   const double reach = std::max(env.field.diagonal(), hi);
   std::shared_ptr<const FlownPath> best;
+  // A pushed point inside a lethal radius (plus the margin) or outside the field gives no
+  // acceptable path in all but rare cases (a corner's arc cutting it off): checked first,
+  // with one grid query, since every build is a whole flown path.
+  const auto point_ok = [&](const Vec2& q) {
+    if (env.keep_in_field && !env.field.contains(q)) return false;
+    const auto distance = [&](const Vec2& t) { return (t - q).norm(); };
+    if (env.exposure_cache) return env.exposure_cache->grid().nearest(q, q, distance).value >= env.clearance_margin;
+    for (const Threat& t : *env.threats)
+      if (distance(t.position) - t.lethal_radius < env.clearance_margin) return false;
+    return true;
+  };
   for (const Site& site : sites) {
+    const auto pushed_ok = [&](double delta) { return point_ok(site.origin + delta * site.dir); };
     const auto build = [&](double delta) {
       std::vector<Vec2> v = wps;
       const Vec2 q = site.origin + delta * site.dir;
@@ -213,6 +225,7 @@ std::shared_ptr<const FlownPath> lengthened_by_waypoint(const FlownPath& base, c
     double a = 0.0, b = std::max(0.5 * (lo - base.length), 1e-6 * reach);
     std::optional<FlownPath> hit;
     for (int k = 0; k < 40 && b <= reach; ++k, b *= 2.0) {
+      if (!pushed_ok(b)) break;
       FlownPath f = build(b);
       if (!f.flyable) break;
       if (f.length >= lo) {
@@ -224,6 +237,7 @@ std::shared_ptr<const FlownPath> lengthened_by_waypoint(const FlownPath& base, c
     if (!hit && b <= reach) {
       for (int k = 0; k < 48; ++k) {
         const double mid = 0.5 * (a + b);
+        if (!pushed_ok(mid)) break;
         FlownPath f = build(mid);
         if (!f.flyable) break;
         if (f.length < lo) a = mid;
