@@ -278,7 +278,11 @@ class Search {
     const Vec2 p(n.x, n.y);
     if (!((target_ - p).norm() > 0.0)) return false;
     std::vector<StartTurn> turns;
+    const Vec2 left(-std::sin(n.psi), std::cos(n.psi));
     for (int side : {1, -1}) {
+      // A target inside this side's turning circle has no tangent line (plan_start_turn would
+      // throw, which costs more than the whole check where many states lie near the target).
+      if ((target_ - (p + side * R_ * left)).norm() < R_) continue;
       try {
         turns.push_back(plan_start_turn(p, n.psi, target_, R_, side));
       } catch (const std::exception&) {

@@ -58,7 +58,8 @@ struct CurvatureSearchOptions {
   std::size_t max_lattice_states = 400000;  // bound on an automatic cell's finest lattice (see cell)
   // m: the path's length must lie in [min_length, max_length] (0 and infinity: any length).
   // With a window the lattice keys carry the length too (bins of 1.5 cells), the open list
-  // ranks states by how far their straight way on falls short of min_length, and a found
+  // ranks states by how far their straight way on falls short of min_length (then by cost),
+  // and a found
   // path is returned as the lattice flew it where straightening would make it too short:
   // a vehicle that must arrive later than its shortest path allows gets a longer one.
   double min_length = 0.0;
