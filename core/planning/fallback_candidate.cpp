@@ -220,6 +220,7 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
       if (!(timed.max_length > timed.min_length)) continue;
       CurvatureSearchResult r = search_curvature_bounded_path(a, state.heading, b, field, *env.exposure_cache, timed);
       ++out.searches;
+      out.over_budget = out.over_budget || (!r.report.found && !r.report.exhausted);
       if (!r.report.found) continue;
       r.path.message = fmt::format("from the curvature-bounded search for a path {:.4g}-{:.4g} m long, to meet the team's time",
                                    timed.min_length, timed.max_length);

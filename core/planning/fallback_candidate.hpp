@@ -56,6 +56,7 @@ struct TimedRoute {
   bool ran = false;
   int found = 0;           // routes added
   int searches = 0;        // searches for a path of a wanted length
+  bool over_budget = false;  // one of them stopped at its expansion budget: "none" is then no proof
   int waypoints_tried = 0;
 };
 

@@ -288,7 +288,8 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
       for (const Interval& iv : others) {
         const double lo = v.v_min * (iv.lo - state.time);
         const double hi = v.v_max * ((std::isfinite(iv.hi) ? iv.hi : 2.0 * iv.lo) - state.time);
-        if (hi > lo && hi > 0.0) lengths[i].push_back({std::max(lo, 0.0), hi});
+        // No path is shorter than the straight line to the target.
+        if (hi > lo && hi > (v.target - state.vehicles[i].position).norm()) lengths[i].push_back({std::max(lo, 0.0), hi});
       }
     }
     for_each_vehicle(s.vehicles.size(), [&](size_t i) {
@@ -301,6 +302,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
       timed[i].found += r.found;
       timed[i].waypoints_tried += r.waypoints_tried;
       timed[i].searches += r.searches;
+      timed[i].over_budget = timed[i].over_budget || r.over_budget;
     }, parallel);
     if (std::any_of(timed.begin(), timed.end(), [](const TimedRoute& r) { return r.found > 0; }))
       extend_paths(s, tc, env, deadline, parallel);
@@ -318,10 +320,13 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     const std::string still = describe_infeasibility(tc.functions, names);
     std::string searched;
     for (size_t i = 0; i < s.vehicles.size(); ++i)
-      if ((routes[i].ran && !routes[i].found) || (timed[i].ran && timed[i].found == 0))
-        searched += fmt::format("{}{} ({} loiter circle(s), {} search(es) for a length, {} waypoint(s) tried)",
+      if (timed[i].ran && timed[i].found == 0)  // the vehicles whose times missed the others
+        searched += fmt::format("{}{} ({} loiter circle(s), {} search(es) for a length{}, {} waypoint(s) tried)",
                                 searched.empty() ? "" : ", ", s.vehicles[i].id, routes[i].circles_tried,
-                                timed[i].searches, timed[i].waypoints_tried);
+                                timed[i].searches,
+                                timed[i].over_budget ? " stopped at their expansion budget, not a proof that none exists"
+                                                     : "",
+                                timed[i].waypoints_tried);
     throw PlanningError(still + "; with planner.allow_extension on, no loiter loop or detour fits where it is needed "
                         "(inside the field, outside every lethal radius by planner.clearance_margin and outside twice "
                         "the target's capture radius)" +

@@ -1,4 +1,4 @@
-# expect: plan 3 "Near" "no loiter loop or detour fits" !"set planner.allow_extension"
+# expect: plan 3 "Near" "no loiter loop or detour fits" "none of a length that meets the others, for Near (" !"Far (0 loiter" !"set planner.allow_extension"
 name: no_common_tot_loops_do_not_fit
 description: >
   Extension is on, but Near's loiter loops (radius 11 m) do not fit in the 12 m field; the message must not suggest turning extension on.
