@@ -224,7 +224,8 @@ TEST(CurvatureSearch, AnEnclosedTargetExhaustsTheLattice) {
   EXPECT_FALSE(r.result.report.found);
   EXPECT_TRUE(r.result.report.exhausted);
   EXPECT_FALSE(r.result.path.flyable);
-  EXPECT_EQ(r.result.report.searches, 1 + m.options.refinements);
+  // Every refinement, then the first lattice once more, seeded with the start's links.
+  EXPECT_EQ(r.result.report.searches, 2 + m.options.refinements);
   EXPECT_EQ(r.result.report.exhausted_cell, r.result.report.cell);
   EXPECT_GT(r.result.report.expansions, 100u);
   EXPECT_NE(r.result.report.resolution().find("16 headings"), std::string::npos);

@@ -29,6 +29,7 @@ constexpr int kInterruptEvery = 256;
 // turn half as fast for the same step: without them every heading correction costs a full
 // R-arc step, and fields whose gaps are narrow against R were found markedly less often.
 constexpr int kPrimitives = 5;
+constexpr std::int8_t kLink = -2;  // a node reached from the start by a stored link, not a primitive
 
 // A state of the search: where the vehicle is, its heading, the cost so far, and how it got
 // there (the parent's index and the primitive flown from it). The segment itself is rebuilt
@@ -132,7 +133,12 @@ class Search {
     return try_shot(0);
   }
 
-  Outcome run(double cell, std::size_t budget) {
+  // start_links: besides the start itself, seed the lattice with every pose on it within
+  // 2R + 2 cells of the start (cell centres x heading bins) that a clear turn-line-turn
+  // (Dubins CSC at R) reaches. A vehicle with a large R is committed to its first turn for a
+  // long way; the primitives reach those poses only through the keys they happen to hit
+  // first, the links reach them exactly.
+  Outcome run(double cell, std::size_t budget, bool start_links = false) {
     const Lattice lat(region_, cell, o_.headings);
     step_ = 1.5 * cell;  // longer than a cell's diagonal: a straight step always leaves its cell
     nodes_.clear();
@@ -159,8 +165,42 @@ class Search {
     Node s;
     s.x = start_.x(), s.y = start_.y(), s.psi = heading_;
     nodes_.push_back(s);
+    links_.clear();
     seen[key_of(s.x, s.y, s.psi, 0.0)].g = 0.0;
     open.push({priority(0.0, 0.0, start_), 0});
+    if (start_links) {
+      const double reach = 2.0 * R_ + 2.0 * cell;
+      const std::int64_t i0 = static_cast<std::int64_t>(std::floor((start_.x() - reach - region_.x_min) / cell));
+      const std::int64_t j0 = static_cast<std::int64_t>(std::floor((start_.y() - reach - region_.y_min) / cell));
+      const std::int64_t n = static_cast<std::int64_t>(std::ceil(2.0 * reach / cell)) + 1;
+      for (std::int64_t j = std::max<std::int64_t>(0, j0); j < std::min(lat.ny, j0 + n); ++j)
+        for (std::int64_t i = std::max<std::int64_t>(0, i0); i < std::min(lat.nx, i0 + n); ++i) {
+          Node c;
+          c.x = region_.x_min + (static_cast<double>(i) + 0.5) * cell;
+          c.y = region_.y_min + (static_cast<double>(j) + 0.5) * cell;
+          if ((Vec2(c.x, c.y) - start_).norm() > reach) continue;
+          for (int k = 0; k < o_.headings; ++k) {
+            c.psi = wrap_angle((k + 0.5) * 2.0 * M_PI / o_.headings);
+            std::vector<PathSegment> segs = csc(s, c);
+            if (segs.empty()) continue;
+            double len = 0.0, g = 0.0;
+            for (const PathSegment& sg : segs) {
+              len += segment_length(sg);
+              g += wl_ * segment_length(sg) + (o_.w_T > 0.0 ? o_.w_T * ranking().segment(sg) : 0.0);
+            }
+            if (timed_ && !(len + (target_ - Vec2(c.x, c.y)).norm() <= o_.max_length)) continue;
+            Seen& here = seen[key_of(c.x, c.y, c.psi, len)];
+            if (!(g < here.g)) continue;
+            here.g = g;
+            Node d = c;
+            d.g = g, d.len = len, d.parent = 0, d.primitive = kLink;
+            nodes_.push_back(d);
+            const auto id = static_cast<std::int32_t>(nodes_.size() - 1);
+            links_[id] = std::move(segs);
+            open.push({priority(g, len, Vec2(c.x, c.y)), id});
+          }
+        }
+    }
     while (!open.empty()) {
       const Entry e = open.top();
       open.pop();
@@ -386,13 +426,18 @@ class Search {
     return false;
   }
 
+  // The way from node `from` to its child `to`: the primitive, or the stored link.
+  std::vector<PathSegment> step_to(std::int32_t from, std::int32_t to) const {
+    if (nodes_[to].primitive == kLink) return links_.at(to);
+    double psi_end = 0.0;
+    return {primitive(nodes_[from], nodes_[to].primitive, &psi_end)};
+  }
+
   std::vector<PathSegment> prefix(std::int32_t id) const {
+    std::vector<std::vector<PathSegment>> steps;
+    for (std::int32_t i = id; nodes_[i].parent >= 0; i = nodes_[i].parent) steps.push_back(step_to(nodes_[i].parent, i));
     std::vector<PathSegment> out;
-    for (std::int32_t i = id; nodes_[i].parent >= 0; i = nodes_[i].parent) {
-      double psi_end = 0.0;
-      out.push_back(primitive(nodes_[nodes_[i].parent], nodes_[i].primitive, &psi_end));
-    }
-    std::reverse(out.begin(), out.end());
+    for (auto it = steps.rbegin(); it != steps.rend(); ++it) out.insert(out.end(), it->begin(), it->end());
     return out;
   }
 
@@ -498,8 +543,8 @@ class Search {
         }
       }
       if (best < 0) {
-        double psi_end = 0.0;
-        out.push_back(primitive(nodes_[c[i]], nodes_[c[i + 1]].primitive, &psi_end));
+        const std::vector<PathSegment> way = step_to(c[i], c[i + 1]);
+        out.insert(out.end(), way.begin(), way.end());
         i = i + 1;
       } else {
         out.insert(out.end(), best_segs.begin(), best_segs.end());
@@ -587,6 +632,7 @@ class Search {
   double scale_ = 1.0, tol_ = 0.0, margin_ = 0.0, wl_ = 1.0, step_ = 0.0;
   Rect region_;
   std::vector<Node> nodes_;
+  std::unordered_map<std::int32_t, std::vector<PathSegment>> links_;  // the stored links of kLink nodes
   std::vector<PathSegment> one_{PathSegment{}};
   std::size_t expansions_ = 0;
   FlownPath path_;
@@ -704,6 +750,19 @@ CurvatureSearchResult run_search(const Vec2& start, double start_heading, const 
       return finish(fmt::format("the curvature-bounded search stopped after {} expansions ({}) without a path{}",
                                 search.expansions(), rep.resolution(), coarser));
     }
+  }
+  // Every lattice exhausted: once more on the first one, seeded with the start's links.
+  {
+    ++rep.searches;
+    const Outcome out = search.run(cells.front(), budget, true);
+    if (out == Outcome::Found) {
+      rep.found = true;
+      return finish("");
+    }
+    if (out == Outcome::OverBudget)
+      return finish(fmt::format("the curvature-bounded search stopped after {} expansions ({}) without a path; every "
+                                "lattice down to cells of {:.4g} m was exhausted without one",
+                                search.expansions(), rep.resolution(), rep.exhausted_cell));
   }
   rep.exhausted = true;
   return finish(fmt::format("no curvature-bounded path: every reachable lattice state was expanded ({})", rep.resolution()));
