@@ -174,7 +174,7 @@ TEST(Completeness, NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength
   std::mt19937 rng(4051);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int planned = 0, refused = 0, no_tot = 0, generated = 0;
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < 160; ++trial) {
     RandomScenarioParams p;
     p.threats = 30;
     p.vehicles = 2 + trial % 2;

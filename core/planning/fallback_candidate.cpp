@@ -212,6 +212,7 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
   // first, at most three).
   {
     CurvatureSearchOptions timed = search_options(s, spec, env, interrupt);
+    timed.headings = 32;
     std::vector<Interval> wanted = lengths;
     std::sort(wanted.begin(), wanted.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
     for (size_t w = 0; w < wanted.size() && w < 3 && kept < kRoutesKept; ++w) {

@@ -270,6 +270,17 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   // lengths reach them (add_timed_route_candidates; at most two rounds: the first may give the
   // rest a common time that a second round can then meet).
   std::vector<TimedRoute> timed(s.vehicles.size());
+  const auto ask_for_lengths = [&](size_t i, const std::vector<Interval>& lengths) {
+    const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+    const TimedRoute r = add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                                    lengths, stage.candidates[i], tc.functions[i],
+                                                    deadline.unlimited() ? std::function<void()>() : interrupt);
+    timed[i].ran = timed[i].ran || r.ran;
+    timed[i].found += r.found;
+    timed[i].waypoints_tried += r.waypoints_tried;
+    timed[i].searches += r.searches;
+    timed[i].over_budget = timed[i].over_budget || r.over_budget;
+  };
   for (int round = 0; round < 2 && team_feasible_set(tc.functions).empty() && s.planner.fallback_search; ++round) {
     std::vector<std::vector<Interval>> lengths(s.vehicles.size());
     // The vehicle whose earliest time is latest: no team arrives before it. Where the rest of
@@ -294,18 +305,25 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     }
     for_each_vehicle(s.vehicles.size(), [&](size_t i) {
       if (lengths[i].empty()) return;
-      const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
-      const TimedRoute r = add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env,
-                                                      lengths[i], stage.candidates[i], tc.functions[i],
-                                                      deadline.unlimited() ? std::function<void()>() : interrupt);
-      timed[i].ran = timed[i].ran || r.ran;
-      timed[i].found += r.found;
-      timed[i].waypoints_tried += r.waypoints_tried;
-      timed[i].searches += r.searches;
-      timed[i].over_budget = timed[i].over_budget || r.over_budget;
+      ask_for_lengths(i, lengths[i]);
     }, parallel);
     if (std::any_of(timed.begin(), timed.end(), [](const TimedRoute& r) { return r.found > 0; }))
       extend_paths(s, tc, env, deadline, parallel);
+  }
+  // Still none: later times, which every vehicle may need a longer path for: 1.25 to 2 times
+  // the latest earliest time, each with a window of 1 %; every vehicle that cannot make it is
+  // asked for a path of that length.
+  for (int step = 1; step <= 4 && team_feasible_set(tc.functions).empty() && s.planner.fallback_search; ++step) {
+    double earliest = -INFINITY;
+    for (const CoordinationFunction& f : tc.functions) earliest = std::max(earliest, f.feasible_set().front().lo);
+    const double lo_t = state.time + (1.0 + 0.25 * step) * (earliest - state.time), hi_t = lo_t + 0.01 * (lo_t - state.time);
+    const std::vector<Interval> window{{lo_t, hi_t}};
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+      if (!intersect(window, tc.functions[i].feasible_set()).empty()) return;
+      const VehicleSpec& v = s.vehicles[i];
+      const std::vector<Interval> lengths{{v.v_min * (lo_t - state.time), v.v_max * (hi_t - state.time)}};
+      ask_for_lengths(i, lengths);
+    }, parallel);
   }
   {
     std::string routed;
