@@ -165,87 +165,15 @@ void extend_paths(const Scenario& s, TeamCoordination& tc, const FlightEnvironme
   if (team_feasible_set(tc.functions).empty()) anchor_extensions(s, tc, env, deadline, parallel);
 }
 
-}  // namespace
-
-TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state, CandidateStage& stage,
-                                         const Deadline& deadline) {
+// The searches of the plane that come last, with extension on and planner.fallback_search,
+// where loops, detours and alternatives leave the team without a common TOT (see the README's
+// item 4): loiter routes, paths of the lengths the others' times need, then later team times.
+// Returns, for the refusal, what was searched for the vehicles whose times still miss.
+std::string search_for_timing(const Scenario& s, const PlanningState& state, CandidateStage& stage,
+                              const FlightEnvironment& env, const Deadline& deadline, bool parallel,
+                              TeamCoordination& tc) {
   constexpr const char* kStage = "coordination functions";
-  const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
-  const bool parallel = worth_parallel(s.vehicles.size(), stage.graph.known_threats().size());
-  TeamCoordination tc;
-  tc.rejected.assign(s.vehicles.size(), {});
-  CoordinationOptions o;
-  o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
-  // Vehicles in parallel; they share the exposure cache, whose values do not depend on who
-  // computed them first.
-  tc.functions.resize(s.vehicles.size());
-  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
-    CoordinationOptions own = o;
-    if (!deadline.unlimited()) own.interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
-    tc.functions[i] = build_coordination_function(
-        static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
-        cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
-  }, parallel);
-  // The fallback search for vehicles left without a safe candidate (in parallel, each into
-  // its own candidate list); alternatives to its candidates for a vehicle the search cannot
-  // help (off, or nothing found). Both are last resorts: a vehicle with a safe candidate keeps
-  // the plan it had without them.
-  const auto own_options = [&](size_t i) {
-    CoordinationOptions own = o;
-    if (!deadline.unlimited()) own.interrupt = [&, i] { deadline.check(kStage, s.vehicles[i].id); };
-    return own;
-  };
-  tc.fallback.assign(s.vehicles.size(), {});
-  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
-    if (!tc.functions[i].pieces().empty()) return;
-    const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
-    tc.fallback[i] = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
-                                            stage.candidates[i], tc.functions[i],
-                                            deadline.unlimited() ? std::function<void()>() : interrupt);
-    if (tc.functions[i].pieces().empty()) add_alternatives(s, i, state, stage, env, own_options(i), tc);
-  }, parallel);
-  std::string no_safe, searched;
-  for (size_t i = 0; i < s.vehicles.size(); ++i) {
-    if (tc.fallback[i].ran && tc.fallback[i].report.found)
-      searched += fmt::format("{}vehicle {}", searched.empty() ? "" : ", ", s.vehicles[i].id);
-    if (!tc.functions[i].pieces().empty()) continue;
-    no_safe += (no_safe.empty() ? "" : "; ") + no_safe_path_message(s, static_cast<int>(i), tc.rejected[i], tc.fallback[i]);
-  }
-  if (!no_safe.empty()) throw PlanningError(no_safe);
-  if (!searched.empty())
-    tc.notes = "no road-graph candidate could be flown safely by " + searched +
-               ": a path found by the curvature-bounded search of the plane";
-  std::vector<std::string> names;
-  for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
-  const double overlap = s.planner.candidate_overlap < 1.0 ? s.planner.candidate_overlap : kAlternativeOverlap;
-  // Where no common TOT is found otherwise, every vehicle offers alternatives to its
-  // candidates, which span other times, and extension is tried again on them.
-  const auto add_alternatives_to_all = [&] {
-    for_each_vehicle(s.vehicles.size(), [&](size_t i) { add_alternatives(s, i, state, stage, env, own_options(i), tc); },
-                     parallel);
-    tc.notes += fmt::format("{}no common TOT over the k best candidates{}: alternatives to them (road-graph paths sharing "
-                            "at most {:g} % of their length with each) were added",
-                            tc.notes.empty() ? "" : "; ", s.planner.allow_extension ? " and their extensions" : "",
-                            100.0 * overlap);
-  };
-  const bool feasible = !team_feasible_set(tc.functions).empty();
-  if (!s.planner.allow_extension) {
-    if (!feasible) {
-      add_alternatives_to_all();
-      if (team_feasible_set(tc.functions).empty())
-        throw PlanningError(describe_infeasibility(tc.functions, names) +
-                            " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops "
-                            "or detours)");
-    }
-    return tc;
-  }
-  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("extension needed: " + describe_infeasibility(tc.functions, names));
-  extend_paths(s, tc, env, deadline, parallel);
-  if (team_feasible_set(tc.functions).empty()) {
-    add_alternatives_to_all();
-    extend_paths(s, tc, env, deadline, parallel);
-  }
-  // Still none: a vehicle whose times are bounded (no path of it has room for a loop) gets a
+  // A vehicle whose times are bounded (no path of it has room for a loop) gets a
   // path through a loiter circle from the curvature-bounded search, and extension runs again.
   std::vector<LoiterRoute> routes(s.vehicles.size());
   if (team_feasible_set(tc.functions).empty() && s.planner.fallback_search) {
@@ -331,26 +259,115 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
       if (timed[i].found > 0) routed += fmt::format("{}vehicle {}", routed.empty() ? "" : ", ", s.vehicles[i].id);
     if (!routed.empty())
       tc.notes += (tc.notes.empty() ? "" : "; ") +
-                  ("no path, loop or detour of " + routed + " met the team's times: paths through a waypoint, "
-                   "from the curvature-bounded search, of the lengths that do");
+                  ("no path, loop or detour of " + routed + " met the team's times: paths of the lengths "
+                   "that do, from the curvature-bounded search");
   }
   if (team_feasible_set(tc.functions).empty()) {
+      std::string searched;
+      for (size_t i = 0; i < s.vehicles.size(); ++i)
+        if (timed[i].ran && timed[i].found == 0)  // the vehicles whose times missed the others
+          searched += fmt::format("{}{} ({} loiter circle(s), {} search(es) for a length{}, {} waypoint(s) tried)",
+                                  searched.empty() ? "" : ", ", s.vehicles[i].id, routes[i].circles_tried,
+                                  timed[i].searches,
+                                  timed[i].over_budget ? " stopped at their expansion budget, not a proof that none exists"
+                                                       : "",
+                                  timed[i].waypoints_tried);
+    return searched;
+  }
+  return {};
+}
+
+}  // namespace
+
+TeamCoordination build_team_coordination(const Scenario& s, const PlanningState& state, CandidateStage& stage,
+                                         const Deadline& deadline) {
+  constexpr const char* kStage = "coordination functions";
+  const FlightEnvironment env = flight_environment(s, stage.graph.known_threats());
+  const bool parallel = worth_parallel(s.vehicles.size(), stage.graph.known_threats().size());
+  TeamCoordination tc;
+  tc.rejected.assign(s.vehicles.size(), {});
+  CoordinationOptions o;
+  o.allow_lethal_crossing = s.planner.allow_lethal_crossing;
+  // Vehicles in parallel; they share the exposure cache, whose values do not depend on who
+  // computed them first.
+  tc.functions.resize(s.vehicles.size());
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    CoordinationOptions own = o;
+    if (!deadline.unlimited()) own.interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+    tc.functions[i] = build_coordination_function(
+        static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
+        cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
+  }, parallel);
+  // The fallback search for vehicles left without a safe candidate (in parallel, each into
+  // its own candidate list); alternatives to its candidates for a vehicle the search cannot
+  // help (off, or nothing found). Both are last resorts: a vehicle with a safe candidate keeps
+  // the plan it had without them.
+  const auto own_options = [&](size_t i) {
+    CoordinationOptions own = o;
+    if (!deadline.unlimited()) own.interrupt = [&, i] { deadline.check(kStage, s.vehicles[i].id); };
+    return own;
+  };
+  tc.fallback.assign(s.vehicles.size(), {});
+  for_each_vehicle(s.vehicles.size(), [&](size_t i) {
+    if (!tc.functions[i].pieces().empty()) return;
+    const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+    tc.fallback[i] = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
+                                            stage.candidates[i], tc.functions[i],
+                                            deadline.unlimited() ? std::function<void()>() : interrupt);
+    if (tc.functions[i].pieces().empty()) add_alternatives(s, i, state, stage, env, own_options(i), tc);
+  }, parallel);
+  std::string no_safe, searched;
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    if (tc.fallback[i].ran && tc.fallback[i].report.found)
+      searched += fmt::format("{}vehicle {}", searched.empty() ? "" : ", ", s.vehicles[i].id);
+    if (!tc.functions[i].pieces().empty()) continue;
+    no_safe += (no_safe.empty() ? "" : "; ") + no_safe_path_message(s, static_cast<int>(i), tc.rejected[i], tc.fallback[i]);
+  }
+  if (!no_safe.empty()) throw PlanningError(no_safe);
+  if (!searched.empty())
+    tc.notes = "no road-graph candidate could be flown safely by " + searched +
+               ": a path found by the curvature-bounded search of the plane";
+  std::vector<std::string> names;
+  for (const VehicleSpec& v : s.vehicles) names.push_back(v.id);
+  const double overlap = s.planner.candidate_overlap < 1.0 ? s.planner.candidate_overlap : kAlternativeOverlap;
+  // Where no common TOT is found otherwise, every vehicle offers alternatives to its
+  // candidates, which span other times, and extension is tried again on them.
+  const auto add_alternatives_to_all = [&] {
+    for_each_vehicle(s.vehicles.size(), [&](size_t i) { add_alternatives(s, i, state, stage, env, own_options(i), tc); },
+                     parallel);
+    tc.notes += fmt::format("{}no common TOT over the k best candidates{}: alternatives to them (road-graph paths sharing "
+                            "at most {:g} % of their length with each) were added",
+                            tc.notes.empty() ? "" : "; ", s.planner.allow_extension ? " and their extensions" : "",
+                            100.0 * overlap);
+  };
+  const bool feasible = !team_feasible_set(tc.functions).empty();
+  if (!s.planner.allow_extension) {
+    if (!feasible) {
+      add_alternatives_to_all();
+      if (team_feasible_set(tc.functions).empty())
+        throw PlanningError(describe_infeasibility(tc.functions, names) +
+                            " (set planner.allow_extension: true to let vehicles lengthen their paths with loiter loops "
+                            "or detours)");
+    }
+    return tc;
+  }
+  if (!feasible) tc.notes += (tc.notes.empty() ? "" : "; ") + ("extension needed: " + describe_infeasibility(tc.functions, names));
+  extend_paths(s, tc, env, deadline, parallel);
+  if (team_feasible_set(tc.functions).empty()) {
+    add_alternatives_to_all();
+    extend_paths(s, tc, env, deadline, parallel);
+  }
+  const std::string timing_searched =
+      s.planner.fallback_search ? search_for_timing(s, state, stage, env, deadline, parallel, tc) : std::string();
+  if (team_feasible_set(tc.functions).empty()) {
     const std::string still = describe_infeasibility(tc.functions, names);
-    std::string searched;
-    for (size_t i = 0; i < s.vehicles.size(); ++i)
-      if (timed[i].ran && timed[i].found == 0)  // the vehicles whose times missed the others
-        searched += fmt::format("{}{} ({} loiter circle(s), {} search(es) for a length{}, {} waypoint(s) tried)",
-                                searched.empty() ? "" : ", ", s.vehicles[i].id, routes[i].circles_tried,
-                                timed[i].searches,
-                                timed[i].over_budget ? " stopped at their expansion budget, not a proof that none exists"
-                                                     : "",
-                                timed[i].waypoints_tried);
     throw PlanningError(still + "; with planner.allow_extension on, no loiter loop or detour fits where it is needed "
                         "(inside the field, outside every lethal radius by planner.clearance_margin and outside twice "
                         "the target's capture radius)" +
-                        (searched.empty() ? std::string()
-                                          : ", and the curvature-bounded search found no path through a clear loiter "
-                                            "circle, and none of a length that meets the others, for " + searched));
+                        (timing_searched.empty() ? std::string()
+                                                 : ", and the curvature-bounded search found no path through a clear "
+                                                   "loiter circle, and none of a length that meets the others, for " +
+                                                       timing_searched));
   }
   offer_useful_loop_counts(s, tc, deadline);
   if (tc.loop_counts_capped)
