@@ -43,6 +43,23 @@ void append_searched(const Scenario& s, const VehicleSpec& spec, double t0, Flow
   f = CoordinationFunction(f.vehicle(), f.t0(), std::move(pieces));
 }
 
+// A shared expansion budget for a run of searches (nullptr: none). take() caps a search's
+// options to what is left and says whether any is; spend() charges what a search used.
+struct SearchBudget {
+  std::size_t* left = nullptr;
+  static constexpr std::size_t kLeast = 1000;  // below this a search is not worth starting
+  bool take(CurvatureSearchOptions& o) const {
+    if (left == nullptr) return true;
+    if (*left < kLeast) return false;
+    const std::size_t own = o.max_expansions > 0 ? o.max_expansions : kAutomaticSearchExpansions;
+    o.max_expansions = std::min(own, *left);
+    return true;
+  }
+  void spend(const CurvatureSearchReport& r) const {
+    if (left != nullptr) *left -= std::min(*left, r.expansions);
+  }
+};
+
 // Two searched paths flown one after the other (the second starts where the first ends, in
 // its heading), as one path; it is checked again as a whole against the capture rule.
 std::optional<FlownPath> joined(const FlownPath& a, const FlownPath& b, const Vec2& target, double capture_radius) {
@@ -120,12 +137,14 @@ std::vector<TangentGoal> loiter_circles(const Vec2& start, const Vec2& target, c
 
 LoiterRoute add_loiter_route_candidate(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                                        const FlightEnvironment& env, std::vector<CandidatePath>& candidates,
-                                       CoordinationFunction& f, const std::function<void()>& interrupt) {
+                                       CoordinationFunction& f, const std::function<void()>& interrupt,
+                                       std::size_t* expansions_left) {
   constexpr std::size_t kCircles = 6;
+  const SearchBudget budget{expansions_left};
   LoiterRoute out;
   if (!s.planner.fallback_search || !s.planner.allow_extension) return out;
   const VehicleSpec& spec = s.vehicles[static_cast<size_t>(vehicle)];
-  const CurvatureSearchOptions o = search_options(s, spec, env, interrupt);
+  CurvatureSearchOptions o = search_options(s, spec, env, interrupt);
   const Rect field = flight_field(env.field, state.position, state.heading, o.radius);
   const Rect circles_in = env.keep_in_field ? field : Rect{field.x_min - 2.0 * o.radius, field.y_min - 2.0 * o.radius,
                                                            field.x_max + 2.0 * o.radius, field.y_max + 2.0 * o.radius};
@@ -135,14 +154,18 @@ LoiterRoute add_loiter_route_candidate(const Scenario& s, int vehicle, const Veh
                      2.0 * s.capture_radius_of(spec), kCircles);
   out.ran = true;
   for (const TangentGoal& g : goals) {
+    if (!budget.take(o)) break;
     ++out.circles_tried;
     CurvatureSearchResult a =
         search_curvature_bounded_path_to_circle(state.position, state.heading, g, spec.target, field, *env.exposure_cache, o);
+    budget.spend(a.report);
     if (!a.report.found) continue;
     const Vec2 p = a.path.waypoints.back();
     const Vec2 from = std::get<LineSegment>(a.path.segments.back()).p0;
     const double heading = std::atan2(p.y() - from.y(), p.x() - from.x());
+    if (!budget.take(o)) break;
     CurvatureSearchResult b = search_curvature_bounded_path(p, heading, spec.target, field, *env.exposure_cache, o);
+    budget.spend(b.report);
     if (!b.report.found) continue;
     std::optional<FlownPath> path = joined(a.path, b.path, spec.target, o.capture_radius);
     if (!path) continue;
@@ -159,7 +182,8 @@ LoiterRoute add_loiter_route_candidate(const Scenario& s, int vehicle, const Veh
 TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                                       const FlightEnvironment& env, const std::vector<Interval>& lengths,
                                       std::vector<CandidatePath>& candidates, CoordinationFunction& f,
-                                      const std::function<void()>& interrupt) {
+                                      const std::function<void()>& interrupt, std::size_t* expansions_left) {
+  const SearchBudget budget{expansions_left};
   constexpr int kWaypointsTried = 48;
   constexpr int kRoutesKept = 3;
   constexpr int kGridSide = 24;
@@ -219,7 +243,13 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
       timed.min_length = std::max(0.0, wanted[w].lo);
       timed.max_length = wanted[w].hi;
       if (!(timed.max_length > timed.min_length)) continue;
+      timed.max_expansions = 0;
+      if (!budget.take(timed)) {
+        out.over_budget = true;
+        break;
+      }
       CurvatureSearchResult r = search_curvature_bounded_path(a, state.heading, b, field, *env.exposure_cache, timed);
+      budget.spend(r.report);
       ++out.searches;
       out.over_budget = out.over_budget || (!r.report.found && !r.report.exhausted);
       if (!r.report.found) continue;
@@ -235,8 +265,14 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
   }
   for (const Via& v : vias) {
     if (out.waypoints_tried >= kWaypointsTried || kept >= kRoutesKept) break;
+    first.max_expansions = o.max_expansions = kExpansionsPerLeg;
+    if (!budget.take(first) || !budget.take(o)) {
+      out.over_budget = true;
+      break;
+    }
     ++out.waypoints_tried;
     CurvatureSearchResult r1 = search_curvature_bounded_path(a, state.heading, v.p, field, *env.exposure_cache, first);
+    budget.spend(r1.report);
     if (!r1.report.found) continue;
     const PathSegment& last = r1.path.segments.back();
     double heading = 0.0;
@@ -246,7 +282,12 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
       const ArcSegment& arc = std::get<ArcSegment>(last);
       heading = arc.start_angle + arc.sweep + (arc.sweep > 0.0 ? 0.5 * M_PI : -0.5 * M_PI);
     }
+    if (!budget.take(o)) {
+      out.over_budget = true;
+      break;
+    }
     CurvatureSearchResult r2 = search_curvature_bounded_path(v.p, heading, b, field, *env.exposure_cache, o);
+    budget.spend(r2.report);
     if (!r2.report.found) continue;
     std::optional<FlownPath> path = joined(r1.path, r2.path, b, o.capture_radius);
     if (!path) continue;

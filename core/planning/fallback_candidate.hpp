@@ -48,15 +48,18 @@ struct LoiterRoute {
 // circle then sits on the path's straight part, where the loiter loops go, so the vehicle can
 // arrive at any later time its loops reach. Runs when planner.fallback_search and
 // planner.allow_extension are on; what it finds is appended as for add_fallback_candidate.
+// `expansions_left`, when given, is a budget of search expansions shared with other calls:
+// the searches stop when it is spent, and what they use is taken from it.
 LoiterRoute add_loiter_route_candidate(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                                        const FlightEnvironment& env, std::vector<CandidatePath>& candidates,
-                                       CoordinationFunction& f, const std::function<void()>& interrupt = {});
+                                       CoordinationFunction& f, const std::function<void()>& interrupt = {},
+                                       std::size_t* expansions_left = nullptr);
 
 struct TimedRoute {
   bool ran = false;
   int found = 0;           // routes added
   int searches = 0;        // searches for a path of a wanted length
-  bool over_budget = false;  // one of them stopped at its expansion budget: "none" is then no proof
+  bool over_budget = false;  // a search stopped at its budget (its own or the shared one): "none" is then no proof
   int waypoints_tried = 0;
 };
 
@@ -74,7 +77,8 @@ struct TimedRoute {
 TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                                       const FlightEnvironment& env, const std::vector<Interval>& lengths,
                                       std::vector<CandidatePath>& candidates, CoordinationFunction& f,
-                                      const std::function<void()>& interrupt = {});
+                                      const std::function<void()>& interrupt = {},
+                                      std::size_t* expansions_left = nullptr);
 
 // Why vehicle `vehicle` has no safe path: its candidates' reasons and, when the search ran,
 // what it searched; then what would help.

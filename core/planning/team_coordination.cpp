@@ -173,6 +173,10 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
                               const FlightEnvironment& env, const Deadline& deadline, bool parallel,
                               TeamCoordination& tc) {
   constexpr const char* kStage = "coordination functions";
+  // Expansions all of a vehicle's searches here may take together (two full searches): they
+  // run where the team would otherwise be refused, and a refusal should not take minutes.
+  constexpr std::size_t kExpansionsPerVehicle = 2 * kAutomaticSearchExpansions;
+  std::vector<std::size_t> left(s.vehicles.size(), kExpansionsPerVehicle);
   // A vehicle whose times are bounded (no path of it has room for a loop) gets a
   // path through a loiter circle from the curvature-bounded search, and extension runs again.
   std::vector<LoiterRoute> routes(s.vehicles.size());
@@ -182,7 +186,7 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
       const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
       routes[i] = add_loiter_route_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
                                              stage.candidates[i], tc.functions[i],
-                                             deadline.unlimited() ? std::function<void()>() : interrupt);
+                                             deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]);
     }, parallel);
     std::string routed;
     for (size_t i = 0; i < s.vehicles.size(); ++i)
@@ -202,7 +206,7 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
     const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
     const TimedRoute r = add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env,
                                                     lengths, stage.candidates[i], tc.functions[i],
-                                                    deadline.unlimited() ? std::function<void()>() : interrupt);
+                                                    deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]);
     timed[i].ran = timed[i].ran || r.ran;
     timed[i].found += r.found;
     timed[i].waypoints_tried += r.waypoints_tried;

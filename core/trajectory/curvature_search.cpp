@@ -23,7 +23,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The automatic expansion budget: about 1-2 s on a 2,000-threat field (150,000 to 250,000
 // expansions a second were measured there, on one core), and some 100 MB of states.
-constexpr std::size_t kAutomaticExpansions = 300000;
+constexpr std::size_t kAutomaticExpansions = kAutomaticSearchExpansions;
 constexpr int kInterruptEvery = 256;
 // Straight step, left / right arcs of radius R, left / right arcs of radius 2 R. The 2 R arcs
 // turn half as fast for the same step: without them every heading correction costs a full

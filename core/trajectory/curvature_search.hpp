@@ -38,6 +38,9 @@
 
 namespace cti {
 
+// The expansion budget of a search whose max_expansions is 0 (automatic).
+inline constexpr std::size_t kAutomaticSearchExpansions = 300000;
+
 struct CurvatureSearchOptions {
   double radius = 0.0;            // m: smallest turn radius R (v_max / psi_dot_max); every arc has this radius or more
   double clearance_margin = 0.0;  // m: the path keeps this far outside every lethal radius (0: only forbids entering)
