@@ -161,8 +161,8 @@ LoiterRoute add_loiter_route_candidate(const Scenario& s, int vehicle, const Veh
     budget.spend(a.report);
     if (!a.report.found) continue;
     const Vec2 p = a.path.waypoints.back();
-    const Vec2 from = std::get<LineSegment>(a.path.segments.back()).p0;
-    const double heading = std::atan2(p.y() - from.y(), p.x() - from.x());
+    const PathSegment& last = a.path.segments.back();
+    const double heading = segment_heading(last, segment_length(last));
     if (!budget.take(o)) break;
     CurvatureSearchResult b = search_curvature_bounded_path(p, heading, spec.target, field, *env.exposure_cache, o);
     budget.spend(b.report);
@@ -275,13 +275,7 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
     budget.spend(r1.report);
     if (!r1.report.found) continue;
     const PathSegment& last = r1.path.segments.back();
-    double heading = 0.0;
-    if (const auto* l = std::get_if<LineSegment>(&last)) {
-      heading = std::atan2(l->p1.y() - l->p0.y(), l->p1.x() - l->p0.x());
-    } else {
-      const ArcSegment& arc = std::get<ArcSegment>(last);
-      heading = arc.start_angle + arc.sweep + (arc.sweep > 0.0 ? 0.5 * M_PI : -0.5 * M_PI);
-    }
+    const double heading = segment_heading(last, segment_length(last));
     if (!budget.take(o)) {
       out.over_budget = true;
       break;
