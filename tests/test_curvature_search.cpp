@@ -224,7 +224,7 @@ TEST(CurvatureSearch, AnEnclosedTargetExhaustsTheLattice) {
   EXPECT_FALSE(r.result.report.found);
   EXPECT_TRUE(r.result.report.exhausted);
   EXPECT_FALSE(r.result.path.flyable);
-  // Every refinement, then the first lattice once more, seeded with the start's links.
+  // The first lattice, the same seeded with the start's links, then every refinement.
   EXPECT_EQ(r.result.report.searches, 2 + m.options.refinements);
   EXPECT_EQ(r.result.report.exhausted_cell, r.result.report.cell);
   EXPECT_GT(r.result.report.expansions, 100u);

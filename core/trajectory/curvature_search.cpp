@@ -121,7 +121,7 @@ class Search {
 
   // Clearance of a point (start, target).
   double point_clearance(const Vec2& p) const {
-    return grid_.nearest(p, p, [&](const Vec2& q) { return (q - p).norm(); }).value;
+    return grid_.nearest_to_point(p).value;
   }
 
   // The direct shot from the start, before any lattice.
@@ -252,7 +252,7 @@ class Search {
   // its way where the field lets it, instead of exhausting every shorter way first.
   double priority(double g, double len, const Vec2& p) const {
     if (!timed_) return g + heuristic(p);
-    return wl_ * std::max(0.0, o_.min_length - (len + (target_ - p).norm())) + 1e-6 * g;
+    return wl_ * std::max(0.0, o_.min_length - (len + (target_ - p).norm())) + 1e-6 * (g + heuristic(p));
   }
   double heuristic(const Vec2& p) const {
     if (goal_) return wl_ * std::max(0.0, (goal_->centre - p).norm() - goal_->radius);
@@ -734,10 +734,16 @@ CurvatureSearchResult run_search(const Vec2& start, double start_heading, const 
     rep.found = true;
     return finish("");
   }
-  for (double c : cells) {
-    rep.cell = c;
+  // The first lattice, then (exhausted) the same lattice seeded with the start's links, then
+  // the finer ones: the seeded run costs about as much as the first, a refinement four times
+  // more (one window of seed 9059 of the completeness tests: 5,200 expansions seeded, 358,000
+  // through two refinements).
+  for (size_t r = 0; r <= cells.size(); ++r) {
+    const bool seeded = r == 1;
+    const double c = cells[r <= 1 ? 0 : r - 1];
+    rep.cell = std::min(rep.cell, c);
     ++rep.searches;
-    const Outcome out = search.run(c, budget);
+    const Outcome out = search.run(c, budget, seeded);
     if (out == Outcome::Found) {
       rep.found = true;
       return finish("");
@@ -750,19 +756,6 @@ CurvatureSearchResult run_search(const Vec2& start, double start_heading, const 
       return finish(fmt::format("the curvature-bounded search stopped after {} expansions ({}) without a path{}",
                                 search.expansions(), rep.resolution(), coarser));
     }
-  }
-  // Every lattice exhausted: once more on the first one, seeded with the start's links.
-  {
-    ++rep.searches;
-    const Outcome out = search.run(cells.front(), budget, true);
-    if (out == Outcome::Found) {
-      rep.found = true;
-      return finish("");
-    }
-    if (out == Outcome::OverBudget)
-      return finish(fmt::format("the curvature-bounded search stopped after {} expansions ({}) without a path; every "
-                                "lattice down to cells of {:.4g} m was exhausted without one",
-                                search.expansions(), rep.resolution(), rep.exhausted_cell));
   }
   rep.exhausted = true;
   return finish(fmt::format("no curvature-bounded path: every reachable lattice state was expanded ({})", rep.resolution()));

@@ -17,10 +17,10 @@
 // between them. Consecutive collinear lines and arcs of one circle are merged, and the whole
 // path is checked once more as a whole before it is returned.
 //
-// When every resolution is exhausted, the first lattice is searched once more, seeded with
-// every pose on it within 2R + 2 cells of the start that a clear turn-line-turn (Dubins CSC at
-// R) reaches: with a turn radius near the threat spacing the primitives alone missed paths
-// that a lattice of Dubins links finds.
+// When the first lattice is exhausted, it is searched once more, seeded with every pose on it
+// within 2R + 2 cells of the start that a clear turn-line-turn (Dubins CSC at R) reaches:
+// with a turn radius near the threat spacing the primitives alone missed paths that a lattice
+// of Dubins links finds. Only then come the finer lattices, which cost four times more each.
 //
 // Completeness: when the open list runs empty (report.exhausted) every lattice key reachable
 // from the start through primitives (and those links) was expanded at that resolution, one
@@ -85,7 +85,7 @@ struct CurvatureSearchReport {
   double cell = 0.0;        // finest cell searched, m
   int headings = 0;
   double radius = 0.0;      // turn radius R, m
-  int searches = 0;         // lattices searched (1 + refinements used, + 1 seeded with the start's links)
+  int searches = 0;         // lattices searched (the first, the first seeded with the start's links, then each refinement used)
   double ms = 0.0;          // wall time of the whole call
   std::string resolution() const;  // e.g. "cells of 2.5 m, 16 headings, turn radius 7.5 m"
 };
