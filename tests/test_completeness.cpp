@@ -234,7 +234,16 @@ TEST(Completeness, NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength
         shortest.push_back(r.found ? r.length : INFINITY);
         horizon = std::max(horizon, 2.0 * (r.found ? r.length : 0.0) / v.v_min);
       }
-      if (std::any_of(shortest.begin(), shortest.end(), [](double L) { return std::isinf(L); })) continue;
+      // A refusal whose length search stopped at its budget says so ("not a proof"); only
+      // the others claim that no plan exists, and those must hold. The unproven ones are
+      // counted, each checked the same way, and bounded below.
+      const bool claimed = what.find("not a proof") == std::string::npos;
+      if (!claimed) ++unproven;
+      if (std::any_of(shortest.begin(), shortest.end(), [](double L) { return std::isinf(L); })) {
+        // The independent search has no path for some vehicle: no plan by it either.
+        if (!claimed) std::cout << "unproven refusal (" << tag.str() << "): the independent search finds no safe path for a vehicle\n";
+        continue;
+      }
       std::vector<std::pair<double, double>> common{{-INFINITY, INFINITY}};
       std::string spans;
       for (const VehicleSpec& v : s.vehicles) {
@@ -253,16 +262,11 @@ TEST(Completeness, NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength
                  (r.lengths.empty() ? std::string("-") : std::to_string(r.lengths.front())) + " m;";
         if (common.empty()) break;
       }
-      // A refusal whose length search stopped at its budget says so ("not a proof"); only
-      // the others claim that no plan exists, and those must hold. The unproven ones are
-      // counted, each checked the same way, and bounded below.
-      const bool claimed = what.find("not a proof") == std::string::npos;
       if (claimed) {
         EXPECT_TRUE(common.empty()) << tag.str() << ": the planner finds no common TOT, but the independent lattice has "
                                     << "paths for every vehicle that arrive at " << (common.empty() ? 0.0 : common.front().first)
                                     << " s (" << spans << "); the refusal: " << what;
       } else {
-        ++unproven;
         if (!common.empty()) ++unproven_false;
         std::cout << "unproven refusal (" << tag.str() << "): the independent lattice "
                   << (common.empty() ? "finds no common time either" : "has a plan at " + std::to_string(common.front().first) + " s")
@@ -276,8 +280,10 @@ TEST(Completeness, NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength
             << " unproven: a length search stopped at its budget; " << unproven_false
             << " of those had a plan by the independent lattice)\n";
   EXPECT_GT(planned, generated / 3);
-  // Measured: 1 unproven refusal of 160 missions, which had a plan at 266 s (its vehicle needs a
-  // path three times its shortest). More is a regression of the length search.
+  // No refusal where the independent lattice has a plan, proven or not. Measured: 2 unproven
+  // refusals of 160 missions: for seed 9093 the lattice finds no common time either, for
+  // seed 9064 no safe path for one vehicle. More is a regression of the length search.
+  EXPECT_EQ(unproven_false, 0);
   EXPECT_LE(unproven, 2);
 }
 

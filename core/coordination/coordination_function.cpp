@@ -205,10 +205,9 @@ std::shared_ptr<const FlownPath> lengthened_by_waypoint(const FlownPath& base, c
   // with one grid query, since every build is a whole flown path.
   const auto point_ok = [&](const Vec2& q) {
     if (env.keep_in_field && !env.field.contains(q)) return false;
-    const auto distance = [&](const Vec2& t) { return (t - q).norm(); };
-    if (env.exposure_cache) return env.exposure_cache->grid().nearest(q, q, distance).value >= env.clearance_margin;
+    if (env.exposure_cache) return env.exposure_cache->grid().nearest_to_point(q).value >= env.clearance_margin;
     for (const Threat& t : *env.threats)
-      if (distance(t.position) - t.lethal_radius < env.clearance_margin) return false;
+      if ((t.position - q).norm() - t.lethal_radius < env.clearance_margin) return false;
     return true;
   };
   for (const Site& site : sites) {

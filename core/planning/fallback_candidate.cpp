@@ -118,7 +118,7 @@ std::vector<TangentGoal> loiter_circles(const Vec2& start, const Vec2& target, c
     for (int i = 0; i < nx; ++i) {
       const Vec2 c(ox + i * step, oy + j * step);
       if ((target - c).norm() - radius < keep_away) continue;
-      const double clear = grid.nearest(c, c, [&](const Vec2& p) { return (p - c).norm(); }).value;
+      const double clear = grid.nearest_to_point(c).value;
       // The circle itself clear by the margin, with a hundredth of R to spare for rounding.
       if (!(clear - radius >= clearance_margin + 0.01 * radius)) continue;
       sites.push_back({(c - start).norm() + (target - c).norm(), c});
@@ -213,7 +213,7 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
     for (int i = 0; i < kGridSide; ++i) {
       const Vec2 w(field.x_min + (i + 0.5) * gx, field.y_min + (j + 0.5) * gy);
       if ((w - b).norm() < keep_away) continue;
-      double room = grid.nearest(w, w, [&](const Vec2& q) { return (q - w).norm(); }).value - o.clearance_margin;
+      double room = grid.nearest_to_point(w).value - o.clearance_margin;
       if (!(room >= 0.01 * o.radius)) continue;
       if (env.keep_in_field)
         room = std::min({room, w.x() - field.x_min, field.x_max - w.x(), w.y() - field.y_min, field.y_max - w.y()});
@@ -233,31 +233,57 @@ TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const Vehi
   out.ran = true;
   int kept = 0;
   // First the search itself, asked for a path of a wanted length (the shortest intervals
-  // first, at most three).
+  // first, at most three). Its cost differs by orders between windows (on one vehicle of the
+  // completeness experiment 36,000 expansions, 106,000 and 896,000), so the windows share
+  // the budget by deepening: each round gives every window still open four times the
+  // previous round's expansions (25,000, 100,000, then one automatic budget), and a window is
+  // closed once found or exhausted. Once one is found, the longer ones close (a longer path
+  // is a later, dearer time), and the shorter ones go on nearest to the found length first:
+  // a length next to one the field allows is the likeliest to be allowed too.
   {
     CurvatureSearchOptions timed = search_options(s, spec, env, interrupt);
     timed.headings = 32;
-    std::vector<Interval> wanted = lengths;
+    std::vector<Interval> wanted;
+    for (const Interval& iv : lengths)
+      if (iv.hi > std::max(0.0, iv.lo)) wanted.push_back({std::max(0.0, iv.lo), iv.hi});
     std::sort(wanted.begin(), wanted.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
-    for (size_t w = 0; w < wanted.size() && w < 3 && kept < kRoutesKept; ++w) {
-      timed.min_length = std::max(0.0, wanted[w].lo);
-      timed.max_length = wanted[w].hi;
-      if (!(timed.max_length > timed.min_length)) continue;
-      timed.max_expansions = 0;
-      if (!budget.take(timed)) {
-        out.over_budget = true;
-        break;
+    if (wanted.size() > 3) wanted.resize(3);
+    std::vector<bool> open(wanted.size(), true);
+    bool stopped = false;  // some window stopped at its cap in the last round
+    for (std::size_t cap = 25000; !wanted.empty(); cap = std::min(4 * cap, kAutomaticSearchExpansions)) {
+      stopped = false;
+      bool ran = false;
+      for (size_t n = 0; n < wanted.size() && kept < kRoutesKept; ++n) {
+        const size_t w = kept > 0 ? wanted.size() - 1 - n : n;
+        if (!open[w]) continue;
+        timed.min_length = wanted[w].lo;
+        timed.max_length = wanted[w].hi;
+        timed.max_expansions = cap;
+        if (!budget.take(timed)) {
+          stopped = true;
+          break;
+        }
+        ran = true;
+        CurvatureSearchResult r = search_curvature_bounded_path(a, state.heading, b, field, *env.exposure_cache, timed);
+        budget.spend(r.report);
+        ++out.searches;
+        if (!r.report.found) {
+          open[w] = !r.report.exhausted;
+          stopped = stopped || open[w];
+          continue;
+        }
+        for (size_t u = w; u < wanted.size(); ++u) open[u] = false;
+        r.path.message = fmt::format("from the curvature-bounded search for a path {:.4g}-{:.4g} m long, to meet the team's time",
+                                     timed.min_length, timed.max_length);
+        append_searched(s, spec, t0, std::move(r.path), candidates, f);
+        ++kept;
       }
-      CurvatureSearchResult r = search_curvature_bounded_path(a, state.heading, b, field, *env.exposure_cache, timed);
-      budget.spend(r.report);
-      ++out.searches;
-      out.over_budget = out.over_budget || (!r.report.found && !r.report.exhausted);
-      if (!r.report.found) continue;
-      r.path.message = fmt::format("from the curvature-bounded search for a path {:.4g}-{:.4g} m long, to meet the team's time",
-                                   timed.min_length, timed.max_length);
-      append_searched(s, spec, t0, std::move(r.path), candidates, f);
-      ++kept;
+      // Done when every window is closed, a round ran none (the budget is spent), or a round
+      // had the automatic budget.
+      if (!stopped || !ran || cap >= kAutomaticSearchExpansions) break;
     }
+    // "None" is no proof when a window stayed open (its cap, or the budget, stopped it).
+    out.over_budget = out.over_budget || (kept == 0 && stopped);
   }
   if (kept > 0) {
     out.found = kept;

@@ -61,18 +61,29 @@ struct TimedRoute {
   int searches = 0;        // searches for a path of a wanted length
   bool over_budget = false;  // a search stopped at its budget (its own or the shared one): "none" is then no proof
   int waypoints_tried = 0;
+
+  // This and a later call's report together.
+  void add(const TimedRoute& r) {
+    ran = ran || r.ran;
+    found += r.found;
+    searches += r.searches;
+    over_budget = over_budget || r.over_budget;
+    waypoints_tried += r.waypoints_tried;
+  }
 };
 
 // For a vehicle none of whose paths, loops or detours reaches a time the rest of the team can
 // make: paths whose lengths fall in `lengths` (the lengths that reach such a time within its
 // speed range). First the curvature-bounded search asked for a path of such a length
 // (CurvatureSearchOptions::min_length, max_length), for up to three of the intervals, the
-// shortest first; where it finds none, paths through one waypoint, searched as the fallback
+// shortest first, which share the budget by deepening (rounds of 25,000, 100,000 and 300,000
+// expansions for each interval still open; once one is found, only shorter ones go on,
+// nearest to it first); where it finds none, paths through one waypoint, searched as the fallback
 // is (to the waypoint, then on from the heading it arrives with), whose lengths are at most
 // an interval's end (loops and detours may lengthen them further). Waypoints come from a 24 x 24
 // grid over the field, clear of the lethal radii, those whose start-waypoint-target polyline
 // is nearest to a wanted length first; at most 48 are tried (each leg on a budget of 20,000
-// expansions) and at most 2 routes kept, appended as for add_fallback_candidate. Runs when
+// expansions) and at most 3 routes kept, appended as for add_fallback_candidate. Runs when
 // planner.fallback_search is on.
 TimedRoute add_timed_route_candidates(const Scenario& s, int vehicle, const VehicleState& state, double t0,
                                       const FlightEnvironment& env, const std::vector<Interval>& lengths,

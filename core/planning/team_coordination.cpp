@@ -204,14 +204,9 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
   std::vector<TimedRoute> timed(s.vehicles.size());
   const auto ask_for_lengths = [&](size_t i, const std::vector<Interval>& lengths) {
     const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
-    const TimedRoute r = add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env,
-                                                    lengths, stage.candidates[i], tc.functions[i],
-                                                    deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]);
-    timed[i].ran = timed[i].ran || r.ran;
-    timed[i].found += r.found;
-    timed[i].waypoints_tried += r.waypoints_tried;
-    timed[i].searches += r.searches;
-    timed[i].over_budget = timed[i].over_budget || r.over_budget;
+    timed[i].add(add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env, lengths,
+                                            stage.candidates[i], tc.functions[i],
+                                            deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]));
   };
   for (int round = 0; round < 2 && team_feasible_set(tc.functions).empty() && s.planner.fallback_search; ++round) {
     std::vector<std::vector<Interval>> lengths(s.vehicles.size());
@@ -221,10 +216,9 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
     for (size_t i = 1; i < s.vehicles.size(); ++i)
       if (tc.functions[i].feasible_set().front().lo > tc.functions[latest].feasible_set().front().lo) latest = i;
     for (size_t i = 0; i < s.vehicles.size(); ++i) {
-      std::vector<CoordinationFunction> rest;
-      for (size_t j = 0; j < s.vehicles.size(); ++j)
-        if (j != i) rest.push_back(tc.functions[j]);
-      std::vector<Interval> others = team_feasible_set(rest);
+      std::vector<Interval> others{{-INFINITY, INFINITY}};
+      for (size_t j = 0; j < s.vehicles.size() && !others.empty(); ++j)
+        if (j != i) others = intersect(others, tc.functions[j].feasible_set());
       if (others.empty() && i != latest) others = tc.functions[latest].feasible_set();
       if (others.empty() || !intersect(others, tc.functions[i].feasible_set()).empty()) continue;
       const VehicleSpec& v = s.vehicles[i];

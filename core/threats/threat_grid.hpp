@@ -30,6 +30,11 @@ class ThreatGrid {
   };
   template <class Distance>
   Nearest nearest(const Vec2& lo, const Vec2& hi, Distance&& distance) const;
+  // The same for a point: the threat whose lethal radius is nearest to p, and p's clearance
+  // from it (negative inside the radius).
+  Nearest nearest_to_point(const Vec2& p) const {
+    return nearest(p, p, [&](const Vec2& q) { return (q - p).norm(); });
+  }
 
   // Calls f(j) for every threat j whose centre may lie in the box [lo, hi] (a superset).
   template <class F>
