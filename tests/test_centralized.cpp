@@ -574,34 +574,35 @@ TEST(CompareCommand, UnknownFormulationIsBadInput) {
   EXPECT_NE(r.err.find("nonsense"), std::string::npos) << r.err;
 }
 
-// Without extension and without a common TOT, the coordinated formulations fail in their rows
-// while the independent one still plans: exit 0. With only failing ones: exit 3.
+// Without extension and without a common TOT (two vehicles whose only roads are 3 m and 18 m
+// long at 1-1.5 m/s), the coordinated formulations fail in their rows while the independent
+// one still plans: exit 0. With only failing ones: exit 3.
 TEST(CompareCommand, FailuresAreRowsAndAllFailingIsNoPlan) {
-  const std::string file = std::string(CTI_BINARY_DIR) + "/test_centralized_no_common_tot.yaml";
-  {
-    std::ifstream in(magicc_path());
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string y = text.str();
-    const std::string key = "allow_extension: true";
-    ASSERT_NE(y.find(key), std::string::npos);
-    y.replace(y.find(key), key.size(), "allow_extension: false");
-    std::ofstream(file) << y;
-  }
+  const std::string file = std::string(CTI_SOURCE_DIR) + "/tests/data/no_common_tot_without_extension.yaml";
   const Scenario s = load_scenario(file);
-  bool common = true;
-  try {
-    DecoupledFormulation().plan(s, PlanningState::initial(s));
-  } catch (const PlanningError&) {
-    common = false;
-  }
-  if (common) GTEST_SKIP() << "magicc_lab has a common TOT without extension now";
+  ASSERT_THROW(DecoupledFormulation().plan(s, PlanningState::initial(s)), PlanningError);
   CompareArgs a;
   a.scenario = file;
   a.formulations = {"decoupled", "centralized-enum", "independent"};
+  a.json_out = std::string(CTI_BINARY_DIR) + "/test_centralized_compare_failures.json";
+  std::filesystem::remove(a.json_out);
   CapturedRun r = run_compare(a);
   EXPECT_EQ(r.rc, kExitOk) << r.out << r.err;
   EXPECT_NE(r.out.find("planning failed"), std::string::npos) << r.out;
+  std::ifstream in(a.json_out);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["rows"].size(), 3u);
+  int failed = 0;
+  for (const auto& row : doc["rows"]) {
+    if (row["formulation"] == "independent") {
+      EXPECT_TRUE(row["ok"].get<bool>()) << row.dump();
+    } else {
+      EXPECT_FALSE(row["ok"].get<bool>()) << row.dump();
+      EXPECT_NE(row["error"].get<std::string>().find("do not overlap"), std::string::npos) << row.dump();
+      ++failed;
+    }
+  }
+  EXPECT_EQ(failed, 2);
   a.formulations = {"decoupled", "centralized-enum"};
   r = run_compare(a);
   EXPECT_EQ(r.rc, kExitNoPlan) << r.out << r.err;

@@ -507,7 +507,8 @@ TEST_F(Cli, RunRecordsAOneCaseExperiment) {
   const nlohmann::json rec = nlohmann::json::parse(runs);
   EXPECT_EQ(rec["status"], "ok") << rec.dump();
   EXPECT_EQ(rec["formulation"], "decoupled");
-  // One case at a time: its peak memory is measured (a tiny plan needs well under 100 MB).
+  // One case at a time: its peak memory is recorded (PeakMemory in test_runner.cpp checks the
+  // measurement itself; a tiny plan needs well under 100 MB).
   ASSERT_TRUE(rec["metrics"]["peak_mb"].is_number()) << rec.dump();
   EXPECT_GE(rec["metrics"]["peak_mb"].get<double>(), 0.0);
   EXPECT_LT(rec["metrics"]["peak_mb"].get<double>(), 100.0);

@@ -10,8 +10,7 @@
 // mid-mission state (each vehicle advanced along its trajectory) meets the same invariants
 // with its TOT intervals at or after that time. `independent` does not coordinate: its
 // contract is that each vehicle arrives at its own TOT and the plan's TOT is the latest.
-// A known violation (arrivals not simultaneous on the large-turn-radius
-// missions) skips its instance with the measured error; any other violation fails.
+// Every scenario here has a plan, so a formulation that refuses one fails.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -154,30 +153,22 @@ class FormulationConformance
       inside |= in.lo - kTotTol <= p.tot && p.tot <= in.hi + kTotTol;
     }
     EXPECT_TRUE(inside) << "TOT " << p.tot << " outside the team-feasible set";
-    // Every vehicle at the plan's TOT. Known to fail where the turn radius is comparable with
-    // the threat spacing: there the instance is skipped with the measured error,
-    // after every other invariant was checked, and runs in full once the planner is fixed.
-    if (worst > kTotTol && known_not_simultaneous()) {
-      GTEST_SKIP() << "known large-turn-radius case, not simultaneous: vehicle " << worst_vehicle << " arrives "
-                   << worst << " s from the plan's TOT " << p.tot << " s (tolerance " << kTotTol
-                   << " s); turn radius comparable with the threat spacing";
-    }
-    EXPECT_LE(worst, kTotTol) << "not simultaneous: vehicle " << worst_vehicle;
+    // Every vehicle at the plan's TOT, also where the turn radius is comparable with the
+    // threat spacing (the tight_ scenarios).
+    EXPECT_LE(worst, kTotTol) << "not simultaneous: vehicle " << worst_vehicle << " arrives " << worst
+                              << " s from the plan's TOT " << p.tot << " s";
   }
-
-  // The large-turn-radius scenarios (generated with a turn radius near the threat spacing).
-  bool known_not_simultaneous() const { return std::get<1>(GetParam()).rfind("tight_", 0) == 0; }
 };
 
 TEST_P(FormulationConformance, PlanMeetsTheInvariants) {
   const TeamPlan* p = initial().plan.get();
-  if (!p) GTEST_SKIP() << "no plan exists: " << initial().no_plan;
+  ASSERT_NE(p, nullptr) << "no plan: " << initial().no_plan;
   expect_plan_invariants(*p, PlanningState::initial(s()));
 }
 
 TEST_P(FormulationConformance, PlanningTwiceGivesTheSamePlan) {
   const TeamPlan* p = initial().plan.get();
-  if (!p) GTEST_SKIP() << "no plan exists: " << initial().no_plan;
+  ASSERT_NE(p, nullptr) << "no plan: " << initial().no_plan;
   const TeamPlan q = plan(PlanningState::initial(s()));
   EXPECT_EQ(q.tot, p->tot);
   EXPECT_EQ(q.team_cost, p->team_cost);
@@ -200,7 +191,7 @@ TEST_P(FormulationConformance, PlanningTwiceGivesTheSamePlan) {
 
 TEST_P(FormulationConformance, PlanningLaterShiftsEveryTimeByTheDelay) {
   const TeamPlan* p = initial().plan.get();
-  if (!p) GTEST_SKIP() << "no plan exists: " << initial().no_plan;
+  ASSERT_NE(p, nullptr) << "no plan: " << initial().no_plan;
   PlanningState later = PlanningState::initial(s());
   later.time = kDelay;
   const TeamPlan q = plan(later);
@@ -226,7 +217,7 @@ TEST_P(FormulationConformance, PlanningLaterShiftsEveryTimeByTheDelay) {
 
 TEST_P(FormulationConformance, ReplanningFromMidMissionMeetsTheInvariants) {
   const TeamPlan* p = initial().plan.get();
-  if (!p) GTEST_SKIP() << "no plan exists: " << initial().no_plan;
+  ASSERT_NE(p, nullptr) << "no plan: " << initial().no_plan;
   double earliest = INFINITY;
   for (const VehiclePlan& v : p->vehicles) earliest = std::min(earliest, v.trajectory.end_time());
   PlanningState mid;

@@ -50,12 +50,15 @@ TEST(ParallelPlanning, SamePlanBitForBitAtOneAndTwoThreads) {
   int compared = 0;
   for (unsigned seed = 1; seed <= 6; ++seed) {
     Scenario s = testing_support::random_scenario(seed, 60 + 20 * static_cast<int>(seed), 6, 6);
-    s.planner.allow_extension = seed % 2 == 0;
+    // Every one of these missions plans (extension on); half of them with the fuel term, whose
+    // team optimum lies inside a cell rather than at an interval's end.
+    s.planner.allow_extension = true;
+    if (seed % 2 == 0) s.weights.w_F = 0.2;
     Fingerprint one, two;
     try {
       one = plan_with_threads(s, 1);
-    } catch (const PlanningError&) {
-      EXPECT_THROW(plan_with_threads(s, 2), PlanningError) << "seed " << seed;
+    } catch (const PlanningError& e) {
+      ADD_FAILURE() << "seed " << seed << ": " << e.what();
       continue;
     }
     two = plan_with_threads(s, 2);
@@ -65,7 +68,7 @@ TEST(ParallelPlanning, SamePlanBitForBitAtOneAndTwoThreads) {
     ASSERT_EQ(one.numbers.size(), two.numbers.size()) << "seed " << seed;
     for (size_t i = 0; i < one.numbers.size(); ++i) EXPECT_EQ(one.numbers[i], two.numbers[i]) << "seed " << seed << ", entry " << i;
   }
-  EXPECT_GE(compared, 3);
+  EXPECT_EQ(compared, 6);
 }
 
 }  // namespace

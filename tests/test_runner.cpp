@@ -10,9 +10,11 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/model/input_error.hpp"
 #include "core/model/scenario_io.hpp"
@@ -22,6 +24,7 @@
 #include "experiments/report/report.hpp"
 #include "experiments/cli/run_command.hpp"
 #include "experiments/runner/metrics.hpp"
+#include "experiments/runner/peak_memory.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/runner/runner.hpp"
 #include "core/planning/formulation.hpp"
@@ -253,6 +256,30 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
   EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(joint.combination_search->evaluated));
   EXPECT_EQ(j.metrics.at("search_nodes"), static_cast<double>(joint.combination_search->nodes));
   EXPECT_GE(j.metrics.at("combinations"), j.metrics.at("combinations_evaluated"));
+}
+
+// The per-case peak-memory metric measures what the work allocates: 64 MB touched after a
+// reset raise the peak by at least that (VmHWM counts pages touched), and a reset brings it
+// back to the current resident size.
+TEST(PeakMemory, TouchedAllocationRaisesThePeakAndAResetLowersIt) {
+  ASSERT_TRUE(reset_peak_resident()) << "this machine cannot reset VmHWM (/proc/self/clear_refs)";
+  const std::optional<double> before = resident_mb();
+  ASSERT_TRUE(before.has_value());
+  constexpr std::size_t kBytes = 64u << 20;  // 67.1 MB
+  {
+    std::vector<char> block(kBytes);
+    for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = static_cast<char>(i);
+    const std::optional<double> peak = peak_resident_mb();
+    ASSERT_TRUE(peak.has_value());
+    EXPECT_GE(*peak - *before, 0.95 * kBytes / 1e6) << "peak " << *peak << " MB, before " << *before << " MB";
+    EXPECT_EQ(block[4096], static_cast<char>(4096));
+  }
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer keeps freed blocks resident in its quarantine
+  ASSERT_TRUE(reset_peak_resident());
+  const std::optional<double> after = peak_resident_mb();
+  ASSERT_TRUE(after.has_value());
+  EXPECT_LT(*after - *before, 0.5 * kBytes / 1e6) << "the freed block still counts after a reset";
+#endif
 }
 
 TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {

@@ -434,17 +434,18 @@ TEST(MagiccLab, NoLatencyArrivesTogetherWithoutHitsAfterThreeReplans) {
 // arrival. Measured (no noise), TOT spread without latency -> with 10 s of latency:
 //   lab speed:   0.083 s -> 0.253 s  (+0.17 s)
 //   3x speed:    1.133 s -> 20.61 s  (+19.5 s)
-// Bounds: at lab speed the latency widens the spread by under 1 s (margin 0.8 s); at three
-// times the speed by over 10 s (half the measured widening), and without latency the spread
-// stays under 2 s (margin 0.9 s). Hits are not asserted: in this reconstruction the robots
-// enter three lethal circles at 3x even without latency (turns widen with speed at the same
-// heading rate) and two with it.
+// Bounds: at lab speed the latency widens the spread, but by under half a second (five
+// control periods; measured 0.17 s); at three times the speed by over 10 s (half the measured
+// widening) and by more than ten times as much as at lab speed (measured 115 times); without
+// latency the spread stays under 2 s at 3x (margin 0.9 s). Hits are not asserted: in this
+// reconstruction the robots enter three lethal circles at 3x even without latency (turns
+// widen with speed at the same heading rate) and two with it.
 TEST(MagiccLab, TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission) {
   const Scenario s = load_scenario(kMagicc);
   SimulationOptions o = s.simulation;
   o.position_noise_std = 0.0;
   // Spread without latency below `max_spread`; 10 s of latency widen it by more than
-  // `min_widening` and less than `max_widening`.
+  // `min_widening` and less than `max_widening`; returns the widening.
   auto check = [&](double speed_scale, double max_spread, double min_widening, double max_widening) {
     o.speed_scale = speed_scale;
     o.latency = LatencyModel::None;
@@ -454,14 +455,17 @@ TEST(MagiccLab, TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission) {
     const SimulationResult slow = simulate(s, *decoupled(), o);
     SCOPED_TRACE("speed x" + std::to_string(speed_scale) + ", no latency:\n" + describe(quick) +
                  "10 s latency:\n" + describe(slow));
-    ASSERT_TRUE(quick.all_arrived());
-    ASSERT_TRUE(slow.all_arrived());
+    EXPECT_TRUE(quick.all_arrived());
+    EXPECT_TRUE(slow.all_arrived());
+    if (!quick.all_arrived() || !slow.all_arrived()) return std::numeric_limits<double>::quiet_NaN();
     EXPECT_LT(quick.tot_spread, max_spread);
     EXPECT_GT(slow.tot_spread - quick.tot_spread, min_widening);
     EXPECT_LT(slow.tot_spread - quick.tot_spread, max_widening);
+    return slow.tot_spread - quick.tot_spread;
   };
-  check(1.0, 0.15, -1.0, 1.0);
-  check(3.0, 2.0, 10.0, std::numeric_limits<double>::infinity());
+  const double at_lab_speed = check(1.0, 0.15, 0.0, 0.5);
+  const double at_three_times = check(3.0, 2.0, 10.0, std::numeric_limits<double>::infinity());
+  EXPECT_GT(at_three_times, 10.0 * at_lab_speed);
 }
 
 // A pop-up straight ahead of vehicle A, seen 2 m out: with no latency the replan steers

@@ -42,11 +42,35 @@ def cti(*args, env=None, cwd=None):
 
 
 def assert_pdf_png(stem: Path):
+    """Both files exist, are a PDF and a PNG, and the PNG shows data: axes, labels and grid
+    lines are black or grey, every data series is drawn in colour, so an empty chart has no
+    coloured pixels."""
     pdf, png = stem.parent / f"{stem.name}.pdf", stem.parent / f"{stem.name}.png"
-    assert pdf.stat().st_size > 1000, pdf
-    assert png.stat().st_size > 1000, png
     assert pdf.read_bytes()[:5] == b"%PDF-", pdf
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+    import matplotlib.image
+    rgb = matplotlib.image.imread(png)[..., :3]
+    coloured = (rgb.max(axis=-1) - rgb.min(axis=-1) > 0.25).mean()
+    assert coloured > 1e-3, f"{png}: {coloured:.2e} of its pixels are coloured, so no data is drawn"
+
+
+def test_the_figure_check_rejects_a_chart_without_data(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    f, ax = plt.subplots()
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("cost")
+    ax.grid(True)
+    for ext in ("pdf", "png"):
+        f.savefig(tmp_path / f"empty.{ext}")
+    with pytest.raises(AssertionError, match="no data is drawn"):
+        assert_pdf_png(tmp_path / "empty")
+    ax.plot([0, 1, 2], [1, 3, 2])
+    for ext in ("pdf", "png"):
+        f.savefig(tmp_path / f"line.{ext}")
+    plt.close(f)
+    assert_pdf_png(tmp_path / "line")
 
 
 def axis_labels(figure):
