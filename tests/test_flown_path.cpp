@@ -2,12 +2,14 @@
 // largest turn radius, each checked against an independent oracle on the output itself.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <variant>
 
 #include "core/threats/exposure.hpp"
 #include "core/threats/line_exposure.hpp"
+#include "core/trajectory/fillet_corner.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "test_support.hpp"
 
@@ -101,7 +103,7 @@ Walk walk(const std::vector<PathSegment>& segs, const std::vector<Threat>& th, d
 TEST(FlownPath, RandomPathsGiveContinuousGeometryWithinTheRadiusAndExactMetrics) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int removals = 0, reduced = 0;
+  int removals = 0, reduced = 0, joint = 0;
   for (int trial = 0; trial < 120; ++trial) {
     const Rect field{0, 0, 100, 100};
     std::vector<Threat> th(8);
@@ -119,9 +121,15 @@ TEST(FlownPath, RandomPathsGiveContinuousGeometryWithinTheRadiusAndExactMetrics)
     o.radius = 15.0 * std::pow(10.0, -1.7 * u(rng));
     o.w_L = 1.0;
     o.w_T = 100.0;
+    // Every transition, and length matching with and without the joint fit of crowded corners.
+    const CornerTransition kinds[] = {CornerTransition::LengthMatched, CornerTransition::LengthMatched,
+                                      CornerTransition::Inscribed, CornerTransition::ThroughWaypoint};
+    o.transition = kinds[trial % 4];
+    o.joint_fit = trial % 4 == 1;
     const double heading = (u(rng) - 0.5) * 2.0 * M_PI;
     const FlownPath fp = build_flown_path(wp, heading, th, field, o);
-    const std::string tag = "trial " + std::to_string(trial) + ", R = " + std::to_string(o.radius);
+    const std::string tag = "trial " + std::to_string(trial) + ", R = " + std::to_string(o.radius) + ", " +
+                            to_string(o.transition) + (o.joint_fit ? " with the joint fit" : "");
     ASSERT_TRUE(fp.flyable) << tag << ": " << fp.message;
     removals += fp.removed_waypoints;
     reduced += fp.reduced_corners;
@@ -144,15 +152,63 @@ TEST(FlownPath, RandomPathsGiveContinuousGeometryWithinTheRadiusAndExactMetrics)
           << " -> " << fp.segments[k].index() << ", " << fp.message;
     }
     EXPECT_NEAR(fp.length, length, 1e-12 * length) << tag;
+    // Length matched means exactly the waypoint path's length plus the start turn's extra.
+    double polyline = 0.0;
+    for (size_t i = 0; i + 1 < fp.waypoints.size(); ++i) polyline += (fp.waypoints[i + 1] - fp.waypoints[i]).norm();
+    if (fp.length_matched) EXPECT_NEAR(fp.length, polyline + fp.start_turn_extra, 1e-9 * fp.length) << tag;
+    if (o.transition == CornerTransition::LengthMatched && fp.reduced_corners == 0)
+      EXPECT_TRUE(fp.length_matched) << tag << ": " << fp.length << " m flown, " << polyline + fp.start_turn_extra << " m of waypoint path";
+    if (o.transition == CornerTransition::Inscribed && fp.waypoints.size() > 2) EXPECT_LT(fp.length, polyline + fp.start_turn_extra) << tag;
+    joint += fp.joint_fit;
     const Walk w = walk(fp.segments, th, o.distance_floor);
     EXPECT_NEAR(fp.exposure, w.exposure, 1e-6 * w.exposure) << tag;
     // The dense walk can only find a larger minimum distance than the exact one.
     EXPECT_LE(fp.clearance, w.clearance + 1e-12) << tag;
     EXPECT_NEAR(fp.clearance, w.clearance, 1e-3 * (1.0 + std::abs(w.clearance))) << tag;
   }
-  // The sample spans the hard regime: some paths needed removals and shortened transitions.
+  // The sample spans the hard regime: some paths needed removals and shortened transitions,
+  // and some crowded ones were fitted jointly.
   EXPECT_GT(removals, 0);
   EXPECT_GT(reduced, 0);
+  EXPECT_GT(joint, 0);
+}
+
+// Two 90-degree corners 3 m apart at R = 1 need 3.3 m of leg for their length-matched
+// transitions. Alone each shrinks and the path comes out short; fitted jointly with the
+// right-angle corners around them, some take more than lambda*, and the flown path is
+// exactly as long as the waypoint path again.
+TEST(FlownPath, CrowdedCornersKeepTheLengthOnlyThroughTheJointFit) {
+  const std::vector<Vec2> wp{Vec2(0, 0), Vec2(10, 0), Vec2(10, 3), Vec2(0, 3), Vec2(0, 13), Vec2(10, 13)};
+  const Rect field{-5, -5, 20, 20};
+  FlownPathOptions o;
+  o.radius = 1.0;
+  const FlownPath alone = build_flown_path(wp, 0.0, {}, field, o);
+  ASSERT_TRUE(alone.flyable) << alone.message;
+  EXPECT_EQ(alone.crowded_corners, 2);
+  EXPECT_EQ(alone.reduced_corners, 2);
+  EXPECT_FALSE(alone.joint_fit);
+  EXPECT_FALSE(alone.length_matched);
+  EXPECT_LT(alone.length, 43.0 - 0.1);  // the waypoint path is 10 + 3 + 10 + 10 + 10 = 43 m
+  o.joint_fit = true;
+  const FlownPath fitted = build_flown_path(wp, 0.0, {}, field, o);
+  ASSERT_TRUE(fitted.flyable) << fitted.message;
+  EXPECT_EQ(fitted.crowded_corners, 2);
+  EXPECT_EQ(fitted.reduced_corners, 0);
+  EXPECT_TRUE(fitted.joint_fit);
+  EXPECT_TRUE(fitted.length_matched);
+  EXPECT_NEAR(fitted.length, 43.0, 1e-9 * 43.0);
+  EXPECT_EQ(fitted.removed_waypoints, 0);
+  ASSERT_EQ(fitted.corner_lambda.size(), 4u);
+  const double lambda_star = FilletCorner(Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), 1.0).lambda_star();
+  // Lambda traded between the corners: some below lambda* (shorter than the cut), some above.
+  const auto [least, most] = std::minmax_element(fitted.corner_lambda.begin(), fitted.corner_lambda.end());
+  EXPECT_LT(*least, lambda_star);
+  EXPECT_GT(*most, lambda_star);
+  // Flyable as built: continuous, every arc of the radius, inside the field.
+  ASSERT_NO_THROW(Trajectory(fitted.segments, 1.0, 0.0));
+  for (const PathSegment& seg : fitted.segments)
+    if (const auto* a = std::get_if<ArcSegment>(&seg)) EXPECT_NEAR(a->radius, 1.0, 1e-12);
+  EXPECT_TRUE(fitted.inside_field);
 }
 
 TEST(FlownPath, LoopsAddExactlyTheirLengthAndExposure) {

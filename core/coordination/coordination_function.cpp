@@ -89,6 +89,8 @@ FlownPathOptions flown_path_options(const VehicleSpec& spec, const FlightEnviron
   o.tail_tol = env.tail_tol;
   o.clearance_margin = env.clearance_margin;
   o.keep_in_field = env.keep_in_field;
+  o.transition = env.transition;
+  o.joint_fit = env.joint_fit;
   return o;
 }
 

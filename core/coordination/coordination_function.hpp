@@ -117,6 +117,8 @@ struct FlightEnvironment {
   double default_capture_radius = 0.0;  // for vehicles whose capture_radius is 0
   double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
   bool keep_in_field = true;            // flown paths stay inside the field (!planner.allow_leaving_field)
+  CornerTransition transition = CornerTransition::LengthMatched;  // planner.transitions
+  bool joint_fit = false;                                         // planner.joint_fit
   // Exposure of segments already computed for these threats (optional; flight_environment
   // makes one): candidates share most corners and lines.
   std::shared_ptr<SegmentExposureCache> exposure_cache;

@@ -15,4 +15,13 @@ const VehicleSpec* Scenario::find_vehicle(const std::string& id) const {
   return nullptr;
 }
 
+const char* to_string(CornerTransition t) {
+  switch (t) {
+    case CornerTransition::Inscribed: return "inscribed";
+    case CornerTransition::ThroughWaypoint: return "through_waypoint";
+    case CornerTransition::LengthMatched: break;
+  }
+  return "length_matched";
+}
+
 }  // namespace cti

@@ -64,6 +64,15 @@ struct ExposureOptions {
   double tail_tol = 1e-6;
 };
 
+// The corner transitions of a flown path: three arcs of the turn radius R that turn away by
+// lambda, through the corner, and back (core/trajectory/fillet_corner.hpp), after the paper.
+enum class CornerTransition {
+  LengthMatched,    // lambda*: as long as the two leg pieces it cuts off (the flown path as long as the waypoint path)
+  Inscribed,        // lambda = 0: the inscribed arc, the shortest and quickest
+  ThroughWaypoint,  // lambda_w: the main arc passes through the waypoint, the longest
+};
+const char* to_string(CornerTransition t);  // "length_matched", "inscribed", "through_waypoint"
+
 struct PlannerOptions {
   int k = 10;                    // candidate paths per vehicle
   int m = 3;                     // nearest graph vertices joined to each start and target
@@ -83,6 +92,14 @@ struct PlannerOptions {
   // Flown paths may leave the field (candidates, corner transitions, start turns); the plan
   // then notes it. By default the field is a constraint that every flown path honours.
   bool allow_leaving_field = false;
+  // Each corner's transition. Where two corners crowd the leg between them, the corners that
+  // do not fit shrink, down to the inscribed arc.
+  CornerTransition transitions = CornerTransition::LengthMatched;
+  // With length-matched transitions: crowded corners are fitted jointly with their neighbours
+  // instead (bounded least squares, Ceres) so that the flown path stays exactly as long as the
+  // waypoint path where the legs allow it. Off by default: it multiplies the plan time by 5
+  // to 23 on the missions of results/transitions and changes the team cost by under 0.3 %.
+  bool joint_fit = false;
   // A vehicle none of whose candidates can be flown safely gets one from a curvature-bounded
   // search of the plane (core/trajectory/curvature_search.hpp); a refusal then says that
   // search found no path at its stated resolution.

@@ -196,6 +196,12 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     s.planner.repair_edges = p->boolean_or("repair_edges", s.planner.repair_edges);
     s.planner.allow_leaving_field = p->boolean_or("allow_leaving_field", s.planner.allow_leaving_field);
     s.planner.fallback_search = p->boolean_or("fallback_search", s.planner.fallback_search);
+    s.planner.joint_fit = p->boolean_or("joint_fit", s.planner.joint_fit);
+    const std::string transitions = p->string_or("transitions", to_string(s.planner.transitions));
+    if (transitions == "length_matched") s.planner.transitions = CornerTransition::LengthMatched;
+    else if (transitions == "inscribed") s.planner.transitions = CornerTransition::Inscribed;
+    else if (transitions == "through_waypoint") s.planner.transitions = CornerTransition::ThroughWaypoint;
+    else p->fail("transitions", fmt::format("must be 'length_matched', 'inscribed' or 'through_waypoint', got '{}'", transitions));
     s.planner.candidate_overlap = p->number_or("candidate_overlap", s.planner.candidate_overlap);
     if (!(s.planner.candidate_overlap > 0.0 && s.planner.candidate_overlap <= 1.0))
       p->fail("candidate_overlap", fmt::format("must be in (0, 1] (a share of a path's length), got {}",

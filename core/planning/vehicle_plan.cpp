@@ -22,6 +22,8 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.default_capture_radius = s.default_capture_radius();
   env.clearance_margin = s.planner.clearance_margin;
   env.keep_in_field = !s.planner.allow_leaving_field;
+  env.transition = s.planner.transitions;
+  env.joint_fit = s.planner.joint_fit;
   env.tail_tol = s.planner.exposure.tail_tol;
   env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol, env.tail_tol);
   return env;
@@ -52,10 +54,13 @@ VehiclePlan fly(const Scenario& s, int vehicle, double t0, const CoordinationPie
   p.lethal_crossing = p.clearance < 0.0;
   p.cost = path_cost(cost_parameters(s, spec), p.length, p.exposure, speed);
   TrajectoryBuildReport& r = p.trajectory_report;
-  r.length_matched = fp.removed_waypoints == 0 && fp.reduced_corners == 0;
+  r.length_matched = fp.length_matched && fp.removed_waypoints == 0;
   r.polyline_length = polyline_length(fp.waypoints);
-  r.target_length = p.length;
+  r.target_length = r.polyline_length + fp.start_turn_extra;
   r.trajectory_length = p.length;
+  r.start_turn_extra = fp.start_turn_extra;
+  r.crowded_corners = fp.crowded_corners;
+  r.used_joint_fit = fp.joint_fit;
   r.removed_waypoints = fp.removed_waypoints;
   r.corner_lambda = fp.corner_lambda;
   r.message = fp.message;

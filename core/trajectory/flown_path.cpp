@@ -39,12 +39,26 @@ struct Attempt {
   std::vector<PathSegment> segments;
   std::vector<double> lambda;
   int reduced = 0;
+  int crowded = 0;
+  bool joint_fit = false;
+  double start_extra = 0.0;
 };
+
+// The lambda a corner's transition asks for.
+double wanted_lambda(const FilletCorner& k, CornerTransition t) {
+  switch (t) {
+    case CornerTransition::Inscribed: return 0.0;
+    case CornerTransition::ThroughWaypoint: return k.lambda_w();
+    case CornerTransition::LengthMatched: break;
+  }
+  return k.lambda_star();
+}
 
 // field: when given, a corner whose transition would leave it takes the inscribed arc where
 // that fits; the inscribed arc lies in the triangle of the corner and its tangent points, so
 // inside the field whenever the polyline is (the field is convex).
-Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side, const Rect* field) {
+Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side, const Rect* field,
+                CornerTransition transition, bool joint_fit) {
   Attempt at;
   const size_t n = wps.size();
   const auto interior = [n](int i) { return i >= 1 && static_cast<size_t>(i) + 1 < n; };
@@ -56,6 +70,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     at.why = fmt::format("no start turn of radius {:.6g} m reaches the next waypoint", R);
     return at;
   }
+  at.start_extra = st.extra_length;
   std::vector<Vec2> pts{st.turns ? st.tangent_point : wps[0]};
   for (size_t i = 1; i < n; ++i) pts.push_back(wps[i]);
   std::vector<double> len;
@@ -86,9 +101,9 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       return at;
     }
   }
-  auto d_star = [&](size_t c) {  // c: 1-based corner index
+  auto d_star = [&](size_t c) {  // c: 1-based corner index; D of the transition asked for
     const FilletCorner& k = corners[c - 1];
-    return k.has_transition() ? k.tangent_distance(k.lambda_star()) : 0.0;
+    return k.has_transition() ? k.tangent_distance(wanted_lambda(k, transition)) : 0.0;
   };
   // Each segment scales its two corners' D* down together when they do not both fit.
   std::vector<double> scale(len.size(), 1.0);
@@ -104,7 +119,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     const FilletCorner& k = corners[c - 1];
     if (!k.has_transition()) continue;
     const double target = d_star(c) * std::min(scale[c - 1], scale[c]);
-    const double ls = k.lambda_star();
+    const double ls = wanted_lambda(k, transition);
     if (k.tangent_distance(ls) <= target) {
       at.lambda[c - 1] = ls;
       continue;
@@ -128,6 +143,55 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     }
     at.lambda[c - 1] = lo;
   }
+  at.crowded = at.reduced;
+  // Length-matched corners that crowd a leg: a fit over the corners around each crowded run
+  // (fit_corner_lambdas), trading lambda so that their excess lengths still sum to zero; the
+  // window grows (one corner each side, then 2, 4, ...) until a fit meets the length with room
+  // on every leg, or it spans the whole path. Corners outside keep lambda*, so a window's
+  // end legs are shortened by their D. Kept only where every crowded run is fitted.
+  if (joint_fit && transition == CornerTransition::LengthMatched && at.reduced > 0 && worst < 0 &&
+      std::all_of(corners.begin(), corners.end(), [](const FilletCorner& k) { return k.has_transition(); })) {
+    std::vector<double> lambda = at.lambda;
+    std::vector<bool> crowded(m, false);
+    for (size_t c = 1; c <= m; ++c) crowded[c - 1] = lambda[c - 1] != corners[c - 1].lambda_star();
+    bool all_fitted = true;
+    for (size_t a = 0; a < m && all_fitted;) {
+      if (!crowded[a]) {
+        ++a;
+        continue;
+      }
+      size_t b = a;  // the run of crowded corners [a, b] (0-based)
+      while (b + 1 < m && crowded[b + 1]) ++b;
+      bool fitted = false;
+      for (size_t w = 1;; w *= 2) {
+        const size_t lo = a >= w ? a - w : 0, hi = std::min(m - 1, b + w);
+        std::vector<FilletCorner> window(corners.begin() + lo, corners.begin() + hi + 1);
+        // Legs lo .. hi + 1; the outer ones lose what the fixed neighbour's transition takes.
+        std::vector<double> legs(len.begin() + lo, len.begin() + hi + 2);
+        if (lo > 0) legs.front() -= corners[lo - 1].tangent_distance(lambda[lo - 1]);
+        if (hi + 1 < m) legs.back() -= corners[hi + 1].tangent_distance(lambda[hi + 1]);
+        if (legs.front() >= 0.0 && legs.back() >= 0.0) {
+          double total = 0.0;
+          for (double l : legs) total += l;
+          const CornerFit fit = fit_corner_lambdas(window, legs, 0.0);
+          if (fit.report.status != SolverStatus::Failed && std::abs(fit.length_error) <= 1e-9 * total &&
+              fit.max_overrun <= 0.0) {
+            std::copy(fit.lambda.begin(), fit.lambda.end(), lambda.begin() + lo);
+            for (size_t c = lo; c <= hi; ++c) crowded[c] = false;
+            fitted = true;
+          }
+        }
+        if (fitted || (lo == 0 && hi == m - 1)) break;
+      }
+      all_fitted = fitted;
+      a = b + 1;
+    }
+    if (all_fitted) {
+      at.lambda = std::move(lambda);
+      at.reduced = 0;
+      at.joint_fit = true;
+    }
+  }
   if (field != nullptr && worst < 0) {
     double size = 1.0;
     for (const Vec2& p : pts) size = std::max(size, p.cwiseAbs().maxCoeff());
@@ -139,7 +203,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       // The inscribed arc fits where the transition did when its D is no longer (true below
       // a turn of 134 deg, fillet_corner.hpp); sharper corners keep theirs.
       if (inside || k.tangent_distance(0.0) > k.tangent_distance(at.lambda[c - 1])) continue;
-      if (at.lambda[c - 1] == k.lambda_star()) ++at.reduced;
+      if (at.joint_fit || at.lambda[c - 1] == wanted_lambda(k, transition)) ++at.reduced;
       at.lambda[c - 1] = 0.0;
     }
   }
@@ -364,7 +428,8 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   const ThreatGrid& grid = cache.grid();
   Attempt at;
   for (;;) {
-    at = lay_out(wps, start_heading, options.radius, side, options.keep_in_field ? &field : nullptr);
+    at = lay_out(wps, start_heading, options.radius, side, options.keep_in_field ? &field : nullptr,
+                 options.transition, options.joint_fit);
     if (at.ok) break;
     // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
     // every lethal radius.
@@ -391,6 +456,9 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   out.segments = std::move(at.segments);
   out.corner_lambda = std::move(at.lambda);
   out.reduced_corners = at.reduced;
+  out.crowded_corners = at.crowded;
+  out.joint_fit = at.joint_fit;
+  out.start_turn_extra = at.start_extra;
   Clearance cl;
   double scale = 1.0;
   for (const Vec2& p : out.waypoints) scale = std::max(scale, p.cwiseAbs().maxCoeff());
@@ -402,8 +470,15 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   }
   out.clearance = cl.value;
   out.nearest_threat = cl.threat;
+  double polyline = 0.0;
+  for (size_t i = 0; i + 1 < out.waypoints.size(); ++i) polyline += (out.waypoints[i + 1] - out.waypoints[i]).norm();
+  out.length_matched = std::abs(out.length - (polyline + out.start_turn_extra)) <= 1e-9 * std::max(out.length, scale);
   if (out.reduced_corners > 0)
-    notes.push_back(fmt::format("{} corner(s) flown with a shorter transition than length matching needs", out.reduced_corners));
+    notes.push_back(fmt::format("{} corner(s) flown with a shorter transition than {}", out.reduced_corners,
+                                options.transition == CornerTransition::ThroughWaypoint ? "one through the waypoint"
+                                                                                        : "length matching needs"));
+  if (out.joint_fit)
+    notes.push_back(fmt::format("{} crowded corner(s) fitted jointly with the others to keep the length", out.crowded_corners));
   if (!out.inside_field) notes.push_back("the flown path leaves the field");
   if (out.clearance < 0.0)
     notes.push_back(fmt::format("the flown path enters the lethal radius of threat {} by {:.6g} m", out.nearest_threat, -out.clearance));
@@ -442,12 +517,22 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
   // field) and the other does not (a vehicle replanning mid-mission may have to turn away
   // from a threat or from the border).
   const bool keep = options.keep_in_field;
-  FlownPath shorter = build_with_start_side(waypoints, start_heading, field, options, 0, cache);
+  // A joint fit lengthens some transitions; where that takes the path into a lethal radius or
+  // out of the field, the corners are laid out one by one instead.
+  const auto build = [&](int side) {
+    FlownPath f = build_with_start_side(waypoints, start_heading, field, options, side, cache);
+    if (!f.joint_fit || f.acceptable(keep)) return f;
+    FlownPathOptions one_by_one = options;
+    one_by_one.joint_fit = false;
+    FlownPath g = build_with_start_side(waypoints, start_heading, field, one_by_one, side, cache);
+    return g.acceptable(keep) ? g : f;
+  };
+  FlownPath shorter = build(0);
   if (shorter.acceptable(keep) || !shorter.flyable || shorter.segments.empty() ||
       !std::holds_alternative<ArcSegment>(shorter.segments.front()))
     return shorter;
   const int other = std::get<ArcSegment>(shorter.segments.front()).sweep > 0.0 ? -1 : 1;
-  FlownPath alternative = build_with_start_side(waypoints, start_heading, field, options, other, cache);
+  FlownPath alternative = build(other);
   const auto rank = [keep](const FlownPath& f) {  // acceptable first, then by clearance
     return std::make_pair(f.acceptable(keep), f.clearance);
   };

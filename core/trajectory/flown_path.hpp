@@ -7,9 +7,14 @@
 // and the trajectory the team coordinates on is the one the vehicle flies.
 //
 // Geometry: an initial turn of radius R that honours the start heading, then a straight line
-// and a three-arc transition at every corner. A corner takes its length-matched lambda*
-// where its segments have room for it; where they do not it takes the largest lambda below
-// lambda* that fits (down to the inscribed arc, lambda = 0). Where even that does not fit, a
+// and a three-arc transition at every corner. A corner takes the lambda of the transition
+// asked for (length-matched lambda* by default, the inscribed arc 0 or through the waypoint
+// lambda_w) where its segments have room for it. Where length-matched corners crowd a leg
+// and joint_fit is on, bounded least-squares fits over the corners around each crowded run
+// (fit_corner_lambdas, Ceres) trade lambda between them so that the flown path is still
+// exactly as long as the waypoint path (start turn included), where the legs allow it and the
+// fitted path stays clear and in the field. Otherwise a crowded corner takes the largest lambda below its own
+// that fits (down to the inscribed arc, lambda = 0). Where even that does not fit, a
 // waypoint is removed: among the waypoints next to the crowded segment, the one whose removal
 // costs least (w_L length + w_T exposure of the new straight segment, at the reference
 // speed), preferring removals whose new segment stays out of every lethal radius.
@@ -39,6 +44,8 @@ struct FlownPathOptions {
   // Corner transitions and the start turn stay inside the field where a choice of theirs
   // can: a corner that would bulge out takes the inscribed arc, the start turn the other way.
   bool keep_in_field = true;
+  CornerTransition transition = CornerTransition::LengthMatched;
+  bool joint_fit = false;  // length-matched corners that crowd a leg are fitted jointly
 
   bool IsValid(std::string* why) const;
 };
@@ -54,7 +61,12 @@ struct FlownPath {
   std::string nearest_threat;       // id of the threat that sets the clearance
   bool inside_field = true;         // every segment inside the field
   int removed_waypoints = 0;
-  int reduced_corners = 0;          // corners flown with lambda < lambda* (not length-matched)
+  int reduced_corners = 0;          // corners flown with a lambda below their transition's
+  int crowded_corners = 0;          // corners whose transition did not fit on its legs on its own
+  bool joint_fit = false;           // the corners were fitted jointly to keep the length
+  double start_turn_extra = 0.0;    // m: the start turn's length beyond the straight line it replaces
+  // The flown length equals the waypoint path's (after removals) plus start_turn_extra, to 1e-9.
+  bool length_matched = false;
   std::string message;              // what had to give; empty when nothing did
 
   // Flyable and clear of every known lethal radius.

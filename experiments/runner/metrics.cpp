@@ -107,6 +107,18 @@ const std::vector<MetricInfo>& plan_team() {
              return static_cast<double>(std::count_if(plan(in).vehicles.begin(), plan(in).vehicles.end(),
                                                       [](const VehiclePlan& v) { return v.extended; }));
            }),
+      team("team_exposure", "", "spatial exposure of the planned paths, summed over the vehicles",
+           [](const MetricInput& in) {
+             double e = 0.0;
+             for (const VehiclePlan& v : plan(in).vehicles) e += v.exposure;
+             return e;
+           }),
+      team("length_matched_vehicles", "",
+           "vehicles whose flown path (loops aside) is exactly as long as its waypoint path plus the start turn",
+           [](const MetricInput& in) {
+             return static_cast<double>(std::count_if(plan(in).vehicles.begin(), plan(in).vehicles.end(),
+                                                      [](const VehiclePlan& v) { return v.trajectory_report.length_matched; }));
+           }),
       team("vehicles", "", "vehicles in the scenario",
            [](const MetricInput& in) { return static_cast<double>(in.scenario->vehicles.size()); }),
       team("threats", "", "known threats in the scenario",
