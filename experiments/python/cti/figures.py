@@ -116,6 +116,8 @@ METRICS: dict[str, Quantity] = {
     "combinations_evaluated": Quantity("Combinations solved (Ipopt)"),
     "search_nodes": Quantity("Search-tree nodes"),
     "extended_vehicles": Quantity("Vehicles with loiter loops"),
+    "team_exposure": Quantity("Spatial exposure of the planned paths ∫Σ s/d⁴ ds"),
+    "length_matched_vehicles": Quantity("Vehicles with length-matched paths"),
     "agreement_rounds": Quantity("Network rounds to agree"),
     "agreement_s": Quantity("Network time to agree", "s"),
     "disagreement_s": Quantity("Disagreement (max − min adopted TOT)", "s"),
