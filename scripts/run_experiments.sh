@@ -22,7 +22,7 @@ if [ "${RESUME:-0}" = 1 ]; then
 fi
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(magicc_lab latency_vs_speed centralized_vs_decoupled completeness road_graph_repair scaling tail_tolerance large_mission network network_closed_loop replay cluster)
+  names=(magicc_lab latency_vs_speed centralized_vs_decoupled completeness transitions road_graph_repair scaling tail_tolerance large_mission network network_closed_loop replay cluster)
 fi
 for name in "${names[@]}"; do
   echo "== $name"
