@@ -98,7 +98,7 @@ struct PlannerOptions {
   // With length-matched transitions: crowded corners are fitted jointly with their neighbours
   // instead (bounded least squares, Ceres) so that the flown path stays exactly as long as the
   // waypoint path where the legs allow it. Off by default: it multiplies the plan time by 5
-  // to 23 on the missions of results/transitions and changes the team cost by under 0.3 %.
+  // to 22 on the missions of results/transitions and changes the team cost by at most 0.3 %.
   bool joint_fit = false;
   // A vehicle none of whose candidates can be flown safely gets one from a curvature-bounded
   // search of the plane (core/trajectory/curvature_search.hpp); a refusal then says that
