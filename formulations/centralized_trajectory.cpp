@@ -13,7 +13,6 @@
 #include "core/planning/candidate_stage.hpp"
 #include "core/planning/plan_check.hpp"
 #include "core/threats/gauss_legendre.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/decoupled.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "core/trajectory/curvature_search.hpp"
 #include "core/trajectory/segment_exposure_cache.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
+#include "core/trajectory/start_turn.hpp"
 #include "test_support.hpp"
 
 namespace cti {

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/trajectory/trajectory_builder.hpp"
+#include "core/trajectory/start_turn.hpp"
 
 namespace cti {
 

@@ -13,7 +13,8 @@
 #include "core/threats/line_exposure.hpp"
 #include "core/trajectory/fillet_corner.hpp"
 #include "core/trajectory/segment_exposure_cache.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
+#include "core/trajectory/corner_fit.hpp"
+#include "core/trajectory/start_turn.hpp"
 
 namespace cti {
 

@@ -7,31 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "core/trajectory/corner_fit.hpp"
 #include "core/trajectory/fillet_corner.hpp"
+#include "core/trajectory/start_turn.hpp"
 #include "core/model/geometry.hpp"
 #include "core/trajectory/trajectory.hpp"
 #include "solvers/least_squares.hpp"
 #include "solvers/solver_report.hpp"
 
 namespace cti {
-
-// The initial turn: an arc of radius R from the start at the start heading, then the line
-// tangent to it through the next waypoint; of the two turn directions the shorter one (a
-// direction whose circle holds the waypoint has no tangent line and is skipped).
-struct StartTurn {
-  bool turns = false;                 // false: the start heading already points at `next`
-  ArcSegment arc;                     // meaningful when turns
-  Vec2 tangent_point = Vec2::Zero();  // where the arc meets the tangent line (start if no turn)
-  double length = 0.0;                // arc + tangent line
-  double extra_length = 0.0;          // length - |next - start| (>= 0)
-};
-
-// Throws std::invalid_argument if next == start, R is not positive, or inputs are not finite.
-// side: 0 takes the shorter direction, +1 forces a left turn, -1 a right turn.
-StartTurn plan_start_turn(const Vec2& start, double heading, const Vec2& next, double R,
-                          int side = 0);
-// The start turn's extra length, for costing a path before coordination.
-double start_turn_extra_length(const Vec2& start, double heading, const Vec2& next, double R);
 
 struct FilletOptions {
   double length_rel_tol = 1e-9;  // |trajectory - target| <= tol * target counts as matched
@@ -74,24 +58,5 @@ TrajectoryBuild build_length_matched_trajectory(const std::vector<Vec2>& waypoin
                                                 double start_heading, double speed,
                                                 double psi_dot_max, double t0,
                                                 const FilletOptions& options = {});
-
-// The joint fit on its own, for a fixed polyline: corners[i] sits between segments i and i+1
-// (segment_lengths has corners.size() + 1 entries; the first and last segments end at the
-// start and target). Finds lambda_i in [0, lambda_w_i] with
-//   sum_i length_excess_i(lambda_i) = target_excess   and   D_i + D_{i+1} <= (1 - 1e-5) L,
-// staying close to lambda* otherwise (the 1e-5 of each segment left straight keeps a tight
-// segment's line long enough to carry its heading in floating point). initial_lambda empty:
-// lambda*, moved to the smallest-D end for corners of segments that do not fit at lambda*.
-// Every corner needs a transition.
-struct CornerFit {
-  std::vector<double> lambda;
-  double length_error = 0.0;  // sum of length excesses - target_excess, m
-  double max_overrun = 0.0;   // max over segments of D_prev + D_next - L, m (<= 0: all fit)
-  SolverReport report;
-};
-CornerFit fit_corner_lambdas(const std::vector<FilletCorner>& corners,
-                             const std::vector<double>& segment_lengths, double target_excess,
-                             const std::vector<double>& initial_lambda = {},
-                             const LeastSquaresOptions& options = {});
 
 }  // namespace cti
