@@ -187,6 +187,12 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       all_fitted = fitted;
       a = b + 1;
     }
+    // Windows of neighbouring runs share legs: every leg must still hold its two corners.
+    for (size_t j = 0; j < len.size() && all_fitted; ++j) {
+      const double d_in = j == 0 ? 0.0 : corners[j - 1].tangent_distance(lambda[j - 1]);
+      const double d_out = j == m ? 0.0 : corners[j].tangent_distance(lambda[j]);
+      all_fitted = d_in + d_out <= usable_leg_length(len[j]);
+    }
     if (all_fitted) {
       at.lambda = std::move(lambda);
       at.reduced = 0;
