@@ -477,8 +477,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   }
   out.clearance = cl.value;
   out.nearest_threat = cl.threat;
-  double polyline = 0.0;
-  for (size_t i = 0; i + 1 < out.waypoints.size(); ++i) polyline += (out.waypoints[i + 1] - out.waypoints[i]).norm();
+  const double polyline = polyline_length(out.waypoints);
   out.length_matched = std::abs(out.length - (polyline + out.start_turn_extra)) <= 1e-9 * std::max(out.length, scale);
   if (out.reduced_corners > 0)
     notes.push_back(fmt::format("{} corner(s) flown with a shorter transition than {}", out.reduced_corners,
