@@ -182,6 +182,7 @@ TEST(FlownPath, CrowdedCornersKeepTheLengthOnlyThroughTheJointFit) {
   const Rect field{-5, -5, 20, 20};
   FlownPathOptions o;
   o.radius = 1.0;
+  o.joint_fit = false;
   const FlownPath alone = build_flown_path(wp, 0.0, {}, field, o);
   ASSERT_TRUE(alone.flyable) << alone.message;
   EXPECT_EQ(alone.crowded_corners, 2);

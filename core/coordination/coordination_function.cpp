@@ -91,6 +91,7 @@ FlownPathOptions flown_path_options(const VehicleSpec& spec, const FlightEnviron
   o.keep_in_field = env.keep_in_field;
   o.transition = env.transition;
   o.joint_fit = env.joint_fit;
+  o.corner_fits = env.corner_fits;
   return o;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/graph/candidate_paths.hpp"
+#include "core/trajectory/corner_fit.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/path_detour.hpp"
 #include "core/trajectory/segment_exposure_cache.hpp"
@@ -118,10 +119,12 @@ struct FlightEnvironment {
   double clearance_margin = 0.0;        // m outside every lethal radius (planner.clearance_margin)
   bool keep_in_field = true;            // flown paths stay inside the field (!planner.allow_leaving_field)
   CornerTransition transition = CornerTransition::LengthMatched;  // planner.transitions
-  bool joint_fit = false;                                         // planner.joint_fit
+  bool joint_fit = true;                                          // planner.joint_fit
   // Exposure of segments already computed for these threats (optional; flight_environment
   // makes one): candidates share most corners and lines.
   std::shared_ptr<SegmentExposureCache> exposure_cache;
+  // Joint corner fits already computed (optional; flight_environment makes one).
+  std::shared_ptr<CornerFitCache> corner_fits;
 };
 
 // A candidate that has no piece, and why.

@@ -95,11 +95,10 @@ struct PlannerOptions {
   // Each corner's transition. Where two corners crowd the leg between them, the corners that
   // do not fit shrink, down to the inscribed arc.
   CornerTransition transitions = CornerTransition::LengthMatched;
-  // With length-matched transitions: crowded corners are fitted jointly with their neighbours
-  // instead (bounded least squares, Ceres) so that the flown path stays exactly as long as the
-  // waypoint path where the legs allow it. Off by default: it multiplies the plan time by 5
-  // to 22 on the missions of results/transitions and changes the team cost by at most 0.3 %.
-  bool joint_fit = false;
+  // With length-matched transitions: crowded corners are fitted jointly with the corners
+  // around them (fit_corner_lambdas) so that the flown path stays exactly as long as the
+  // waypoint path where the legs allow it; off, each crowded corner shrinks on its own.
+  bool joint_fit = true;
   // A vehicle none of whose candidates can be flown safely gets one from a curvature-bounded
   // search of the plane (core/trajectory/curvature_search.hpp); a refusal then says that
   // search found no path at its stated resolution.

@@ -26,6 +26,7 @@ FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat
   env.joint_fit = s.planner.joint_fit;
   env.tail_tol = s.planner.exposure.tail_tol;
   env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol, env.tail_tol);
+  env.corner_fits = std::make_shared<CornerFitCache>();
   return env;
 }
 

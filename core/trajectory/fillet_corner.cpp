@@ -127,6 +127,8 @@ FilletCorner::FilletCorner(const Vec2& waypoint, const Vec2& dir_in, const Vec2&
   lambda_w_ = through_waypoint_lambda(beta_);
   lambda_star_ =
       is_reversal() ? std::numeric_limits<double>::quiet_NaN() : length_matching_lambda(beta_);
+  tan_half_beta_ = std::tan(0.5 * beta_);
+  gap_at_zero_ = 2.0 * tan_minus_x(0.5 * beta_);
 }
 
 void FilletCorner::require_transition(const char* what) const {
@@ -137,16 +139,44 @@ void FilletCorner::require_transition(const char* what) const {
       (is_straight() ? "a straight pass" : "a reversal") + " and has no transition");
 }
 
+// The members evaluate the free functions' formulas with tan(beta/2) and the constant term of
+// g computed once per corner (the same values, bit for bit): the fits call them thousands of
+// times per plan.
 double FilletCorner::tangent_distance(double lambda) const {
   if (is_straight()) return 0.0;
   if (is_reversal()) return std::numeric_limits<double>::infinity();
-  return fillet_tangent_distance(lambda, beta_, radius_);
+  return radius_ * ((2.0 * std::cos(lambda) - 1.0) * tan_half_beta_ + 2.0 * std::sin(lambda));
 }
 
 double FilletCorner::tangent_distance_derivative(double lambda) const {
   if (is_straight()) return 0.0;
   require_transition("tangent_distance_derivative");
-  return fillet_tangent_distance_derivative(lambda, beta_, radius_);
+  return 2.0 * radius_ * (std::cos(lambda) - std::sin(lambda) * tan_half_beta_);
+}
+
+double FilletCorner::rising_lambda_at_tangent_distance(double d) const {
+  require_transition("rising_lambda_at_tangent_distance");
+  // D = rho cos(lambda - phi) - R t with t = tan(beta/2), rho = 2 R / cos(beta/2) and
+  // phi = pi/2 - beta/2 (the peak), so the rising root is phi - acos((d + R t) / rho).
+  const double peak = 0.5 * M_PI - 0.5 * beta_;
+  const double rho = 2.0 * radius_ / std::cos(0.5 * beta_);
+  double lambda = peak - std::acos(std::clamp((d + radius_ * tan_half_beta_) / rho, -1.0, 1.0));
+  lambda = std::clamp(lambda, 0.0, peak);
+  // Rounding: step down until D no longer exceeds d (a few ulps at most).
+  for (int i = 0; i < 64 && lambda > 0.0 && tangent_distance(lambda) > d; ++i)
+    lambda = std::max(0.0, lambda - std::max(std::abs(lambda) * 1e-15, 1e-300) * (1 << std::min(i, 40)));
+  return lambda;
+}
+
+double FilletCorner::falling_lambda_at_tangent_distance(double d) const {
+  require_transition("falling_lambda_at_tangent_distance");
+  const double peak = 0.5 * M_PI - 0.5 * beta_;
+  const double rho = 2.0 * radius_ / std::cos(0.5 * beta_);
+  double lambda = peak + std::acos(std::clamp((d + radius_ * tan_half_beta_) / rho, -1.0, 1.0));
+  lambda = std::max(lambda, peak);
+  for (int i = 0; i < 64 && tangent_distance(lambda) > d; ++i)
+    lambda += std::max(std::abs(lambda) * 1e-15, 1e-300) * (1 << std::min(i, 40));
+  return lambda;
 }
 
 double FilletCorner::min_tangent_distance() const {
@@ -173,13 +203,15 @@ double FilletCorner::transition_length(double lambda) const {
 double FilletCorner::length_excess(double lambda) const {
   if (is_straight()) return 0.0;
   require_transition("length_excess");
-  return fillet_length_excess(lambda, beta_, radius_);
+  const double sl = std::sin(0.5 * lambda);  // as fillet_length_gap
+  return -radius_ * (gap_at_zero_ - 8.0 * sl * sl * tan_half_beta_ - 4.0 * x_minus_sin(lambda));
 }
 
 double FilletCorner::length_excess_derivative(double lambda) const {
   if (is_straight()) return 0.0;
   require_transition("length_excess_derivative");
-  return fillet_length_excess_derivative(lambda, beta_, radius_);
+  const double sl = std::sin(0.5 * lambda);  // as fillet_length_gap_derivative
+  return -radius_ * (-4.0 * std::sin(lambda) * tan_half_beta_ - 8.0 * sl * sl);
 }
 
 Vec2 FilletCorner::entry_point(double lambda) const {

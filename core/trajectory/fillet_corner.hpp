@@ -79,6 +79,11 @@ class FilletCorner {
   // D: 0 for a straight pass, +infinity for a reversal.
   double tangent_distance(double lambda) const;
   double tangent_distance_derivative(double lambda) const;
+  // The lambda on the rising side of D (lambda in [0, pi/2 - beta/2]) where D equals d, in
+  // closed form, rounded so that D(lambda) <= d; 0 when d <= D(0), the peak when d is above
+  // the peak's D. The falling side's (lambda >= pi/2 - beta/2, where D(lambda) <= d) likewise.
+  double rising_lambda_at_tangent_distance(double d) const;
+  double falling_lambda_at_tangent_distance(double d) const;
   // The smallest D over [0, lambda_w] and the lambda giving it (an end of the interval).
   double min_tangent_distance() const;
   double min_tangent_distance_lambda() const;
@@ -110,6 +115,8 @@ class FilletCorner {
   int turn_sign_ = 0;
   double lambda_star_ = 0.0;
   double lambda_w_ = 0.0;
+  double tan_half_beta_ = 0.0;  // tan(beta/2)
+  double gap_at_zero_ = 0.0;    // 2 (tan(beta/2) - beta/2), g's constant term
 };
 
 }  // namespace cti

@@ -21,6 +21,11 @@ namespace cti {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The joint fit trades length only between corners at most this many corners away from a
+// crowded run: a run that its 8 neighbours on each side cannot compensate would need a fit
+// over most of a long path (on the scaling missions such windows of 50-60 corners took
+// 30-180 ms each and most still could not meet the length).
+constexpr size_t kMaxFitReach = 8;
 
 struct Clearance {
   double value = kInf;
@@ -59,7 +64,7 @@ double wanted_lambda(const FilletCorner& k, CornerTransition t) {
 // that fits; the inscribed arc lies in the triangle of the corner and its tangent points, so
 // inside the field whenever the polyline is (the field is convex).
 Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side, const Rect* field,
-                CornerTransition transition, bool joint_fit) {
+                CornerTransition transition, bool joint_fit, CornerFitCache* fits) {
   Attempt at;
   const size_t n = wps.size();
   const auto interior = [n](int i) { return i >= 1 && static_cast<size_t>(i) + 1 < n; };
@@ -133,21 +138,13 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       continue;
     }
     // D rises on [0, min(lambda*, pi/2 - beta/2)]: the largest lambda there with D <= target.
-    double lo = 0.0, hi = std::min(ls, 0.5 * M_PI - 0.5 * k.beta());
-    if (k.tangent_distance(hi) <= target) {
-      lo = hi;
-    } else {
-      for (int it = 0; it < 80; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (k.tangent_distance(mid) <= target ? lo : hi) = mid;
-      }
-    }
-    at.lambda[c - 1] = lo;
+    const double hi = std::min(ls, 0.5 * M_PI - 0.5 * k.beta());
+    at.lambda[c - 1] = k.tangent_distance(hi) <= target ? hi : std::min(hi, k.rising_lambda_at_tangent_distance(target));
   }
   at.crowded = at.reduced;
   // Length-matched corners that crowd a leg: a fit over the corners around each crowded run
   // (fit_corner_lambdas), trading lambda so that their excess lengths still sum to zero; the
-  // window grows (one corner each side, then 2, 4, ...) until a fit meets the length with room
+  // window grows (one corner each side, then 2, 4, 8) until a fit meets the length with room
   // on every leg, or it spans the whole path. Corners outside keep lambda*, so a window's
   // end legs are shortened by their D. Kept only where every crowded run is fitted.
   if (joint_fit && transition == CornerTransition::LengthMatched && at.reduced > 0 && worst < 0 &&
@@ -174,7 +171,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
         if (legs.front() >= 0.0 && legs.back() >= 0.0) {
           double total = 0.0;
           for (double l : legs) total += l;
-          const CornerFit fit = fit_corner_lambdas(window, legs, 0.0);
+          const CornerFit fit = fits != nullptr ? fits->fit(window, legs, 0.0) : fit_corner_lambdas(window, legs, 0.0);
           if (fit.report.status != SolverStatus::Failed && std::abs(fit.length_error) <= 1e-9 * total &&
               fit.max_overrun <= 0.0) {
             std::copy(fit.lambda.begin(), fit.lambda.end(), lambda.begin() + lo);
@@ -182,7 +179,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
             fitted = true;
           }
         }
-        if (fitted || (lo == 0 && hi == m - 1)) break;
+        if (fitted || (lo == 0 && hi == m - 1) || w >= kMaxFitReach) break;
       }
       all_fitted = fitted;
       a = b + 1;
@@ -205,8 +202,17 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     for (size_t c = 1; c <= m; ++c) {
       const FilletCorner& k = corners[c - 1];
       if (!k.has_transition() || at.lambda[c - 1] == 0.0) continue;
+      // Every point of the transition lies within D + R pi/2 of the waypoint (the turn-away
+      // arcs are at most R pi/2 long) or within s + R (the main circle): a corner that far
+      // inside the field needs no arcs built.
+      const double l = at.lambda[c - 1];
+      const double reach = std::max(k.tangent_distance(l) + 0.5 * M_PI * R, std::abs(k.centre_distance(l)) + R);
+      const Vec2& w = k.waypoint();
+      if (w.x() - reach >= field->x_min && w.x() + reach <= field->x_max && w.y() - reach >= field->y_min &&
+          w.y() + reach <= field->y_max)
+        continue;
       bool inside = true;
-      for (const ArcSegment& a : k.arcs(at.lambda[c - 1])) inside = inside && segment_inside(*field, a, 1e-9 * size);
+      for (const ArcSegment& a : k.arcs(l)) inside = inside && segment_inside(*field, a, 1e-9 * size);
       // The inscribed arc fits where the transition did when its D is no longer (true below
       // a turn of 134 deg, fillet_corner.hpp); sharper corners keep theirs.
       if (inside || k.tangent_distance(0.0) > k.tangent_distance(at.lambda[c - 1])) continue;
@@ -436,7 +442,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   Attempt at;
   for (;;) {
     at = lay_out(wps, start_heading, options.radius, side, options.keep_in_field ? &field : nullptr,
-                 options.transition, options.joint_fit);
+                 options.transition, options.joint_fit, options.corner_fits.get());
     if (at.ok) break;
     // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
     // every lethal radius.
@@ -597,6 +603,72 @@ std::vector<Span> free_positions(const Span& in, std::vector<Span>& banned) {
   return free;
 }
 
+// The least exposed clear loop site along one line (LoiterLoop::segment left at -1): see
+// best_loiter_loop.
+std::optional<LoiterLoop> least_exposed_site_on_line(const LineSegment& line, const std::vector<Threat>& threats,
+                                                     const Rect& field, double R, double margin,
+                                                     const KeepAway& keep_away, SegmentExposureCache& cache) {
+  const ThreatGrid& grid = cache.grid();
+  const LineSegment* l = &line;
+  const Vec2 d = l->p1 - l->p0;
+  const double len = d.norm();
+  const Vec2 u = d / len, n(-u.y(), u.x());
+  std::optional<LoiterLoop> best;
+  std::vector<Span> banned;
+  double max_lethal = -1.0;  // found when first needed
+  for (double side : {1.0, -1.0}) {
+    const Vec2 off = side * R * n;
+    // The loop at position t along the line, if it is clear (the exact queries decide).
+    const auto try_site = [&](double t) {
+      LoiterLoop c;
+      c.fraction = t / len;
+      c.side = side;
+      c.point = l->p0 + t * u;
+      c.centre = c.point + off;
+      c.radius = R;
+      c.length = 2.0 * M_PI * R;
+      if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) return false;
+      if (keep_away.radius > 0.0 && std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) return false;
+      c.clearance = cache.circle_clearance(c.centre, R);
+      if (c.clearance < margin) return false;
+      c.exposure = cache.circle(c.centre, R);
+      if (!best || c.exposure < best->exposure) best = c;
+      return true;
+    };
+    bool found = false;
+    for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) found = try_site(f * len) || found;
+    if (found) continue;
+    // None of those is clear: the free positions, exactly. Inside the field each coordinate
+    // of the centre is linear in t; each threat (and the keep-away circle) bans a band.
+    Span in{0.0, len};
+    const Vec2 c0 = l->p0 + off;
+    for (int axis = 0; axis < 2; ++axis) {
+      const double lo = (axis == 0 ? field.x_min : field.y_min) + R, hi = (axis == 0 ? field.x_max : field.y_max) - R;
+      const double a0 = c0[axis], b0 = u[axis];
+      if (b0 == 0.0) {
+        if (a0 < lo || a0 > hi) in = {1.0, 0.0};
+        continue;
+      }
+      const double t1 = (lo - a0) / b0, t2 = (hi - a0) / b0;
+      in.lo = std::max(in.lo, std::min(t1, t2));
+      in.hi = std::min(in.hi, std::max(t1, t2));
+    }
+    if (!(in.lo <= in.hi)) continue;
+    banned.clear();
+    if (max_lethal < 0.0)
+      for (const Threat& t : threats) max_lethal = std::max(max_lethal, t.lethal_radius);
+    const double reach = 2.0 * R + std::max(max_lethal, 0.0) + margin;
+    grid.for_each_in(l->p0.cwiseMin(l->p1) - Vec2::Constant(reach), l->p0.cwiseMax(l->p1) + Vec2::Constant(reach),
+                     [&](int j) {
+                       const Threat& t = threats[j];
+                       add_band(banned, l->p0, u, off, t.position, R, t.lethal_radius + margin);
+                     });
+    if (keep_away.radius > 0.0) add_band(banned, l->p0, u, off, keep_away.centre, R, keep_away.radius);
+    for (const Span& iv : free_positions(in, banned)) try_site(0.5 * (iv.lo + iv.hi));
+  }
+  return best;
+}
+
 }  // namespace
 
 std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
@@ -609,7 +681,6 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
   SegmentExposureCache& cache = cache_for(given_cache, own, threats, options, "best_loiter_loop");
   const double R = std::max(radius, options.radius);
   const double margin = options.clearance_margin;
-  double max_lethal = -1.0;  // found when first needed
   // Every position along every straight part is considered. Tried first are the positions at
   // a half, quarter, three quarters, tenth and nine tenths of each line, on both sides; where
   // none of them is clear, the positions whose loop stays in the field, clear of the lethal
@@ -617,70 +688,21 @@ std::optional<LoiterLoop> best_loiter_loop(const FlownPath& path,
   // (add_band), and the middle of each: a site is found whenever one exists. The least exposed
   // is taken (a full turn's exposure has a closed form per threat); each is confirmed by the
   // exact nearest-threat query first.
-  const ThreatGrid& grid = cache.grid();
+  // The least exposed site per line is remembered in the cache (the candidates of a vehicle
+  // share their lines); across lines the first of the least exposed is kept, as one search
+  // over the whole path would.
   std::optional<LoiterLoop> best;
-  std::vector<Span> banned;
   for (size_t k = 0; k < path.segments.size(); ++k) {
     const auto* l = std::get_if<LineSegment>(&path.segments[k]);
-    if (l == nullptr) continue;
-    const Vec2 d = l->p1 - l->p0;
-    const double len = d.norm();
-    if (!(len > 0.0)) continue;
-    const Vec2 u = d / len, n(-u.y(), u.x());
-    for (double side : {1.0, -1.0}) {
-      const Vec2 off = side * R * n;
-      // The loop at position t along the line, if it is clear (the exact queries decide).
-      const auto try_site = [&](double t) {
-        LoiterLoop c;
-        c.segment = static_cast<int>(k);
-        c.fraction = t / len;
-        c.side = side;
-        c.point = l->p0 + t * u;
-        c.centre = c.point + off;
-        c.radius = R;
-        c.length = 2.0 * M_PI * R;
-        if (!field.contains(c.centre - Vec2::Constant(R)) || !field.contains(c.centre + Vec2::Constant(R))) return false;
-        if (keep_away.radius > 0.0 && std::abs((keep_away.centre - c.centre).norm() - R) < keep_away.radius) return false;
-        const Vec2 box = Vec2::Constant(R);
-        const ThreatGrid::Nearest near = grid.nearest(c.centre - box, c.centre + box, [&](const Vec2& p) {
-          return std::abs((p - c.centre).norm() - R);
-        });
-        c.clearance = near.value;
-        if (c.clearance < margin) return false;
-        c.exposure = cache.circle(c.centre, R);
-        if (!best || c.exposure < best->exposure) best = c;
-        return true;
-      };
-      bool found = false;
-      for (double f : {0.5, 0.25, 0.75, 0.1, 0.9}) found = try_site(f * len) || found;
-      if (found) continue;
-      // None of those is clear: the free positions, exactly. Inside the field each coordinate
-      // of the centre is linear in t; each threat (and the keep-away circle) bans a band.
-      Span in{0.0, len};
-      const Vec2 c0 = l->p0 + off;
-      for (int axis = 0; axis < 2; ++axis) {
-        const double lo = (axis == 0 ? field.x_min : field.y_min) + R, hi = (axis == 0 ? field.x_max : field.y_max) - R;
-        const double a0 = c0[axis], b0 = u[axis];
-        if (b0 == 0.0) {
-          if (a0 < lo || a0 > hi) in = {1.0, 0.0};
-          continue;
-        }
-        const double t1 = (lo - a0) / b0, t2 = (hi - a0) / b0;
-        in.lo = std::max(in.lo, std::min(t1, t2));
-        in.hi = std::min(in.hi, std::max(t1, t2));
-      }
-      if (!(in.lo <= in.hi)) continue;
-      banned.clear();
-      if (max_lethal < 0.0)
-        for (const Threat& t : threats) max_lethal = std::max(max_lethal, t.lethal_radius);
-      const double reach = 2.0 * R + std::max(max_lethal, 0.0) + margin;
-      grid.for_each_in(l->p0.cwiseMin(l->p1) - Vec2::Constant(reach), l->p0.cwiseMax(l->p1) + Vec2::Constant(reach),
-                       [&](int j) {
-                         const Threat& t = threats[j];
-                         add_band(banned, l->p0, u, off, t.position, R, t.lethal_radius + margin);
-                       });
-      if (keep_away.radius > 0.0) add_band(banned, l->p0, u, off, keep_away.centre, R, keep_away.radius);
-      for (const Span& iv : free_positions(in, banned)) try_site(0.5 * (iv.lo + iv.hi));
+    if (l == nullptr || !((l->p1 - l->p0).norm() > 0.0)) continue;
+    const SegmentExposureCache::LineKey key{l->p0.x(), l->p0.y(), l->p1.x(), l->p1.y(), R, margin,
+                                            keep_away.centre.x(), keep_away.centre.y(), keep_away.radius,
+                                            field.x_min, field.y_min, field.x_max, field.y_max};
+    std::optional<LoiterLoop> site =
+        cache.loop_site(key, [&] { return least_exposed_site_on_line(*l, threats, field, R, margin, keep_away, cache); });
+    if (site && (!best || site->exposure < best->exposure)) {
+      best = site;
+      best->segment = static_cast<int>(k);
     }
   }
   return best;

@@ -10,11 +10,11 @@
 // and a three-arc transition at every corner. A corner takes the lambda of the transition
 // asked for (length-matched lambda* by default, the inscribed arc 0 or through the waypoint
 // lambda_w) where its segments have room for it. Where length-matched corners crowd a leg
-// and joint_fit is on, bounded least-squares fits over the corners around each crowded run
-// (fit_corner_lambdas, Ceres) trade lambda between them so that the flown path is still
-// exactly as long as the waypoint path (start turn included), where the legs allow it and the
-// fitted path stays clear and in the field. Otherwise a crowded corner takes the largest lambda below its own
-// that fits (down to the inscribed arc, lambda = 0). Where even that does not fit, a
+// and joint_fit is on (the default), a fit over the corners around each crowded run (up to 8
+// corners on each side; fit_corner_lambdas) trades lambda between them so that the flown path
+// is still exactly as long as the waypoint path (start turn included), where the legs allow
+// it and the fitted path stays clear and in the field. Otherwise a crowded corner takes the
+// largest lambda below its own that fits (down to the inscribed arc, lambda = 0). Where even that does not fit, a
 // waypoint is removed: among the waypoints next to the crowded segment, the one whose removal
 // costs least (w_L length + w_T exposure of the new straight segment, at the reference
 // speed), preferring removals whose new segment stays out of every lethal radius.
@@ -23,6 +23,7 @@
 // arc_exposure.hpp; an arc that grazes a threat falls back to adaptive quadrature to
 // arc_rel_tol); the clearance is the exact distance of every arc and line to the nearest
 // threat, minus its lethal radius.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@
 #include "core/trajectory/trajectory.hpp"
 
 namespace cti {
+
+class CornerFitCache;
 
 struct FlownPathOptions {
   double radius = 0.0;           // m: the geometry's turn radius, v_max / psi_dot_max
@@ -45,7 +48,9 @@ struct FlownPathOptions {
   // can: a corner that would bulge out takes the inscribed arc, the start turn the other way.
   bool keep_in_field = true;
   CornerTransition transition = CornerTransition::LengthMatched;
-  bool joint_fit = false;  // length-matched corners that crowd a leg are fitted jointly
+  bool joint_fit = true;  // length-matched corners that crowd a leg are fitted jointly
+  // Remembers joint fits across the flown paths that share it (optional; only saves work).
+  std::shared_ptr<CornerFitCache> corner_fits;
 
   bool IsValid(std::string* why) const;
 };

@@ -1,5 +1,6 @@
 #include "core/trajectory/segment_exposure_cache.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -17,7 +18,8 @@ bool SegmentExposureCache::serves(const std::vector<Threat>& threats, double flo
   return &threats == threats_ && floor == floor_ && rel_tol == rel_tol_ && tail_tol == tail_tol_;
 }
 
-std::size_t SegmentExposureCache::KeyHash::operator()(const Key& k) const {
+template <std::size_t N>
+std::size_t SegmentExposureCache::KeyHash::operator()(const std::array<double, N>& k) const {
   std::size_t h = 1469598103934665603ULL;
   for (double v : k) {
     std::uint64_t bits = 0;
@@ -60,6 +62,31 @@ double SegmentExposureCache::segment(const PathSegment& seg) {
 double SegmentExposureCache::circle(const Vec2& centre, double radius) {
   const Key key{centre.x(), centre.y(), radius, std::numeric_limits<double>::infinity(), 2.0 * M_PI};
   return lookup(key, [&] { return circle_exposure(grid_, centre, radius, floor_, rel_tol_, tail_tol_); });
+}
+
+double SegmentExposureCache::circle_clearance(const Vec2& centre, double radius) {
+  const Key key{centre.x(), centre.y(), radius, std::numeric_limits<double>::infinity(),
+                -std::numeric_limits<double>::infinity()};
+  return lookup(key, [&] {
+    const Vec2 box = Vec2::Constant(radius);
+    return grid_.nearest(centre - box, centre + box, [&](const Vec2& p) { return std::abs((p - centre).norm() - radius); }).value;
+  });
+}
+
+std::optional<LoiterLoop> SegmentExposureCache::loop_site(
+    const LineKey& key, const std::function<std::optional<LoiterLoop>()>& compute) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = loop_sites_.find(key);
+    if (it != loop_sites_.end()) {
+      ++hits_;
+      return it->second;
+    }
+  }
+  std::optional<LoiterLoop> site = compute();  // outside the lock, as in lookup
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++misses_;
+  return loop_sites_.emplace(key, std::move(site)).first->second;
 }
 
 std::size_t SegmentExposureCache::hits() const {

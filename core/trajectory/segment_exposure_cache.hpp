@@ -1,17 +1,21 @@
 #pragma once
-// Exposure of flown-path segments against one threat list, remembered by exact geometry.
+// Exposure (and loop clearance) of flown-path segments against one threat list, remembered by
+// exact geometry.
 // The candidates of a vehicle (and of vehicles with the same turn radius) share most of their
 // corners and lines bit for bit, so one plan computes each distinct segment once. The value
 // for a key is a deterministic function of it, so a hit returns exactly what a miss computes.
 // Safe to share between threads.
 #include <array>
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
 
 #include "core/model/scenario.hpp"
 #include "core/threats/threat_grid.hpp"
+#include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace cti {
@@ -35,6 +39,15 @@ class SegmentExposureCache {
   double segment(const PathSegment& segment);
   // One full turn of the circle.
   double circle(const Vec2& centre, double radius);
+  // The circle's clearance: the least distance from it to a threat minus that threat's lethal
+  // radius (ThreatGrid::nearest). Loiter-loop sites recur across a vehicle's candidates,
+  // which share their lines.
+  double circle_clearance(const Vec2& centre, double radius);
+  // The least exposed loiter-loop site on one line (best_loiter_loop), remembered by the line,
+  // the loop radius, the clearance margin, the keep-away circle and the field.
+  using LineKey = std::array<double, 13>;
+  std::optional<LoiterLoop> loop_site(const LineKey& key,
+                                      const std::function<std::optional<LoiterLoop>()>& compute);
 
   std::size_t hits() const;
   std::size_t misses() const;
@@ -42,7 +55,8 @@ class SegmentExposureCache {
  private:
   using Key = std::array<double, 5>;
   struct KeyHash {
-    std::size_t operator()(const Key& k) const;
+    template <std::size_t N>
+    std::size_t operator()(const std::array<double, N>& k) const;
   };
   template <class Compute>
   double lookup(const Key& key, Compute&& compute);
@@ -52,6 +66,7 @@ class SegmentExposureCache {
   ThreatGrid grid_;
   mutable std::mutex mutex_;
   std::unordered_map<Key, double, KeyHash> values_;
+  std::unordered_map<LineKey, std::optional<LoiterLoop>, KeyHash> loop_sites_;
   std::size_t hits_ = 0, misses_ = 0;
 };
 

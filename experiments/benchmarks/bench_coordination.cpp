@@ -21,6 +21,7 @@
 #include "core/coordination/team_tot.hpp"
 #include "core/graph/road_graph_boost.hpp"
 #include "core/model/random_scenario.hpp"
+#include "experiments/benchmarks/bench_missions.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/planning/candidate_stage.hpp"
 #include "core/planning/team_coordination.hpp"
@@ -62,16 +63,7 @@ const CoordinationCase& coordination_case(int threats) {
   static std::map<int, std::unique_ptr<CoordinationCase>> cache;
   std::unique_ptr<CoordinationCase>& slot = cache[threats];
   if (slot) return *slot;
-  RandomScenarioParams p;
-  p.width = p.height = 10000.0;
-  p.threats = threats;
-  p.vehicles = 3;
-  p.v_min = 20.0;
-  p.v_max = 26.0;
-  p.psi_dot_max = 20.0 * M_PI / 180.0;
-  p.lethal_radius = 10.0;
-  p.straight = true;
-  p.k = 10;
+  const RandomScenarioParams p = scaling_mission(threats);
   auto c = std::make_unique<CoordinationCase>();
   c->scenario = random_scenario(p, 2027u, "bench-coordination");
   validate_scenario(c->scenario);
