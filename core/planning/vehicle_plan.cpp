@@ -54,7 +54,7 @@ VehiclePlan fly(const Scenario& s, int vehicle, double t0, const CoordinationPie
   p.nearest_threat = fp.nearest_threat;
   p.lethal_crossing = p.clearance < 0.0;
   p.cost = path_cost(cost_parameters(s, spec), p.length, p.exposure, speed);
-  TrajectoryBuildReport& r = p.trajectory_report;
+  FlownPathReport& r = p.trajectory_report;
   r.length_matched = fp.length_matched && fp.removed_waypoints == 0;
   r.polyline_length = polyline_length(fp.waypoints);
   r.target_length = r.polyline_length + fp.start_turn_extra;

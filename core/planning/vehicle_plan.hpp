@@ -10,9 +10,22 @@
 #include "core/model/scenario.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/trajectory.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
 
 namespace cti {
+
+// What the flown geometry of a plan had to give, from its flown path (flown_path.hpp).
+struct FlownPathReport {
+  bool length_matched = false;    // flown length = waypoint path + start turn, no waypoint removed
+  double polyline_length = 0.0;   // of the flown path's waypoints
+  double target_length = 0.0;     // polyline_length + start_turn_extra
+  double trajectory_length = 0.0; // of the trajectory flown (loops included)
+  double start_turn_extra = 0.0;  // m the start turn adds to the straight line it replaces
+  int crowded_corners = 0;        // corners whose transition did not fit on its legs on its own
+  bool used_joint_fit = false;    // those were fitted jointly to keep the length
+  int removed_waypoints = 0;
+  std::vector<double> corner_lambda;
+  std::string message;            // empty when nothing had to give
+};
 
 struct VehiclePlan {
   int vehicle = -1;          // index into Scenario::vehicles
@@ -31,7 +44,7 @@ struct VehiclePlan {
   bool lethal_crossing = false;  // clearance < 0, kept only with planner.allow_lethal_crossing
   std::vector<Vec2> waypoints;   // the flown path's waypoints (after any removals)
   Trajectory trajectory;
-  TrajectoryBuildReport trajectory_report;  // what the geometry had to give
+  FlownPathReport trajectory_report;  // what the geometry had to give
 };
 
 // J(P, v) = w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2.

@@ -104,7 +104,7 @@ void from_json(const nlohmann::json& j, Trajectory& t) {
 }
 
 void to_json(nlohmann::json& j, const VehiclePlan& v) {
-  const TrajectoryBuildReport& tr = v.trajectory_report;
+  const FlownPathReport& tr = v.trajectory_report;
   j = {{"vehicle", v.vehicle},
        {"id", v.id},
        {"chosen_candidate", v.candidate},
@@ -148,7 +148,7 @@ void from_json(const nlohmann::json& j, VehiclePlan& v) {
   v.waypoints = points_from_json(j.at("waypoints"));
   v.trajectory = j.at("trajectory").get<Trajectory>();
   const nlohmann::json& tr = j.at("trajectory_report");
-  v.trajectory_report = TrajectoryBuildReport{};
+  v.trajectory_report = FlownPathReport{};
   v.trajectory_report.length_matched = tr.at("length_matched").get<bool>();
   v.trajectory_report.polyline_length = number_from_json(tr.at("polyline_length"));
   v.trajectory_report.start_turn_extra = number_from_json(tr.at("start_turn_extra"));

@@ -6,7 +6,7 @@
 //
 // What is serialised: every field of TeamPlan except the data kept only for figures and
 // inspection (road graph, candidate paths, coordination functions); of a vehicle's
-// TrajectoryBuildReport the fields listed in its to_json.
+// FlownPathReport the fields listed in its to_json.
 #include <nlohmann/json.hpp>
 #include <vector>
 
