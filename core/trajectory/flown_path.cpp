@@ -153,6 +153,10 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     std::vector<bool> crowded(m, false);
     for (size_t c = 1; c <= m; ++c) crowded[c - 1] = lambda[c - 1] != corners[c - 1].lambda_star();
     bool all_fitted = true;
+    // The last window fitted: a window that reaches into it takes it in whole, so that every
+    // window's corners still sum to no excess once a later fit has changed some of them.
+    size_t last_lo = m, last_hi = 0;
+    bool have_last = false;
     for (size_t a = 0; a < m && all_fitted;) {
       if (!crowded[a]) {
         ++a;
@@ -162,7 +166,9 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       while (b + 1 < m && crowded[b + 1]) ++b;
       bool fitted = false;
       for (size_t w = 1;; w *= 2) {
-        const size_t lo = a >= w ? a - w : 0, hi = std::min(m - 1, b + w);
+        size_t lo = a >= w ? a - w : 0;
+        const size_t hi = std::min(m - 1, b + w);
+        if (have_last && lo <= last_hi) lo = std::min(lo, last_lo);
         std::vector<FilletCorner> window(corners.begin() + lo, corners.begin() + hi + 1);
         // Legs lo .. hi + 1; the outer ones lose what the fixed neighbour's transition takes.
         std::vector<double> legs(len.begin() + lo, len.begin() + hi + 2);
@@ -177,6 +183,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
             std::copy(fit.lambda.begin(), fit.lambda.end(), lambda.begin() + lo);
             for (size_t c = lo; c <= hi; ++c) crowded[c] = false;
             fitted = true;
+            last_lo = lo, last_hi = hi, have_last = true;
           }
         }
         if (fitted || (lo == 0 && hi == m - 1) || w >= kMaxFitReach) break;
@@ -184,7 +191,14 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       all_fitted = fitted;
       a = b + 1;
     }
-    // Windows of neighbouring runs share legs: every leg must still hold its two corners.
+    // Windows of neighbouring runs share legs: every leg must still hold its two corners, and
+    // the corners together must still make no excess.
+    if (all_fitted) {
+      double excess = 0.0, total = 0.0;
+      for (size_t c = 0; c < m; ++c) excess += corners[c].length_excess(lambda[c]);
+      for (double l : len) total += l;
+      all_fitted = std::abs(excess) <= 1e-9 * total;
+    }
     for (size_t j = 0; j < len.size() && all_fitted; ++j) {
       const double d_in = j == 0 ? 0.0 : corners[j - 1].tangent_distance(lambda[j - 1]);
       const double d_out = j == m ? 0.0 : corners[j].tangent_distance(lambda[j]);

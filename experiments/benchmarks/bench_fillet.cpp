@@ -1,12 +1,14 @@
 // Length-matched fillets: the per-corner root (the common case, every corner fits), the joint
-// fit of a crowded path, and whole trajectories built from waypoints.
+// fit of a crowded path, and whole flown paths built from waypoints.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/trajectory/fillet_corner.hpp"
-#include "core/trajectory/trajectory_builder.hpp"
+#include "core/trajectory/corner_fit.hpp"
+#include "core/trajectory/flown_path.hpp"
 
 namespace cti {
 namespace {
@@ -59,21 +61,26 @@ void BM_FilletJointFit(benchmark::State& state) {
 }
 BENCHMARK(BM_FilletJointFit)->Unit(benchmark::kMicrosecond);
 
-// Whole build, crowded (joint fit) and roomy (lambda* only), with a start turn.
-void BM_FilletBuildTrajectory(benchmark::State& state) {
+// Whole flown path, crowded (joint fit) and roomy (lambda* only), with a start turn, no threats.
+void BM_FilletFlownPath(benchmark::State& state) {
   const bool crowded = state.range(0) != 0;
   std::vector<Vec2> w = crowded_ten_corner_path();
   if (!crowded)
     for (Vec2& p : w) p *= 10.0;  // same turns, legs ten times longer: every corner fits
-  int64_t corners = static_cast<int64_t>(w.size()) - 2;
+  const int64_t corners = static_cast<int64_t>(w.size()) - 2;
+  FlownPathOptions o;
+  o.radius = 1.0;
+  const Rect field{-1e4, -1e4, 1e4, 1e4};
+  bool matched = false;
   for (auto _ : state) {
-    const TrajectoryBuild b = build_length_matched_trajectory(w, M_PI / 2, 1.0, 1.0, 0.0);
-    benchmark::DoNotOptimize(b.trajectory.length());
+    const FlownPath f = build_flown_path(w, M_PI / 2, {}, field, o);
+    matched = f.length_matched;
+    benchmark::DoNotOptimize(f.length);
   }
   state.SetItemsProcessed(state.iterations() * corners);
-  state.SetLabel(crowded ? "crowded" : "roomy");
+  state.SetLabel(std::string(crowded ? "crowded" : "roomy") + (matched ? ", length-matched" : ", not length-matched"));
 }
-BENCHMARK(BM_FilletBuildTrajectory)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FilletFlownPath)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace cti
