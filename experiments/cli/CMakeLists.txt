@@ -14,6 +14,8 @@ target_link_libraries(cti PRIVATE cti::cli CLI11::CLI11 fmt::fmt TBB::tbb)
 # The program sits where it always has: build/experiments/cti.
 set_target_properties(cti PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/experiments)
 install(TARGETS cti RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The publication-figure script and its module, for `cti run` of an installed cti.
+# The publication-figure script and the package it runs (cti.figures, in the pure-Python part
+# of cti), for `cti run` of an installed cti: share/cti/python/cti, where the script looks.
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cti)
-install(FILES ${PROJECT_SOURCE_DIR}/experiments/python/cti/figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cti/python/cti)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/experiments/python/cti DESTINATION ${CMAKE_INSTALL_DATADIR}/cti/python
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)

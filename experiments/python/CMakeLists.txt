@@ -10,12 +10,12 @@ set_target_properties(cti_python PROPERTIES OUTPUT_NAME _cti LIBRARY_OUTPUT_DIRE
 target_compile_options(cti_python PRIVATE ${CTI_WARNINGS})
 target_link_libraries(cti_python PRIVATE cti::cli cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)
 
-# The pure-Python part of the package, copied next to the extension (configure_file re-runs
-# when a file changes).
-file(GLOB cti_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.py)
+# The pure-Python part of the package, its subpackages (cti/figures) too, copied next to the
+# extension (configure_file re-runs when a file changes).
+file(GLOB_RECURSE cti_python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.py)
 foreach(src IN LISTS cti_python_sources)
-  get_filename_component(name ${src} NAME)
-  configure_file(${src} ${CMAKE_CURRENT_BINARY_DIR}/cti/${name} COPYONLY)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${src} ${CMAKE_CURRENT_BINARY_DIR}/${src} COPYONLY)
 endforeach()
 
 # Where the package is installed, relative to the prefix: lib/python3.11/site-packages by
@@ -29,4 +29,7 @@ endif()
 file(RELATIVE_PATH cti_python_to_libs "/${CTI_PYTHON_INSTALL_DIR}/cti" "/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(cti_python PROPERTIES INSTALL_RPATH "$ORIGIN/${cti_python_to_libs}")
 install(TARGETS cti_python LIBRARY DESTINATION ${CTI_PYTHON_INSTALL_DIR}/cti)
-install(FILES ${cti_python_sources} DESTINATION ${CTI_PYTHON_INSTALL_DIR}/cti)
+foreach(src IN LISTS cti_python_sources)
+  get_filename_component(dir ${src} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/${src} DESTINATION ${CTI_PYTHON_INSTALL_DIR}/${dir})
+endforeach()

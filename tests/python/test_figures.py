@@ -1,7 +1,8 @@
-"""The publication figures (experiments/python/cti/figures.py): its statistics against closed
-forms, its labels, and the figures it draws from result folders that `cti run` and `cti
-simulate` write into a temporary folder and from the committed results/ folders; and that
-`cti run` makes them itself, without ever failing a run because of them.
+"""The publication figures (the package experiments/python/cti/figures): its statistics against
+closed forms, its labels, and the figures it draws from result folders that `cti run` and `cti
+simulate` write into a temporary folder and from the committed results/ folders; that `cti run`
+makes them itself, without ever failing a run because of them; and that the package and its
+command line need nothing of cti's compiled module.
 
 Run by ctest (python_figures) through run_pytest.py; CTI_BINARY names the cti program
 (default: build/experiments/cti of this source tree).
@@ -20,11 +21,14 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 CTI = Path(os.environ.get("CTI_BINARY", REPO / "build" / "experiments" / "cti"))
 SCENARIOS = REPO / "experiments" / "scenarios"
+PACKAGE = REPO / "experiments" / "python" / "cti" / "figures"
 
 
 def _load_figures():
-    spec = importlib.util.spec_from_file_location("cti_figures_under_test",
-                                                  REPO / "experiments" / "python" / "cti" / "figures.py")
+    """This source tree's package under a name of its own: a `cti` that other tests import from
+    a build tree (PYTHONPATH) is neither the one tested here nor replaced by it."""
+    spec = importlib.util.spec_from_file_location("cti_figures_under_test", PACKAGE / "__init__.py",
+                                                  submodule_search_locations=[str(PACKAGE)])
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
@@ -380,3 +384,53 @@ def test_a_zipped_sweep_of_lists_keeps_every_case():
     records = [line for line in (folder / "runs.jsonl").read_text().splitlines() if line.strip()]
     assert len(records) > 0
     assert len(exp.cases) == len(records)
+
+
+# ---- the package without cti's compiled module ------------------------------------------------
+
+def python_without_compiled_cti(*args, pythonpath=(), cwd=None):
+    """This interpreter with only the source tree's experiments/python (no compiled _cti there)
+    on the path, after `pythonpath`."""
+    source = REPO / "experiments" / "python"
+    assert not list((source / "cti").glob("_cti*")), "a compiled module in the source tree"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([*map(str, pythonpath), str(source)]),
+               PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg")
+    return subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, env=env, cwd=cwd,
+                          timeout=300)
+
+
+def test_the_package_and_python_m_cti_figures_need_no_compiled_module(tmp_path):
+    check = ("import cti, cti.figures\n"
+             "assert cti.figures.t_interval([1.0, 2.0, 3.0]).n == 3\n"
+             "assert cti.ExperimentRun.__name__ == 'ExperimentRun'\n"
+             "try:\n    cti.plan\nexcept ImportError as e:\n    print(e)\n"
+             "else:\n    raise SystemExit('cti.plan without the compiled module')\n")
+    r = python_without_compiled_cti("-c", check, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "cti.plan needs cti's compiled module cti._cti" in r.stdout, r.stdout
+    r = python_without_compiled_cti("-m", "cti.figures", "--help", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "RESULTS_DIR" in r.stdout and "--prefix" in r.stdout
+    # A case folder of the committed results, drawn by `python3 -m cti.figures`.
+    case = REPO / "results" / "magicc_lab" / "cases" / "latency-7.5"
+    r = python_without_compiled_cti("-m", "cti.figures", case, "--out", tmp_path, "--prefix", "case_", cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"wrote 2 figures as PDF/PNG to {tmp_path}" in r.stdout, r.stdout
+    for stem in ("case_snapshots", "case_range"):
+        assert_pdf_png(tmp_path / stem)
+
+
+def test_a_missing_package_gives_exit_code_3_and_names_it(tmp_path):
+    # A matplotlib that cannot be imported, ahead of the real one.
+    (tmp_path / "fake" / "matplotlib").mkdir(parents=True)
+    (tmp_path / "fake" / "matplotlib" / "__init__.py").write_text("raise ImportError('no matplotlib here')\n")
+    script = REPO / "scripts" / "figures.py"
+    r = python_without_compiled_cti(script, REPO / "results" / "magicc_lab", pythonpath=[tmp_path / "fake"],
+                                    cwd=tmp_path)
+    assert r.returncode == fig.EXIT_MISSING_PACKAGE == 3, r.stdout + r.stderr
+    assert "Python lacks a package the figures need (no matplotlib here)" in r.stderr, r.stderr
+    assert "python3-matplotlib" in r.stderr
+    r = python_without_compiled_cti(script, "--help", pythonpath=[tmp_path / "fake"], cwd=tmp_path)
+    assert r.returncode == 0 and "RESULTS_DIR" in r.stdout, r.stderr
+    r = python_without_compiled_cti("-m", "cti.figures", tmp_path, pythonpath=[tmp_path / "fake"], cwd=tmp_path)
+    assert r.returncode == 3, r.stdout + r.stderr

@@ -1,0 +1,96 @@
+"""What every figure shares: its colours and markers, log-axis ticks, text wrapping, and how a
+figure is written to its files."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import ticker
+
+# Colour-blind-safe (Okabe and Ito) for series; the map's vehicles avoid the threats' red and cyan.
+SERIES_COLOURS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#8C564B"]
+SERIES_MARKERS = ["o", "s", "^", "D", "v", "P", "X", "<"]
+VEHICLE_COLOURS = ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#000000", "#8C564B", "#7F7F7F", "#BCBD22"]
+KNOWN_THREAT_COLOUR = "#C0392B"
+POPUP_COLOUR = "#00A6C8"
+POPUP_EDGE = "#007A94"
+
+
+def _log_formatter(lo: float, hi: float) -> ticker.Formatter:
+    """Plain numbers (0.01, 1, 1000) within 1e-3..1e5, powers of ten beyond."""
+    if lo >= 1e-3 and hi <= 1e5:
+        return ticker.FuncFormatter(lambda v, _: f"{v:g}")
+    return ticker.LogFormatterSciNotation()
+
+
+def style_log_axis(axis, lo: float, hi: float) -> None:
+    """Decade ticks with readable labels; 2 and 5 labelled too when the data span under two decades."""
+    axis.set_major_formatter(_log_formatter(lo, hi))
+    decades = math.log10(hi / lo) if lo > 0 and hi > 0 else 10
+    if decades < 2:
+        axis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    else:
+        axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
+        if decades > 8:  # every other decade keeps the labels apart
+            axis.set_major_locator(ticker.LogLocator(base=100, numticks=12))
+    axis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10), numticks=12))
+    axis.set_minor_formatter(ticker.NullFormatter())
+
+
+def _spans_decades(values: np.ndarray, decades: float = 3.0) -> bool:
+    v = values[np.isfinite(values)]
+    return len(v) > 0 and bool(np.all(v > 0)) and v.max() / v.min() > 10**decades
+
+
+def _wrap(text: str, width: int) -> str:
+    words, lines, line = text.split(), [], ""
+    for w in words:
+        if len(line) + len(w) + 1 > width and line:
+            lines.append(line)
+            line = w
+        else:
+            line = f"{line} {w}".strip()
+    if line:
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def _save(fig, path_stem: Path, formats: Sequence[str], dpi: int) -> list[Path]:
+    written = []
+    path_stem.parent.mkdir(parents=True, exist_ok=True)
+    for fmt in formats:
+        path = path_stem.parent / f"{path_stem.name}.{fmt}"  # not with_suffix: "latency-7.5_map" has a dot
+        tmp = path.with_name(f".{path.name}.tmp.{os.getpid()}")
+        # TrueType (Type 42) fonts in the PDF: publishers' checks (IEEE PDF eXpress) refuse Type 3.
+        with matplotlib.rc_context({"pdf.fonttype": 42, "ps.fonttype": 42}):
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight", metadata=_metadata(fmt))
+        os.replace(tmp, path)
+        written.append(path)
+    plt.close(fig)
+    return written
+
+
+def _metadata(fmt: str) -> dict:
+    # No creation date: the same results give the same files.
+    if fmt == "pdf":
+        return {"Creator": "cti figures.py", "CreationDate": None}
+    if fmt == "png":
+        return {"Software": "cti figures.py"}
+    return {}
+
+
+@dataclass
+class Figure:
+    """A drawn figure: its file stem (without extension), a caption, and the matplotlib figure."""
+
+    stem: str
+    caption: str
+    figure: object
+    files: list[Path] = field(default_factory=list)
