@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/network/message_codec.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/plan_check.hpp"
 #include "core/network/communication_graph.hpp"

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/coordination/extension_pieces.hpp"
 #include "core/coordination/coordination_function.hpp"
 #include "core/planning/fallback_candidate.hpp"
 #include "core/planning/formulation.hpp"

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/network/message_codec.hpp"
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"

@@ -431,41 +431,47 @@ TEST(MagiccLab, NoLatencyArrivesTogetherWithoutHitsAfterThreeReplans) {
 
 // The paper: "the faster the nominal speed of the robots, the greater the degradation due to
 // computational latency"; at three times their speed the lab robots missed the simultaneous
-// arrival. Measured (no noise), TOT spread without latency -> with 10 s of latency:
-//   lab speed:   0.083 s -> 0.253 s  (+0.17 s)
-//   3x speed:    1.133 s -> 20.61 s  (+19.5 s)
-// Bounds: at lab speed the latency widens the spread, but by under half a second (five
-// control periods; measured 0.17 s); at three times the speed by over 10 s (half the measured
-// widening) and by more than ten times as much as at lab speed (measured 115 times); without
-// latency the spread stays under 2 s at 3x (margin 0.9 s). Hits are not asserted: in this
-// reconstruction the robots enter three lethal circles at 3x even without latency (turns
-// widen with speed at the same heading rate) and two with it.
+// arrival. Measured (no noise), without latency -> with 10 s of latency:
+//   lab speed:  the TOT spread widens by 0.05 s, no hits either way;
+//   3x speed:   TOT spread 0.154 s -> 0.075 s, hits 0 -> 3: the pop-ups are seen 2-13 s later,
+//               when the replans need loiter loops to keep a common time and two vehicles can
+//               no longer turn clear of the threats they detected (arrival 80 s later).
+// (Before crowded corners were fitted jointly the degradation at 3x was a wider spread,
+// 1.1 s -> 20.6 s, with hits in both runs.) Bounds: at lab speed the latency adds no hit and
+// widens the spread by under half a second (five control periods); at 3x without latency
+// the spread stays under 2 s with no hit, and the latency degrades the mission: a hit more or
+// a spread wider by over 10 s.
 TEST(MagiccLab, TenSecondsOfLatencyAtThreeTimesTheSpeedDegradesTheMission) {
   const Scenario s = load_scenario(kMagicc);
   SimulationOptions o = s.simulation;
   o.position_noise_std = 0.0;
-  // Spread without latency below `max_spread`; 10 s of latency widen it by more than
-  // `min_widening` and less than `max_widening`; returns the widening.
-  auto check = [&](double speed_scale, double max_spread, double min_widening, double max_widening) {
+  struct Runs {
+    SimulationResult quick, slow;
+  };
+  auto run = [&](double speed_scale) {
     o.speed_scale = speed_scale;
     o.latency = LatencyModel::None;
-    const SimulationResult quick = simulate(s, *decoupled(), o);
+    Runs r{simulate(s, *decoupled(), o), {}};
     o.latency = LatencyModel::Fixed;
     o.latency_s = 10.0;
-    const SimulationResult slow = simulate(s, *decoupled(), o);
-    SCOPED_TRACE("speed x" + std::to_string(speed_scale) + ", no latency:\n" + describe(quick) +
-                 "10 s latency:\n" + describe(slow));
-    EXPECT_TRUE(quick.all_arrived());
-    EXPECT_TRUE(slow.all_arrived());
-    if (!quick.all_arrived() || !slow.all_arrived()) return std::numeric_limits<double>::quiet_NaN();
-    EXPECT_LT(quick.tot_spread, max_spread);
-    EXPECT_GT(slow.tot_spread - quick.tot_spread, min_widening);
-    EXPECT_LT(slow.tot_spread - quick.tot_spread, max_widening);
-    return slow.tot_spread - quick.tot_spread;
+    r.slow = simulate(s, *decoupled(), o);
+    return r;
   };
-  const double at_lab_speed = check(1.0, 0.15, 0.0, 0.5);
-  const double at_three_times = check(3.0, 2.0, 10.0, std::numeric_limits<double>::infinity());
-  EXPECT_GT(at_three_times, 10.0 * at_lab_speed);
+  const Runs lab = run(1.0), fast = run(3.0);
+  for (const Runs* r : {&lab, &fast}) {
+    SCOPED_TRACE("no latency:\n" + describe(r->quick) + "10 s latency:\n" + describe(r->slow));
+    ASSERT_TRUE(r->quick.all_arrived());
+    ASSERT_TRUE(r->slow.all_arrived());
+  }
+  SCOPED_TRACE("lab speed, no latency:\n" + describe(lab.quick) + "10 s latency:\n" + describe(lab.slow) +
+               "3x speed, no latency:\n" + describe(fast.quick) + "10 s latency:\n" + describe(fast.slow));
+  EXPECT_LT(lab.quick.tot_spread, 0.15);
+  EXPECT_EQ(lab.quick.total_hits, 0);
+  EXPECT_EQ(lab.slow.total_hits, 0);
+  EXPECT_LT(lab.slow.tot_spread - lab.quick.tot_spread, 0.5);
+  EXPECT_LT(fast.quick.tot_spread, 2.0);
+  EXPECT_EQ(fast.quick.total_hits, 0);
+  EXPECT_TRUE(fast.slow.total_hits > fast.quick.total_hits || fast.slow.tot_spread - fast.quick.tot_spread > 10.0);
 }
 
 // A pop-up straight ahead of vehicle A, seen 2 m out: with no latency the replan steers

@@ -1,3 +1,4 @@
+#include "core/network/message_codec.hpp"
 #include "core/network/held_functions.hpp"
 
 namespace cti {

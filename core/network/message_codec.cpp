@@ -138,4 +138,48 @@ ConsensusMessage decode_consensus(const std::vector<std::uint8_t>& bytes) {
   return m;
 }
 
+// Wire format (little-endian as the host writes it; all vehicles are alike here):
+//   int32 vehicle, int32 piece count, float64 t0, then per piece 5 x float64
+//   (tot_min, tot_max, a, b, c). An unbounded tot_max is sent as +infinity.
+std::vector<std::uint8_t> encode_coordination_function(const CoordinationFunction& f) {
+  std::vector<std::uint8_t> out;
+  auto put = [&out](const void* p, size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    out.insert(out.end(), b, b + n);
+  };
+  const std::int32_t vehicle = f.vehicle();
+  const std::int32_t n = static_cast<std::int32_t>(f.pieces().size());
+  const double t0 = f.t0();
+  put(&vehicle, 4);
+  put(&n, 4);
+  put(&t0, 8);
+  for (const CoordinationPiece& p : f.pieces()) {
+    const double v[5] = {p.tot_min, p.tot_max, p.a, p.b, p.c};
+    put(v, sizeof v);
+  }
+  return out;
+}
+
+CoordinationFunction decode_coordination_function(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() < 16) throw std::invalid_argument("coordination message too short");
+  std::int32_t vehicle = 0, n = 0;
+  double t0 = 0.0;
+  std::memcpy(&vehicle, bytes.data(), 4);
+  std::memcpy(&n, bytes.data() + 4, 4);
+  std::memcpy(&t0, bytes.data() + 8, 8);
+  if (n < 0 || bytes.size() != 16 + static_cast<size_t>(n) * 40)
+    throw std::invalid_argument("coordination message has the wrong length for its piece count");
+  std::vector<CoordinationPiece> pieces(static_cast<size_t>(n));
+  for (std::int32_t i = 0; i < n; ++i) {
+    double v[5];
+    std::memcpy(v, bytes.data() + 16 + 40 * static_cast<size_t>(i), sizeof v);
+    pieces[i].tot_min = v[0];
+    pieces[i].tot_max = v[1];
+    pieces[i].a = v[2];
+    pieces[i].b = v[3];
+    pieces[i].c = v[4];
+  }
+  return CoordinationFunction(vehicle, t0, std::move(pieces));
+}
+
 }  // namespace cti

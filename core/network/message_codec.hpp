@@ -4,7 +4,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/coordination/coordination_function.hpp"
+
 namespace cti {
+
+// The message a vehicle sends in the decoupled method: its index, t0 and the pieces' five
+// numbers. decode() gives the pieces back with their local fields empty; it throws
+// std::invalid_argument for bytes that are not such a message.
+std::vector<std::uint8_t> encode_coordination_function(const CoordinationFunction& f);
+CoordinationFunction decode_coordination_function(const std::vector<std::uint8_t>& bytes);
 
 // Leader and flooding: what the sender holds, the functions it passes on, and the TOT once
 // it is known.

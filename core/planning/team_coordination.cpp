@@ -1,3 +1,4 @@
+#include "core/coordination/extension_pieces.hpp"
 #include "core/planning/team_coordination.hpp"
 
 #include <fmt/format.h>

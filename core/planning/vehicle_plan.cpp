@@ -14,21 +14,6 @@ double path_cost(const CostParameters& w, double length, double exposure, double
   return w.w_L * length + w.w_T * exposure / r + w.w_F * length * r * r;
 }
 
-FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat>& known_threats) {
-  FlightEnvironment env;
-  env.threats = &known_threats;
-  env.field = s.field;
-  env.distance_floor = s.distance_floor();
-  env.default_capture_radius = s.default_capture_radius();
-  env.clearance_margin = s.planner.clearance_margin;
-  env.keep_in_field = !s.planner.allow_leaving_field;
-  env.transition = s.planner.transitions;
-  env.joint_fit = s.planner.joint_fit;
-  env.tail_tol = s.planner.exposure.tail_tol;
-  env.exposure_cache = std::make_shared<SegmentExposureCache>(known_threats, env.distance_floor, env.arc_rel_tol, env.tail_tol);
-  env.corner_fits = std::make_shared<CornerFitCache>();
-  return env;
-}
 
 namespace {
 

@@ -68,10 +68,5 @@ VehiclePlan realise_waypoints(const Scenario& s, int vehicle, const VehicleState
 VehiclePlan realise_piece_at_speed(const Scenario& s, int vehicle, double t0,
                                    const CoordinationPiece& piece, double speed);
 
-// The environment plans of this scenario are flown in: the known threats, the field, the
-// exposure floor (resolved as the road graph resolves it).
-// The environment keeps a pointer to the threats: they must outlive it (no temporaries).
-FlightEnvironment flight_environment(const Scenario& s, const std::vector<Threat>& known_threats);
-FlightEnvironment flight_environment(const Scenario& s, std::vector<Threat>&& known_threats) = delete;
 
 }  // namespace cti

@@ -26,6 +26,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // over most of a long path (on the scaling missions such windows of 50-60 corners took
 // 30-180 ms each and most still could not meet the length).
 constexpr size_t kMaxFitReach = 8;
+// Lines shorter than this share of the largest coordinate are not laid: their ends could not
+// carry their heading.
+constexpr double kMinLine = 1e-12;
 
 struct Clearance {
   double value = kInf;
@@ -199,10 +202,15 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
       for (double l : len) total += l;
       all_fitted = std::abs(excess) <= 1e-9 * total;
     }
+    // A tight leg keeps a line of 1e-5 of its length; far from the origin (a field a thousand
+    // times smaller than its distance from it) that can be too short to lay (min_line below),
+    // and the arcs would not meet: no joint fit there.
+    double size = 1.0;
+    for (const Vec2& p : pts) size = std::max(size, p.cwiseAbs().maxCoeff());
     for (size_t j = 0; j < len.size() && all_fitted; ++j) {
       const double d_in = j == 0 ? 0.0 : corners[j - 1].tangent_distance(lambda[j - 1]);
       const double d_out = j == m ? 0.0 : corners[j].tangent_distance(lambda[j]);
-      all_fitted = d_in + d_out <= usable_leg_length(len[j]);
+      all_fitted = d_in + d_out <= usable_leg_length(len[j]) && len[j] - d_in - d_out > 2.0 * kMinLine * size;
     }
     if (all_fitted) {
       at.lambda = std::move(lambda);
@@ -243,7 +251,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
   // Assemble: each line runs along its segment for the room the corners leave.
   double size = 1.0;
   for (const Vec2& p : pts) size = std::max(size, p.cwiseAbs().maxCoeff());
-  const double min_line = 1e-12 * size;
+  const double min_line = kMinLine * size;
   auto add_arc = [&at](const ArcSegment& a) {
     if (a.radius * std::abs(a.sweep) > 0.0) at.segments.emplace_back(a);
   };
