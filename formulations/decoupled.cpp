@@ -18,8 +18,9 @@ namespace cti {
 std::vector<OptionDeclaration> DecoupledOptions::declarations() {
   const DecoupledOptions d;
   return {OptionDeclaration::choice(
-              "tot_method", to_string(d.method), {"auto", "exact", "nlopt"},
-              "team TOT: exact (left ends, needs w_F = 0), nlopt (solves between breakpoints), auto"),
+              "tot_method", to_string(d.method), {"exact", "nlopt"},
+              "team TOT: exact (the closed-form minimum of every convex cell between the breakpoints where a "
+              "vehicle's cheapest piece may change), nlopt (bounded NLopt solves between them, for comparison)"),
           OptionDeclaration::choice(
               "protocol", "ideal", {"ideal", "leader", "flooding", "consensus"},
               "how the coordination functions meet: ideal (every vehicle hears every one at once), or an agreement "
@@ -36,7 +37,7 @@ std::vector<OptionDeclaration> DecoupledOptions::declarations() {
 DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
   DecoupledOptions o;
   const std::string& m = values.choice("tot_method");
-  o.method = m == "exact" ? TotMethod::Exact : m == "nlopt" ? TotMethod::NLopt : TotMethod::Auto;
+  o.method = m == "nlopt" ? TotMethod::NLopt : TotMethod::Exact;
   o.protocol = agreement_protocol_from(values.choice("protocol"));  // "ideal": none
   o.max_rounds = static_cast<int>(values.integer("max_rounds"));
   o.consensus_tol = values.real("consensus_tol");

@@ -12,7 +12,7 @@
 namespace cti {
 
 struct DecoupledOptions {
-  TotMethod method = TotMethod::Auto;
+  TotMethod method = TotMethod::Exact;
   // How the vehicles' coordination functions meet: unset (`ideal`), every vehicle hears every
   // function at once and the scenario's network is not used; otherwise an agreement protocol
   // over the scenario's network (core/network/agreement.hpp).

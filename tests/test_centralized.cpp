@@ -156,7 +156,7 @@ TEST(CentralizedEnum, SameOptimumAsDecoupledOnRandomInstances) {
     with_extension += !notes.empty();
     with_fuel += w_F > 0.0;
 
-    const TotSolution dec = solve_team_tot(fs, TotMethod::Auto, DecoupledOptions().nlopt);
+    const TotSolution dec = solve_team_tot(fs, TotMethod::Exact, DecoupledOptions().nlopt);
     ASSERT_TRUE(dec.report.ok()) << dec.report.BriefReport();
     const CombinationSearch cen = search_combinations(fs, s.vehicles, CentralizedEnumOptions{});
     ASSERT_TRUE(cen.found);

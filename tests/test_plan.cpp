@@ -89,7 +89,7 @@ TEST(TeamTot, ExactAndNloptMatchDenseGridWithFuel) {
     ASSERT_EQ(nl.report.solver, "nlopt:LN_COBYLA");
     // Auto is the closed-form solver: crossings of each vehicle's pieces, then the convex
     // minimum of every cell.
-    const TotSolution ex = solve_team_tot(fs, TotMethod::Auto);
+    const TotSolution ex = solve_team_tot(fs, TotMethod::Exact);
     ASSERT_EQ(ex.report.solver, "exact");
     // Oracle: a dense grid over the feasible set, then golden-section search within one grid
     // step of its best point (the sum is unimodal at that scale), and every interval end.
@@ -150,7 +150,7 @@ TEST(TeamTot, EmptyFeasibleSetNamesVehiclesAndRanges) {
   const std::vector<CoordinationFunction> fs = {CoordinationFunction(0, 0, {a}), CoordinationFunction(1, 0, {b})};
   const std::string msg = describe_infeasibility(fs, {"alpha", "bravo"});
   EXPECT_NE(msg.find("alpha ([10, 20] s) and bravo ([30, 40] s) do not overlap (gap 10 s)"), std::string::npos) << msg;
-  EXPECT_THROW(solve_team_tot(fs, TotMethod::Auto), PlanningError);
+  EXPECT_THROW(solve_team_tot(fs, TotMethod::Exact), PlanningError);
 }
 
 // phi_i is the minimum over candidates of J(P, v) at v = L / tau, independently recomputed.
@@ -445,10 +445,10 @@ TEST(Registry, BadSettingsNameTheFileLineKeyAndProblem) {
   EXPECT_NE(e.problem().find("unknown option 'branch_and_bond'"), std::string::npos) << e.problem();
   EXPECT_NE(e.problem().find("branch_and_bound"), std::string::npos) << e.problem();
   e = problem({"decoupled", "tot_method", "fastest", "s.yaml", 14});
-  EXPECT_NE(e.problem().find("'fastest' is not one of auto, exact, nlopt"), std::string::npos) << e.problem();
+  EXPECT_NE(e.problem().find("'fastest' is not one of exact, nlopt"), std::string::npos) << e.problem();
   e = problem({"independent", "k", "3", "s.yaml", 15});
   EXPECT_NE(e.problem().find("has no options"), std::string::npos) << e.problem();
-  e = problem({"decoupeld", "tot_method", "auto", "s.yaml", 16});
+  e = problem({"decoupeld", "tot_method", "exact", "s.yaml", 16});
   EXPECT_EQ(e.line(), 16);
   EXPECT_EQ(e.key(), "formulation_options.decoupeld");
   EXPECT_NE(e.problem().find("unknown formulation 'decoupeld'"), std::string::npos) << e.problem();
@@ -588,7 +588,7 @@ TEST(FormulationOptions, ExperimentKeyPathsSetThem) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "bad.yaml");
     EXPECT_EQ(e.line(), 5);
-    EXPECT_NE(e.problem().find("'fastest' is not one of auto, exact, nlopt"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find("'fastest' is not one of exact, nlopt"), std::string::npos) << e.what();
   }
 }
 

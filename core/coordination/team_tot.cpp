@@ -15,9 +15,8 @@ const char* to_string(TotMethod m) {
   switch (m) {
     case TotMethod::Exact: return "exact";
     case TotMethod::NLopt: return "nlopt";
-    case TotMethod::Auto: return "auto";
   }
-  return "auto";
+  return "exact";
 }
 
 std::vector<Interval> team_feasible_set(const std::vector<CoordinationFunction>& functions) {
@@ -162,7 +161,6 @@ TotSolution solve_team_tot(const std::vector<CoordinationFunction>& functions, T
   bool monotone = true;
   for (const CoordinationFunction& f : functions)
     for (const CoordinationPiece& p : f.pieces()) monotone = monotone && p.c == 0.0 && p.b >= 0.0;
-  if (method == TotMethod::Auto) method = TotMethod::Exact;
 
   // Breakpoints: every piece's interval ends inside the feasible set, and the set's own ends.
   std::vector<double> breaks;

@@ -14,7 +14,6 @@ enum class TotMethod {
   Exact,  // closed form: breakpoints where a vehicle's cheapest piece may change, then the
           // convex minimum of each cell (with w_F = 0: the best interval left end)
   NLopt,  // bounded NLopt solves between interval ends (for comparison)
-  Auto,   // Exact
 };
 
 struct TotSolution {

@@ -31,7 +31,7 @@ std::optional<AgreementProtocol> agreement_protocol_from(const std::string& name
 
 struct AgreementOptions {
   int max_rounds = 200;
-  TotMethod method = TotMethod::Auto;
+  TotMethod method = TotMethod::Exact;
   ScalarMinimizerOptions nlopt;
   // Consensus stops at a vehicle once its estimates moved by less than `consensus_tol`
   // (relative to their size) over each of `consensus_settle_rounds` windows in a row (a

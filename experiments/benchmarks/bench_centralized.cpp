@@ -103,7 +103,7 @@ void BM_CentralizedCoordination_DecoupledTot(benchmark::State& state) {
       coordination_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   cti::TotSolution tot;
   for (auto _ : state)
-    tot = cti::solve_team_tot(c.functions, cti::TotMethod::Auto, cti::DecoupledOptions().nlopt);
+    tot = cti::solve_team_tot(c.functions, cti::TotMethod::Exact, cti::DecoupledOptions().nlopt);
   state.counters["team_cost"] = tot.team_cost;
   state.counters["subintervals"] = tot.subintervals;
 }

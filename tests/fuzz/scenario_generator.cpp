@@ -232,7 +232,7 @@ void common_options(Rng& g, Spec& s) {
     const double r = g.u();
     s.tail_tol = r < 0.3 ? 0.0 : r < 0.6 ? 1e-3 : r < 0.9 ? 0.1 : 0.5;
   }
-  if (g.chance(0.1)) s.tot_method = g.chance(0.6) ? "nlopt" : (s.w_F == 0.0 ? "exact" : "auto");
+  if (g.chance(0.1)) s.tot_method = g.chance(0.6) ? "nlopt" : "exact";
 }
 
 // Exposure dominating (w_T from the spacing, as the random generator picks it) or not.
