@@ -164,7 +164,7 @@ double FilletCorner::rising_lambda_at_tangent_distance(double d) const {
   lambda = std::clamp(lambda, 0.0, peak);
   // Rounding: step down until D no longer exceeds d (a few ulps at most).
   for (int i = 0; i < 64 && lambda > 0.0 && tangent_distance(lambda) > d; ++i)
-    lambda = std::max(0.0, lambda - std::max(std::abs(lambda) * 1e-15, 1e-300) * (1 << std::min(i, 40)));
+    lambda = std::max(0.0, lambda - std::max(std::abs(lambda) * 1e-15, 1e-300) * std::ldexp(1.0, std::min(i, 40)));
   return lambda;
 }
 
@@ -175,7 +175,7 @@ double FilletCorner::falling_lambda_at_tangent_distance(double d) const {
   double lambda = peak + std::acos(std::clamp((d + radius_ * tan_half_beta_) / rho, -1.0, 1.0));
   lambda = std::max(lambda, peak);
   for (int i = 0; i < 64 && tangent_distance(lambda) > d; ++i)
-    lambda += std::max(std::abs(lambda) * 1e-15, 1e-300) * (1 << std::min(i, 40));
+    lambda += std::max(std::abs(lambda) * 1e-15, 1e-300) * std::ldexp(1.0, std::min(i, 40));
   return lambda;
 }
 
