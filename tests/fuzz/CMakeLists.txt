@@ -12,8 +12,15 @@ target_compile_options(cti_fuzz PRIVATE ${CTI_WARNINGS})
 if(NOT DEFINED CTI_FUZZ_SMOKE_COUNT)  # -DCTI_FUZZ_SMOKE_COUNT=N to change it
   set(CTI_FUZZ_SMOKE_COUNT 2000)
 endif()
+# A case's wall-clock limit: the slowest case (167, tight speeds) takes 25-31 s in Release and
+# over 120 s under the sanitizers, which slow it 4-5 times.
+if(CTI_SANITIZE)
+  set(fuzz_case_timeout 360)
+else()
+  set(fuzz_case_timeout 120)
+endif()
 add_test(NAME fuzz_smoke
-  COMMAND cti_fuzz --seed 2026 --count ${CTI_FUZZ_SMOKE_COUNT} --jobs 2 --timeout-s 120 --quiet
+  COMMAND cti_fuzz --seed 2026 --count ${CTI_FUZZ_SMOKE_COUNT} --jobs 2 --timeout-s ${fuzz_case_timeout} --quiet
           --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_smoke)
 set_tests_properties(fuzz_smoke PROPERTIES LABELS slow PROCESSORS 2 TIMEOUT 1200)
 
