@@ -27,36 +27,37 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-bool CentralizedEnumOptions::IsValid(std::string* why) const {
-  if (max_combinations < 1) {
-    if (why) *why = fmt::format("max_combinations = {} must be >= 1", max_combinations);
-    return false;
-  }
-  return ipopt.IsValid(why);
+const OptionTable<CentralizedEnumOptions>& CentralizedEnumOptions::table() {
+  using O = CentralizedEnumOptions;
+  static const auto t =
+      OptionTable<O>()
+          .integer("max_combinations", &O::max_combinations, 1, 1'000'000'000'000LL,
+                   "a PlanningError when the candidates give more combinations")
+          .boolean("branch_and_bound", &O::branch_and_bound, "prune combinations by exact per-vehicle lower bounds")
+          .custom(OptionDeclaration::real("ipopt_tol", 0.0, 1e-14, 1e-2,
+                                          "Ipopt tol of each combination's solve (scaled NLP error)"),
+                  [](const O& o) { return OptionValue(o.ipopt.tol); },
+                  [](O& o, const OptionValue& v) { o.ipopt.tol = std::get<double>(v); })
+          .custom(OptionDeclaration::integer("ipopt_max_iter", 0, 1, 100'000,
+                                             "Ipopt iteration limit of each combination's solve"),
+                  [](const O& o) { return OptionValue(static_cast<long long>(o.ipopt.max_iter)); },
+                  [](O& o, const OptionValue& v) { o.ipopt.max_iter = static_cast<int>(std::get<long long>(v)); });
+  return t;
 }
 
-std::vector<OptionDeclaration> CentralizedEnumOptions::declarations() {
-  const CentralizedEnumOptions d;
+std::vector<PlanPropertyDeclaration> CentralizedEnumFormulation::plan_properties() {
   return {
-      OptionDeclaration::integer("max_combinations", d.max_combinations, 1, 1'000'000'000'000LL,
-                                 "a PlanningError when the candidates give more combinations"),
-      OptionDeclaration::boolean("branch_and_bound", d.branch_and_bound,
-                                 "prune combinations by exact per-vehicle lower bounds"),
-      OptionDeclaration::real("ipopt_tol", d.ipopt.tol, 1e-14, 1e-2,
-                              "Ipopt tol of each combination's solve (scaled NLP error)"),
-      OptionDeclaration::integer("ipopt_max_iter", d.ipopt.max_iter, 1, 100'000,
-                                 "Ipopt iteration limit of each combination's solve"),
+      {"combinations", PlanPropertyType::Real, "", "Combinations spanned",
+       "combinations of one piece per vehicle a joint search spans (the product of the piece counts, k^N for k "
+       "each); for a case not run, the number it would have needed"},
+      {"combinations_evaluated", PlanPropertyType::Count, "", "Combinations solved (Ipopt)",
+       "combinations whose joint problem the search solved (one Ipopt solve each)"},
+      {"search_nodes", PlanPropertyType::Count, "", "Search-tree nodes",
+       "search-tree nodes the joint search entered (one vehicle's piece chosen), leaves included"},
   };
 }
 
-CentralizedEnumOptions CentralizedEnumOptions::from(const OptionValues& values) {
-  CentralizedEnumOptions o;
-  o.max_combinations = values.integer("max_combinations");
-  o.branch_and_bound = values.boolean("branch_and_bound");
-  o.ipopt.tol = values.real("ipopt_tol");
-  o.ipopt.max_iter = static_cast<int>(values.integer("ipopt_max_iter"));
-  return o;
-}
+bool CentralizedEnumOptions::IsValid(std::string* why) const { return table().IsValid(*this, why) && ipopt.IsValid(why); }
 
 // --- One combination's NLP ------------------------------------------------------------------
 
@@ -397,7 +398,7 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
 
 TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState& state) const {
   std::string why;
-  if (!options_.IsValid(&why)) throw InputError("centralized-enum options", 0, "", why);
+  if (!options_.IsValid(&why)) throw InputError(std::string(kName) + " options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
   const Deadline deadline(s.planner.time_budget_s);
   CandidateStage stage = build_candidate_stage(s, state, deadline);
@@ -415,8 +416,9 @@ TeamPlan CentralizedEnumFormulation::plan(const Scenario& s, const PlanningState
   const CombinationSearch search = search_combinations(fs, s.vehicles, options_, deadline);
   plan.timing.search_ms = ms_since(ts);
   plan.solver_calls = static_cast<int>(search.solved);
-  plan.combination_search =
-      CombinationSearchCounts{static_cast<double>(search.combinations), search.solved, search.nodes};
+  plan.properties.set("combinations", static_cast<double>(search.combinations));
+  plan.properties.set("combinations_evaluated", search.solved);
+  plan.properties.set("search_nodes", search.nodes);
   auto pieces_text = [&](const std::vector<int>& pieces) {
     std::string t;
     for (size_t i = 0; i < pieces.size(); ++i) {

@@ -24,7 +24,7 @@
 
 #include "core/model/deadline.hpp"
 #include "core/planning/formulation.hpp"
-#include "core/planning/option_values.hpp"
+#include "core/planning/option_table.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlp_problem.hpp"
 
@@ -34,12 +34,11 @@ struct CentralizedEnumOptions {
   long long max_combinations = 2'000'000;  // beyond this, a CombinationLimitError (no search)
   bool branch_and_bound = true;            // exact pruning by per-vehicle lower bounds
   IpoptOptions ipopt;                      // print_level 0: Ipopt prints nothing
-  bool IsValid(std::string* why) const;
 
-  // Declared options (defaults from this struct): max_combinations, branch_and_bound,
-  // ipopt_tol, ipopt_max_iter.
-  static std::vector<OptionDeclaration> declarations();
-  static CentralizedEnumOptions from(const OptionValues& values);
+  // What a user may set, by name: max_combinations, branch_and_bound, ipopt_tol,
+  // ipopt_max_iter (defaults from this struct).
+  static const OptionTable<CentralizedEnumOptions>& table();
+  bool IsValid(std::string* why) const;
 };
 
 // One vehicle's part of a combination (see the header comment).
@@ -133,7 +132,10 @@ CombinationSearch search_combinations(const std::vector<CoordinationFunction>& f
 class CentralizedEnumFormulation : public Formulation {
  public:
   explicit CentralizedEnumFormulation(CentralizedEnumOptions o = {}) : options_(o) {}
-  std::string name() const override { return "centralized-enum"; }
+  using Options = CentralizedEnumOptions;
+  static constexpr const char* kName = "centralized-enum";
+  std::string name() const override { return kName; }
+  static std::vector<PlanPropertyDeclaration> plan_properties();
   TeamPlan plan(const Scenario& s, const PlanningState& state) const override;
 
  private:

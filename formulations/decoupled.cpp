@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/network/message_codec.hpp"
+#include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/plan_check.hpp"
 #include "core/network/communication_graph.hpp"
@@ -15,37 +16,36 @@
 
 namespace cti {
 
-std::vector<OptionDeclaration> DecoupledOptions::declarations() {
-  const DecoupledOptions d;
-  return {OptionDeclaration::choice(
-              "tot_method", to_string(d.method), {"exact", "nlopt"},
-              "team TOT: exact (the closed-form minimum of every convex cell between the breakpoints where a "
-              "vehicle's cheapest piece may change), nlopt (bounded NLopt solves between them, for comparison)"),
-          OptionDeclaration::choice(
-              "protocol", "ideal", {"ideal", "leader", "flooding", "consensus"},
+const OptionTable<DecoupledOptions>& DecoupledOptions::table() {
+  using O = DecoupledOptions;
+  static const auto t =
+      OptionTable<O>()
+          .choice("tot_method", &O::method, {{"exact", TotMethod::Exact}, {"nlopt", TotMethod::NLopt}},
+                  "team TOT: exact (the closed-form minimum of every convex cell between the breakpoints where a "
+                  "vehicle's cheapest piece may change), nlopt (bounded NLopt solves between them, for comparison)")
+          .choice<std::optional<AgreementProtocol>>(
+              "protocol", &O::protocol,
+              {{"ideal", std::nullopt},
+               {"leader", AgreementProtocol::Leader},
+               {"flooding", AgreementProtocol::Flooding},
+               {"consensus", AgreementProtocol::Consensus}},
               "how the coordination functions meet: ideal (every vehicle hears every one at once), or an agreement "
               "protocol over the scenario's network: leader (gathered at the first vehicle, theta* sent back), "
-              "flooding (relayed until each vehicle holds all), consensus (averaged estimates, no function sent)"),
-          OptionDeclaration::integer("max_rounds", d.max_rounds, 1, 1'000'000,
-                                     "network rounds after which a vehicle that has not agreed plans with what it knows"),
-          OptionDeclaration::real("consensus_tol", d.consensus_tol, 1e-15, 1e-2,
-                                  "consensus stops once no estimate moves by more than this share of its size ..."),
-          OptionDeclaration::integer("consensus_settle_rounds", d.consensus_settle_rounds, 1, 10'000,
-                                     "... over this many windows in a row (a window ends once every neighbour has been heard from)")};
+              "flooding (relayed until each vehicle holds all), consensus (averaged estimates, no function sent)")
+          .integer("max_rounds", &O::max_rounds, 1, 1'000'000,
+                   "network rounds after which a vehicle that has not agreed plans with what it knows")
+          .real("consensus_tol", &O::consensus_tol, 1e-15, 1e-2,
+                "consensus stops once no estimate moves by more than this share of its size ...")
+          .integer("consensus_settle_rounds", &O::consensus_settle_rounds, 1, 10'000,
+                   "... over this many windows in a row (a window ends once every neighbour has been heard from)");
+  return t;
 }
 
-DecoupledOptions DecoupledOptions::from(const OptionValues& values) {
-  DecoupledOptions o;
-  const std::string& m = values.choice("tot_method");
-  o.method = m == "nlopt" ? TotMethod::NLopt : TotMethod::Exact;
-  o.protocol = agreement_protocol_from(values.choice("protocol"));  // "ideal": none
-  o.max_rounds = static_cast<int>(values.integer("max_rounds"));
-  o.consensus_tol = values.real("consensus_tol");
-  o.consensus_settle_rounds = static_cast<int>(values.integer("consensus_settle_rounds"));
-  return o;
-}
+bool DecoupledOptions::IsValid(std::string* why) const { return table().IsValid(*this, why) && nlopt.IsValid(why); }
 
 TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& state) const {
+  std::string why;
+  if (!options_.IsValid(&why)) throw InputError(std::string(kName) + " options", 0, "", why);
   const auto start = std::chrono::steady_clock::now();
   const Deadline deadline(s.planner.time_budget_s);
   CandidateStage stage = build_candidate_stage(s, state, deadline);
@@ -91,9 +91,61 @@ TeamPlan DecoupledFormulation::plan(const Scenario& s, const PlanningState& stat
   finish_plan(plan, std::move(stage), std::move(local), start);
   // Vehicles that adopted different TOTs over the network are each checked against their own.
   PlanCheckOptions check;
-  check.simultaneous = !plan.agreement || plan.agreement->common_tot;
+  check.simultaneous = plan.properties.flag("common_tot").value_or(true);
   enforce_plan_invariants(s, state, plan, check);
   return plan;
+}
+
+std::vector<PlanPropertyDeclaration> DecoupledFormulation::plan_properties() {
+  using T = PlanPropertyType;
+  return {
+      {"protocol", T::Text, "", "Agreement protocol", "the agreement protocol the coordination functions (or estimates) crossed the network by"},
+      {"agreement_rounds", T::Count, "", "Network rounds to agree", "network rounds until the last vehicle adopted its TOT (agreement protocols)"},
+      {"agreement_s", T::Real, "s", "Network time to agree", "network time until the last vehicle adopted its TOT, under the delay and bandwidth"},
+      {"disagreement_s", T::Real, "s", "Disagreement (max − min adopted TOT)", "max - min of the TOTs the vehicles adopted"},
+      {"common_tot", T::Flag, "", "Plans with one common TOT (fraction)", "every vehicle adopted one TOT and can make it"},
+      {"network_messages", T::Count, "", "Messages transmitted", "transmissions of the agreement protocol"},
+      {"network_bytes", T::Count, "bytes", "Protocol data transmitted", "bytes of those transmissions (part of communication_bytes)"},
+      {"network_receptions", T::Count, "", "Receptions", "receptions of the agreement protocol's transmissions"},
+      {"network_losses", T::Count, "", "Receptions lost", "receptions the channel lost"},
+      {"network_loss_share", T::Real, "", "Receptions lost (fraction)", "share of the protocol's receptions that were lost"},
+      {"unagreed_vehicles", T::Count, "", "Vehicles that did not agree",
+       "vehicles that reached the round limit without agreeing and planned with what they knew"},
+      {"network_components", T::Count, "", "Groups of the communication graph",
+       "connected groups of the communication graph (1: every vehicle can reach every other)"},
+      {"network_groups", T::Text, "", "Groups", "the groups, \"{A, B} | {C}\", when the graph is split"},
+      {"adopted_tot_s", T::Real, "s", "Adopted TOT", "the TOT the vehicle adopted (NaN: none)", true},
+      {"adopted_s", T::Real, "s", "Time to adopt", "network time at which the vehicle adopted it, after planning", true},
+      {"adopted_round", T::Count, "", "Round of adoption", "the round in which it adopted it", true},
+  };
+}
+
+// The agreement's figures as the plan's properties, and per vehicle the TOT it adopted, when
+// and in which round, and whether it adopted the plan at all.
+void DecoupledFormulation::record_agreement(const AgreementReport& rep, TeamPlan& plan) {
+  PlanProperties& p = plan.properties;
+  p.set("protocol", std::string(to_string(rep.protocol)));
+  p.set("agreement_rounds", static_cast<long long>(rep.rounds));
+  p.set("agreement_s", rep.agreement_s);
+  p.set("disagreement_s", rep.disagreement_s);
+  p.set("common_tot", rep.common_tot);
+  p.set("network_messages", rep.messages);
+  p.set("network_bytes", static_cast<long long>(rep.bytes));
+  p.set("network_receptions", rep.receptions);
+  p.set("network_losses", rep.losses);
+  const double heard = static_cast<double>(rep.losses + rep.receptions);
+  p.set("network_loss_share", heard > 0.0 ? static_cast<double>(rep.losses) / heard : 0.0);
+  p.set("unagreed_vehicles", static_cast<long long>(rep.unagreed));
+  p.set("network_components", static_cast<long long>(rep.components));
+  if (rep.components > 1) p.set("network_groups", rep.groups);
+  plan.agreement_s = rep.agreement_s;
+  for (VehiclePlan& v : plan.vehicles) {
+    const size_t i = static_cast<size_t>(v.vehicle);
+    v.adopted = rep.agreed[i];
+    v.properties.set("adopted_tot_s", rep.theta[i]);
+    v.properties.set("adopted_s", rep.adopted_s[i]);
+    v.properties.set("adopted_round", static_cast<long long>(rep.adopted_round[i]));
+  }
 }
 
 void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningState& state,
@@ -162,7 +214,7 @@ void DecoupledFormulation::plan_over_network(const Scenario& s, const PlanningSt
     plan.tot = std::max(plan.tot, theta);
   }
   if (!notes.empty()) plan.notes += (plan.notes.empty() ? "" : "; ") + notes;
-  plan.agreement = std::move(rep);
+  record_agreement(rep, plan);
   plan.timing.trajectory_ms = ms_since(tt);
 }
 

@@ -5,7 +5,7 @@
 #include "core/coordination/team_tot.hpp"
 #include "core/network/agreement.hpp"
 #include "core/planning/formulation.hpp"
-#include "core/planning/option_values.hpp"
+#include "core/planning/option_table.hpp"
 #include "core/planning/team_coordination.hpp"
 #include "core/model/deadline.hpp"
 
@@ -28,22 +28,29 @@ struct DecoupledOptions {
     return o;
   }();
 
-  // Declared options (defaults from this struct): tot_method, protocol, max_rounds,
-  // consensus_tol, consensus_settle_rounds.
-  static std::vector<OptionDeclaration> declarations();
-  static DecoupledOptions from(const OptionValues& values);
+  // What a user may set, by name: tot_method, protocol, max_rounds, consensus_tol,
+  // consensus_settle_rounds (defaults from this struct).
+  static const OptionTable<DecoupledOptions>& table();
+  bool IsValid(std::string* why) const;
 };
 
 class DecoupledFormulation : public Formulation {
  public:
   explicit DecoupledFormulation(DecoupledOptions options = {}) : options_(std::move(options)) {}
-  std::string name() const override { return "decoupled"; }
+  using Options = DecoupledOptions;
+  static constexpr const char* kName = "decoupled";
+  std::string name() const override { return kName; }
+  // With an agreement protocol: protocol, agreement_rounds, agreement_s, disagreement_s,
+  // common_tot, network_* and unagreed_vehicles; per vehicle adopted_tot_s, adopted_s and
+  // adopted_round.
+  static std::vector<PlanPropertyDeclaration> plan_properties();
   TeamPlan plan(const Scenario& s, const PlanningState& state) const override;
 
  private:
   // The TOTs agreed over the scenario's network and each vehicle's plan for its own.
   void plan_over_network(const Scenario& s, const PlanningState& state, const TeamCoordination& coordination,
                          const Deadline& deadline, const std::vector<std::string>& names, TeamPlan& plan) const;
+  static void record_agreement(const AgreementReport& rep, TeamPlan& plan);
   DecoupledOptions options_;
 };
 

@@ -7,7 +7,7 @@ set(layers
   core/simulation
   formulations
   experiments/records experiments/figures experiments/replay experiments/runner experiments/cluster
-  experiments/report
+  experiments/report experiments/commands
   experiments/cli experiments/python experiments/benchmarks
   tests)
 

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -102,8 +103,8 @@ TEST(Agreement, PerfectNetworkPlansEqualTheIdealExchange) {
       DecoupledOptions o;
       o.protocol = e;
       const TeamPlan p = DecoupledFormulation(o).plan(m.s, PlanningState::initial(m.s));
-      ASSERT_TRUE(p.agreement.has_value());
-      EXPECT_TRUE(p.agreement->common_tot);
+      ASSERT_TRUE(p.properties.flag("common_tot"));
+      EXPECT_TRUE(*p.properties.flag("common_tot"));
       EXPECT_TRUE(check_plan(m.s, PlanningState::initial(m.s), p).ok());  // simultaneous arrival checked
       EXPECT_NEAR(p.tot, m.ideal.tot, 1e-12 * m.ideal.tot) << m.label;
       EXPECT_NEAR(p.team_cost, m.ideal.team_cost, 1e-9 * std::abs(m.ideal.team_cost)) << m.label;
@@ -358,22 +359,26 @@ TEST(Agreement, ADisconnectedTeamIsReportedAndEachGroupAgreesWithinItself) {
   const TeamPlan p = DecoupledFormulation(o).plan(m.s, PlanningState::initial(m.s));
   EXPECT_NE(p.notes.find("split into 2 groups out of each other's reach: {V0, V1, V2} | {V3, V4, V5}"), std::string::npos)
       << p.notes;
-  ASSERT_TRUE(p.agreement);
-  EXPECT_EQ(p.agreement->unagreed, 6);
+  EXPECT_EQ(p.properties.count("unagreed_vehicles"), 6);
+  EXPECT_EQ(p.properties.text("network_groups"), "{V0, V1, V2} | {V3, V4, V5}");
   // The groups fly to their own TOTs: each vehicle's trajectory, walked, arrives at the one
   // it adopted, and the plan says the team does not share one.
-  EXPECT_FALSE(p.agreement->common_tot);
+  EXPECT_EQ(p.properties.flag("common_tot"), false);
   const PlanningState st = PlanningState::initial(m.s);
   PlanCheckOptions own;
   own.simultaneous = false;
   const PlanCheck c = check_plan(m.s, st, p, own);
   EXPECT_TRUE(c.ok()) << c.summary(m.s);
   EXPECT_FALSE(check_plan(m.s, st, p).ok());  // and they do not arrive together
+  double latest = -std::numeric_limits<double>::infinity();
   for (const VehiclePlan& v : p.vehicles) {
     const double arrival = v.trajectory.start_time() + v.trajectory.duration();
-    EXPECT_NEAR(arrival, p.agreement->theta[static_cast<size_t>(v.vehicle)], 1e-9 * arrival) << v.id;
+    ASSERT_TRUE(v.properties.real("adopted_tot_s")) << v.id;
+    const double adopted = *v.properties.real("adopted_tot_s");
+    EXPECT_NEAR(arrival, adopted, 1e-9 * arrival) << v.id;
+    latest = std::max(latest, adopted);
   }
-  EXPECT_EQ(p.tot, *std::max_element(p.agreement->theta.begin(), p.agreement->theta.end()));
+  EXPECT_EQ(p.tot, latest);
 }
 
 TEST(LossyChannel, LosesTheStatedShareAndTimesTransmissions) {
@@ -495,12 +500,13 @@ TEST(AgreementInClosedLoop, VehiclesThatDidNotAgreeKeepTheirPreviousPlan) {
     for (const ReplanEvent& ev : r.replans) {
       if (ev.plan < 0) continue;
       const TeamPlan& p = r.plans[static_cast<size_t>(ev.plan)].plan;
-      ASSERT_TRUE(p.agreement);
+      ASSERT_TRUE(p.properties.text("protocol"));
       std::set<std::string> kept_ids(ev.kept_previous.begin(), ev.kept_previous.end());
       for (size_t e = 0; e < p.vehicles.size(); ++e) {
-        EXPECT_EQ(kept_ids.count(p.vehicles[e].id) == 1, !p.agreement->agreed[e]) << p.vehicles[e].id;
-        (p.agreement->agreed[e] ? agreed : kept) += 1;
+        EXPECT_EQ(kept_ids.count(p.vehicles[e].id) == 1, !p.vehicles[e].adopted) << p.vehicles[e].id;
+        (p.vehicles[e].adopted ? agreed : kept) += 1;
       }
+      EXPECT_EQ(ev.agreement_s, p.agreement_s);
       EXPECT_GE(ev.applied_time, ev.requested_time + ev.agreement_s - 1e-9);
       EXPECT_GT(ev.agreement_s, 0.0);
     }
@@ -514,7 +520,7 @@ TEST(AgreementInClosedLoop, VehiclesThatDidNotAgreeKeepTheirPreviousPlan) {
         if (ev.plan < 0 || std::isnan(ev.applied_time)) continue;
         const TeamPlan& p = r.plans[static_cast<size_t>(ev.plan)].plan;
         for (size_t e = 0; e < p.vehicles.size(); ++e)
-          if (p.vehicles[e].vehicle == static_cast<int>(i) && p.agreement->agreed[e]) planned = p.vehicles[e].tot;
+          if (p.vehicles[e].vehicle == static_cast<int>(i) && p.vehicles[e].adopted) planned = p.vehicles[e].tot;
       }
       EXPECT_EQ(r.vehicles[i].planned_tot, planned) << r.vehicles[i].id << ", seed " << seed;
     }

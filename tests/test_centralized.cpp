@@ -22,11 +22,12 @@
 #include "core/model/random_scenario.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/coordination/team_tot.hpp"
-#include "experiments/cli/commands.hpp"
-#include "experiments/cli/compare_command.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/commands/compare_command.hpp"
 #include "formulations/centralized_common.hpp"
 #include "formulations/centralized_enum.hpp"
 #include "formulations/centralized_trajectory.hpp"
+#include "formulations/joint_trajectory_nlp.hpp"
 #include "formulations/decoupled.hpp"
 #include "solvers/ipopt_solver.hpp"
 
@@ -287,7 +288,7 @@ TEST(CombinationNlp, InfeasibleCombinationIsReportedAsFailure) {
 TEST(CentralizedEnum, FailedSolveOfBestCombinationIsPlanningError) {
   const Scenario s = small_scenario(4, 2, 3);
   CentralizedEnumOptions o;
-  o.ipopt.max_iter = 0;  // every solve stops at once, unconverged
+  o.ipopt.max_iter = 1;  // the smallest limit the option allows: every solve stops unconverged
   try {
     CentralizedEnumFormulation(o).plan(s, PlanningState::initial(s));
     FAIL() << "expected a PlanningError";
@@ -352,9 +353,18 @@ TEST(CentralizedEnum, PlanCarriesTheSearchCounts) {
     exhaustive.branch_and_bound = false;
     const TeamPlan all = CentralizedEnumFormulation(exhaustive).plan(s, st);
     const TeamPlan bnb = CentralizedEnumFormulation().plan(s, st);
-    ASSERT_TRUE(all.combination_search.has_value());
-    ASSERT_TRUE(bnb.combination_search.has_value());
-    const CombinationSearchCounts &a = *all.combination_search, &b = *bnb.combination_search;
+    // The counts as the plans report them, by name.
+    struct Counts {
+      double combinations;
+      long long evaluated, nodes;
+    };
+    auto counts = [](const TeamPlan& p) {
+      const PlanProperties& q = p.properties;
+      EXPECT_TRUE(q.real("combinations") && q.count("combinations_evaluated") && q.count("search_nodes"));
+      return Counts{q.real("combinations").value_or(-1.0), q.count("combinations_evaluated").value_or(-1),
+                    q.count("search_nodes").value_or(-1)};
+    };
+    const Counts a = counts(all), b = counts(bnb);
 
     double product = 1.0;
     for (const CoordinationFunction& f : all.coordination) product *= static_cast<double>(f.pieces().size());
@@ -379,7 +389,7 @@ TEST(CentralizedEnum, PlanCarriesTheSearchCounts) {
     }
     // The decoupled method searches no combinations; its team-level step is the TOT solve.
     const TeamPlan d = DecoupledFormulation().plan(s, st);
-    EXPECT_FALSE(d.combination_search.has_value());
+    EXPECT_FALSE(d.properties.find("combinations"));
     EXPECT_TRUE(std::isfinite(d.timing.search_ms));
     EXPECT_LE(d.timing.search_ms, d.timing.coordination_ms);
   }

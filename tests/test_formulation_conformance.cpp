@@ -11,6 +11,7 @@
 // with its TOT intervals at or after that time. `independent` does not coordinate: its
 // contract is that each vehicle arrives at its own TOT and the plan's TOT is the latest.
 // Every scenario here has a plan, so a formulation that refuses one fails.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -109,9 +110,24 @@ class FormulationConformance
     return cache.emplace(key, std::move(r)).first->second;
   }
 
+  // Every property the plan reports is one its formulation declares, at that scope and with
+  // that type.
+  void expect_declared_properties(const PlanProperties& reported, bool per_vehicle) const {
+    for (const auto& [name, value] : reported.items()) {
+      const auto& declared = entry().properties;
+      const auto d = std::find_if(declared.begin(), declared.end(), [&, n = name](const PlanPropertyDeclaration& x) {
+        return x.name == n && x.per_vehicle == per_vehicle;
+      });
+      ASSERT_NE(d, declared.end()) << "undeclared " << (per_vehicle ? "vehicle" : "team") << " property " << name;
+      EXPECT_EQ(type_of(value), d->type) << name;
+    }
+  }
+
   // Every invariant of a plan made from `state`.
   void expect_plan_invariants(const TeamPlan& p, const PlanningState& state) const {
     EXPECT_EQ(p.formulation, entry().name);
+    expect_declared_properties(p.properties, false);
+    for (const VehiclePlan& v : p.vehicles) expect_declared_properties(v.properties, true);
     ASSERT_EQ(p.vehicles.size(), s().vehicles.size());
     double sum = 0.0, latest = -INFINITY, worst = 0.0;
     std::string worst_vehicle;
@@ -196,7 +212,6 @@ TEST_P(FormulationConformance, PlanningLaterShiftsEveryTimeByTheDelay) {
   later.time = kDelay;
   const TeamPlan q = plan(later);
   expect_plan_invariants(q, later);
-  if (IsSkipped()) return;  // a known violation (see expect_plan_invariants)
   const double scale = std::max(1.0, p->tot + kDelay);
   EXPECT_NEAR(q.tot, p->tot + kDelay, kShiftTol * scale);
   EXPECT_NEAR(q.team_cost, p->team_cost, kShiftTol * std::abs(p->team_cost));

@@ -18,7 +18,7 @@
 #include "formulations/builtin.hpp"
 #include "core/coordination/team_tot.hpp"
 #include "core/trajectory/flown_path.hpp"
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/runner/runner.hpp"
 #include "formulations/decoupled.hpp"
@@ -330,6 +330,28 @@ TEST(DecoupledPlan, ExtensionMakesAnInfeasibleMissionFeasible) {
   EXPECT_TRUE(found);
 }
 
+TEST(DecoupledPlan, TheFullScaleTwinWithTheLabsWeightsPlansAsTheLab) {
+  // magicc_full_scale is magicc_lab scaled by k = 12,600 (lengths and speeds; times and turn
+  // rates kept) with the lab's weights and weights.length_scale k: every cost and decision must
+  // be the lab's, the lengths k times its own.
+  const std::string dir = std::string(CTI_SOURCE_DIR) + "/experiments/scenarios/";
+  const Scenario lab = load_scenario(dir + "magicc_lab.yaml");
+  const Scenario full = load_scenario(dir + "magicc_full_scale.yaml");
+  const double k = 12600.0;
+  const TeamPlan a = DecoupledFormulation().plan(lab, PlanningState::initial(lab));
+  const TeamPlan b = DecoupledFormulation().plan(full, PlanningState::initial(full));
+  EXPECT_NEAR(b.team_cost, a.team_cost, 1e-9 * a.team_cost);
+  EXPECT_NEAR(b.tot, a.tot, 1e-9 * a.tot);
+  ASSERT_EQ(a.vehicles.size(), b.vehicles.size());
+  for (size_t i = 0; i < a.vehicles.size(); ++i) {
+    SCOPED_TRACE("vehicle " + a.vehicles[i].id);
+    EXPECT_EQ(b.vehicles[i].candidate, a.vehicles[i].candidate);
+    EXPECT_EQ(b.vehicles[i].loops, a.vehicles[i].loops);
+    EXPECT_NEAR(b.vehicles[i].length, k * a.vehicles[i].length, 1e-9 * k * a.vehicles[i].length);
+    EXPECT_NEAR(b.vehicles[i].cost, a.vehicles[i].cost, 1e-9 * a.vehicles[i].cost);
+  }
+}
+
 TEST(DecoupledPlan, ReplanningMidMissionOffsetsTheTimes) {
   const Scenario s = random_scenario(5, 40, 3);
   PlanningState st = PlanningState::initial(s);
@@ -399,7 +421,7 @@ TEST(Registry, BuildsEveryRegisteredFormulationByNameWithValidDefaults) {
 TEST(Registry, SettingsReachTheFormulationsOptions) {
   const auto& reg = builtin_formulations();
   const CentralizedEnumOptions d;
-  const CentralizedEnumOptions from_defaults = CentralizedEnumOptions::from(reg.resolve("centralized-enum", {}));
+  const CentralizedEnumOptions from_defaults = CentralizedEnumOptions::table().from(reg.resolve("centralized-enum", {}));
   EXPECT_EQ(from_defaults.max_combinations, d.max_combinations);
   EXPECT_EQ(from_defaults.branch_and_bound, d.branch_and_bound);
   EXPECT_EQ(from_defaults.ipopt.tol, d.ipopt.tol);
@@ -411,11 +433,11 @@ TEST(Registry, SettingsReachTheFormulationsOptions) {
       {"centralized-enum", "max_combinations", "7", "--set", 0},  // a later one wins
   };
   reg.validate(settings);
-  const CentralizedEnumOptions o = CentralizedEnumOptions::from(reg.resolve("centralized-enum", settings));
+  const CentralizedEnumOptions o = CentralizedEnumOptions::table().from(reg.resolve("centralized-enum", settings));
   EXPECT_EQ(o.max_combinations, 7);
   EXPECT_FALSE(o.branch_and_bound);
-  EXPECT_EQ(DecoupledOptions::from(reg.resolve("decoupled", settings)).method, TotMethod::NLopt);
-  const CentralizedTrajectoryOptions t = CentralizedTrajectoryOptions::from(reg.resolve("centralized-trajectory", {}));
+  EXPECT_EQ(DecoupledOptions::table().from(reg.resolve("decoupled", settings)).method, TotMethod::NLopt);
+  const CentralizedTrajectoryOptions t = CentralizedTrajectoryOptions::table().from(reg.resolve("centralized-trajectory", {}));
   EXPECT_EQ(t.quadrature_points, CentralizedTrajectoryOptions{}.quadrature_points);
   EXPECT_EQ(t.tol, CentralizedTrajectoryOptions{}.tol);
   // Too few combinations allowed for magicc_lab (10 x 10 x 10): a PlanningError.

@@ -15,7 +15,7 @@
 #include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/version.hpp"
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
 #include "experiments/records/csv.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
@@ -94,7 +94,7 @@ TEST(PlanJson, RoundTripGivesBackThePlanIncludingAnUnboundedInterval) {
   EXPECT_EQ(back.notes, plan.notes);
   EXPECT_EQ(back.timing.total_ms, plan.timing.total_ms);
   EXPECT_EQ(back.timing.search_ms, plan.timing.search_ms);
-  EXPECT_FALSE(back.combination_search.has_value());
+  EXPECT_TRUE(back.properties.empty());
   ASSERT_EQ(back.vehicles.size(), plan.vehicles.size());
   for (size_t i = 0; i < plan.vehicles.size(); ++i) {
     const VehiclePlan &a = plan.vehicles[i], &b = back.vehicles[i];
@@ -222,24 +222,43 @@ TEST(SimulationCsv, DataFilesAreTheSummaryWithExtrasAndTheTwoTables) {
   EXPECT_NE(files[2].second.find(",plan_applied,,P1,"), std::string::npos) << files[2].second;
 }
 
-// A combination search's counts and time are kept; a plan written before them reads back
-// without them.
-TEST(PlanJson, CombinationSearchCountsRoundTrip) {
+// A plan's properties keep their types through JSON, team and vehicle ones alike; a plan
+// written before them reads back without them.
+TEST(PlanJson, PropertiesRoundTripWithTheirTypes) {
   TeamPlan plan = magicc_plan();
-  plan.combination_search = CombinationSearchCounts{2.56e10, 37, 412};
+  plan.properties.set("combinations", 2.56e10);
+  plan.properties.set("search_nodes", 412LL);
+  plan.properties.set("common_tot", false);
+  plan.properties.set("protocol", std::string("flooding"));
+  plan.properties.set("unknown_s", std::numeric_limits<double>::quiet_NaN());
+  plan.properties.set("whole", 3.0);  // a Real that happens to be whole stays a Real
+  plan.agreement_s = 0.125;
+  plan.vehicles[1].adopted = false;
+  plan.vehicles[1].properties.set("adopted_round", 7LL);
   plan.timing.search_ms = 3.25;
   nlohmann::json doc = nlohmann::json(plan);
   const TeamPlan back = doc.get<TeamPlan>();
-  ASSERT_TRUE(back.combination_search.has_value());
-  EXPECT_EQ(back.combination_search->combinations, 2.56e10);
-  EXPECT_EQ(back.combination_search->evaluated, 37);
-  EXPECT_EQ(back.combination_search->nodes, 412);
+  EXPECT_EQ(back.properties.real("combinations"), 2.56e10);
+  EXPECT_EQ(back.properties.count("search_nodes"), 412);
+  EXPECT_EQ(back.properties.flag("common_tot"), false);
+  EXPECT_EQ(back.properties.text("protocol"), "flooding");
+  ASSERT_TRUE(back.properties.real("unknown_s"));
+  EXPECT_TRUE(std::isnan(*back.properties.real("unknown_s")));
+  EXPECT_EQ(back.properties.real("whole"), 3.0);
+  EXPECT_EQ(back.properties.items().size(), plan.properties.items().size());
+  EXPECT_EQ(back.agreement_s, 0.125);
+  EXPECT_TRUE(back.vehicles[0].adopted);
+  EXPECT_FALSE(back.vehicles[1].adopted);
+  EXPECT_EQ(back.vehicles[1].properties.count("adopted_round"), 7);
+  EXPECT_TRUE(back.vehicles[0].properties.empty());
   EXPECT_EQ(back.timing.search_ms, 3.25);
 
-  doc.erase("combination_search");
+  doc.erase("properties");
+  doc.erase("agreement_s");
   doc["timing_ms"].erase("search");
   const TeamPlan old = doc.get<TeamPlan>();
-  EXPECT_FALSE(old.combination_search.has_value());
+  EXPECT_TRUE(old.properties.empty());
+  EXPECT_EQ(old.agreement_s, 0.0);
   EXPECT_TRUE(std::isnan(old.timing.search_ms));
 }
 

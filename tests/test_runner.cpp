@@ -22,7 +22,7 @@
 #include "experiments/cluster/cluster.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/report/report.hpp"
-#include "experiments/cli/run_command.hpp"
+#include "experiments/commands/run_command.hpp"
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/peak_memory.hpp"
 #include "experiments/runner/scenario_generator.hpp"
@@ -248,13 +248,13 @@ TEST(MetricRegistry, PlanValuesAreThePlansOwnNumbers) {
 
   // The joint search's own counts, as its plan reports them.
   const TeamPlan joint = builtin_formulations().create("centralized-enum")->plan(s, PlanningState::initial(s));
-  ASSERT_TRUE(joint.combination_search.has_value());
+  ASSERT_TRUE(joint.properties.count("search_nodes"));
   CaseRecord j;
   record_plan_metrics(s, joint, 12.0, std::numeric_limits<double>::quiet_NaN(), j);
   EXPECT_EQ(j.metrics.at("search_ms"), joint.timing.search_ms);
-  EXPECT_EQ(j.metrics.at("combinations"), joint.combination_search->combinations);
-  EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(joint.combination_search->evaluated));
-  EXPECT_EQ(j.metrics.at("search_nodes"), static_cast<double>(joint.combination_search->nodes));
+  EXPECT_EQ(j.metrics.at("combinations"), *joint.properties.real("combinations"));
+  EXPECT_EQ(j.metrics.at("combinations_evaluated"), static_cast<double>(*joint.properties.count("combinations_evaluated")));
+  EXPECT_EQ(j.metrics.at("search_nodes"), static_cast<double>(*joint.properties.count("search_nodes")));
   EXPECT_GE(j.metrics.at("combinations"), j.metrics.at("combinations_evaluated"));
 }
 
@@ -293,7 +293,9 @@ TEST(Runner, PlanExperimentRunsEndToEndWithTwoJobs) {
   EXPECT_EQ(lines(read(dir / "out/results.csv")).size(), 13u);  // header + 12
   EXPECT_EQ(read(dir / "out/experiment.yaml"), kPlanExperiment);
   EXPECT_TRUE(fs::exists(dir / "out/manifest.json"));
-  EXPECT_TRUE(fs::exists(dir / "out/figures/cost.svg"));
+  // The experiment's chart is the figures package's alone: summary.md names it, cti draws no copy.
+  EXPECT_FALSE(fs::exists(dir / "out/figures/cost.svg"));
+  EXPECT_NE(read(dir / "out/summary.md").find("Charts `cost`"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out/figures/case_decoupled_k-3_map.svg"));
 
   // The recorded numbers are the planner's: re-plan each case directly and compare.
@@ -1013,61 +1015,6 @@ TEST(Report, GroupStatisticsAndGrowthSlope) {
   for (double v : x) y.push_back(3.0 * std::pow(v, 1.5));
   EXPECT_NEAR(loglog_slope(x, y), 1.5, 1e-12);
   EXPECT_TRUE(std::isnan(loglog_slope({5, 5}, {1, 2})));
-}
-
-// Lines of method x k: with two series keys the first (the method) sets the dash pattern and
-// the second (k) the colour.
-TEST(Report, ChartsTellTheFirstSeriesKeyByDashAndTheRestByColour) {
-  const Experiment e = load_experiment_from_string(R"(name: chart
-generator: {field: [100, 100], threats: 10, vehicles: 2, k: 3}
-mode: plan
-formulations: [decoupled, {name: centralized-enum, label: enum-bnb}]
-sweep:
-  generator.vehicles: [2, 3]
-  planner.k: [2, 3]
-figures:
-  - {name: t, x: generator.vehicles, y: plan_ms, log_y: true}
-)",
-                                                   "chart.yaml", ".");
-  ASSERT_EQ(e.figures.size(), 1u);
-  EXPECT_EQ(e.figures[0].series, (std::vector<std::string>{"formulation", "planner.k"}));
-  const std::vector<ExperimentCase> cases = expand_cases(e);
-  RunOutcome out;
-  out.total = cases.size();
-  for (const ExperimentCase& c : cases) {
-    CaseRecord r;
-    r.id = c.id;
-    r.formulation = c.formulation;
-    r.ok = true;
-    r.metrics = {{"plan_ms", 1.0 + static_cast<double>(c.index)}};
-    out.records.push_back(r);
-  }
-  ReportInput in;
-  in.experiment = &e;
-  in.cases = &cases;
-  in.outcome = &out;
-  const Report rep = build_report(in);
-  ASSERT_EQ(rep.charts.size(), 1u);
-  const std::string& svg = rep.charts[0].second;
-  // (stroke, dash) of each line, in series order: decoupled k 2, k 3, enum-bnb k 2, k 3.
-  std::vector<std::pair<std::string, std::string>> lines;
-  auto attr = [](const std::string& el, const std::string& name) {
-    const size_t at = el.find(" " + name + "=\"");
-    if (at == std::string::npos) return std::string();
-    const size_t from = at + name.size() + 3;
-    return el.substr(from, el.find('"', from) - from);
-  };
-  for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) {
-    const std::string el = svg.substr(at, svg.find("/>", at) - at);
-    lines.emplace_back(attr(el, "stroke"), attr(el, "stroke-dasharray"));
-  }
-  ASSERT_EQ(lines.size(), 4u) << svg;
-  EXPECT_EQ(lines[0].first, lines[2].first);    // same k, same colour
-  EXPECT_NE(lines[0].second, lines[2].second);  // other method, other dash
-  EXPECT_NE(lines[0].first, lines[1].first);    // other k, other colour
-  EXPECT_EQ(lines[0].second, lines[1].second);  // same method, same dash
-  EXPECT_EQ(lines[0].second, "");               // the first method is drawn solid
-  EXPECT_NE(svg.find("enum-bnb, k 3"), std::string::npos);
 }
 
 }  // namespace

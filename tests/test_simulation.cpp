@@ -15,8 +15,8 @@
 #include "core/simulation/simulator.hpp"
 #include "core/simulation/tracking_controller.hpp"
 #include "core/simulation/vehicle_model.hpp"
-#include "experiments/cli/commands.hpp"
-#include "experiments/cli/simulate_command.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/commands/simulate_command.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
 

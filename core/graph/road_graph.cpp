@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -248,6 +249,331 @@ void validate_inputs(const Rect& field, const std::vector<Threat>& threats) {
   }
 }
 
+
+// The field's corners, counter-clockwise from (x_min, y_min).
+std::array<Vec2, 4> field_corners(const Rect& f) {
+  return {Vec2(f.x_min, f.y_min), Vec2(f.x_max, f.y_min), Vec2(f.x_max, f.y_max), Vec2(f.x_min, f.y_max)};
+}
+
+// The Delaunay triangulation of the threats' centres, each vertex with the index of its
+// (first) threat.
+void triangulate_threats(const std::vector<Threat>& threats, Delaunay& dt) {
+  // The range insert would spatial_sort with CGAL's global random generator, making face
+  // orientation (and so circumcentre rounding and vertex order) depend on earlier CGAL use.
+  // A Hilbert sort and hinted single inserts are reproducible (and no slower in practice).
+  using Site = std::pair<Point, int>;
+  std::vector<Site> sites;
+  sites.reserve(threats.size());
+  for (size_t j = 0; j < threats.size(); ++j) {
+    sites.emplace_back(Point(threats[j].position.x(), threats[j].position.y()), static_cast<int>(j));
+  }
+  CGAL::hilbert_sort(
+      sites.begin(), sites.end(),
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<Site>>());
+  Delaunay::Face_handle hint;
+  for (const Site& site : sites) {
+    const size_t before = dt.number_of_vertices();
+    const Delaunay::Vertex_handle v = dt.insert(site.first, hint);
+    // A duplicate returns the existing vertex, which keeps the first threat's index.
+    if (dt.number_of_vertices() > before) v->info() = site.second;
+    hint = v->face();
+  }
+}
+
+// Threats at one point (one, or several coincident) have no Voronoi edges, which would leave
+// only the direct segment, through them. The field's corners as helper sites (info -1: no
+// threat) give a ring of roads around that point, halfway to the corners.
+void add_corner_sites(const Rect& field, Delaunay& dt) {
+  for (const Vec2& corner : field_corners(field)) {
+    const size_t before = dt.number_of_vertices();
+    const Delaunay::Vertex_handle v = dt.insert(Point(corner.x(), corner.y()));
+    if (dt.number_of_vertices() > before) v->info() = -1;
+  }
+}
+
+// The bisector of sites p and q. Every Voronoi edge lies on one; built from the sites, the
+// line is as accurate as they are however far away a thin face's circumcentre lies, and the
+// circumcentres only say where along it (at()) the edge ends.
+struct Bisector {
+  Vec2 mid, dir;
+  Bisector(const Vec2& p, const Vec2& q) : mid(0.5 * (p + q)), dir(perp(q - p).normalized()) {}
+  double at(const Vec2& x) const { return (x - mid).dot(dir); }
+};
+
+// The candidate edges of the graph, between the vertices of a pool: pieces of the Voronoi
+// diagram clipped to the field, then border edges.
+struct Candidates {
+  explicit Candidates(const Rect& f) : field(f), pool(1e-9 * f.diagonal(), Vec2(f.x_min, f.y_min)) {}
+
+  // Adds the clipped piece of base + t d, t in [t0, t1] (either may be infinite). An unclipped
+  // end is the Voronoi vertex v0 (at t0) or v1 (at t1) when that vertex is strictly inside the
+  // field (>= 0); clipped ends are border points.
+  void add_piece(const Vec2& base, const Vec2& d, double t0, double t1, int v0, int v1, int site_p, int site_q) {
+    if (!base.allFinite() || !d.allFinite() || std::isnan(t0) || std::isnan(t1)) return;
+    ClippedLine c;
+    if (!clip_to_field(field, base, d, t0, t1, &c)) return;
+    auto end = [&](int vertex, int side, double t) {
+      if (vertex >= 0 && side < 0) return vertex;
+      const Vec2 p = side >= 0 ? border_point(field, base, d, t, side) : Vec2(base + t * d);
+      return pool.add(p, side >= 0 || !strictly_inside(field, p));
+    };
+    const int u = end(v0, c.side_in, c.t_in), v = end(v1, c.side_out, c.t_out);
+    if (u != v) edges.push_back({u, v, site_p, site_q});
+  }
+
+  const Rect field;
+  VertexPool pool;
+  std::vector<CandidateEdge> edges;
+};
+
+// Collinear sites: lexicographic order is the order along the line; consecutive sites are
+// Delaunay neighbours and each bisector is a full line.
+void add_collinear_voronoi_edges(const Delaunay& dt, Candidates& out) {
+  std::vector<std::pair<Vec2, int>> line;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    line.emplace_back(to_vec(v->point()), v->info());
+  std::sort(line.begin(), line.end(), [](const auto& l, const auto& r) {
+    return l.first.x() < r.first.x() || (l.first.x() == r.first.x() && l.first.y() < r.first.y());
+  });
+  for (size_t i = 1; i < line.size(); ++i) {
+    const Bisector b(line[i - 1].first, line[i].first);
+    out.add_piece(b.mid, b.dir, -kInf, kInf, -1, -1, line[i - 1].second, line[i].second);
+  }
+}
+
+// The Voronoi edges of a two-dimensional triangulation (its faces' info is set to their index
+// in iteration order), each clipped to the field; the circumcentres strictly inside the field
+// are the pool's first vertices.
+void add_voronoi_edges(Delaunay& dt, Candidates& out) {
+  std::vector<Vec2> centre;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    f->info() = static_cast<int>(centre.size());
+    centre.push_back(face_circumcentre(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+  }
+  std::vector<int> face_vertex(centre.size(), -1);
+  for (size_t i = 0; i < centre.size(); ++i)
+    if (strictly_inside(out.field, centre[i])) face_vertex[i] = out.pool.add(centre[i], false);
+
+  // Each Voronoi edge once, from the finite face with the smaller index (CGAL's edge
+  // iterator picks the side by face address, which is not reproducible).
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const auto g = f->neighbor(i);
+      const bool g_finite = !dt.is_infinite(g);
+      if (g_finite && g->info() < f->info()) continue;
+      const auto vp = f->vertex(Delaunay::cw(i));
+      const auto vq = f->vertex(Delaunay::ccw(i));
+      const int sp = vp->info(), sq = vq->info();
+      const Bisector b(to_vec(vp->point()), to_vec(vq->point()));
+      const double ta = b.at(centre[f->info()]);
+      const int va = face_vertex[f->info()];
+      if (g_finite) {
+        const double tb = b.at(centre[g->info()]);
+        const int vb = face_vertex[g->info()];
+        if (ta <= tb) out.add_piece(b.mid, b.dir, ta, tb, va, vb, sp, sq);
+        else out.add_piece(b.mid, b.dir, tb, ta, vb, va, sp, sq);
+      } else {
+        // Hull edge: a ray from the circumcentre away from the face's third site. Faces are
+        // counter-clockwise, so that site lies right of p -> q and the ray runs along
+        // perp(q - p), the bisector's own direction: no rounding can turn it round.
+        out.add_piece(b.mid, b.dir, ta, kInf, va, -1, sp, sq);
+      }
+    }
+  }
+}
+
+// Border edges between consecutive boundary vertices, corners included (none when no piece
+// of the diagram reaches the border).
+void add_border_edges(Candidates& out) {
+  std::vector<int> boundary;
+  for (size_t id = 0; id < out.pool.positions.size(); ++id)
+    if (out.pool.on_boundary[id]) boundary.push_back(static_cast<int>(id));
+  if (boundary.empty()) return;
+  for (const Vec2& corner : field_corners(out.field)) {
+    const int id = out.pool.add(corner, true);
+    if (std::find(boundary.begin(), boundary.end(), id) == boundary.end()) boundary.push_back(id);
+  }
+  std::vector<std::pair<double, int>> around;
+  for (int id : boundary) around.emplace_back(perimeter_coordinate(out.field, out.pool.positions[id]), id);
+  std::sort(around.begin(), around.end());
+  for (size_t k = 0; k < around.size(); ++k) {
+    const int u = around[k].second, v = around[(k + 1) % around.size()].second;
+    if (u != v) out.edges.push_back({u, v, -1, -1});
+  }
+}
+
+// The threats as the clearance checks see them: a grid for the nearby ones, and the largest
+// lethal radius (how far a threat can reach).
+struct ThreatLookup {
+  explicit ThreatLookup(const std::vector<Threat>& t) : threats(t), grid(t) {
+    for (const Threat& x : t) max_lethal = std::max(max_lethal, x.lethal_radius);
+  }
+  const std::vector<Threat>& threats;
+  const ThreatGrid grid;
+  double max_lethal = 0.0;
+};
+
+struct KeptEdge {
+  int u, v;
+  RoadEdge e;  // its clearance, until costed
+};
+
+// The candidates clear of every lethal disc (each once), and those through one.
+struct ClearCandidates {
+  std::vector<KeptEdge> kept;
+  std::vector<size_t> blocked;  // candidate edges through a lethal disc, when repairing
+  size_t voronoi = 0, boundary = 0;  // kept Voronoi and border edges
+};
+
+ClearCandidates clear_candidates(const Candidates& c, size_t voronoi_candidates, const ThreatLookup& threats,
+                                 bool keep_blocked) {
+  ClearCandidates out;
+  std::unordered_set<uint64_t> seen;
+  for (size_t k = 0; k < c.edges.size(); ++k) {
+    const CandidateEdge& ce = c.edges[k];
+    const uint64_t key = (static_cast<uint64_t>(std::min(ce.u, ce.v)) << 32) |
+                         static_cast<uint64_t>(std::max(ce.u, ce.v));
+    if (!seen.insert(key).second) continue;
+    const Vec2& a = c.pool.positions[ce.u];
+    const Vec2& b = c.pool.positions[ce.v];
+    double clearance;
+    if (ce.site_p >= 0 && ce.site_q >= 0) {
+      // Every point of a Voronoi edge is nearest to its two sites, so another threat can
+      // only lower the clearance through a larger lethal radius: it must lie within
+      // (clearance by the sites + largest lethal radius) of the edge.
+      const Threat& tp = threats.threats[ce.site_p];
+      const Threat& tq = threats.threats[ce.site_q];
+      clearance = std::min(point_segment_distance(tp.position, a, b) - tp.lethal_radius,
+                           point_segment_distance(tq.position, a, b) - tq.lethal_radius);
+      if (clearance < 0.0) {
+        if (keep_blocked) out.blocked.push_back(k);
+        continue;
+      }
+      const double reach = clearance + threats.max_lethal;
+      threats.grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(reach), a.cwiseMax(b) + Vec2::Constant(reach),
+                               [&](int j) {
+                                 const Threat& t = threats.threats[j];
+                                 clearance = std::min(
+                                     clearance, point_segment_distance(t.position, a, b) - t.lethal_radius);
+                               });
+    } else {
+      clearance = segment_clearance(threats.threats, a, b);
+    }
+    if (clearance < 0.0) {
+      if (keep_blocked) out.blocked.push_back(k);
+      continue;
+    }
+    RoadEdge e;
+    e.clearance = clearance;
+    out.kept.push_back({ce.u, ce.v, e});
+    ++(k < voronoi_candidates ? out.voronoi : out.boundary);
+  }
+  return out;
+}
+
+// Repairs: a Voronoi edge through a larger lethal disc (the plain bisector of two threats of
+// unequal lethal radii runs into the larger) is replaced, where one is clear, by a detour
+// around the disc on either side: the tangents from its ends and a polygon whose sides touch a
+// circle outside the lethal radius. Every new edge is checked against every threat and the
+// field like the others. Only discs larger than the smaller of the edge's two sites' are gone
+// around: with equal lethal radii a Voronoi edge is blocked only where its sites' discs reach
+// it, and a detour hugging one of them is no route a turning vehicle can fly; there the
+// paper's graph stands. Returns how many detours were added to `kept`.
+size_t repair_blocked_edges(const std::vector<size_t>& blocked, const ThreatLookup& threats, Candidates& c,
+                            std::vector<KeptEdge>& kept) {
+  const std::vector<Threat>& known_threats = threats.threats;
+  const double max_lethal = threats.max_lethal;
+  const Rect& field = c.field;
+  size_t repaired = 0;
+  for (const size_t k : blocked) {
+    const CandidateEdge& ce = c.edges[k];
+    if (ce.site_p < 0 || ce.site_q < 0) continue;
+    const double own = std::min(known_threats[ce.site_p].lethal_radius, known_threats[ce.site_q].lethal_radius);
+    if (!(max_lethal > own)) continue;
+    const Vec2 a = c.pool.positions[ce.u], b = c.pool.positions[ce.v];
+    std::vector<int> blocking;
+    threats.grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(max_lethal), a.cwiseMax(b) + Vec2::Constant(max_lethal), [&](int j) {
+      if (known_threats[j].lethal_radius > own &&
+          point_segment_distance(known_threats[j].position, a, b) < known_threats[j].lethal_radius)
+        blocking.push_back(j);
+    });
+    std::sort(blocking.begin(), blocking.end());
+    for (const int j : blocking) {
+      const Threat& t = known_threats[j];
+      // A quarter of the lethal radius outside it: room for the corners' transitions, which
+      // cut inside the polygon's corners.
+      const double rho = t.lethal_radius * 1.25 + 1e-9 * field.diagonal();
+      for (const double side : {1.0, -1.0}) {
+        const std::vector<Vec2> around = detour_around_disc(a, b, t.position, rho, side);
+        if (around.empty()) continue;
+        std::vector<Vec2> path{a};
+        path.insert(path.end(), around.begin(), around.end());
+        path.push_back(b);
+        bool ok = true;
+        std::vector<double> clear;
+        for (size_t i = 1; i < path.size() && ok; ++i) {
+          ok = field.contains(path[i], 1e-9 * field.diagonal());
+          double cl = kInf;
+          const Vec2 lo = path[i - 1].cwiseMin(path[i]) - Vec2::Constant(max_lethal);
+          const Vec2 hi = path[i - 1].cwiseMax(path[i]) + Vec2::Constant(max_lethal);
+          threats.grid.for_each_in(lo, hi, [&](int q) {
+            cl = std::min(cl, point_segment_distance(known_threats[q].position, path[i - 1], path[i]) -
+                                  known_threats[q].lethal_radius);
+          });
+          ok = ok && cl >= 0.0;
+          clear.push_back(cl);
+        }
+        if (!ok) continue;
+        int prev = ce.u;
+        for (size_t i = 1; i < path.size(); ++i) {
+          const int id = i + 1 == path.size() ? ce.v : c.pool.add(path[i], false);
+          RoadEdge e;
+          e.clearance = clear[i - 1];
+          kept.push_back({prev, id, e});
+          prev = id;
+        }
+        ++repaired;
+      }
+    }
+  }
+  return repaired;
+}
+
+// Length, exposure and weight of each kept edge. Costing an edge sums over every threat: the
+// edges in parallel, each into its own slot (the same graph at any thread count). Small graphs
+// stay on this thread, where starting the pool would cost more than the work.
+void cost_edges(const ThreatField& threat_field, const EdgeCostModel& cost, size_t threat_count, const VertexPool& pool,
+                const Deadline& deadline, std::vector<KeptEdge>& kept) {
+  auto cost_range = [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      if ((i & 63) == 0) deadline.check("road graph");
+      KeptEdge& k = kept[i];
+      k.e = costed_edge(threat_field, cost, pool.positions[k.u], pool.positions[k.v], k.e.clearance, false);
+    }
+  };
+  if (kept.size() * threat_count >= 200000)
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, kept.size(), 64), cost_range);
+  else
+    cost_range(tbb::blocked_range<size_t>(0, kept.size()));
+}
+
+// The kept edges into the graph, with only the vertices that some edge reaches: an isolated
+// vertex would waste an attach slot.
+void add_kept_edges(const VertexPool& pool, const std::vector<KeptEdge>& kept, RoadGraphBase& g) {
+  std::vector<int> degree(pool.positions.size(), 0);
+  for (const KeptEdge& k : kept) {
+    ++degree[k.u];
+    ++degree[k.v];
+  }
+  std::vector<RoadVertexId> vertex_of(pool.positions.size());
+  for (size_t id = 0; id < pool.positions.size(); ++id) {
+    if (degree[id] == 0) continue;
+    RoadVertex rv;
+    rv.position = pool.positions[id];
+    vertex_of[id] = boost::add_vertex(rv, g);
+  }
+  for (const KeptEdge& k : kept) boost::add_edge(vertex_of[k.u], vertex_of[k.v], k.e, g);
+}
 }  // namespace
 
 EdgeCostModel EdgeCostModel::from(const Scenario& s) {
@@ -276,294 +602,32 @@ RoadGraph RoadGraph::build(const Rect& field, const std::vector<Threat>& known_t
   rg.threat_field_ = ThreatField(known_threats, cost.distance_floor, cost.exposure.tail_tol);
   rg.cost_ = cost;
 
-  // The range insert would spatial_sort with CGAL's global random generator, making face
-  // orientation (and so circumcentre rounding and vertex order) depend on earlier CGAL use.
-  // A Hilbert sort and hinted single inserts are reproducible (and no slower in practice).
-  using Site = std::pair<Point, int>;
-  std::vector<Site> sites;
-  sites.reserve(known_threats.size());
-  for (size_t j = 0; j < known_threats.size(); ++j) {
-    sites.emplace_back(Point(known_threats[j].position.x(), known_threats[j].position.y()),
-                       static_cast<int>(j));
-  }
-  CGAL::hilbert_sort(
-      sites.begin(), sites.end(),
-      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<Site>>());
   Delaunay dt;
-  Delaunay::Face_handle hint;
-  for (const Site& site : sites) {
-    const size_t before = dt.number_of_vertices();
-    const Delaunay::Vertex_handle v = dt.insert(site.first, hint);
-    // A duplicate returns the existing vertex, which keeps the first threat's index.
-    if (dt.number_of_vertices() > before) v->info() = site.second;
-    hint = v->face();
-  }
+  triangulate_threats(known_threats, dt);
   rg.stats_.threats = dt.number_of_vertices();
   const Deadline unlimited;
   const Deadline& deadline = options.deadline ? *options.deadline : unlimited;
   deadline.check("road graph");
-  if (dt.dimension() == 0) {
-    // Threats at one point (one, or several coincident) have no Voronoi edges, which would
-    // leave only the direct segment, through them. The field's corners as helper sites
-    // (info -1: no threat) give a ring of roads around that point, halfway to the corners.
-    for (const Vec2& corner : {Vec2(field.x_min, field.y_min), Vec2(field.x_max, field.y_min),
-                               Vec2(field.x_max, field.y_max), Vec2(field.x_min, field.y_max)}) {
-      const size_t before = dt.number_of_vertices();
-      const Delaunay::Vertex_handle v = dt.insert(Point(corner.x(), corner.y()));
-      if (dt.number_of_vertices() > before) v->info() = -1;
-    }
-  }
+  if (dt.dimension() == 0) add_corner_sites(field, dt);
 
-  VertexPool pool(1e-9 * field.diagonal(), Vec2(field.x_min, field.y_min));
-  std::vector<CandidateEdge> candidates;
-
-  // Adds the clipped piece of base + t d, t in [t0, t1] (either may be infinite). An unclipped
-  // end is the Voronoi vertex v0 (at t0) or v1 (at t1) when that vertex is strictly inside the
-  // field (>= 0); clipped ends are border points.
-  auto add_piece = [&](const Vec2& base, const Vec2& d, double t0, double t1, int v0, int v1, int site_p,
-                       int site_q) {
-    if (!base.allFinite() || !d.allFinite() || std::isnan(t0) || std::isnan(t1)) return;
-    ClippedLine c;
-    if (!clip_to_field(field, base, d, t0, t1, &c)) return;
-    auto end = [&](int vertex, int side, double t) {
-      if (vertex >= 0 && side < 0) return vertex;
-      const Vec2 p = side >= 0 ? border_point(field, base, d, t, side) : Vec2(base + t * d);
-      return pool.add(p, side >= 0 || !strictly_inside(field, p));
-    };
-    const int u = end(v0, c.side_in, c.t_in), v = end(v1, c.side_out, c.t_out);
-    if (u != v) candidates.push_back({u, v, site_p, site_q});
-  };
-  // The bisector of sites p and q. Every Voronoi edge lies on one; built from the sites, the
-  // line is as accurate as they are however far away a thin face's circumcentre lies, and the
-  // circumcentres only say where along it (at()) the edge ends.
-  struct Bisector {
-    Vec2 mid, dir;
-    Bisector(const Vec2& p, const Vec2& q) : mid(0.5 * (p + q)), dir(perp(q - p).normalized()) {}
-    double at(const Vec2& x) const { return (x - mid).dot(dir); }
-  };
-
-  if (dt.dimension() == 1) {
-    // Collinear sites: lexicographic order is the order along the line; consecutive sites
-    // are Delaunay neighbours and each bisector is a full line.
-    std::vector<std::pair<Vec2, int>> line;
-    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
-      line.emplace_back(to_vec(v->point()), v->info());
-    std::sort(line.begin(), line.end(), [](const auto& l, const auto& r) {
-      return l.first.x() < r.first.x() || (l.first.x() == r.first.x() && l.first.y() < r.first.y());
-    });
-    for (size_t i = 1; i < line.size(); ++i) {
-      const Bisector b(line[i - 1].first, line[i].first);
-      add_piece(b.mid, b.dir, -kInf, kInf, -1, -1, line[i - 1].second, line[i].second);
-    }
-  } else if (dt.dimension() == 2) {
-    std::vector<Vec2> centre;
-    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-      f->info() = static_cast<int>(centre.size());
-      centre.push_back(face_circumcentre(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
-    }
-    std::vector<int> face_vertex(centre.size(), -1);
-    for (size_t i = 0; i < centre.size(); ++i)
-      if (strictly_inside(field, centre[i])) face_vertex[i] = pool.add(centre[i], false);
-
-    // Each Voronoi edge once, from the finite face with the smaller index (CGAL's edge
-    // iterator picks the side by face address, which is not reproducible).
-    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-      for (int i = 0; i < 3; ++i) {
-        const auto g = f->neighbor(i);
-        const bool g_finite = !dt.is_infinite(g);
-        if (g_finite && g->info() < f->info()) continue;
-        const auto vp = f->vertex(Delaunay::cw(i));
-        const auto vq = f->vertex(Delaunay::ccw(i));
-        const int sp = vp->info(), sq = vq->info();
-        const Bisector b(to_vec(vp->point()), to_vec(vq->point()));
-        const double ta = b.at(centre[f->info()]);
-        const int va = face_vertex[f->info()];
-        if (g_finite) {
-          const double tb = b.at(centre[g->info()]);
-          const int vb = face_vertex[g->info()];
-          if (ta <= tb) add_piece(b.mid, b.dir, ta, tb, va, vb, sp, sq);
-          else add_piece(b.mid, b.dir, tb, ta, vb, va, sp, sq);
-        } else {
-          // Hull edge: a ray from the circumcentre away from the face's third site. Faces are
-          // counter-clockwise, so that site lies right of p -> q and the ray runs along
-          // perp(q - p), the bisector's own direction: no rounding can turn it round.
-          add_piece(b.mid, b.dir, ta, kInf, va, -1, sp, sq);
-        }
-      }
-    }
-  }
-
-  // Border edges between consecutive boundary vertices, corners included.
-  const size_t voronoi_candidates = candidates.size();
-  if (options.join_boundary) {
-    std::vector<int> boundary;
-    for (size_t id = 0; id < pool.positions.size(); ++id)
-      if (pool.on_boundary[id]) boundary.push_back(static_cast<int>(id));
-    if (!boundary.empty()) {
-      for (const Vec2& corner : {Vec2(field.x_min, field.y_min), Vec2(field.x_max, field.y_min),
-                                 Vec2(field.x_max, field.y_max), Vec2(field.x_min, field.y_max)}) {
-        const int id = pool.add(corner, true);
-        if (std::find(boundary.begin(), boundary.end(), id) == boundary.end())
-          boundary.push_back(id);
-      }
-      std::vector<std::pair<double, int>> around;
-      for (int id : boundary)
-        around.emplace_back(perimeter_coordinate(field, pool.positions[id]), id);
-      std::sort(around.begin(), around.end());
-      for (size_t k = 0; k < around.size(); ++k) {
-        const int u = around[k].second, v = around[(k + 1) % around.size()].second;
-        if (u != v) candidates.push_back({u, v, -1, -1});
-      }
-    }
-  }
+  Candidates candidates(field);
+  if (dt.dimension() == 1) add_collinear_voronoi_edges(dt, candidates);
+  else if (dt.dimension() == 2) add_voronoi_edges(dt, candidates);
+  const size_t voronoi_candidates = candidates.edges.size();
+  if (options.join_boundary) add_border_edges(candidates);
 
   deadline.check("road graph");
   // Cost the candidates; drop duplicates and blocked corridors.
-  const ThreatGrid grid(known_threats);
-  double max_lethal = 0.0;
-  for (const Threat& t : known_threats) max_lethal = std::max(max_lethal, t.lethal_radius);
-
-  struct KeptEdge {
-    int u, v;
-    RoadEdge e;
-  };
-  std::vector<KeptEdge> kept;
-  std::vector<size_t> blocked;  // candidate edges through a lethal disc
-  size_t repaired = 0;
-  std::unordered_set<uint64_t> seen;
-  size_t kept_voronoi = 0, kept_boundary = 0;
-  for (size_t k = 0; k < candidates.size(); ++k) {
-    const CandidateEdge& c = candidates[k];
-    const uint64_t key = (static_cast<uint64_t>(std::min(c.u, c.v)) << 32) |
-                         static_cast<uint64_t>(std::max(c.u, c.v));
-    if (!seen.insert(key).second) continue;
-    const Vec2& a = pool.positions[c.u];
-    const Vec2& b = pool.positions[c.v];
-    double clearance;
-    if (c.site_p >= 0 && c.site_q >= 0) {
-      // Every point of a Voronoi edge is nearest to its two sites, so another threat can
-      // only lower the clearance through a larger lethal radius: it must lie within
-      // (clearance by the sites + largest lethal radius) of the edge.
-      const Threat& tp = known_threats[c.site_p];
-      const Threat& tq = known_threats[c.site_q];
-      clearance = std::min(point_segment_distance(tp.position, a, b) - tp.lethal_radius,
-                           point_segment_distance(tq.position, a, b) - tq.lethal_radius);
-      if (clearance < 0.0) {
-        if (options.repair_edges) blocked.push_back(k);
-        continue;
-      }
-      const double reach = clearance + max_lethal;
-      grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(reach), a.cwiseMax(b) + Vec2::Constant(reach),
-                       [&](int j) {
-                         const Threat& t = known_threats[j];
-                         clearance = std::min(
-                             clearance, point_segment_distance(t.position, a, b) - t.lethal_radius);
-                       });
-    } else {
-      clearance = segment_clearance(known_threats, a, b);
-    }
-    if (clearance < 0.0) {
-      if (options.repair_edges) blocked.push_back(k);
-      continue;
-    }
-    RoadEdge e;
-    e.clearance = clearance;
-    kept.push_back({c.u, c.v, e});
-    ++(k < voronoi_candidates ? kept_voronoi : kept_boundary);
-  }
-  // Repairs: a Voronoi edge through a larger lethal disc (the plain bisector of two threats of
-  // unequal lethal radii runs into the larger) is replaced, where one is clear, by a detour
-  // around the disc on either
-  // side: the tangents from its ends and a polygon whose sides touch a circle outside the
-  // lethal radius. Every new edge is checked against every threat and the field like the others.
-  // Only discs larger than the smaller of the edge's two sites' are gone around: with equal
-  // lethal radii a Voronoi edge is blocked only where its sites' discs reach it, and a detour
-  // hugging one of them is no route a turning vehicle can fly; there the paper's graph stands.
-  for (const size_t k : blocked) {
-    const CandidateEdge& c = candidates[k];
-    if (c.site_p < 0 || c.site_q < 0) continue;
-    const double own = std::min(known_threats[c.site_p].lethal_radius, known_threats[c.site_q].lethal_radius);
-    if (!(max_lethal > own)) continue;
-    const Vec2 a = pool.positions[c.u], b = pool.positions[c.v];
-    std::vector<int> blocking;
-    grid.for_each_in(a.cwiseMin(b) - Vec2::Constant(max_lethal), a.cwiseMax(b) + Vec2::Constant(max_lethal), [&](int j) {
-      if (known_threats[j].lethal_radius > own &&
-          point_segment_distance(known_threats[j].position, a, b) < known_threats[j].lethal_radius)
-        blocking.push_back(j);
-    });
-    std::sort(blocking.begin(), blocking.end());
-    for (const int j : blocking) {
-      const Threat& t = known_threats[j];
-      // A quarter of the lethal radius outside it: room for the corners' transitions, which
-      // cut inside the polygon's corners.
-      const double rho = t.lethal_radius * 1.25 + 1e-9 * field.diagonal();
-      for (const double side : {1.0, -1.0}) {
-        const std::vector<Vec2> around = detour_around_disc(a, b, t.position, rho, side);
-        if (around.empty()) continue;
-        std::vector<Vec2> path{a};
-        path.insert(path.end(), around.begin(), around.end());
-        path.push_back(b);
-        bool ok = true;
-        std::vector<double> clear;
-        for (size_t i = 1; i < path.size() && ok; ++i) {
-          ok = field.contains(path[i], 1e-9 * field.diagonal());
-          double cl = kInf;
-          const Vec2 lo = path[i - 1].cwiseMin(path[i]) - Vec2::Constant(max_lethal);
-          const Vec2 hi = path[i - 1].cwiseMax(path[i]) + Vec2::Constant(max_lethal);
-          grid.for_each_in(lo, hi, [&](int q) {
-            cl = std::min(cl, point_segment_distance(known_threats[q].position, path[i - 1], path[i]) -
-                                  known_threats[q].lethal_radius);
-          });
-          ok = ok && cl >= 0.0;
-          clear.push_back(cl);
-        }
-        if (!ok) continue;
-        int prev = c.u;
-        for (size_t i = 1; i < path.size(); ++i) {
-          const int id = i + 1 == path.size() ? c.v : pool.add(path[i], false);
-          RoadEdge e;
-          e.clearance = clear[i - 1];
-          kept.push_back({prev, id, e});
-          prev = id;
-        }
-        ++repaired;
-      }
-    }
-  }
-  // Costing an edge sums over every threat: the edges in parallel, each into its own slot
-  // (the same graph at any thread count). Small graphs stay on this thread, where starting
-  // the pool would cost more than the work.
-  auto cost_edges = [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      if ((i & 63) == 0) deadline.check("road graph");
-      KeptEdge& k = kept[i];
-      k.e = costed_edge(rg.threat_field_, cost, pool.positions[k.u], pool.positions[k.v], k.e.clearance, false);
-    }
-  };
-  if (kept.size() * known_threats.size() >= 200000)
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, kept.size(), 64), cost_edges);
-  else
-    cost_edges(tbb::blocked_range<size_t>(0, kept.size()));
-
-  // Only vertices that some edge reaches: an isolated vertex would waste an attach slot.
-  std::vector<int> degree(pool.positions.size(), 0);
-  for (const KeptEdge& k : kept) {
-    ++degree[k.u];
-    ++degree[k.v];
-  }
-  std::vector<RoadVertexId> vertex_of(pool.positions.size());
-  for (size_t id = 0; id < pool.positions.size(); ++id) {
-    if (degree[id] == 0) continue;
-    RoadVertex rv;
-    rv.position = pool.positions[id];
-    vertex_of[id] = boost::add_vertex(rv, rg.g_->g);
-  }
-  for (const KeptEdge& k : kept) boost::add_edge(vertex_of[k.u], vertex_of[k.v], k.e, rg.g_->g);
+  const ThreatLookup threats(known_threats);
+  ClearCandidates clear = clear_candidates(candidates, voronoi_candidates, threats, options.repair_edges);
+  const size_t repaired = repair_blocked_edges(clear.blocked, threats, candidates, clear.kept);
+  cost_edges(rg.threat_field_, cost, known_threats.size(), candidates.pool, deadline, clear.kept);
+  add_kept_edges(candidates.pool, clear.kept, rg.g_->g);
 
   rg.shared_vertices_ = boost::num_vertices(rg.g_->g);
   rg.stats_.voronoi_vertices = rg.shared_vertices_;
-  rg.stats_.voronoi_edges = kept_voronoi;
-  rg.stats_.boundary_edges = kept_boundary;
+  rg.stats_.voronoi_edges = clear.voronoi;
+  rg.stats_.boundary_edges = clear.boundary;
   rg.stats_.repaired_edges = repaired;
   rg.stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin)

@@ -11,8 +11,8 @@
 #include "core/graph/candidate_paths.hpp"
 #include "core/coordination/coordination_function.hpp"
 #include "core/graph/road_graph.hpp"
-#include "core/network/agreement.hpp"
 #include "core/model/scenario.hpp"
+#include "core/planning/plan_properties.hpp"
 #include "core/planning/vehicle_plan.hpp"
 #include "solvers/solver_report.hpp"
 
@@ -42,13 +42,6 @@ struct PlanTiming {
   double search_ms = std::numeric_limits<double>::quiet_NaN();
 };
 
-// What a search over combinations of the vehicles' pieces (one piece per vehicle) did.
-struct CombinationSearchCounts {
-  double combinations = 0.0;  // the search space: the product of the vehicles' piece counts
-  long long evaluated = 0;    // combinations whose joint problem was solved
-  long long nodes = 0;        // search-tree nodes entered: partial and complete choices
-};
-
 struct TeamPlan {
   std::string formulation;
   double tot = 0.0;               // common time-over-target (independent: the latest arrival)
@@ -59,16 +52,20 @@ struct TeamPlan {
   size_t communication_bytes = 0;
   int solver_calls = 0;
   std::vector<SolverReport> solver_reports;
-  std::optional<CombinationSearchCounts> combination_search;  // set by a combination search
+  // What the formulation reports about how it planned, by name: the properties its class
+  // declares (Formulation::plan_properties), e.g. the decoupled method's agreement rounds.
+  PlanProperties properties;
   // Kept for figures and inspection.
   std::shared_ptr<const RoadGraph> graph;
   std::vector<std::vector<CandidatePath>> candidates;
   std::vector<CoordinationFunction> coordination;
   std::string notes;              // what had to give (extension used, waypoints removed, ...)
-  // Set when the vehicles agreed on their TOTs over the scenario's network (the decoupled
-  // formulation's leader, flooding and consensus protocols); each vehicle then flies to the
-  // TOT it adopted, agreement->theta[i], and `tot` is the latest of them.
-  std::optional<AgreementReport> agreement;
+  // Network time, s, until every vehicle that adopts this plan holds it (the vehicles agreed
+  // on their TOTs over the scenario's network); 0 for a plan made in one place. A replan
+  // takes over this long after it is computed. Vehicles may then fly to different TOTs (each
+  // its own VehiclePlan::tot; `tot` is the latest), and one with VehiclePlan::adopted false
+  // keeps its previous plan.
+  double agreement_s = 0.0;
   // Some vehicle's trajectory enters a known lethal radius: only with
   // planner.allow_lethal_crossing, and named in the notes.
   bool lethal_crossing = false;
@@ -81,6 +78,9 @@ class Formulation {
   // Throws PlanningError when no plan exists or a solver fails (with its status), InputError
   // for options that make no sense.
   virtual TeamPlan plan(const Scenario& s, const PlanningState& state) const = 0;
+  // The properties a formulation's plans may carry (TeamPlan::properties); a formulation
+  // class that reports some hides this with its own.
+  static std::vector<PlanPropertyDeclaration> plan_properties() { return {}; }
 };
 
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/model/input_error.hpp"
@@ -9,14 +10,34 @@
 namespace cti {
 
 void FormulationRegistry::add(std::string name, std::string summary,
-                              std::vector<OptionDeclaration> options, Factory make) {
+                              std::vector<OptionDeclaration> options, Factory make,
+                              std::vector<PlanPropertyDeclaration> properties) {
   if (contains(name)) throw std::invalid_argument("formulation '" + name + "' is registered twice");
+  for (size_t i = 0; i < properties.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (properties[j].name == properties[i].name)
+        throw std::invalid_argument(fmt::format("formulation '{}': property '{}' is declared twice", name, properties[i].name));
   try {
     OptionValues check(options);  // rejects invalid declarations and duplicate names
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(fmt::format("formulation '{}': {}", name, e.what()));
   }
-  entries_.push_back({std::move(name), std::move(summary), std::move(options), std::move(make)});
+  entries_.push_back({std::move(name), std::move(summary), std::move(options), std::move(make), std::move(properties)});
+}
+
+std::vector<PlanPropertyDeclaration> FormulationRegistry::plan_properties() const {
+  std::vector<PlanPropertyDeclaration> out;
+  for (const Entry& e : entries_)
+    for (const PlanPropertyDeclaration& p : e.properties) {
+      const auto same = std::find_if(out.begin(), out.end(), [&](const PlanPropertyDeclaration& q) { return q.name == p.name; });
+      if (same == out.end()) {
+        out.push_back(p);
+      } else if (same->type != p.type || same->unit != p.unit) {
+        throw std::logic_error(fmt::format("property '{}' is declared as {} [{}] and as {} [{}] ('{}')", p.name,
+                                           to_string(same->type), same->unit, to_string(p.type), p.unit, e.name));
+      }
+    }
+  return out;
 }
 
 bool FormulationRegistry::contains(const std::string& name) const {

@@ -23,11 +23,17 @@ class FormulationRegistry {
     std::string summary;
     std::vector<OptionDeclaration> options;
     Factory make;
+    std::vector<PlanPropertyDeclaration> properties;  // what its plans may report
   };
 
-  // Throws std::invalid_argument for a name registered twice or an invalid declaration.
+  // Throws std::invalid_argument for a name registered twice, an invalid option declaration
+  // or a property declared twice.
   void add(std::string name, std::string summary, std::vector<OptionDeclaration> options,
-           Factory make);
+           Factory make, std::vector<PlanPropertyDeclaration> properties = {});
+  // Every property some formulation declares, each name once (the first declaration), in
+  // registry order; throws std::logic_error when two formulations declare one name with
+  // different types or units.
+  std::vector<PlanPropertyDeclaration> plan_properties() const;
   bool contains(const std::string& name) const;
   const std::vector<Entry>& entries() const { return entries_; }
 

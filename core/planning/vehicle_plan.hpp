@@ -8,6 +8,7 @@
 #include "core/coordination/coordination_function.hpp"
 #include "core/graph/candidate_paths.hpp"
 #include "core/model/scenario.hpp"
+#include "core/planning/plan_properties.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/trajectory.hpp"
 
@@ -45,6 +46,11 @@ struct VehiclePlan {
   std::vector<Vec2> waypoints;   // the flown path's waypoints (after any removals)
   Trajectory trajectory;
   FlownPathReport trajectory_report;  // what the geometry had to give
+  // False: the vehicle did not take up this plan (it did not agree on the team's TOT within
+  // an agreement protocol's round limit); on a replan it keeps flying its previous one.
+  bool adopted = true;
+  // What the formulation reports about this vehicle's plan, by name (see TeamPlan::properties).
+  PlanProperties properties;
 };
 
 // J(P, v) = w_L L + w_T E v_ref / v + w_F L (v / v_ref)^2.

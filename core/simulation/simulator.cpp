@@ -315,7 +315,7 @@ class MissionRun {
     for (size_t e = 0; e < p.vehicles.size(); ++e) {
       const int i = p.vehicles[e].vehicle;
       // A vehicle that did not agree on a replan has not heard it: it keeps its last plan.
-      if (replan && p.agreement && e < p.agreement->agreed.size() && !p.agreement->agreed[e]) {
+      if (replan && !p.vehicles[e].adopted) {
         if (kept) kept->push_back(p.vehicles[e].id);
         continue;
       }
@@ -394,7 +394,7 @@ class MissionRun {
       case LatencyModel::Fixed: ev.latency_s = r_.options.latency_s; break;
       case LatencyModel::Measured: ev.latency_s = 1e-3 * ev.planner_ms * r_.options.latency_factor; break;
     }
-    if (pr.plan && pr.plan->agreement) ev.agreement_s = pr.plan->agreement->agreement_s;
+    if (pr.plan) ev.agreement_s = pr.plan->agreement_s;
     pr.event = static_cast<int>(r_.replans.size());
     pr.apply_time = t + ev.latency_s + ev.agreement_s;
     r_.replans.push_back(std::move(ev));

@@ -42,7 +42,6 @@ FlownPathOptions flown_path_options(const VehicleSpec& spec, const CostParameter
   o.keep_in_field = env.keep_in_field;
   o.transition = env.transition;
   o.joint_fit = env.joint_fit;
-  o.corner_fits = env.corner_fits;
   o.w_L = cost.w_L;
   o.w_T = cost.w_T;
   return o;
@@ -55,7 +54,8 @@ FlownPath flown_path_for(const VehicleSpec& spec, const VehicleState& state, std
   const FlownPathOptions o = flown_path_options(spec, cost, env);
   waypoints.front() = state.position;
   return build_flown_path(waypoints, state.heading, *env.threats,
-                          flight_field(env.field, state.position, state.heading, o.radius), o, env.exposure_cache.get());
+                          flight_field(env.field, state.position, state.heading, o.radius), o, env.exposure_cache.get(),
+                          env.corner_fits.get());
 }
 
 }  // namespace cti

@@ -52,7 +52,7 @@ KeepAway target_keep_away(const VehicleSpec& spec, const FlightEnvironment& env)
 
 // The options of every flown path, loop and detour of this vehicle in `env`: its largest turn
 // radius, the exposure settings, the clearance margin, the field rule, the transitions, the
-// waypoint-removal weights and the shared caches.
+// waypoint-removal weights (the shared caches stay in `env`; flown_path_for passes them).
 FlownPathOptions flown_path_options(const VehicleSpec& spec, const CostParameters& cost, const FlightEnvironment& env);
 
 // The flown path of `waypoints` (waypoints[0] is replaced by the state's position) for a

@@ -447,7 +447,7 @@ namespace {
 FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start_heading,
                                 const Rect& field,
                                 const FlownPathOptions& options, int side,
-                                SegmentExposureCache& cache) {
+                                SegmentExposureCache& cache, CornerFitCache* corner_fits) {
   FlownPath out;
   std::vector<Vec2> wps{waypoints.front()};
   for (size_t i = 1; i < waypoints.size(); ++i) {
@@ -464,7 +464,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   Attempt at;
   for (;;) {
     at = lay_out(wps, start_heading, options.radius, side, options.keep_in_field ? &field : nullptr,
-                 options.transition, options.joint_fit, options.corner_fits.get());
+                 options.transition, options.joint_fit, corner_fits);
     if (at.ok) break;
     // Remove the cheapest of the candidate waypoints, preferring a new segment clear of
     // every lethal radius.
@@ -538,7 +538,8 @@ SegmentExposureCache& cache_for(SegmentExposureCache* given, std::optional<Segme
 
 FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
                            const std::vector<Threat>& threats, const Rect& field,
-                           const FlownPathOptions& options, SegmentExposureCache* given_cache) {
+                           const FlownPathOptions& options, SegmentExposureCache* given_cache,
+                           CornerFitCache* corner_fits) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("build_flown_path: " + why);
   std::optional<SegmentExposureCache> own;
@@ -554,11 +555,11 @@ FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_head
   // A joint fit lengthens some transitions; where that takes the path into a lethal radius or
   // out of the field, the corners are laid out one by one instead.
   const auto build = [&](int side) {
-    FlownPath f = build_with_start_side(waypoints, start_heading, field, options, side, cache);
+    FlownPath f = build_with_start_side(waypoints, start_heading, field, options, side, cache, corner_fits);
     if (!f.joint_fit || f.acceptable(keep)) return f;
     FlownPathOptions one_by_one = options;
     one_by_one.joint_fit = false;
-    FlownPath g = build_with_start_side(waypoints, start_heading, field, one_by_one, side, cache);
+    FlownPath g = build_with_start_side(waypoints, start_heading, field, one_by_one, side, cache, nullptr);
     return g.acceptable(keep) ? g : f;
   };
   FlownPath shorter = build(0);

@@ -23,7 +23,6 @@
 // arc_exposure.hpp; an arc that grazes a threat falls back to adaptive quadrature to
 // arc_rel_tol); the clearance is the exact distance of every arc and line to the nearest
 // threat, minus its lethal radius.
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,8 +48,6 @@ struct FlownPathOptions {
   bool keep_in_field = true;
   CornerTransition transition = CornerTransition::LengthMatched;
   bool joint_fit = true;  // length-matched corners that crowd a leg are fitted jointly
-  // Remembers joint fits across the flown paths that share it (optional; only saves work).
-  std::shared_ptr<CornerFitCache> corner_fits;
 
   bool IsValid(std::string* why) const;
 };
@@ -91,12 +88,15 @@ Rect flight_field(const Rect& field, const Vec2& position, double heading, doubl
 
 // waypoints[0] is the start position, waypoints.back() the target. Throws
 // std::invalid_argument on fewer than two waypoints, non-finite values or invalid options.
-// `cache`, when given, must serve (threats, options.distance_floor, options.arc_rel_tol, options.tail_tol)
-// (std::invalid_argument otherwise); it only saves work, the result is the same.
+// The caches only save work, the result is the same: `cache`, when given, must serve
+// (threats, options.distance_floor, options.arc_rel_tol, options.tail_tol)
+// (std::invalid_argument otherwise); `corner_fits` remembers joint fits across the flown
+// paths that share it.
 class SegmentExposureCache;
 FlownPath build_flown_path(const std::vector<Vec2>& waypoints, double start_heading,
                            const std::vector<Threat>& threats, const Rect& field,
-                           const FlownPathOptions& options, SegmentExposureCache* cache = nullptr);
+                           const FlownPathOptions& options, SegmentExposureCache* cache = nullptr,
+                           CornerFitCache* corner_fits = nullptr);
 
 // A loiter loop for lengthening a flown path: one full circle of the geometry's radius,
 // tangent to a straight part of the path, flown n times. It adds exactly 2 pi R n of length

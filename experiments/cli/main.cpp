@@ -10,10 +10,10 @@
 #include <utility>
 
 #include "core/model/version.hpp"
-#include "experiments/cli/commands.hpp"
-#include "experiments/cli/compare_command.hpp"
-#include "experiments/cli/run_command.hpp"
-#include "experiments/cli/simulate_command.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/commands/compare_command.hpp"
+#include "experiments/commands/run_command.hpp"
+#include "experiments/commands/simulate_command.hpp"
 
 namespace {
 
@@ -53,10 +53,15 @@ int main(int argc, char** argv) {
   const char* kSetHelp =
       "formulation option, repeatable: --set centralized-enum.max_combinations=100000 (see `cti formulations`)";
 
+  const char* kStrictHelp =
+      "refuse the file (exit 2) for any warning: a value that is valid but probably a mistake";
+
   std::string validate_file;
   auto* validate = app.add_subcommand("validate", "Check a scenario file; exit 0 if valid, 2 if not");
+  bool validate_strict = false;
   validate->add_option("SCENARIO", validate_file, "scenario YAML file")->required();
-  validate->callback([&] { action = [&] { return cmd_validate(validate_file, io); }; });
+  validate->add_flag("--strict", validate_strict, kStrictHelp);
+  validate->callback([&] { action = [&] { return cmd_validate(validate_file, io, validate_strict); }; });
 
   GraphArgs graph_args;
   auto* graph = app.add_subcommand("graph", "Build the road graph of a scenario and write it as JSON");
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
   plan->add_option("SCENARIO", plan_args.scenario, "scenario YAML file")->required();
   plan->add_option("--formulation", plan_args.formulation, "team planner (see `cti formulations`)")
       ->capture_default_str();
+  plan->add_flag("--strict", plan_args.strict, kStrictHelp);
   plan->add_option("--json", plan_args.json_out, "write the plan to this JSON file");
   plan->add_option("--figures", plan_args.figures_dir, "write SVG figures (map, coordination functions) here");
   plan->add_option("--set", plan_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
   auto* sim_noise_opt = sim->add_option("--noise", sim_noise, "position noise standard deviation (m)");
   sim->add_option("--out", sim_args.out_dir, "folder for summary.json, trajectory.csv, events.csv, map.svg, range.svg and replay.html")
       ->required();
+  sim->add_flag("--strict", sim_args.strict, kStrictHelp);
   sim->add_option("--set", sim_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double sim_budget = 0.0;
   auto* sim_budget_opt = sim->add_option("--time-budget", sim_budget, kBudgetHelp)->check(at_least(0));
@@ -125,6 +132,7 @@ int main(int argc, char** argv) {
   auto* cmp = app.add_subcommand("compare", "Plan one scenario with several formulations and tabulate them");
   cmp->add_option("SCENARIO", cmp_args.scenario, "scenario YAML file")->required();
   cmp->add_option("--formulations", cmp_list, "comma-separated formulation names (default: all)");
+  cmp->add_flag("--strict", cmp_args.strict, kStrictHelp);
   cmp->add_option("--json", cmp_args.json_out, "write the comparison to this JSON file");
   cmp->add_option("--set", cmp_args.settings, kSetHelp)->expected(1)->allow_extra_args(false)->take_all();
   double cmp_budget = 0.0;

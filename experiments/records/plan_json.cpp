@@ -45,6 +45,30 @@ SolverStatus solver_status_from_string(const std::string& s) {
   throw std::invalid_argument("unknown solver status '" + s + "'");
 }
 
+// Properties as a JSON object, each value as JSON has it: a Count an integer, a Real a number
+// (null for NaN, "inf"/"-inf"), a Flag a bool, a Text a string; read back by the same rule.
+nlohmann::json properties_to_json(const PlanProperties& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, v] : p.items()) {
+    if (const long long* c = std::get_if<long long>(&v)) j[name] = *c;
+    else if (const double* x = std::get_if<double>(&v)) j[name] = number_to_json(*x);
+    else if (const bool* b = std::get_if<bool>(&v)) j[name] = *b;
+    else j[name] = std::get<std::string>(v);
+  }
+  return j;
+}
+
+PlanProperties properties_from_json(const nlohmann::json& j) {
+  PlanProperties p;
+  for (const auto& [name, v] : j.items()) {
+    if (v.is_boolean()) p.set(name, v.get<bool>());
+    else if (v.is_number_integer()) p.set(name, v.get<long long>());
+    else if (v.is_string() && v != "inf" && v != "-inf") p.set(name, v.get<std::string>());
+    else p.set(name, number_from_json(v));
+  }
+  return p;
+}
+
 }  // namespace
 
 void to_json(nlohmann::json& j, const SolverReport& r) {
@@ -128,6 +152,8 @@ void to_json(nlohmann::json& j, const VehiclePlan& v) {
          {"crowded_corners", tr.crowded_corners},
          {"used_joint_fit", tr.used_joint_fit},
          {"message", tr.message}}}};
+  if (!v.adopted) j["adopted"] = false;
+  if (!v.properties.empty()) j["properties"] = properties_to_json(v.properties);
 }
 
 void from_json(const nlohmann::json& j, VehiclePlan& v) {
@@ -155,6 +181,8 @@ void from_json(const nlohmann::json& j, VehiclePlan& v) {
   v.trajectory_report.crowded_corners = tr.at("crowded_corners").get<int>();
   v.trajectory_report.used_joint_fit = tr.at("used_joint_fit").get<bool>();
   v.trajectory_report.message = tr.at("message").get<std::string>();
+  v.adopted = j.value("adopted", true);
+  if (j.contains("properties")) v.properties = properties_from_json(j.at("properties"));
 }
 
 void to_json(nlohmann::json& j, const TeamPlan& plan) {
@@ -176,20 +204,8 @@ void to_json(nlohmann::json& j, const TeamPlan& plan) {
        {"solver_calls", plan.solver_calls},
        {"solver_reports", plan.solver_reports},
        {"notes", plan.notes}};
-  if (const auto& c = plan.combination_search)
-    j["combination_search"] = {{"combinations", c->combinations}, {"evaluated", c->evaluated}, {"nodes", c->nodes}};
-  if (const auto& a = plan.agreement) {
-    nlohmann::json theta = nlohmann::json::array(), at = nlohmann::json::array();
-    for (double x : a->theta) theta.push_back(number_to_json(x));
-    for (double x : a->adopted_s) at.push_back(number_to_json(x));
-    j["agreement"] = {{"protocol", to_string(a->protocol)}, {"rounds", a->rounds}, {"messages", a->messages},
-                      {"receptions", a->receptions}, {"losses", a->losses}, {"bytes", a->bytes},
-                      {"agreement_s", number_to_json(a->agreement_s)},
-                      {"disagreement_s", number_to_json(a->disagreement_s)}, {"common_tot", a->common_tot},
-                      {"components", a->components},
-                      {"groups", a->groups}, {"unagreed", a->unagreed}, {"theta", theta},
-                      {"agreed", a->agreed}, {"adopted_s", at}, {"adopted_round", a->adopted_round}};
-  }
+  if (plan.agreement_s != 0.0) j["agreement_s"] = plan.agreement_s;
+  if (!plan.properties.empty()) j["properties"] = properties_to_json(plan.properties);
 }
 
 void from_json(const nlohmann::json& j, TeamPlan& plan) {
@@ -209,39 +225,12 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   // Plans written before these fields have neither.
   if (t.contains("search")) plan.timing.search_ms = number_from_json(t.at("search"));
   if (t.contains("check")) plan.timing.check_ms = number_from_json(t.at("check"));
-  if (j.contains("combination_search")) {
-    const nlohmann::json& c = j.at("combination_search");
-    plan.combination_search = CombinationSearchCounts{number_from_json(c.at("combinations")),
-                                                      c.at("evaluated").get<long long>(), c.at("nodes").get<long long>()};
-  }
   plan.communication_bytes = j.at("communication_bytes").get<size_t>();
   plan.solver_calls = j.at("solver_calls").get<int>();
   plan.solver_reports = j.at("solver_reports").get<std::vector<SolverReport>>();
   plan.notes = j.at("notes").get<std::string>();
-  if (j.contains("agreement")) {
-    const nlohmann::json& a = j.at("agreement");
-    AgreementReport r;
-    const std::string p = a.at("protocol").get<std::string>();
-    const std::optional<AgreementProtocol> protocol = agreement_protocol_from(p);
-    if (!protocol) throw std::invalid_argument("plan JSON: unknown agreement protocol '" + p + "'");
-    r.protocol = *protocol;
-    r.rounds = a.at("rounds").get<int>();
-    r.messages = a.at("messages").get<long long>();
-    r.receptions = a.at("receptions").get<long long>();
-    r.losses = a.at("losses").get<long long>();
-    r.bytes = a.at("bytes").get<size_t>();
-    r.agreement_s = number_from_json(a.at("agreement_s"));
-    r.disagreement_s = number_from_json(a.at("disagreement_s"));
-    r.common_tot = a.at("common_tot").get<bool>();
-    r.components = a.at("components").get<int>();
-    r.groups = a.at("groups").get<std::string>();
-    r.unagreed = a.at("unagreed").get<int>();
-    for (const auto& x : a.at("theta")) r.theta.push_back(number_from_json(x));
-    r.agreed = a.at("agreed").get<std::vector<bool>>();
-    for (const auto& x : a.at("adopted_s")) r.adopted_s.push_back(number_from_json(x));
-    r.adopted_round = a.at("adopted_round").get<std::vector<int>>();
-    plan.agreement = std::move(r);
-  }
+  plan.agreement_s = j.contains("agreement_s") ? number_from_json(j.at("agreement_s")) : 0.0;
+  if (j.contains("properties")) plan.properties = properties_from_json(j.at("properties"));
 }
 
 }  // namespace cti

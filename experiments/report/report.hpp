@@ -1,28 +1,16 @@
 #pragma once
 // The report of an experiment: summary.md (provenance, one table per requested view, links to
-// the figures, the failures) and the SVG charts of figures/. Built from the recorded cases only,
-// so it can be regenerated from runs.jsonl at any time.
+// the figures, the failures). Built from the recorded cases only, so it can be regenerated from
+// runs.jsonl at any time. The charts are the figures package's (experiments/python/cti/figures).
 #include <string>
 #include <vector>
 
+#include "experiments/report/statistics.hpp"  // GroupStat, group_stat, loglog_slope
+#include "experiments/runner/case_grid.hpp"
 #include "experiments/runner/experiment.hpp"
-#include "experiments/runner/runner.hpp"
+#include "experiments/runner/experiment_run.hpp"
 
 namespace cti {
-
-// A group statistic: mean and standard deviation (lo/hi = mean -/+ std) or median and
-// interquartile range (lo/hi = first/third quartile).
-struct GroupStat {
-  size_t n = 0;
-  double center = 0.0, lo = 0.0, hi = 0.0, spread = 0.0;  // spread: std, or q3 - q1
-  double min = 0.0, max = 0.0;
-};
-// Non-finite values are ignored; n = 0 when none is left.
-GroupStat group_stat(const std::vector<double>& values, Statistic s);
-
-// Least-squares slope of log(y) against log(x) over the points with x > 0 and y > 0; NaN with
-// fewer than two distinct x.
-double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
 
 // One session of a run (a resumed run has several).
 struct RunSession {
@@ -46,14 +34,12 @@ struct ReportInput {
   std::string out_dir;               // for the resume hint of an incomplete run
 };
 
-// The summary.md text and the charts (path relative to the output folder, SVG text).
 struct Report {
   std::string summary_md;
-  std::vector<std::pair<std::string, std::string>> charts;
 };
 Report build_report(const ReportInput& in);
 
-// Writes summary.md and the charts into out_dir (atomically, file by file).
+// Writes summary.md into out_dir (atomically).
 void write_report(const ReportInput& in, const std::string& out_dir);
 
 }  // namespace cti

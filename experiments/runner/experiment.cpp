@@ -15,6 +15,7 @@
 #include "core/model/number_text.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/yaml_fields.hpp"
+#include "core/threats/cost_balance.hpp"
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "core/planning/formulation.hpp"
@@ -153,7 +154,9 @@ class ExperimentReader {
       ss << in.rdbuf();
       e_.scenario_text = ss.str();
       // The scenario as written must be valid on its own (its errors name its own lines).
-      load_scenario_from_string(e_.scenario_text, e_.scenario_file);
+      Scenario as_written = load_scenario_from_string(e_.scenario_text, e_.scenario_file);
+      add_cost_balance_warnings(as_written);
+      e_.scenario_warnings = std::move(as_written.warnings);
     } else {
       root_.raw("scenario");
       e_.has_generator = true;

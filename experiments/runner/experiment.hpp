@@ -70,6 +70,7 @@
 
 #include "core/model/formulation_setting.hpp"
 #include "core/model/input_error.hpp"
+#include "core/model/input_warning.hpp"
 
 namespace cti {
 
@@ -146,6 +147,9 @@ struct Experiment {
   std::string text;            // the file's content, copied into the output folder
   std::string scenario_file;   // resolved path, when the experiment names a scenario file
   std::string scenario_text;   // its content
+  // What the scenario file's reader and the cost-balance check warn about (the file as
+  // written, before the experiment's overrides); `cti run` prints them once.
+  std::vector<InputWarning> scenario_warnings;
   bool has_generator = false;  // the scenario comes from `generator:`
   int generator_line = 0;
   ExperimentMode mode = ExperimentMode::Simulate;

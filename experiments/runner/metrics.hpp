@@ -32,6 +32,7 @@ struct MetricInput {
 struct MetricInfo {
   std::string name;         // column name, e.g. "tot_spread_s"
   std::string unit;         // "s", "ms", "m", "bytes" or "" (a count, a flag, a cost)
+  std::string label;        // what an axis calls it, without the unit: "Plan time"
   std::string description;
   MetricScope scope = MetricScope::Team;
   bool wall_time = false;   // measured on the machine (time, memory): not reproducible

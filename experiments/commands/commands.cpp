@@ -1,8 +1,9 @@
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ostream>
@@ -11,6 +12,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/model/scenario_io.hpp"
+#include "core/threats/cost_balance.hpp"
 #include "experiments/figures/figures.hpp"
 #include "experiments/records/graph_json.hpp"
 #include "experiments/records/json_document.hpp"
@@ -36,14 +38,16 @@ int run_guarded(CommandIo io, const std::function<int()>& body) {
   }
 }
 
-int cmd_validate(const std::string& scenario_file, CommandIo io) {
-  const Scenario s = load_scenario(scenario_file);
+int cmd_validate(const std::string& scenario_file, CommandIo io, bool strict) {
+  const Scenario s = load_scenario_for_command(scenario_file, std::nullopt, io, strict);
   builtin_formulations().validate(s.formulation_options);
   size_t popups = 0;
   for (const Threat& t : s.threats) popups += t.detection != Detection::Known;
-  fmt::print(io.out, "{}: ok ({} vehicles, {} threats of which {} pop-up, field {:g} x {:g} m)\n",
+  fmt::print(io.out, "{}: ok ({} vehicles, {} threats of which {} pop-up, field {:g} x {:g} m{})\n",
              scenario_file, s.vehicles.size(), s.threats.size(), popups, s.field.width(),
-             s.field.height());
+             s.field.height(),
+             s.warnings.empty() ? std::string()
+                                : fmt::format("; {} warning{}", s.warnings.size(), s.warnings.size() == 1 ? "" : "s"));
   return kExitOk;
 }
 
@@ -136,23 +140,36 @@ int cmd_formulations(CommandIo io) {
     for (const OptionDeclaration& o : e.options)
       fmt::print(io.out, "    {:<26} {:<6} default {:<8} {:<24} {}\n", o.name, to_string(o.type),
                  option_value_text(o.default_value), o.range_text(), o.doc);
+    if (!e.properties.empty()) fmt::print(io.out, "  its plans report:\n");
+    for (const PlanPropertyDeclaration& p : e.properties)
+      fmt::print(io.out, "    {:<26} {:<6} {:<8} {}{}\n", p.name, to_string(p.type), p.unit,
+                 p.per_vehicle ? "per vehicle: " : "", p.description);
   }
   fmt::print(io.out,
              "\nSet an option in a scenario file (formulation_options: {{NAME: {{OPTION: value}}}})\n"
-             "or on the command line (--set NAME.OPTION=value).\n");
+             "or on the command line (--set NAME.OPTION=value). What a plan reports is in its JSON\n"
+             "under \"properties\" (and each vehicle's), and in the experiment records as metrics.\n");
   return kExitOk;
 }
 
 std::vector<FormulationSetting> formulation_settings(const Scenario& s,
-                                                     const std::vector<std::string>& overrides) {
+                                                     const std::vector<std::string>& overrides,
+                                                     const std::string& origin) {
   std::vector<FormulationSetting> settings = s.formulation_options;
-  for (const std::string& o : overrides) settings.push_back(parse_formulation_setting(o, "--set"));
+  for (const std::string& o : overrides) settings.push_back(parse_formulation_setting(o, origin));
   builtin_formulations().validate(settings);
   return settings;
 }
 
-Scenario load_scenario_for_command(const std::string& file, const std::optional<double>& time_budget) {
+Scenario load_scenario_for_command(const std::string& file, const std::optional<double>& time_budget,
+                                   CommandIo io, bool strict) {
   Scenario s = load_scenario(file);
+  add_cost_balance_warnings(s);
+  if (strict && !s.warnings.empty()) {
+    const InputWarning& w = s.warnings.front();
+    throw InputError(w.file, w.line, w.key, w.problem + " (a warning; --strict refuses it)");
+  }
+  for (const InputWarning& w : s.warnings) fmt::print(io.err, "warning: {}\n", w.text());
   if (time_budget) {
     s.planner.time_budget_s = *time_budget;
     try {
@@ -166,7 +183,7 @@ Scenario load_scenario_for_command(const std::string& file, const std::optional<
 
 int cmd_plan(const PlanArgs& a, CommandIo std_io) {
   const CommandIo io = text_io_for(std_io, a.json_out);
-  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget, io, a.strict);
   const std::unique_ptr<Formulation> f =
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const TeamPlan plan = f->plan(s, PlanningState::initial(s));
@@ -186,19 +203,16 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
     fmt::print(io.out, "{:<8} {:>9} {:>9.4g} {:>10.5g} {:>10.2f} {:>12.5g} {:>12.5g}{}\n", v.id, v.candidate,
                v.length, v.speed, v.tot, v.exposure, v.cost, extension_note(v) +
                    (v.lethal_crossing ? "  LETHAL CROSSING" : ""));
-  if (const auto& a = plan.agreement) {
-    fmt::print(io.out, "{} = {:.3f} s, team cost {:.6g}, {} bytes communicated\n",
-               a->disagreement_s == 0.0 ? "agreed TOT" : "latest adopted TOT", plan.tot, plan.team_cost,
-               plan.communication_bytes);
-    fmt::print(io.out, "network ({}): {} rounds, {} messages ({} of {} receptions lost), {} bytes, {:.6g} s to agree; "
-                       "adopted TOTs span {:.6g} s{}{}\n",
-               to_string(a->protocol), a->rounds, a->messages, a->losses, a->losses + a->receptions, a->bytes,
-               a->agreement_s, a->disagreement_s,
-               a->unagreed ? fmt::format("; {} vehicle(s) did not agree", a->unagreed) : std::string(),
-               a->components > 1 ? fmt::format("; split into {}", a->groups) : std::string());
-  } else {
-    fmt::print(io.out, "theta* = {:.3f} s, team cost {:.6g}, {} bytes communicated\n", plan.tot, plan.team_cost,
-               plan.communication_bytes);
+  const bool one_tot = std::all_of(plan.vehicles.begin(), plan.vehicles.end(),
+                                   [&](const VehiclePlan& v) { return std::abs(v.tot - plan.tot) <= 1e-9 * std::abs(plan.tot); });
+  fmt::print(io.out, "{} = {:.3f} s, team cost {:.6g}, {} bytes communicated\n",
+             one_tot ? "theta*" : "latest TOT (the vehicles fly to different TOTs)", plan.tot, plan.team_cost,
+             plan.communication_bytes);
+  if (!plan.properties.empty()) {
+    std::string line;
+    for (const auto& [name, value] : plan.properties.items())
+      line += fmt::format("{}{} {}", line.empty() ? "" : ", ", name, property_value_text(value));
+    fmt::print(io.out, "{}: {}\n", plan.formulation, line);
   }
   fmt::print(io.out, "timing: graph {:.2f} ms, paths {:.2f} ms, coordination {:.2f} ms, trajectories {:.2f} ms, check {:.2f} ms, total {:.2f} ms\n",
              plan.timing.graph_ms, plan.timing.paths_ms, plan.timing.coordination_ms,

@@ -1,4 +1,4 @@
-#include "experiments/cli/publication_figures.hpp"
+#include "experiments/commands/publication_figures.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

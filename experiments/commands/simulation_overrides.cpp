@@ -1,4 +1,4 @@
-#include "experiments/cli/simulation_overrides.hpp"
+#include "experiments/commands/simulation_overrides.hpp"
 
 #include <fmt/format.h>
 
@@ -12,10 +12,10 @@ namespace cti {
 namespace {
 
 // --latency none | measured[:FACTOR] | SECONDS (a fixed delay).
-void apply_latency_option(const std::string& text, SimulationOptions& o) {
+void apply_latency_option(const std::string& text, SimulationOptions& o, const std::string& name) {
   if (text.empty()) return;
   auto bad = [&](const std::string& why) {
-    throw InputError("--latency", 0, "",
+    throw InputError(name, 0, "",
                      fmt::format("'{}' {}; use none, measured, measured:FACTOR or a number of seconds", text, why));
   };
   if (text == "none") {
@@ -43,17 +43,18 @@ void apply_latency_option(const std::string& text, SimulationOptions& o) {
 
 }  // namespace
 
-SimulationOptions apply_simulation_overrides(SimulationOptions o, const SimulationOverrides& a) {
-  apply_latency_option(a.latency, o);
+SimulationOptions apply_simulation_overrides(SimulationOptions o, const SimulationOverrides& a,
+                                             const SimulationOverrideNames& names) {
+  apply_latency_option(a.latency, o, names.latency);
   if (a.speed_scale) {
     if (!(*a.speed_scale > 0.0) || !std::isfinite(*a.speed_scale))
-      throw InputError("--speed-scale", 0, "", fmt::format("must be positive, got {}", *a.speed_scale));
+      throw InputError(names.speed_scale, 0, "", fmt::format("must be positive, got {}", *a.speed_scale));
     o.speed_scale = *a.speed_scale;
   }
   if (a.seed) o.seed = *a.seed;
   if (a.noise) {
     if (!(*a.noise >= 0.0) || !std::isfinite(*a.noise))
-      throw InputError("--noise", 0, "", fmt::format("must be >= 0, got {}", *a.noise));
+      throw InputError(names.noise, 0, "", fmt::format("must be >= 0, got {}", *a.noise));
     o.position_noise_std = *a.noise;
   }
   return o;

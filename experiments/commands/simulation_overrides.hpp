@@ -16,8 +16,15 @@ struct SimulationOverrides {
   std::optional<double> noise;        // simulation.position_noise_std, m
 };
 
-// `base` with the overrides applied. Throws InputError naming the option (--latency,
-// --speed-scale, --noise) and the problem for a value that makes no sense.
-SimulationOptions apply_simulation_overrides(SimulationOptions base, const SimulationOverrides& overrides);
+// What the caller calls the overrides, for messages: the command line's flags, or the Python
+// module's keyword arguments.
+struct SimulationOverrideNames {
+  std::string latency = "--latency", speed_scale = "--speed-scale", noise = "--noise";
+};
+
+// `base` with the overrides applied. Throws InputError naming the option (as `names` call it)
+// and the problem for a value that makes no sense.
+SimulationOptions apply_simulation_overrides(SimulationOptions base, const SimulationOverrides& overrides,
+                                             const SimulationOverrideNames& names = {});
 
 }  // namespace cti

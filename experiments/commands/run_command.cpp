@@ -1,4 +1,4 @@
-#include "experiments/cli/run_command.hpp"
+#include "experiments/commands/run_command.hpp"
 
 #include <unistd.h>
 
@@ -22,8 +22,9 @@
 #include "core/model/input_error.hpp"
 #include "core/model/input_limits.hpp"
 #include "core/model/version.hpp"
-#include "experiments/cli/publication_figures.hpp"
+#include "experiments/commands/publication_figures.hpp"
 #include "experiments/runner/experiment.hpp"
+#include "experiments/runner/metrics.hpp"
 #include "experiments/records/host_name.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/output_files.hpp"
@@ -244,6 +245,20 @@ nlohmann::json processes_json(const std::vector<RunnerStats>& ps) {
   return j;
 }
 
+// The metric table of the mode (name, unit, label, description): what the folder's figures
+// and readers call each column, from the one table cti records them by.
+nlohmann::json metric_table_json(ExperimentMode mode) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const MetricScope scope : {MetricScope::Team, MetricScope::Vehicle}) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const MetricInfo& m : metrics(mode, scope))
+      a.push_back({{"name", m.name}, {"unit", m.unit}, {"label", m.label}, {"description", m.description},
+                   {"wall_time", m.wall_time}});
+    j[scope == MetricScope::Team ? "team" : "vehicle"] = std::move(a);
+  }
+  return j;
+}
+
 std::string manifest_json(const Experiment& e, const RunOutcome& out, const std::vector<RunSession>& sessions) {
   nlohmann::json ss = nlohmann::json::array();
   for (const RunSession& s : sessions)
@@ -270,7 +285,8 @@ std::string manifest_json(const Experiment& e, const RunOutcome& out, const std:
                             {"not_run", out.not_run},
                             {"complete", out.complete()},
                             {"orphan_records", out.orphans},
-                            {"sessions", ss}};
+                            {"sessions", ss},
+                            {"metrics", metric_table_json(e.mode)}};
   return json_document_text(j);
 }
 
@@ -324,6 +340,8 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   std::string load_error;
   try {
     e = load_experiment(a.experiment);
+    if (!cluster || cluster->rank() == 0)
+      for (const InputWarning& w : e.scenario_warnings) fmt::print(io.err, "warning: {}\n", w.text());
     if (a.time_budget) set_time_budget(e, *a.time_budget);
     cases = expand_cases(e);
   } catch (const std::exception& ex) {
@@ -349,6 +367,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   o.jobs = a.jobs > 0 ? a.jobs : default_jobs(cluster.get());
   o.resume = a.resume;
   o.force = a.force;
+  o.names = a.names;
   o.max_cases = a.max_cases;
   std::string why;
   if (!o.IsValid(&why)) throw InputError("cti run", 0, "", why);
@@ -414,7 +433,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
         fmt::print(io.out, "figures: {}\n", fig.message);
         break;
       case FiguresOutcome::Status::Unavailable:
-        fmt::print(io.err, "note: no publication figures (PDF, PNG): {}; the SVG figures are written\n", fig.message);
+        fmt::print(io.err, "note: no publication figures (PDF, PNG): {}; the results are complete\n", fig.message);
         break;
       case FiguresOutcome::Status::Failed:
         fmt::print(io.err, "warning: the publication figures failed: {}; the results are complete (run again: {})\n",

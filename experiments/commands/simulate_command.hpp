@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
 
 namespace cti {
 
@@ -18,6 +18,7 @@ struct SimulateArgs {
   std::string out_dir;                 // required
   std::vector<std::string> settings;   // --set formulation.option=value, in order
   std::optional<double> time_budget;   // --time-budget: overrides planner.time_budget_s (each replan)
+  bool strict = false;                 // --strict: the reader's warnings refuse the file
 };
 int cmd_simulate(const SimulateArgs& a, CommandIo io);
 

@@ -2,11 +2,12 @@
 // `cti run EXPERIMENT --out DIR [--jobs N] [--resume | --force] [--max-cases N] [--no-figures]`:
 // runs every case of an experiment file in parallel, records each as it finishes, writes the
 // report and, unless --no-figures, the publication figures.
-// See experiment.hpp for the file format and runner.hpp for the output folder.
+// See experiment.hpp for the file format and run_store.hpp for the output folder.
 #include <optional>
 #include <string>
 
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/runner/run_argument_names.hpp"
 
 namespace cti {
 
@@ -27,6 +28,8 @@ struct RunArgs {
   // Run from the command line: a progress bar redrawn in place when stderr is a terminal (one
   // line per case otherwise), and Ctrl-C finishes the running cases and stops (a second aborts).
   bool interactive = false;
+  // What messages call out_dir, resume and force (the flags; Python gives its keywords).
+  RunArgumentNames names;
   // Then make the publication figures (PDF, PNG) with scripts/figures.py when Python and
   // matplotlib are there (publication_figures.hpp); a failure is a warning, never the run's.
   bool publication_figures = false;

@@ -1,4 +1,4 @@
-#include "experiments/cli/compare_command.hpp"
+#include "experiments/commands/compare_command.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -64,10 +64,10 @@ nlohmann::json number_or_null(bool ok, double v) { return ok ? number_to_json(v)
 
 int cmd_compare(const CompareArgs& a, CommandIo std_io) {
   const CommandIo io = text_io_for(std_io, a.json_out);
-  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget, io, a.strict);
   std::vector<std::string> names = a.formulations;
-  if (names.empty())
-    names = {"decoupled", "centralized-enum", "centralized-trajectory", "independent"};
+  if (names.empty())  // every registered formulation, in the registry's order
+    for (const FormulationRegistry::Entry& e : builtin_formulations().entries()) names.push_back(e.name);
   // Every name is checked before any planning, so a typo costs nothing.
   for (size_t i = 0; i < names.size(); ++i) {
     builtin_formulations().entry(names[i], "--formulations");

@@ -1,4 +1,4 @@
-#include "experiments/cli/simulate_command.hpp"
+#include "experiments/commands/simulate_command.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -12,7 +12,7 @@
 #include "core/model/input_error.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
-#include "experiments/cli/simulation_overrides.hpp"
+#include "experiments/commands/simulation_overrides.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/simulation_csv.hpp"
 #include "experiments/figures/simulation_figures.hpp"
@@ -72,7 +72,7 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
   double agreeing = 0.0;
   bool over_network = false;
   for (const ReplanEvent& e : r.replans) agreeing = std::max(agreeing, e.agreement_s);
-  for (const PlanInForce& p : r.plans) over_network = over_network || p.plan.agreement.has_value();
+  for (const PlanInForce& p : r.plans) over_network = over_network || p.plan.agreement_s > 0.0;
   if (over_network)
     fmt::print(out, "network: replans agreed within {:.3g} s of network time at most; {} vehicle(s) flew on their "
                     "previous plan, not having agreed on a replan\n",
@@ -84,7 +84,7 @@ void print_summary(const SimulationResult& r, const std::string& scenario_file, 
 
 int cmd_simulate(const SimulateArgs& a, CommandIo io) {
   if (a.out_dir.empty()) throw InputError("--out", 0, "", "an output folder is required");
-  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget);
+  const Scenario s = load_scenario_for_command(a.scenario, a.time_budget, io, a.strict);
   const std::unique_ptr<Formulation> f =
       builtin_formulations().create(a.formulation, formulation_settings(s, a.settings), "--formulation");
   const SimulationOptions o =
