@@ -1,8 +1,9 @@
 // Every scenario and experiment under tests/data gives the outcome its header states, through
 // the same command functions the cti program calls. A header line
 //   # expect: COMMAND EXIT ["text the message must contain"]... [!"text it must not"]... [hits=N]
-//             [formulation=NAME]
+//             [formulation=NAME] [strict]
 // names a command (validate, plan, simulate, run), its exit code and what its messages say;
+// strict is the command's --strict (warnings refuse the file);
 // hits=N (simulate) is the flight's number of lethal-radius entries; plan and simulate use the
 // decoupled formulation unless formulation= says otherwise. A failing command must
 // leave no output behind.
@@ -19,9 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiments/cli/commands.hpp"
-#include "experiments/cli/run_command.hpp"
-#include "experiments/cli/simulate_command.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/commands/run_command.hpp"
+#include "experiments/commands/simulate_command.hpp"
 #include "tests/file_text.hpp"
 
 namespace cti {
@@ -35,6 +36,7 @@ struct Expectation {
   std::vector<std::string> contains, lacks;
   int hits = -1;  // -1: not checked
   std::string formulation = "decoupled";  // formulation=NAME (plan, simulate)
+  bool strict = false;                    // strict: --strict (validate, plan, simulate)
   std::string line;  // as written, for messages
 };
 
@@ -71,6 +73,7 @@ std::vector<Expectation> expectations(const fs::path& file) {
         const std::string word = rest.substr(i, end == std::string::npos ? std::string::npos : end - i);
         if (word.rfind("hits=", 0) == 0) e.hits = std::stoi(word.substr(5));
         else if (word.rfind("formulation=", 0) == 0) e.formulation = word.substr(12);
+        else if (word == "strict") e.strict = true;
         else throw std::runtime_error("unknown word '" + word + "' in: " + line);
         i = end == std::string::npos ? rest.size() : end;
       }
@@ -98,19 +101,21 @@ Result run_command(const Expectation& e, const std::string& file, const fs::path
   const CommandIo io{out, err};
   Result r;
   if (e.command == "validate") {
-    r.rc = run_guarded(io, [&] { return cmd_validate(file, io); });
+    r.rc = run_guarded(io, [&] { return cmd_validate(file, io, e.strict); });
   } else if (e.command == "plan") {
     PlanArgs a;
     a.scenario = file;
     a.formulation = e.formulation;
     a.json_out = (work / "plan.json").string();
     a.figures_dir = (work / "figures").string();
+    a.strict = e.strict;
     r.rc = run_guarded(io, [&] { return cmd_plan(a, io); });
   } else if (e.command == "simulate") {
     SimulateArgs a;
     a.scenario = file;
     a.formulation = e.formulation;
     a.out_dir = (work / "flight").string();
+    a.strict = e.strict;
     r.rc = run_guarded(io, [&] { return cmd_simulate(a, io); });
   } else if (e.command == "run") {
     RunArgs a;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/model/scenario_io.hpp"
+#include "core/threats/cost_balance.hpp"
 
 namespace cti {
 namespace {
@@ -122,8 +123,41 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"NotAMapping", "field: {x_min: 0, y_min: 0, x_max: 10, y_max: 10}", "field: [0, 10]", 2,
                      "field", "expected a mapping"},
         BadInputCase{"MalformedYaml", "  - {id: T1, position: [5, 5], lethal_radius: 0.5}",
-                     "  - {id: T1, position: [5, 5, lethal_radius: 0.5}", 6, "", "malformed YAML"}),
+                     "  - {id: T1, position: [5, 5, lethal_radius: 0.5}", 6, "", "malformed YAML"},
+        BadInputCase{"NegativeLengthScale", "weights: {w_L: 0.5, w_T: 2.0}",
+                     "weights: {w_L: 0.5, w_T: 2.0, length_scale: -1}", 3, "weights.length_scale", "must be > 0"},
+        BadInputCase{"Alias", "planner: {k: 4, m: 2, exposure: gauss_legendre}",
+                     "planner: {k: &k 4, m: *k, exposure: gauss_legendre}", 4, "",
+                     "aliases (*name) are not allowed"}),
     [](const testing::TestParamInfo<BadInputCase>& info) { return info.param.name; });
+
+TEST(Scenario, LengthScaleGivesTheSIWeights) {
+  // Lengths in units of l: w_L per l of path, exposure (length^-3) times l^3.
+  std::string text = kValid;
+  text.replace(text.find("weights: {w_L: 0.5, w_T: 2.0}"), 29, "weights: {w_L: 0.5, w_T: 2.0, w_F: 3.0, length_scale: 4}");
+  const Scenario s = load_scenario_from_string(text, "scaled.yaml");
+  EXPECT_DOUBLE_EQ(s.weights.w_L, 0.5 / 4.0);
+  EXPECT_DOUBLE_EQ(s.weights.w_F, 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(s.weights.w_T, 2.0 * 64.0);
+  std::string bad = kValid;
+  bad.replace(bad.find("weights: {w_L: 0.5, w_T: 2.0}"), 29, "weights: {w_L: 0.5, w_T: 2.0, length_scale: 1e40}");
+  try {
+    load_scenario_from_string(bad, "huge.yaml");
+    FAIL() << "a length scale that overflows w_T was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "weights.length_scale");
+    EXPECT_NE(e.problem().find("makes w_T 2e+120"), std::string::npos) << e.problem();
+  }
+}
+
+TEST(Scenario, AStarThatIsNoAliasIsText) {
+  // Only a real alias is refused: a '*' in a quoted string, a plain scalar or a comment is text.
+  std::string text = kValid;
+  text.replace(text.find("planner:"), 0, "# weights * 2, see *notes\n");
+  text.replace(text.find("name: "), 0, "description: \"*starred* description\"\n");
+  const Scenario s = load_scenario_from_string(text, "stars.yaml");
+  EXPECT_EQ(s.description, "*starred* description");
+}
 
 TEST(Scenario, DuplicateVehicleIdsAreRejected) {
   std::string text = kValid + R"(  - {id: A, start: [2, 1], v_min: 1, v_max: 2, psi_dot_max: 0.2, target: [8, 9]}
@@ -169,7 +203,11 @@ TEST(Scenario, ShippedScenariosAreValid) {
   for (const auto& e : fs::recursive_directory_iterator(fs::path(CTI_SOURCE_DIR) / "experiments" / "scenarios")) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
-    EXPECT_NO_THROW(load_scenario(e.path().string()));
+    Scenario s;
+    EXPECT_NO_THROW(s = load_scenario(e.path().string()));
+    // ... and say nothing that looks like a mistake.
+    for (const InputWarning& w : s.warnings) ADD_FAILURE() << w.text();
+    for (const InputWarning& w : cost_balance_warnings(s)) ADD_FAILURE() << w.text();
     ++count;
   }
   EXPECT_GE(count, 8);

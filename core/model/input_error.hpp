@@ -5,6 +5,10 @@
 
 namespace cti {
 
+// "file:line: key: problem" (no ":line" when it is 0, no "key: " when it is empty): how an
+// InputError and an InputWarning read.
+std::string input_message(const std::string& file, int line, const std::string& key, const std::string& problem);
+
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string key, std::string problem);

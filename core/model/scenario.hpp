@@ -8,6 +8,7 @@
 
 #include "core/model/formulation_setting.hpp"
 #include "core/model/geometry.hpp"
+#include "core/model/input_warning.hpp"
 
 namespace cti {
 
@@ -156,6 +157,9 @@ struct Scenario {
   std::string name;
   std::string description;
   std::string source_file;       // where it was read from, for messages
+  // Valid values that are probably mistakes, as the file reader found them (none for a
+  // scenario built in code); the commands print them, and --strict refuses them.
+  std::vector<InputWarning> warnings;
   Rect field;
   std::vector<Threat> threats;
   std::vector<VehicleSpec> vehicles;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/model/input_limits.hpp"
+#include "core/model/scenario_warnings.hpp"
 #include "core/model/yaml_fields.hpp"
 
 namespace cti {
@@ -167,6 +168,22 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     non_negative(*w, "w_F", s.weights.w_F);
     if (s.weights.w_L + s.weights.w_T + s.weights.w_F <= 0.0)
       w->fail("w_T", "at least one of w_L, w_T, w_F must be positive");
+    // Weights for lengths measured in length_scale: a path of length L costs w_L L / l, and
+    // exposure, an integral of 1/d^4 along the path (a length^-3), w_T E l^3. So the same
+    // weights make the same trade-off in any field whose geometry is this one scaled by l
+    // (a 5 m lab at l = 1 m, its 63 km twin at l = 12,600 m). Stored as the SI weights.
+    if (const auto l = w->optional_number("length_scale")) {
+      positive(*w, "length_scale", *l);
+      s.weights.w_L /= *l;
+      s.weights.w_F /= *l;
+      s.weights.w_T *= *l * *l * *l;
+      for (const auto& [name, v] : {std::pair<const char*, double>{"w_L", s.weights.w_L}, {"w_T", s.weights.w_T},
+                                    {"w_F", s.weights.w_F}})
+        if (!(v <= limits::kMaxWeight))
+          w->fail("length_scale", fmt::format("{:g} m makes {} {:g}, more than {:g}", *l, name, v, limits::kMaxWeight));
+      if (!(s.weights.w_L + s.weights.w_T + s.weights.w_F > 0.0))
+        w->fail("length_scale", fmt::format("{:g} m makes every weight 0", *l));
+    }
     s.weights.v_ref = w->optional_number("v_ref");
     if (s.weights.v_ref) positive(*w, "v_ref", *s.weights.v_ref);
     w->reject_unknown_keys();
@@ -291,34 +308,9 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
   try {
     validate_scenario(s);
   } catch (const InputError& e) {
-    // The line of the deepest node the key path ("vehicles[1].start", "field.x_max") reaches.
-    int line = e.line();
-    YAML::Node node = root_node;
-    const std::string& key = e.key();
-    size_t pos = 0;
-    while (pos < key.size() && node && node.IsMap()) {
-      const size_t end = key.find_first_of(".[", pos);
-      const YAML::Node& here = node;  // const lookups never add the key
-      const YAML::Node child = here[key.substr(pos, end == std::string::npos ? std::string::npos : end - pos)];
-      if (!child) break;
-      node = child;
-      if (node.Mark().line >= 0) line = node.Mark().line + 1;
-      pos = end == std::string::npos ? key.size() : end;
-      while (pos < key.size() && key[pos] == '[') {
-        const size_t close = key.find(']', pos);
-        const size_t idx = std::stoul(key.substr(pos + 1, close - pos - 1));
-        if (!node.IsSequence() || idx >= node.size()) {
-          pos = key.size();
-          break;
-        }
-        node = static_cast<const YAML::Node&>(node)[idx];
-        if (node.Mark().line >= 0) line = node.Mark().line + 1;
-        pos = close + 1;
-      }
-      if (pos < key.size() && key[pos] == '.') ++pos;
-    }
-    throw InputError(file, line, key, e.problem());
+    throw InputError(file, line_of_key_path(root_node, e.key(), e.line()), e.key(), e.problem());
   }
+  s.warnings = probable_mistakes(s, root_node);
   return s;
 }
 

@@ -8,15 +8,21 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "core/model/nearest_name.hpp"
 #include "core/model/number_text.hpp"
 
 namespace cti {
 
+std::string input_message(const std::string& file, int line, const std::string& key, const std::string& problem) {
+  return fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : "", key.empty() ? "" : key + ": ",
+                     problem);
+}
+
 InputError::InputError(std::string file, int line, std::string key, std::string problem)
-    : std::runtime_error(fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : "",
-                                     key.empty() ? "" : key + ": ", problem)),
+    : std::runtime_error(input_message(file, line, key, problem)),
       file_(std::move(file)),
       key_(std::move(key)),
       problem_(std::move(problem)),
@@ -220,6 +226,43 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& name, cons
   }
 }
 
+// yaml-cpp shares an aliased node instead of copying it, but every walk over the tree (the
+// duplicate-key check, the readers) visits it once per alias: ten levels of nine aliases
+// make 9^10 visits of a 1 kB file. Scenario and experiment files have no use for aliases, so
+// the first one is refused, from the parser's events, before any tree is built.
+struct AliasFound {
+  YAML::Mark mark;
+};
+
+class AliasRefuser : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { throw AliasFound{mark}; }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+void reject_aliases(const std::string& text, const std::string& name) {
+  // An alias is written with '*': text without one has none, and skips the second parse.
+  if (text.find('*') == std::string::npos) return;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  AliasRefuser refuser;
+  try {
+    parser.HandleNextDocument(refuser);
+  } catch (const AliasFound& a) {
+    throw InputError(name, a.mark.line >= 0 ? a.mark.line + 1 : 0, "",
+                     "aliases (*name) are not allowed in scenario and experiment files; write the value out");
+  } catch (const YAML::ParserException&) {
+    // Malformed text: YAML::Load reports it with its line.
+  }
+}
+
 // The byte offset of the first byte that is not part of well-formed UTF-8 (no overlong
 // forms, surrogates or code points beyond U+10FFFF), or npos. YAML text is Unicode, and ids and
 // names go into JSON, which has no way to carry such bytes.
@@ -259,6 +302,7 @@ YAML::Node parse_yaml_text(const std::string& text, const std::string& name) {
                      fmt::format("byte {} (0x{:02X}) is not valid UTF-8; YAML files must be UTF-8 text", bad,
                                  static_cast<unsigned>(static_cast<unsigned char>(text[bad]))));
   }
+  reject_aliases(text, name);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -267,6 +311,36 @@ YAML::Node parse_yaml_text(const std::string& text, const std::string& name) {
   }
   reject_duplicate_keys(root, name, "");
   return root;
+}
+
+int line_of_key_path(const YAML::Node& root, const std::string& key, int fallback) {
+  int line = fallback;
+  // A YAML::Node is a reference: `node = child` would write child into the tree; reset() rebinds.
+  YAML::Node node;
+  node.reset(root);
+  size_t pos = 0;
+  while (pos < key.size() && node && node.IsMap()) {
+    const size_t end = key.find_first_of(".[", pos);
+    const YAML::Node& here = node;  // const lookups never add the key
+    const YAML::Node child = here[key.substr(pos, end == std::string::npos ? std::string::npos : end - pos)];
+    if (!child) break;
+    node.reset(child);
+    if (node.Mark().line >= 0) line = node.Mark().line + 1;
+    pos = end == std::string::npos ? key.size() : end;
+    while (pos < key.size() && key[pos] == '[') {
+      const size_t close = key.find(']', pos);
+      const size_t idx = std::stoul(key.substr(pos + 1, close - pos - 1));
+      if (!node.IsSequence() || idx >= node.size()) {
+        pos = key.size();
+        break;
+      }
+      node.reset(static_cast<const YAML::Node&>(node)[idx]);
+      if (node.Mark().line >= 0) line = node.Mark().line + 1;
+      pos = close + 1;
+    }
+    if (pos < key.size() && key[pos] == '.') ++pos;
+  }
+  return line;
 }
 
 YAML::Node parse_yaml_file(const std::string& file) {

@@ -57,4 +57,8 @@ class YamlMap {
 YAML::Node parse_yaml_file(const std::string& file);
 YAML::Node parse_yaml_text(const std::string& text, const std::string& name);
 
+// The line of the deepest node a key path ("vehicles[1].start", "field.x_max") reaches from
+// `root`, or `fallback` when it reaches none.
+int line_of_key_path(const YAML::Node& root, const std::string& key, int fallback = 0);
+
 }  // namespace cti

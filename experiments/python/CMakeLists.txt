@@ -1,5 +1,5 @@
-# The Python module: the extension _cti (pybind11, on the public API and the cli library's
-# commands) inside the package cti (the .py files of cti/). The build tree holds the package
+# The Python module: the extension _cti (pybind11, on the public API and the commands
+# library) inside the package cti (the .py files of cti/). The build tree holds the package
 # in build/experiments/python/cti, so that
 #   PYTHONPATH=build/experiments/python /usr/bin/python3 -c 'import cti'
 # works after `bash scripts/build.sh`; `cmake --install` puts it in
@@ -8,7 +8,7 @@ pybind11_add_module(cti_python MODULE NO_EXTRAS
   module.cpp errors.cpp scenario.cpp formulations.cpp plan.cpp simulation.cpp experiment.cpp)
 set_target_properties(cti_python PROPERTIES OUTPUT_NAME _cti LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cti)
 target_compile_options(cti_python PRIVATE ${CTI_WARNINGS})
-target_link_libraries(cti_python PRIVATE cti::cli cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(cti_python PRIVATE cti::commands cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)
 
 # The pure-Python part of the package, its subpackages (cti/figures) too, copied next to the
 # extension (configure_file re-runs when a file changes).

@@ -38,7 +38,7 @@ void bind_errors(py::module_& m) {
   g_input_error = new_exception_type(
       m, "InputError",
       "Bad input (the command line's exit 2): the message names the file or option, the line when "
-      "known, the key path and the problem. Attributes: file, line (0 when unknown), key, problem.",
+      "known, the key path and the problem. Attributes: file, line (None when unknown: a dict or an argument), key, problem.",
       PyExc_ValueError);
   g_planning_error = new_exception_type(
       m, "PlanningError",
@@ -55,7 +55,7 @@ void bind_errors(py::module_& m) {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       raise(g_input_error, e.what(),
-            {{"file", py::str(e.file())}, {"line", py::int_(e.line())}, {"key", py::str(e.key())},
+            {{"file", py::str(e.file())}, {"line", e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none())}, {"key", py::str(e.key())},
              {"problem", py::str(e.problem())}});
     } catch (const CombinationLimitError& e) {
       raise(g_combination_limit_error, e.what(),

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "experiments/cli/run_command.hpp"
+#include "experiments/commands/run_command.hpp"
 #include "experiments/python/bindings.hpp"
 
 namespace cti::python {
@@ -27,7 +27,7 @@ void bind_experiment(py::module_& m) {
   m.def(
       "_run_experiment",
       [](const std::string& experiment, const std::string& out_dir, int jobs, bool resume, bool force,
-         std::optional<size_t> max_cases, const std::string& command_line) {
+         std::optional<size_t> max_cases, std::optional<double> time_budget, const std::string& command_line) {
         RunArgs a;
         a.experiment = experiment;
         a.out_dir = out_dir;
@@ -35,12 +35,14 @@ void bind_experiment(py::module_& m) {
         a.resume = resume;
         a.force = force;
         a.max_cases = max_cases;
+        a.time_budget = time_budget;
         a.command_line = command_line;
         a.interactive = false;  // no terminal progress bar, no SIGINT handler in the interpreter
+        a.names = {"out_dir", "resume=True", "force=True"};
         return run(a);
       },
       py::arg("experiment"), py::arg("out_dir"), py::arg("jobs"), py::arg("resume"), py::arg("force"),
-      py::arg("max_cases"), py::arg("command_line"));
+      py::arg("max_cases"), py::arg("time_budget"), py::arg("command_line"));
 }
 
 }  // namespace cti::python

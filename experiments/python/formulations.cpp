@@ -44,10 +44,24 @@ void bind_formulations(py::module_& m) {
                option_value_text(o.default_value) + ">";
       });
 
+  py::class_<PlanPropertyDeclaration>(m, "PlanProperty", "A property a formulation's plans may report.")
+      .def_readonly("name", &PlanPropertyDeclaration::name)
+      .def_property_readonly("type", [](const PlanPropertyDeclaration& p) { return to_string(p.type); },
+                             "'count', 'real', 'flag' or 'text'")
+      .def_readonly("unit", &PlanPropertyDeclaration::unit)
+      .def_readonly("label", &PlanPropertyDeclaration::label, "what an axis calls it")
+      .def_readonly("description", &PlanPropertyDeclaration::description)
+      .def_readonly("per_vehicle", &PlanPropertyDeclaration::per_vehicle,
+                    "True: in each VehiclePlan.properties, not Plan.properties")
+      .def("__repr__", [](const PlanPropertyDeclaration& p) {
+        return "<cti.PlanProperty " + p.name + ": " + to_string(p.type) + ">";
+      });
+
   py::class_<Entry>(m, "Formulation", "A registered team planner.")
       .def_readonly("name", &Entry::name)
       .def_readonly("summary", &Entry::summary)
       .def_readonly("options", &Entry::options)
+      .def_readonly("properties", &Entry::properties, "what its plans may report (Plan.properties)")
       .def("__repr__", [](const Entry& e) { return "<cti.Formulation " + e.name + ">"; });
 
   m.def(

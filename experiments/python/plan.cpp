@@ -6,8 +6,7 @@
 #include <variant>
 
 #include "core/coordination/team_tot.hpp"
-#include "core/network/agreement.hpp"
-#include "experiments/cli/commands.hpp"
+#include "experiments/commands/commands.hpp"
 #include "experiments/python/bindings.hpp"
 #include "experiments/records/json_document.hpp"
 #include "experiments/records/plan_json.hpp"
@@ -147,29 +146,11 @@ py::dict timing_dict(const PlanTiming& t) {
   return d;
 }
 
-// The agreement on the team's TOT over the scenario's network (core/network/agreement.hpp),
-// as a dict; None without one (the ideal exchange, the other formulations).
-py::object agreement_object(const TeamPlan& p) {
-  if (!p.agreement) return py::none();
-  const AgreementReport& r = *p.agreement;
+// A plan's (or a vehicle plan's) properties as a dict, name -> int, float, bool or str.
+py::dict properties_dict(const PlanProperties& p) {
   py::dict d;
-  d["protocol"] = to_string(r.protocol);
-  d["rounds"] = r.rounds;
-  d["messages"] = r.messages;
-  d["receptions"] = r.receptions;
-  d["losses"] = r.losses;
-  d["bytes"] = r.bytes;
-  d["agreement_s"] = r.agreement_s;
-  d["disagreement_s"] = r.disagreement_s;
-  d["common_tot"] = r.common_tot;
-  d["components"] = r.components;
-  d["groups"] = r.groups;
-  d["unagreed"] = r.unagreed;
-  d["theta"] = py::cast(r.theta);
-  d["agreed"] = py::cast(r.agreed);
-  d["adopted_s"] = py::cast(r.adopted_s);
-  d["adopted_round"] = py::cast(r.adopted_round);
-  return std::move(d);
+  for (const auto& [name, v] : p.items()) std::visit([&, n = name.c_str()](const auto& x) { d[n] = x; }, v);
+  return d;
 }
 
 PlanHandle run_plan(const std::shared_ptr<Scenario>& scenario, const std::string& formulation,
@@ -177,9 +158,9 @@ PlanHandle run_plan(const std::shared_ptr<Scenario>& scenario, const std::string
   PlanHandle h;
   h.scenario = scenario;
   py::gil_scoped_release nogil;
-  // As `cti plan --formulation NAME --set ...` does it, so errors read the same.
-  const std::unique_ptr<Formulation> f =
-      builtin_formulations().create(formulation, formulation_settings(*scenario, settings), "--formulation");
+  // As `cti plan --formulation NAME --set ...` does it; errors name the keyword arguments.
+  const std::unique_ptr<Formulation> f = builtin_formulations().create(
+      formulation, formulation_settings(*scenario, settings, "settings"), "formulation");
   h.plan = std::make_shared<const TeamPlan>(f->plan(*scenario, PlanningState::initial(*scenario)));
   return h;
 }
@@ -257,6 +238,10 @@ void bind_plan(py::module_& m) {
                              "m: least distance to a known threat minus its lethal radius")
       .def_property_readonly("nearest_threat", [](const VehiclePlanView& v) { return v.get().nearest_threat; })
       .def_property_readonly("lethal_crossing", [](const VehiclePlanView& v) { return v.get().lethal_crossing; })
+      .def_property_readonly("adopted", [](const VehiclePlanView& v) { return v.get().adopted; },
+                             "False: the vehicle did not agree on the team's TOT in time and, on a replan, keeps its previous plan")
+      .def_property_readonly("properties", [](const VehiclePlanView& v) { return properties_dict(v.get().properties); },
+                             "what the formulation reports about this vehicle's plan, e.g. adopted_tot_s, adopted_s, adopted_round")
       .def_property_readonly("waypoints", [](const VehiclePlanView& v) { return points_array(v.get().waypoints); },
                              "(n, 2) array of the flown path's waypoints, m")
       .def_property_readonly("segments", [](const VehiclePlanView& v) { return segments_list(v.get().trajectory); },
@@ -350,12 +335,13 @@ void bind_plan(py::module_& m) {
       .def_property_readonly("communication_bytes", [](const PlanHandle& p) { return p.plan->communication_bytes; })
       .def_property_readonly("solver_calls", [](const PlanHandle& p) { return p.plan->solver_calls; })
       .def_property_readonly(
-          "agreement", [](const PlanHandle& p) { return agreement_object(*p.plan); },
-          "how the vehicles agreed on their TOTs over the scenario's network (decoupled with protocol "
-          "leader, flooding or consensus), None otherwise: a dict with protocol, rounds, messages, "
-          "receptions, losses, bytes, agreement_s [s of network time], disagreement_s [s], common_tot (every vehicle flies to one TOT), components, "
-          "groups, unagreed, and per vehicle (vehicles' order) theta [s, the TOT it adopted and flies "
-          "to], agreed, adopted_s [s after planning], adopted_round")
+          "properties", [](const PlanHandle& p) { return properties_dict(p.plan->properties); },
+          "what the formulation reports about how it planned, name -> value (cti.formulations() lists each "
+          "formulation's; e.g. decoupled with protocol leader, flooding or consensus: agreement_rounds, "
+          "agreement_s, disagreement_s, common_tot, network_*, unagreed_vehicles; centralized-enum: "
+          "combinations, combinations_evaluated, search_nodes); empty for none")
+      .def_property_readonly("agreement_s", [](const PlanHandle& p) { return p.plan->agreement_s; },
+                             "network time until every vehicle that adopts the plan holds it, s (0: planned in one place)")
       .def_property_readonly("notes", [](const PlanHandle& p) { return p.plan->notes; })
       .def_property_readonly("lethal_crossing", [](const PlanHandle& p) { return p.plan->lethal_crossing; })
       .def_property_readonly("graph_edges", [](const PlanHandle& p) { return graph_edges_array(*p.plan); },

@@ -4,6 +4,7 @@
 
 #include "core/model/input_error.hpp"
 #include "core/model/scenario_io.hpp"
+#include "core/threats/cost_balance.hpp"
 #include "experiments/python/bindings.hpp"
 #include "formulations/builtin.hpp"
 
@@ -134,6 +135,30 @@ py::dict scenario_dict(const Scenario& s) {
   return d;
 }
 
+// A section of a read-only Scenario as Python sees it: a mapping that refuses assignment
+// (types.MappingProxyType, nested sections too), so that `s.planner["k"] = 3` raises instead
+// of editing a copy; to_dict() gives dicts to edit. Lists stay lists (a section compares equal
+// to the dict it was read from).
+py::object read_only(const py::dict& d) {
+  const py::object proxy = py::module_::import("types").attr("MappingProxyType");
+  py::dict out;
+  for (const auto& [k, v] : d) {
+    if (py::isinstance<py::dict>(v)) out[k] = read_only(py::reinterpret_borrow<py::dict>(v));
+    else out[k] = v;
+  }
+  return proxy(out);
+}
+
+// Each reader warning as a Python UserWarning (so `warnings.simplefilter("error")` makes them
+// errors, like --strict). `with_lines`: false for text the package wrote from a dict, whose
+// lines mean nothing to the user.
+void warn_in_python(const Scenario& s, bool with_lines) {
+  for (InputWarning w : s.warnings) {
+    if (!with_lines) w.line = 0;
+    if (PyErr_WarnEx(PyExc_UserWarning, w.text().c_str(), 1) < 0) throw py::error_already_set();
+  }
+}
+
 }  // namespace
 
 py::dict simulation_dict(const SimulationOptions& o) {
@@ -200,13 +225,22 @@ void bind_scenario(py::module_& m) {
           "(x_min, y_min, x_max, y_max), m")
       .def_readonly("threats", &Scenario::threats)
       .def_readonly("vehicles", &Scenario::vehicles)
-      .def_property_readonly("weights", [](const Scenario& s) { return weights_dict(s.weights); })
-      .def_property_readonly("planner", [](const Scenario& s) { return planner_dict(s.planner); })
-      .def_property_readonly("simulation", [](const Scenario& s) { return simulation_dict(s.simulation); })
-      .def_property_readonly("network", [](const Scenario& s) { return network_dict(s.network); },
+      .def_property_readonly("weights", [](const Scenario& s) { return read_only(weights_dict(s.weights)); })
+      .def_property_readonly("planner", [](const Scenario& s) { return read_only(planner_dict(s.planner)); })
+      .def_property_readonly("simulation", [](const Scenario& s) { return read_only(simulation_dict(s.simulation)); })
+      .def_property_readonly("network", [](const Scenario& s) { return read_only(network_dict(s.network)); },
                              "the links the vehicles agree over (decoupled's protocols), YAML keys")
       .def_property_readonly("formulation_options",
-                             [](const Scenario& s) { return formulation_options_dict(s.formulation_options); })
+                             [](const Scenario& s) { return read_only(formulation_options_dict(s.formulation_options)); })
+      .def_property_readonly(
+          "warnings",
+          [](const Scenario& s) {
+            std::vector<std::string> out;
+            for (const InputWarning& w : s.warnings) out.push_back(w.text());
+            return out;
+          },
+          "values that are valid but probably mistakes (degrees in a radian key, a pop-up no vehicle can "
+          "detect), as `cti validate` prints them; each is also a Python UserWarning when read")
       .def("to_dict", &scenario_dict,
            "The scenario as a dict of the YAML schema (SI units, angles in radians); "
            "cti.scenario_from_dict(s.to_dict()) gives the same scenario.")
@@ -216,13 +250,22 @@ void bind_scenario(py::module_& m) {
       });
 
   m.def(
-      "load_scenario", [](const std::string& path) { return std::make_shared<Scenario>(load_scenario(path)); },
-      py::arg("path"), "Reads and validates a scenario file (YAML).");
+      "load_scenario",
+      [](const std::string& path) {
+        auto s = std::make_shared<Scenario>(load_scenario(path));
+        add_cost_balance_warnings(*s);
+        warn_in_python(*s, true);
+        return s;
+      },
+      py::arg("path"), "Reads and validates a scenario file (YAML); its warnings are UserWarnings.");
   m.def(
       "_scenario_from_text",
       [](const std::string& text, const std::string& name) {
         try {
-          return std::make_shared<Scenario>(load_scenario_from_string(text, name));
+          auto s = std::make_shared<Scenario>(load_scenario_from_string(text, name));
+          add_cost_balance_warnings(*s);
+          warn_in_python(*s, false);
+          return s;
         } catch (const InputError& e) {
           // The lines are those of text the package wrote, not the user's: only the key path
           // and the problem mean anything to them.

@@ -7,8 +7,8 @@
 
 #include "core/model/scenario_io.hpp"
 #include "core/simulation/simulator.hpp"
-#include "experiments/cli/commands.hpp"
-#include "experiments/cli/simulation_overrides.hpp"
+#include "experiments/commands/commands.hpp"
+#include "experiments/commands/simulation_overrides.hpp"
 #include "experiments/python/bindings.hpp"
 #include "experiments/replay/replay_html.hpp"
 #include "experiments/records/json_document.hpp"
@@ -113,10 +113,11 @@ py::object data_frame(const SimulationHandle& h, const std::string& table) {
 SimulationHandle run_simulation(const std::shared_ptr<Scenario>& scenario, const std::string& formulation,
                                 const std::vector<std::string>& settings, const SimulationOverrides& overrides) {
   py::gil_scoped_release nogil;
-  // As `cti simulate` does it, so errors read the same.
-  const std::unique_ptr<Formulation> f =
-      builtin_formulations().create(formulation, formulation_settings(*scenario, settings), "--formulation");
-  const SimulationOptions o = apply_simulation_overrides(scenario->simulation, overrides);
+  // As `cti simulate` does it; errors name the keyword arguments.
+  const std::unique_ptr<Formulation> f = builtin_formulations().create(
+      formulation, formulation_settings(*scenario, settings, "settings"), "formulation");
+  const SimulationOptions o =
+      apply_simulation_overrides(scenario->simulation, overrides, {"latency", "speed_scale", "noise"});
   return {std::make_shared<const SimulationResult>(simulate(*scenario, *f, o))};
 }
 

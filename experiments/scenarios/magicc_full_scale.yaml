@@ -3,11 +3,12 @@ description: >
   The paper's full-scale twin of magicc_lab: the same layout in its 63 km x 63 km battle
   area, UAVs at 121-147 m/s (the lab's 0.0096-0.0117 m/s times 12,600) with the same
   10 deg/s heading rate, so every time (TOT, detections, latency) equals the lab's.
-  Exposure scales as length / distance^4 = k^-3, so w_T is the lab's times k^3 and w_L the
-  lab's divided by k: costs, and therefore every decision, match the lab run.
+  Exposure scales as length / distance^4 = k^-3 and length as k, so the lab's weights with
+  length_scale k (w_T times k^3, w_L divided by k) make costs, and therefore every
+  decision, match the lab run.
   Generated from magicc_lab.yaml by scripts/make_scenarios.py.
 field: {x_min: 0, y_min: 0, x_max: 63000, y_max: 63000}
-weights: {w_L: 7.936507937e-05, w_T: 1.000188e+11, w_F: 0.0}
+weights: {w_L: 1, w_T: 0.05, w_F: 0.0, length_scale: 12600}
 planner: {k: 10, m: 3, exposure: three_point, allow_extension: true, boundary_edges: false}
 simulation: {control_rate_hz: 10, latency: none, seed: 1}
 threats:

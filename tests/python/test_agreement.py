@@ -1,4 +1,4 @@
-"""The decoupled formulation's agreement protocols from Python: Plan.agreement and the
+"""The decoupled formulation's agreement protocols from Python: Plan.properties and the
 scenario's network section (Scenario.network, to_dict)."""
 from __future__ import annotations
 
@@ -53,42 +53,52 @@ def test_network_round_trips_through_dicts(lossy):
 
 def test_default_protocol_has_no_agreement(lossy):
     p = cti.plan(lossy, "decoupled")
-    assert p.agreement is None
+    assert p.properties == {}
+    assert p.agreement_s == 0.0
+    assert all(v.adopted and v.properties == {} for v in p.vehicles)
+
+
+def declared(name, per_vehicle):
+    (f,) = [f for f in cti.formulations() if f.name == name]
+    return {p.name: p for p in f.properties if p.per_vehicle == per_vehicle}
 
 
 def test_flooding_over_a_lossy_network(lossy):
     p = cti.plan(lossy, "decoupled", options={"protocol": "flooding"})
-    a = p.agreement
-    assert isinstance(a, dict)
+    a = p.properties
     n = len(p.vehicles)
     assert n == len(lossy.vehicles) == 3
-    expected = {"protocol", "rounds", "messages", "receptions", "losses", "bytes", "agreement_s", "disagreement_s", "common_tot",
-                "components", "groups", "unagreed", "theta", "agreed", "adopted_s", "adopted_round"}
-    assert set(a) == expected
+    team = declared("decoupled", per_vehicle=False)
+    # Every property reported is declared, with its type; the graph is whole, so no groups.
+    assert set(a) == set(team) - {"network_groups"}
+    python_type = {"count": int, "real": float, "flag": bool, "text": str}
+    for key, value in a.items():
+        assert type(value) is python_type[team[key].type], key
     assert a["protocol"] == "flooding"
-    for key in ("theta", "agreed", "adopted_s", "adopted_round"):
-        assert isinstance(a[key], list) and len(a[key]) == n, key
-    assert all(isinstance(x, float) for x in a["theta"])
-    assert all(isinstance(x, bool) for x in a["agreed"])
-    assert a["bytes"] > 0
-    assert a["messages"] >= n
-    assert a["rounds"] >= 1
-    assert a["components"] == 1
-    assert p.communication_bytes >= a["bytes"]
-    for i, v in enumerate(p.vehicles):
-        if a["agreed"][i]:
-            assert v.arrival_time == pytest.approx(a["theta"][i], rel=1e-9, abs=0), v.id
-    assert p.tot == pytest.approx(max(a["theta"]), rel=1e-9, abs=0)
+    assert a["network_bytes"] > 0
+    assert a["network_messages"] >= n
+    assert a["agreement_rounds"] >= 1
+    assert a["network_components"] == 1
+    assert p.agreement_s == a["agreement_s"] > 0.0
+    assert p.communication_bytes >= a["network_bytes"]
+    per_vehicle = declared("decoupled", per_vehicle=True)
+    for v in p.vehicles:
+        assert set(v.properties) == set(per_vehicle), v.id
+        assert isinstance(v.adopted, bool)
+        if v.adopted:
+            assert v.arrival_time == pytest.approx(v.properties["adopted_tot_s"], rel=1e-9, abs=0), v.id
+    assert p.tot == pytest.approx(max(v.properties["adopted_tot_s"] for v in p.vehicles), rel=1e-9, abs=0)
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_perfect_network_agrees_on_the_ideal_tot(perfect, protocol):
     ideal = cti.plan(perfect, "decoupled")
-    assert ideal.agreement is None
+    assert ideal.properties == {}
     p = cti.plan(perfect, "decoupled", options={"protocol": protocol})
-    a = p.agreement
-    assert a is not None and a["protocol"] == protocol
-    assert a["losses"] == 0 and a["unagreed"] == 0 and all(a["agreed"])
+    a = p.properties
+    assert a["protocol"] == protocol
+    assert a["network_losses"] == 0 and a["unagreed_vehicles"] == 0 and a["common_tot"]
+    assert all(v.adopted for v in p.vehicles)
     assert math.isfinite(p.tot)
     assert p.tot == pytest.approx(ideal.tot, rel=1e-9, abs=0)
     for v in p.vehicles:

@@ -81,9 +81,9 @@ def axis_labels(figure):
     return [(ax.get_xlabel(), ax.get_ylabel()) for ax in figure.figure.axes if ax.get_visible() and ax.axison]
 
 
-def has_unit_or_is_dimensionless(label: str) -> bool:
-    """An axis label names its unit in brackets, or is one of the figures' dimensionless quantities."""
-    labels = {q.axis_label() for q in [*fig.METRICS.values(), *fig.VEHICLE_METRICS.values()] if not q.unit}
+def has_unit_or_is_dimensionless(label: str, exp) -> bool:
+    """An axis label names its unit in brackets, or is one of the folder's dimensionless metrics."""
+    labels = {q.axis_label() for q in [*exp.metrics.values(), *exp.vehicle_metrics.values()] if not q.unit}
     return label.endswith(")") or label in labels
 
 
@@ -150,32 +150,22 @@ def test_estimators_name_their_interval():
 
 # ---- labels ----------------------------------------------------------------------------------
 
-def cpp_metrics():
-    """(scope, name, unit) of every metric cti declares (experiments/runner/metrics.cpp)."""
-    import re
-    text = (REPO / "experiments" / "runner" / "metrics.cpp").read_text()
-    return re.findall(r'\b(team|vehicle)\("([a-z_]+)", "([^"]*)"', text)
+def result_columns(folder):
+    header = (folder / "results.csv").read_text().split("\n", 1)[0].split(",")
+    return header[header.index("wall_s") + 1: header.index("error")]
 
 
-def test_every_metric_cti_records_has_a_label_and_ctis_unit():
-    declared = cpp_metrics()
-    assert len(declared) > 40
-    for scope, name, unit in declared:
-        table = fig.METRICS if scope == "team" else {**fig.METRICS, **fig.VEHICLE_METRICS}
-        assert name in table, f"{scope} metric {name} has no label"
-        q = fig.metric_quantity(name, vehicle=scope == "vehicle")
-        if unit:
-            assert q.unit == unit, name
-            assert q.axis_label().endswith(f"({unit})"), q.axis_label()
-        elif name != "exposure":  # cti gives exposure no unit; the figures derive s m^-4 (strength 1)
-            assert q.unit == "", name
-
-
-def test_every_metric_of_the_committed_results_is_known():
-    for csv in (REPO / "results").glob("*/results.csv"):
-        header = csv.read_text().split("\n", 1)[0].split(",")
-        for m in header[header.index("wall_s") + 1: header.index("error")]:
-            assert m in fig.METRICS, f"{csv}: {m}"
+def test_every_metric_of_the_committed_results_has_ctis_label_and_unit():
+    """cti writes its metric table into each folder's manifest; every column has its entry."""
+    folders = [csv.parent for csv in (REPO / "results").glob("*/results.csv")]
+    assert len(folders) >= 8
+    for folder in folders:
+        exp = fig.Experiment(folder)
+        table = {m["name"]: m for m in exp.manifest["metrics"]["team"]}
+        for m in result_columns(folder):
+            assert m in table and table[m]["label"], f"{folder}: {m}"
+            q = exp.metric_quantity(m)
+            assert (q.label, q.unit) == (table[m]["label"], table[m]["unit"]), m
 
 
 def test_parameter_values_are_shown_with_units():
@@ -246,8 +236,25 @@ def test_cti_run_writes_pdf_and_png_figures_and_links_them(runs):
             assert_pdf_png(runs[name] / "figures" / stem)
             assert f"](figures/{stem}.png)" in summary, stem
             assert f"(figures/{stem}.pdf)" in summary, stem
-        # cti's own SVG charts are still there.
-        assert (runs[name] / "figures" / f"{stems[0]}.svg").exists()
+        # One implementation of each chart: cti draws no SVG copy of it.
+        assert not (runs[name] / "figures" / f"{stems[0]}.svg").exists()
+
+
+def test_the_figures_take_labels_and_units_from_ctis_metric_table(runs):
+    for folder in runs.values():
+        exp = fig.Experiment(folder)
+        table = exp.manifest["metrics"]
+        assert [m["name"] for m in table["team"]] == result_columns(folder)
+        for scope, vehicle in (("team", False), ("vehicle", True)):
+            assert table[scope], scope
+            for m in table[scope]:
+                assert m["label"] and m["description"], m
+                q = exp.metric_quantity(m["name"], vehicle=vehicle)
+                assert (q.label, q.unit) == (m["label"], m["unit"]), m
+                if m["unit"]:
+                    assert q.axis_label() == f"{m['label']} ({m['unit']})"
+    # A folder without a table (written before cti recorded one) labels metrics by their names.
+    assert fig.metric_quantity("plan_ms") == fig.Quantity("Plan", "ms")
 
 
 def test_chart_axes_carry_units_and_the_interval_is_stated(runs):
@@ -370,7 +377,7 @@ def test_committed_results_draw_without_touching_the_folder(name, tmp_path):
     for f in figs:
         assert_pdf_png(tmp_path / f.stem)
         for x, y in axis_labels(f):
-            assert has_unit_or_is_dimensionless(y), (f.stem, y)
+            assert has_unit_or_is_dimensionless(y, fig.Experiment(folder)), (f.stem, y)
     assert {p: p.stat().st_mtime_ns for p in folder.rglob("*")} == before
 
 

@@ -1,4 +1,5 @@
-"""Bad input raises cti.InputError with the command line's exit-2 message, word for word, and
+"""Bad input raises cti.InputError with the command line's exit-2 message, word for word (a bad
+argument named by its keyword, not its flag), and
 the key path; no plan raises cti.PlanningError with its exit-3 message."""
 from __future__ import annotations
 
@@ -70,7 +71,7 @@ def test_missing_file(cli, tmp_path):
 def problem_from_dict(d: dict) -> cti.InputError:
     with pytest.raises(cti.InputError) as e:
         cti.scenario_from_dict(d, name="mission")
-    assert e.value.file == "mission" and e.value.line == 0
+    assert e.value.file == "mission" and e.value.line is None
     assert str(e.value) == f"mission: {e.value.key}: {e.value.problem}"
     return e.value
 
@@ -114,19 +115,27 @@ def test_values_a_scenario_cannot_hold():
         cti.plan(42)
 
 
+def python_words(message: str, flag: str, argument: str) -> str:
+    """The command line's message as Python says it: the keyword argument for the flag."""
+    assert message.startswith(flag + ":"), message
+    return argument + message[len(flag):]
+
+
 def test_bad_options_read_as_the_clis(cli, magicc_lab, magicc_lab_path):
-    for args, kwargs in [
-        (["--set", "decoupled.tot_method=golden"], {"options": {"tot_method": "golden"}}),
-        (["--set", "decoupled.no_such_option=1"], {"options": {"no_such_option": 1}}),
-        (["--set", "centralized-enum.max_combinations=0"], {"settings": ["centralized-enum.max_combinations=0"]}),
-        (["--set", "decoupled"], {"settings": ["decoupled"]}),
-        (["--formulation", "nope"], {"formulation": "nope"}),
+    """The same message as the command line's, naming the keyword argument for its flag."""
+    for args, kwargs, argument in [
+        (["--set", "decoupled.tot_method=golden"], {"options": {"tot_method": "golden"}}, "settings"),
+        (["--set", "decoupled.no_such_option=1"], {"options": {"no_such_option": 1}}, "settings"),
+        (["--set", "centralized-enum.max_combinations=0"], {"settings": ["centralized-enum.max_combinations=0"]}, "settings"),
+        (["--set", "decoupled"], {"settings": ["decoupled"]}, "settings"),
+        (["--formulation", "nope"], {"formulation": "nope"}, "formulation"),
     ]:
         code, message = cli.error("plan", magicc_lab_path, *args)
         assert code == 2
         with pytest.raises(cti.InputError) as e:
             cti.plan(magicc_lab, **kwargs)
-        assert str(e.value) == message
+        assert str(e.value) == python_words(message, args[0], argument)
+        assert "--" not in str(e.value).split(":")[0]
 
 
 def test_bad_simulation_overrides_read_as_the_clis(cli, magicc_lab, magicc_lab_path, tmp_path):
@@ -142,7 +151,8 @@ def test_bad_simulation_overrides_read_as_the_clis(cli, magicc_lab, magicc_lab_p
         assert code == 2
         with pytest.raises(cti.InputError) as e:
             cti.simulate(magicc_lab, **kwargs)
-        assert str(e.value) == message
+        flag = args[0].split("=")[0]
+        assert str(e.value) == python_words(message, flag, next(iter(kwargs)))
     with pytest.raises(ValueError):
         cti.simulate(magicc_lab, seed=-1)
 
@@ -162,3 +172,27 @@ def test_bad_experiment_file(cli, tmp_path):
         cti.run_experiment(bad, tmp_path / "py")
     assert str(e.value) == message
     assert not (tmp_path / "py").exists()
+
+
+def test_probable_mistakes_are_user_warnings(tmp_path):
+    """What `cti validate` warns about is a UserWarning with the same text, and stays on the
+    scenario; a clean file warns about nothing."""
+    path = tmp_path / "degrees.yaml"
+    path.write_text(
+        "name: degrees\n"
+        "field: {x_min: 0, y_min: 0, x_max: 20, y_max: 10}\n"
+        "threats:\n"
+        "  - {id: T1, position: [10, 5], lethal_radius: 1}\n"
+        "vehicles:\n"
+        "  - {id: A, start: [1, 1], heading: 90, v_min: 1.0, v_max: 1.5, psi_dot_max_deg: 60, target: [19, 9]}\n"
+    )
+    with pytest.warns(UserWarning, match=r"degrees\.yaml:6: vehicles\[0\]\.heading: 90 rad is more than a full turn"):
+        s = cti.load_scenario(path)
+    assert len(s.warnings) == 1 and "heading_deg" in s.warnings[0]
+    d = s.to_dict()
+    d["vehicles"][0]["heading"] = 0.5
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert cti.scenario_from_dict(d).warnings == []

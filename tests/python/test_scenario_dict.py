@@ -81,3 +81,16 @@ def test_every_planner_key_survives_a_round_trip(magicc_lab):
     assert set(changed) == set(d["planner"]), "a planner key this test does not change"
     d["planner"].update(changed)
     assert cti.scenario_from_dict(d).to_dict()["planner"] == changed
+
+
+def test_sections_cannot_be_edited_in_place(magicc_lab):
+    """A Scenario is read-only: assigning into a section raises instead of editing a copy;
+    to_dict() is the copy to edit."""
+    for section in ("weights", "planner", "simulation", "network", "formulation_options"):
+        with pytest.raises(TypeError):
+            getattr(magicc_lab, section)["k"] = 3
+    with pytest.raises(TypeError):
+        magicc_lab.planner["exposure"]["rule"] = "gauss_legendre"
+    d = magicc_lab.to_dict()
+    d["planner"]["k"] = 3
+    assert cti.scenario_from_dict(d).planner["k"] == 3 and magicc_lab.planner["k"] == 10

@@ -7,21 +7,21 @@ Scenarios
     load_scenario(path) -> Scenario            a scenario file (YAML)
     scenario_from_dict(d) -> Scenario          the same schema as Python values
     Scenario.to_dict()                         back to a dict: edit it, read it again
-    Scenario.weights, planner, simulation, network, formulation_options: dicts, YAML keys
+    Scenario.weights, planner, simulation, network, formulation_options: read-only mappings, YAML keys
 
 Planning
     formulations() -> [Formulation]            name, summary, options (name, type, default,
-                                               min, max, choices, range, description)
+                                               min, max, choices, range, description),
+                                               properties (name, type, unit, description, per_vehicle)
     plan(scenario, formulation="decoupled", options={...}, settings=[...]) -> Plan
         Plan.tot [s] (as `cti plan --json`'s "tot"), team_cost, feasible_tot (k, 2),
         vehicles [VehiclePlan], coordination [CoordinationFunction], graph_edges (m, 2, 2),
-        team_cost_at(theta), timing [ms], communication_bytes, agreement, to_json()
-        Plan.agreement: None, or (decoupled with options={"protocol": "leader" | "flooding" |
-        "consensus"}, over the scenario's network) a dict: protocol, rounds, messages,
-        receptions, losses, bytes, agreement_s [s], disagreement_s [s], components, groups,
-        unagreed, and per vehicle theta [s] (the TOT it flies to), agreed, adopted_s, adopted_round
+        team_cost_at(theta), timing [ms], communication_bytes, agreement_s [s], properties, to_json()
+        Plan.properties: what the formulation reports, name -> value, as its Formulation.properties
+        declare (decoupled over a network: agreement_rounds, disagreement_s, common_tot, ...;
+        centralized-enum: combinations, combinations_evaluated, search_nodes)
         VehiclePlan: id, index, speed [m/s], cost, arrival_time [s], start_time [s], length [m],
-        waypoints (n, 2) [m], candidate, pieces, piece, segments, candidates,
+        waypoints (n, 2) [m], candidate, pieces, piece, segments, candidates, adopted, properties,
         sample(rate_hz) -> (n, 6) float64, columns TRAJECTORY_COLUMNS =
         t [s], x [m], y [m], heading [rad], turn_rate [rad/s], s [m flown]
         CoordinationFunction: phi(theta) on a number or an array, inf where no candidate can

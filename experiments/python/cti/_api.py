@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Iterable, Mapping
 from typing import Optional, Union
 
@@ -120,17 +121,33 @@ def run_experiment(
     resume: bool = False,
     force: bool = False,
     max_cases: Optional[int] = None,
+    time_budget: Optional[float] = None,
+    figures: bool = True,
 ) -> ExperimentRun:
     """Runs an experiment file as `cti run EXPERIMENT --out DIR` does and writes the same
     folder (runs.jsonl, results.csv, manifest.json, summary.md, figures/).
 
     jobs: cases at once (0: every core); resume finishes an interrupted run; force replaces
-    earlier results; max_cases runs at most that many now. Raises InputError for a bad file
+    earlier results; max_cases runs at most that many now; time_budget: seconds each case's
+    planning may take, as `--time-budget` (part of the cases' ids); figures: draw the PDF and
+    PNG figures as `cti run` does (`--no-figures` is figures=False; without matplotlib a
+    UserWarning says why, and the results are complete). Raises InputError for a bad file
     (before anything is written); a case that fails is recorded, not raised.
     """
     config, out = os.fspath(config_path), os.fspath(out_dir)
     call = f"cti.run_experiment({config!r}, {out!r}, jobs={jobs}"
     call += (", resume=True" if resume else "") + (", force=True" if force else "")
-    call += (f", max_cases={max_cases}" if max_cases is not None else "") + ")"
-    log, progress = _cti._run_experiment(config, out, jobs, resume, force, max_cases, call)
+    call += (f", max_cases={max_cases}" if max_cases is not None else "")
+    call += (f", time_budget={time_budget!r}" if time_budget is not None else "") + ")"
+    log, progress = _cti._run_experiment(config, out, jobs, resume, force, max_cases, time_budget, call)
+    if figures:
+        from .figures._packages import IMPORT_ERROR
+
+        if IMPORT_ERROR is not None:  # matplotlib or another plotting package missing
+            warnings.warn(f"no publication figures (PDF, PNG): {IMPORT_ERROR}; the results are complete", UserWarning,
+                          stacklevel=2)
+        else:
+            from .figures.cli import draw_folder
+
+            draw_folder(out)
     return ExperimentRun.read(out, log, progress)

@@ -45,7 +45,6 @@ __all__ = [
     "CONFIDENCE",
     "EXIT_MISSING_PACKAGE",
     "KNOWN_THREAT_COLOUR",
-    "METRICS",
     "PARAMETERS",
     "POPUP_COLOUR",
     "POPUP_EDGE",
@@ -55,7 +54,6 @@ __all__ = [
     "SUMMARY_BEGIN",
     "SUMMARY_END",
     "VEHICLE_COLOURS",
-    "VEHICLE_METRICS",
     "ChartSpec",
     "Estimator",
     "Experiment",
@@ -74,6 +72,7 @@ __all__ = [
     "log_t_interval",
     "main",
     "metric_quantity",
+    "metric_table",
     "parameter_quantity",
     "range_to_target",
     "snapshot_sequence",
@@ -91,7 +90,7 @@ if IMPORT_ERROR is None:
     from .folders import ChartSpec, Experiment, Simulation, is_experiment_folder, is_simulation_folder
     from .folders import _flow_text  # noqa: F401 (tests/python/test_figures.py checks it)
     from .maps import range_to_target, snapshot_sequence
-    from .quantities import (METRICS, PARAMETERS, VEHICLE_METRICS, Quantity, chart_title, metric_quantity,
+    from .quantities import (PARAMETERS, Quantity, chart_title, metric_quantity, metric_table,
                              parameter_quantity, value_label)
     from .statistics import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE, Estimator, Interval, bootstrap_interval,
                              estimator_for, log_t_interval, t_interval)

@@ -5,6 +5,7 @@ instead of failing), and matplotlib's backend is chosen before pyplot is first i
 from __future__ import annotations
 
 import os
+import sys
 
 EXIT_MISSING_PACKAGE = 3
 
@@ -15,7 +16,8 @@ try:
     import scipy.stats  # noqa: F401
     import matplotlib
 
-    if "MPLBACKEND" not in os.environ:
+    # Off-screen unless the user chose a backend (or a notebook already has pyplot running).
+    if "MPLBACKEND" not in os.environ and "matplotlib.pyplot" not in sys.modules:
         matplotlib.use("Agg")
     import matplotlib.pyplot  # noqa: F401
     import mpl_toolkits.axes_grid1.anchored_artists  # noqa: F401

@@ -13,7 +13,7 @@ from matplotlib import ticker
 from matplotlib.lines import Line2D
 
 from .folders import ChartSpec, Experiment
-from .quantities import (_facet_title, _number, _series_label, chart_title, metric_quantity, parameter_quantity,
+from .quantities import (_facet_title, _number, _series_label, chart_title, parameter_quantity,
                          value_label)
 from .statistics import BOOTSTRAP_SEED, estimator_for
 from .style import (KNOWN_THREAT_COLOUR, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS, Figure, _spans_decades, _wrap,
@@ -70,7 +70,7 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
     log_y = spec.log_y or _spans_decades(all_y)
     log_x = spec.log_x and x_numeric
     est = estimator_for(exp.statistic, log_y)
-    quantity = metric_quantity(spec.y)
+    quantity = exp.metric_quantity(spec.y)
 
     ncols = min(len(facets), 4)
     nrows = math.ceil(len(facets) / ncols)
@@ -184,7 +184,7 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
     if any(sr.gaps for sr in series):
         note += f" ×: the group has no value ({'; '.join(sorted(reasons))})."
     legend_title = parameter_quantity(colour_key).axis_label() if colour_key else None
-    title = chart_title(spec.y, spec.x, colour_key, facet_keys)
+    title = chart_title(quantity, spec.x, colour_key, facet_keys)
     _finish(fig, axes, handles, legend_title, title, note, multi=len(facets) > 1)
     return Figure(spec.name, f"{title}. {note}", fig)
 
@@ -305,7 +305,7 @@ def vehicle_distribution(exp: Experiment, metric: str, reference: tuple[float, s
         v = v.assign(mc_seed=v["mc_seed"].astype(str))
         keys = ["mc_seed"]
         groups = [{"mc_seed": s} for s in dict.fromkeys(v["mc_seed"])]
-    quantity = metric_quantity(metric, vehicle=True)
+    quantity = exp.metric_quantity(metric, vehicle=True)
     allv = v[col].to_numpy(dtype=float)
     if log_y is None:
         log_y = _spans_decades(allv, 2.0)

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .quantities import _length_text
+from .quantities import Quantity, _length_text, metric_quantity, metric_table
 from .style import VEHICLE_COLOURS
 
 
@@ -72,6 +72,11 @@ class Experiment:
         self._raw: dict = yaml.load(text, Loader=yaml.BaseLoader) or {}  # scalars as written
         manifest = self.folder / "manifest.json"
         self.manifest: dict = json.loads(manifest.read_text(encoding="utf-8")) if manifest.exists() else {}
+        # What cti calls each metric, from the table it recorded them by (none in folders
+        # written before the manifest carried it: labels then come from the names).
+        table = self.manifest.get("metrics", {})
+        self.metrics = metric_table(table.get("team", []))
+        self.vehicle_metrics = metric_table(table.get("vehicle", []))
         self.name: str = self.config.get("name", self.folder.name)
         self.mode: str = self.config.get("mode", "simulate")
         self.statistic: str = self.config.get("statistic", "mean_std")
@@ -92,6 +97,10 @@ class Experiment:
                 values = [p[j] if len(keys) > 1 else p for p in points]
                 out[key] = list(dict.fromkeys(_flow_text(v) for v in values))
         return out
+
+    def metric_quantity(self, name: str, vehicle: bool = False) -> Quantity:
+        """A metric as an axis shows it: label and unit as cti recorded it."""
+        return metric_quantity(name, self.vehicle_metrics if vehicle else self.metrics)
 
     def key_values(self, key: str) -> list[str]:
         """The values a group key takes, in the order the experiment file lists them."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Iterable, Mapping, Sequence
 
 
 @dataclass(frozen=True)
@@ -21,80 +21,6 @@ class Quantity:
 
     def axis_label(self) -> str:
         return f"{self.label} ({self.unit})" if self.unit else self.label
-
-
-# cti's metrics (experiments/runner/metrics.cpp) with the units they are recorded in.
-METRICS: dict[str, Quantity] = {
-    # plan mode, team
-    "team_cost": Quantity("Team cost J (dimensionless)"),
-    "tot_s": Quantity("Time over target θ*", "s"),
-    "tot_spread_s": Quantity("TOT spread (latest − earliest arrival)", "s"),
-    "plan_ms": Quantity("Plan time", "ms"),
-    "graph_ms": Quantity("Road-graph time", "ms"),
-    "paths_ms": Quantity("k-best paths time", "ms"),
-    "coordination_ms": Quantity("Coordination time", "ms"),
-    "trajectory_ms": Quantity("Trajectory time", "ms"),
-    "check_ms": Quantity("Plan-check time", "ms"),
-    "peak_mb": Quantity("Peak memory added by the plan", "MB"),
-    "search_ms": Quantity("Team-level step time", "ms"),
-    "communication_bytes": Quantity("Data communicated", "bytes"),
-    "solver_calls": Quantity("Solver calls"),
-    "combinations": Quantity("Combinations spanned"),
-    "combinations_evaluated": Quantity("Combinations solved (Ipopt)"),
-    "search_nodes": Quantity("Search-tree nodes"),
-    "extended_vehicles": Quantity("Vehicles with loiter loops"),
-    "team_exposure": Quantity("Spatial exposure of the planned paths ∫Σ s/d⁴ ds"),
-    "length_matched_vehicles": Quantity("Vehicles with length-matched paths"),
-    "agreement_rounds": Quantity("Network rounds to agree"),
-    "agreement_s": Quantity("Network time to agree", "s"),
-    "disagreement_s": Quantity("Disagreement (max − min adopted TOT)", "s"),
-    "network_messages": Quantity("Messages transmitted"),
-    "network_loss_share": Quantity("Receptions lost (fraction)"),
-    "unagreed_vehicles": Quantity("Vehicles that did not agree"),
-    "network_components": Quantity("Groups of the communication graph"),
-    "vehicles": Quantity("Vehicles"),
-    "threats": Quantity("Known threats"),
-    # simulate mode, team
-    "tot_error_max_s": Quantity("Largest |arrival − planned TOT|", "s"),
-    "arrival_max_s": Quantity("Last arrival", "s"),
-    "planned_tot_s": Quantity("Initial planned TOT", "s"),
-    "final_planned_tot_s": Quantity("Final planned TOT", "s"),
-    "all_arrived": Quantity("Missions with every vehicle arrived (fraction)"),
-    "hits": Quantity("Threat hits per mission"),
-    "vehicles_hit": Quantity("Vehicles hit per mission"),
-    "exposure": Quantity("Time exposure ∫Σ s/d⁴ dt", "s m⁻⁴"),
-    "min_threat_distance": Quantity("Closest approach to a threat centre", "m"),
-    "flown_length": Quantity("Flown length", "m"),
-    "replans": Quantity("Replans per mission"),
-    "replan_failures": Quantity("Failed replans per mission"),
-    "planner_ms_initial": Quantity("Initial plan time", "ms"),
-    "planner_ms_mean": Quantity("Replan time, mean", "ms"),
-    "planner_ms_max": Quantity("Replan time, max", "ms"),
-    "latency_s_mean": Quantity("Planning latency, mean", "s"),
-    "latency_s_max": Quantity("Planning latency, max", "s"),
-    "kept_previous_plans": Quantity("Vehicles that flew on their previous plan (per replan)"),
-    "agreement_s_max": Quantity("Network time to agree on a replan, max", "s"),
-}
-
-
-# Per-vehicle metrics where they differ from the team ones of the same name (simulate mode's,
-# then plan mode's; a plan's per-vehicle exposure is spatial, and not drawn).
-VEHICLE_METRICS: dict[str, Quantity] = {
-    "arrival_time_s": Quantity("Arrival time", "s"),
-    "planned_tot_s": Quantity("Planned TOT", "s"),
-    "tot_error_s": Quantity("|Arrival − planned TOT|", "s"),
-    "miss_distance": Quantity("Miss distance", "m"),
-    "exposure": Quantity("Time exposure ∫Σ s/d⁴ dt", "s m⁻⁴"),
-    "min_threat_distance": Quantity("Closest approach to a threat centre", "m"),
-    "hits": Quantity("Threat hits"),
-    "flown_length": Quantity("Flown length", "m"),
-    "tot_s": Quantity("Planned arrival", "s"),
-    "speed": Quantity("Planned speed", "m/s"),
-    "length": Quantity("Planned length", "m"),
-    "cost": Quantity("Cost (dimensionless)"),
-    "candidate": Quantity("Chosen candidate path (index)"),
-    "extended": Quantity("Path lengthened by loiter loops (1 = yes)"),
-}
 
 
 # Experiment parameters (key paths): label, unit, and how a value is shown on an axis.
@@ -117,15 +43,20 @@ PARAMETERS: dict[str, Quantity] = {
 _SUFFIX_UNITS = [("_ms", "ms"), ("_s", "s"), ("_bytes", "bytes"), ("_m", "m")]
 
 
-def metric_quantity(name: str, vehicle: bool = False) -> Quantity:
-    """The axis quantity of a metric; an unknown one is labelled from its name and unit suffix."""
-    table = {**METRICS, **VEHICLE_METRICS} if vehicle else METRICS
-    if name in table:
+def metric_quantity(name: str, table: Mapping[str, Quantity] | None = None) -> Quantity:
+    """The axis quantity of a metric: from `table` (a results folder's own, as cti recorded it:
+    Experiment.metric_quantity), else labelled from its name and unit suffix."""
+    if table and name in table:
         return table[name]
     for suffix, unit in _SUFFIX_UNITS:
         if name.endswith(suffix):
             return Quantity(name[: -len(suffix)].replace("_", " ").capitalize(), unit)
     return Quantity(name.replace("_", " ").capitalize())
+
+
+def metric_table(entries: Iterable[Mapping[str, str]]) -> dict[str, Quantity]:
+    """A manifest's metric table (name, unit, label per metric) as quantities."""
+    return {e["name"]: Quantity(e.get("label") or metric_quantity(e["name"]).label, e.get("unit", "")) for e in entries}
 
 
 def parameter_quantity(key: str) -> Quantity:
@@ -165,13 +96,13 @@ def _number(text: str) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def chart_title(y: str, x: str, colour_key: str | None, facet_keys: Sequence[str]) -> str:
+def chart_title(y: Quantity, x: str, colour_key: str | None, facet_keys: Sequence[str]) -> str:
     """"Plan time against team size N, per planner, one panel per k": what the chart shows, from
-    its keys (the experiment file's own title describes cti's SVG, whose encoding differs)."""
+    its metric's quantity and its keys."""
     def name(q: Quantity) -> str:
         return _without_brackets(q.label)
 
-    title = f"{name(metric_quantity(y))} against {_lower_first(name(parameter_quantity(x)))}"
+    title = f"{name(y)} against {_lower_first(name(parameter_quantity(x)))}"
     if colour_key:
         title += f", per {_lower_first(name(parameter_quantity(colour_key)))}"
     if facet_keys:
