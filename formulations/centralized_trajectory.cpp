@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/model/interrupt.hpp"
 #include "core/model/input_error.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/candidate_stage.hpp"
@@ -164,10 +165,12 @@ class JointPasses {
   }
 
   void run(const Deadline& deadline) {
+    ipopt_.stop = [] { return interrupt_requested(); };  // a Ctrl-C mid-solve
     while (passes < o_.max_passes && wants_another_pass()) {
       deadline.check("joint NLP");
       if (!pass()) break;
     }
+    check_interrupt("joint NLP", deadline.elapsed_s());  // a solve the interrupt stopped is no result
   }
 
   // Results.

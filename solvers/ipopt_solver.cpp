@@ -278,8 +278,8 @@ ProblemData read_problem(const NlpProblem& problem) {
 
 class TnlpAdapter : public Ipopt::TNLP {
  public:
-  TnlpAdapter(const NlpProblem& problem, ProblemData data)
-      : problem_(problem), d_(std::move(data)), x_(d_.n), lambda_(d_.m), out_(d_.n) {}
+  TnlpAdapter(const NlpProblem& problem, ProblemData data, std::function<bool()> stop)
+      : problem_(problem), d_(std::move(data)), x_(d_.n), lambda_(d_.m), out_(d_.n), stop_(std::move(stop)) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -393,6 +393,7 @@ class TnlpAdapter : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    if (stop_ && stop_()) return false;  // the caller's stop (User_Requested_Stop)
     return !threw_;  // a failed evaluation is not a line-search retry: stop
   }
 
@@ -427,6 +428,7 @@ class TnlpAdapter : public Ipopt::TNLP {
   const NlpProblem& problem_;
   ProblemData d_;
   Eigen::VectorXd x_, lambda_, out_;
+  std::function<bool()> stop_;
 
   bool finalized_ = false;
   bool threw_ = false;
@@ -570,7 +572,7 @@ NlpSolution solve_with_ipopt(const NlpProblem& problem, const IpoptOptions& opti
     return give_up(SolverStatus::InvalidInput, "Ipopt rejected option(s):" + rejected);
   }
 
-  TnlpAdapter* adapter = new TnlpAdapter(problem, std::move(data));
+  TnlpAdapter* adapter = new TnlpAdapter(problem, std::move(data), options.stop);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = adapter;  // owns adapter
 
   Ipopt::ApplicationReturnStatus status;

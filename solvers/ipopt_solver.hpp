@@ -2,6 +2,7 @@
 // Solves an NlpProblem with Ipopt (interior point, MUMPS). Ipopt's headers stay in the .cpp.
 #include <Eigen/Core>
 
+#include <functional>
 #include <string>
 
 #include "solvers/nlp_problem.hpp"
@@ -15,6 +16,9 @@ struct IpoptOptions {
   int max_iter = 500;
   int print_level = 0;  // 0: no console output at all; 1..12 as Ipopt's print_level
   std::string linear_solver = "mumps";
+  // Polled once per iteration; true stops the solve (User_Requested_Stop, so Failed): how a
+  // Ctrl-C or a deadline reaches into a long solve. Empty: never stops early.
+  std::function<bool()> stop;
 
   bool IsValid(std::string* why) const;
 };

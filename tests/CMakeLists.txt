@@ -69,6 +69,7 @@ cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integrati
 cti_add_test(test_completeness test_completeness.cpp LABEL integration SLOW Completeness.NoSafePathRefusalsAreConfirmedByAnIndependentSearch
              Completeness.NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength)
 cti_add_test(test_per_vehicle test_per_vehicle.cpp LABEL unit)
+cti_add_test(test_interrupt test_interrupt.cpp LABEL integration)
 cti_add_test(test_agreement test_agreement.cpp LABEL integration)
 cti_add_test(test_input_cases test_input_cases.cpp LABEL integration)
 target_link_libraries(test_per_vehicle PRIVATE TBB::tbb)
@@ -101,6 +102,7 @@ if(CTI_BUILD_PYTHON)
   cti_add_python_test(test_simulate_matches_cli.py integration)
   cti_add_python_test(test_run_experiment.py integration)
   cti_add_python_test(test_runtime.py integration)
+  cti_add_python_test(test_interrupt.py integration)
   cti_add_python_test(test_example.py slow)  # matplotlib and four missions: about 6 s
 endif()
 

@@ -8,7 +8,7 @@ add_custom_target(cti_build_info
 # yaml_fields.hpp is for cti's own readers (scenarios, experiments): not installed, so that
 # yaml-cpp stays out of the public headers.
 cti_add_library(model INSTALL INTERNAL_HEADERS yaml_fields.hpp scenario_warnings.hpp
-  SOURCES deadline.cpp geometry.cpp formulation_setting.cpp nearest_name.cpp number_text.cpp random_scenario.cpp
+  SOURCES deadline.cpp geometry.cpp interrupt.cpp formulation_setting.cpp nearest_name.cpp number_text.cpp random_scenario.cpp
           scenario.cpp scenario_io.cpp scenario_warnings.cpp yaml_fields.cpp ${build_info}
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp fmt::fmt)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/interrupt.hpp"
 #include "core/model/planning_error.hpp"
 
 namespace cti {
@@ -16,6 +17,7 @@ bool Deadline::expired() const { return budget_s_ > 0.0 && Clock::now() >= end_;
 double Deadline::elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
 void Deadline::check(const char* stage, const std::string& vehicle) const {
+  if (interrupt_requested()) check_interrupt(stage, elapsed_s());
   if (!expired()) return;
   const double elapsed = elapsed_s();
   throw TimeBudgetExceeded(

@@ -1,6 +1,7 @@
 #pragma once
 // The wall-clock end of one planning call (planner.time_budget_s). Stages poll it between
-// units of work; past it, check() throws TimeBudgetExceeded saying how far planning got.
+// units of work; past it, check() throws TimeBudgetExceeded saying how far planning got, and
+// after a Ctrl-C (interrupt.hpp) it throws Interrupted, budget or none.
 #include <chrono>
 #include <string>
 
@@ -13,6 +14,7 @@ class Deadline {
   // Expires `budget_s` seconds from now; 0 means no budget.
   explicit Deadline(double budget_s);
 
+  // No budget (check() still polls for an interrupt).
   bool unlimited() const { return budget_s_ <= 0.0; }
   bool expired() const;
   double budget_s() const { return budget_s_; }

@@ -23,7 +23,7 @@ CandidateStage build_candidate_stage(const Scenario& s, const PlanningState& sta
     const auto interrupt = [&] { deadline.check("candidate paths", s.vehicles[i].id); };
     interrupt();
     st.candidates[i] = diverse_candidate_paths(st.graph, static_cast<int>(i), s.planner.k, s.planner.candidate_overlap,
-                                               nullptr, deadline.unlimited() ? std::function<void()>() : interrupt);
+                                               nullptr, interrupt);
   }, worth_parallel(s.vehicles.size(), state.known_threats.size()));
   const auto t2 = clock::now();
   st.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -187,7 +187,7 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
       const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
       routes[i] = add_loiter_route_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
                                              stage.candidates[i], tc.functions[i],
-                                             deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]);
+                                             interrupt, &left[i]);
     }, parallel);
     std::string routed;
     for (size_t i = 0; i < s.vehicles.size(); ++i)
@@ -207,7 +207,7 @@ std::string search_for_timing(const Scenario& s, const PlanningState& state, Can
     const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
     timed[i].add(add_timed_route_candidates(s, static_cast<int>(i), state.vehicles[i], state.time, env, lengths,
                                             stage.candidates[i], tc.functions[i],
-                                            deadline.unlimited() ? std::function<void()>() : interrupt, &left[i]));
+                                            interrupt, &left[i]));
   };
   for (int round = 0; round < 2 && team_feasible_set(tc.functions).empty() && s.planner.fallback_search; ++round) {
     std::vector<std::vector<Interval>> lengths(s.vehicles.size());
@@ -292,7 +292,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   tc.functions.resize(s.vehicles.size());
   for_each_vehicle(s.vehicles.size(), [&](size_t i) {
     CoordinationOptions own = o;
-    if (!deadline.unlimited()) own.interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
+    own.interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
     tc.functions[i] = build_coordination_function(
         static_cast<int>(i), s.vehicles[i], state.vehicles[i], state.time, stage.candidates[i],
         cost_parameters(s, s.vehicles[i]), env, own, &tc.rejected[i]);
@@ -303,7 +303,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
   // the plan it had without them.
   const auto own_options = [&](size_t i) {
     CoordinationOptions own = o;
-    if (!deadline.unlimited()) own.interrupt = [&, i] { deadline.check(kStage, s.vehicles[i].id); };
+    own.interrupt = [&, i] { deadline.check(kStage, s.vehicles[i].id); };
     return own;
   };
   tc.fallback.assign(s.vehicles.size(), {});
@@ -312,7 +312,7 @@ TeamCoordination build_team_coordination(const Scenario& s, const PlanningState&
     const auto interrupt = [&] { deadline.check(kStage, s.vehicles[i].id); };
     tc.fallback[i] = add_fallback_candidate(s, static_cast<int>(i), state.vehicles[i], state.time, env,
                                             stage.candidates[i], tc.functions[i],
-                                            deadline.unlimited() ? std::function<void()>() : interrupt);
+                                            interrupt);
     if (tc.functions[i].pieces().empty()) add_alternatives(s, i, state, stage, env, own_options(i), tc);
   }, parallel);
   std::string no_safe, searched;

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "core/model/interrupt.hpp"
 #include "core/threats/exposure.hpp"
 #include "core/model/input_error.hpp"
 #include "core/model/input_limits.hpp"
@@ -171,6 +172,7 @@ class MissionRun {
     std::vector<Vec2> measured(n);
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * dt;
+      if ((k & 63) == 0) check_interrupt("simulation");  // Ctrl-C; 64 steps take well under a millisecond
       for (size_t i = 0; i < n; ++i)
         if (runs_[i].active) measured[i] = measure(runs_[i].state.position);
 
@@ -377,6 +379,8 @@ class MissionRun {
       if (!pr.plan->notes.empty()) ev.message += (ev.message.empty() ? "" : "; ") + pr.plan->notes;
     } catch (const InputError&) {
       throw;  // a configuration problem, not a planning outcome
+    } catch (const Interrupted&) {
+      throw;  // Ctrl-C ends the flight, not the replan alone
     } catch (const PlanningError& e) {
       ev.status = ReplanStatus::NoPlan;
       ev.message = e.what();

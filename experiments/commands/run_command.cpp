@@ -21,6 +21,7 @@
 
 #include "core/model/input_error.hpp"
 #include "core/model/input_limits.hpp"
+#include "core/model/interrupt.hpp"
 #include "core/model/version.hpp"
 #include "experiments/commands/publication_figures.hpp"
 #include "experiments/runner/experiment.hpp"
@@ -70,20 +71,30 @@ std::string clock_text(double s) {
 
 // ---- Ctrl-C or SIGTERM (a launcher's or a batch system's stop): the first one stops starting
 // cases, the second one ends the process. Every case recorded stays recorded either way.
+// Ctrl-C, a person waiting, also stops the running cases at once (interrupt.hpp; they run
+// again on --resume); SIGTERM, which a batch system sends ahead of its time limit, lets them
+// finish. Under MPI every rank lets its cases finish (a rank's cases come back to rank 0).
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_interrupts{0};
 std::atomic<bool> g_quiet{false};  // the other ranks of an MPI launch: rank 0 speaks for them
+std::atomic<bool> g_interrupt_cases{false};  // Ctrl-C stops the running cases too
 
 extern "C" void on_interrupt(int sig) {
   if (g_interrupts.fetch_add(1) == 0) {
     g_stop = true;
+    if (sig == SIGINT && g_interrupt_cases) request_interrupt();
     if (g_quiet) return;
-    const char msg_int[] = "\ninterrupt: finishing the running cases, then stopping (Ctrl-C again to abort now)\n";
+    const char msg_int[] =
+        "\ninterrupt: stopping the running cases (--resume runs them); every case recorded so far is kept "
+        "(Ctrl-C again to abort now)\n";
+    const char msg_int_finish[] = "\ninterrupt: finishing the running cases, then stopping (Ctrl-C again to abort now)\n";
     const char msg_term[] =
         "\nterminated (SIGTERM): starting no further case; every case recorded so far is kept, and --resume "
         "finishes the run\n";
-    const bool term = sig == SIGTERM;
-    const ssize_t ignored = ::write(STDERR_FILENO, term ? msg_term : msg_int, term ? sizeof msg_term - 1 : sizeof msg_int - 1);
+    const bool term = sig == SIGTERM, stop_cases = g_interrupt_cases;
+    const char* msg = term ? msg_term : stop_cases ? msg_int : msg_int_finish;
+    const size_t len = term ? sizeof msg_term - 1 : stop_cases ? sizeof msg_int - 1 : sizeof msg_int_finish - 1;
+    const ssize_t ignored = ::write(STDERR_FILENO, msg, len);
     (void)ignored;
   } else {
     std::signal(sig, SIG_DFL);
@@ -93,10 +104,12 @@ extern "C" void on_interrupt(int sig) {
 
 class InterruptGuard {
  public:
-  explicit InterruptGuard(bool active) : active_(active) {
+  InterruptGuard(bool active, bool interrupt_cases) : active_(active) {
     if (!active_) return;
     g_stop = false;
     g_interrupts = 0;
+    g_interrupt_cases = interrupt_cases;
+    clear_interrupt();
     struct sigaction sa {};
     sa.sa_handler = on_interrupt;
     sigemptyset(&sa.sa_mask);
@@ -107,6 +120,7 @@ class InterruptGuard {
     if (!active_) return;
     ::sigaction(SIGINT, &old_int_, nullptr);
     ::sigaction(SIGTERM, &old_term_, nullptr);
+    clear_interrupt();
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
@@ -303,7 +317,7 @@ int default_jobs(const Cluster* cluster) {
 // A rank other than 0: run the cases rank 0 hands out, quietly (rank 0 reports the run).
 int run_as_worker(const RunArgs& a, const Experiment& e, const std::vector<ExperimentCase>& cases, Cluster& cluster) {
   g_quiet = true;
-  const InterruptGuard guard(a.interactive);
+  const InterruptGuard guard(a.interactive, false);
   cluster.work(e, cases, a.jobs > 0 ? a.jobs : default_jobs(&cluster), a.rank_timeout_s);
   return kExitOk;
 }
@@ -385,7 +399,7 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   ensure_directory(a.out_dir);
   const OutputFolderLock lock(a.out_dir);
   o.lock = &lock;
-  const InterruptGuard guard(a.interactive);
+  const InterruptGuard guard(a.interactive, !cluster);
   Progress progress(io.err, a.interactive && ::isatty(STDERR_FILENO) != 0);
   o.stop = a.interactive ? &g_stop : nullptr;
   // The header once the output folder is accepted: a refused run prints no results.
@@ -398,7 +412,10 @@ int cmd_run(const RunArgs& a, CommandIo io) {
     io.out.flush();
     progress.start(to_run, done, total);
   };
-  o.on_case_done = [&](const CaseProgress& p) { progress.case_done(p); };
+  o.on_case_done = [&](const CaseProgress& p) {
+    progress.case_done(p);
+    if (a.on_case_done) a.on_case_done(p);
+  };
   std::unique_ptr<RemoteCaseRunners> remote = cluster ? cluster->runners(a.rank_timeout_s) : nullptr;
   o.remote = remote.get();
   o.on_note = [&](const std::string& note) {
@@ -426,7 +443,9 @@ int cmd_run(const RunArgs& a, CommandIo io) {
   write_report(in, a.out_dir);
   // After the report: figures.py reads the finished result files and links its figures from
   // summary.md. Whatever happens to it, the results above are complete.
-  if (a.publication_figures) {
+  if (a.publication_figures && out.interrupted) {
+    fmt::print(io.err, "note: interrupted, so no publication figures; --resume finishes the run and draws them\n");
+  } else if (a.publication_figures) {
     const FiguresOutcome fig = make_publication_figures(a.out_dir);
     switch (fig.status) {
       case FiguresOutcome::Status::Made:
@@ -458,8 +477,10 @@ int cmd_run(const RunArgs& a, CommandIo io) {
              cluster ? fmt::format(" on each of {} ranks", cluster->size()) : std::string(), out.failed,
              out.not_run ? fmt::format(", {} not run (beyond a search limit)", out.not_run) : std::string(), a.out_dir);
   if (!out.complete())
-    fmt::print(io.out, "incomplete: finish with `cti run {} --out {} --resume`\n", a.experiment, a.out_dir);
-  return a.interactive && g_stop ? kExitInterrupted : kExitOk;
+    fmt::print(io.out, "incomplete: finish with {}\n",
+               a.resume_hint.empty() ? fmt::format("`cti run {} --out {} --resume`", a.experiment, a.out_dir)
+                                     : a.resume_hint);
+  return (a.interactive && g_stop) || out.interrupted ? kExitInterrupted : kExitOk;
 }
 
 }  // namespace cti

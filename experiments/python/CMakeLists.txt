@@ -5,7 +5,7 @@
 # works after `bash scripts/build.sh`; `cmake --install` puts it in
 # <prefix>/${CTI_PYTHON_INSTALL_DIR}/cti, next to nothing else it needs but the cti libraries.
 pybind11_add_module(cti_python MODULE NO_EXTRAS
-  module.cpp errors.cpp scenario.cpp formulations.cpp plan.cpp simulation.cpp experiment.cpp)
+  module.cpp errors.cpp interrupt_scope.cpp scenario.cpp formulations.cpp plan.cpp simulation.cpp experiment.cpp)
 set_target_properties(cti_python PROPERTIES OUTPUT_NAME _cti LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cti)
 target_compile_options(cti_python PRIVATE ${CTI_WARNINGS})
 target_link_libraries(cti_python PRIVATE cti::commands cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)

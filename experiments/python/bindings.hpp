@@ -4,6 +4,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <signal.h>
+
 #include <memory>
 #include <vector>
 
@@ -22,6 +24,24 @@ void bind_formulations(py::module_& m);  // formulations(), set_threads()
 void bind_plan(py::module_& m);          // plan(), Plan, VehiclePlan, CoordinationFunction
 void bind_simulation(py::module_& m);    // simulate(), SimulationResult
 void bind_experiment(py::module_& m);    // run_experiment()
+
+// For a call that runs with the GIL released: while it lives (made with the GIL held, on the
+// main thread), Ctrl-C asks cti to stop (core/model/interrupt.hpp) instead of waiting for the
+// call to return; the call then throws Interrupted, which Python sees as KeyboardInterrupt.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  // Whether a Ctrl-C came, forgetting it: for a call that stops and returns instead of
+  // throwing (run_experiment), which raises KeyboardInterrupt itself.
+  bool take();
+
+ private:
+  bool active_ = false;
+  struct sigaction previous_ {};
+};
 
 // A team plan with the scenario it was planned for. Every view of a plan (its vehicles, its
 // coordination functions) holds one, so a view outlives the Plan object it came from.

@@ -3,6 +3,7 @@
 #include <Python.h>
 
 #include "core/model/input_error.hpp"
+#include "core/model/interrupt.hpp"
 #include "core/model/planning_error.hpp"
 #include "core/planning/combination_limit_error.hpp"
 #include "experiments/python/bindings.hpp"
@@ -62,6 +63,8 @@ void bind_errors(py::module_& m) {
             {{"combinations", py::float_(e.combinations())}, {"limit", py::float_(e.limit())}});
     } catch (const PlanningError& e) {
       raise(g_planning_error, e.what(), {});
+    } catch (const Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());  // Ctrl-C (InterruptScope)
     }
   });
 }

@@ -157,6 +157,7 @@ PlanHandle run_plan(const std::shared_ptr<Scenario>& scenario, const std::string
                     const std::vector<std::string>& settings) {
   PlanHandle h;
   h.scenario = scenario;
+  const InterruptScope ctrl_c;  // outlives nogil: it needs the GIL
   py::gil_scoped_release nogil;
   // As `cti plan --formulation NAME --set ...` does it; errors name the keyword arguments.
   const std::unique_ptr<Formulation> f = builtin_formulations().create(

@@ -27,9 +27,11 @@ struct SimulationHandle {
 };
 
 // One row of the samples array: a vehicle at a control tick.
+// Its vehicle is an index (vehicle_index), so that the array stays numeric; everywhere a
+// column is called `vehicle` (events, the DataFrames, the CSV files) it holds the vehicle's id.
 struct SampleRow {
   double time;
-  std::int32_t vehicle;
+  std::int32_t vehicle_index;
   double x, y, heading, speed, desired_x, desired_y, range_to_target;
   bool in_latency;
 };
@@ -112,6 +114,7 @@ py::object data_frame(const SimulationHandle& h, const std::string& table) {
 
 SimulationHandle run_simulation(const std::shared_ptr<Scenario>& scenario, const std::string& formulation,
                                 const std::vector<std::string>& settings, const SimulationOverrides& overrides) {
+  const InterruptScope ctrl_c;  // outlives nogil: it needs the GIL
   py::gil_scoped_release nogil;
   // As `cti simulate` does it; errors name the keyword arguments.
   const std::unique_ptr<Formulation> f = builtin_formulations().create(
@@ -124,7 +127,7 @@ SimulationHandle run_simulation(const std::shared_ptr<Scenario>& scenario, const
 }  // namespace
 
 void bind_simulation(py::module_& m) {
-  PYBIND11_NUMPY_DTYPE(SampleRow, time, vehicle, x, y, heading, speed, desired_x, desired_y, range_to_target,
+  PYBIND11_NUMPY_DTYPE(SampleRow, time, vehicle_index, x, y, heading, speed, desired_x, desired_y, range_to_target,
                        in_latency);
 
   using H = SimulationHandle;
@@ -137,7 +140,8 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly(
           "samples", [](const H& h) { return samples_array(*h.result); },
           "structured array, one row per vehicle per control tick (time-ordered, vehicle order within a "
-          "tick): time [s], vehicle (index into scenario.vehicles), x, y [m], heading [rad], speed [m/s], "
+          "tick): time [s], vehicle_index (into scenario.vehicles: scenario.vehicles[i].id is the id that "
+          "events and to_dataframe('samples') call vehicle), x, y [m], heading [rad], speed [m/s], "
           "desired_x, desired_y [m], range_to_target [m], in_latency (bool)")
       .def_property_readonly(
           "events", [](const H& h) { return events_array(*h.result); },

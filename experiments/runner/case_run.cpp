@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/model/interrupt.hpp"
 #include "core/planning/combination_limit_error.hpp"
 #include "core/planning/formulation.hpp"
 #include "core/planning/plan_failure.hpp"
@@ -101,6 +102,8 @@ CaseOutput run_case_output(const Experiment& e, const ExperimentCase& c, const s
     r.error = std::string("not run: ") + ex.what();
     r.metrics = {{"combinations", ex.combinations()}};
     r.vehicles.clear();
+  } catch (const Interrupted&) {
+    throw;  // Ctrl-C: the case is not recorded, and a resumed run runs it
   } catch (...) {
     r.error = plan_failure_message(std::current_exception());
   }

@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/interrupt.hpp"
 #include "core/model/input_error.hpp"
 #include "experiments/records/output_files.hpp"
 #include "experiments/records/run_record_json.hpp"
@@ -261,6 +262,8 @@ void run_local_jobs(const Experiment& e, const std::vector<ExperimentCase>& case
         // Peak memory is the case's only when nothing else runs in this process (rank 0's
         // serving thread allocates only the records and files that come back).
         queue.record(run_case_output(e, c, queue.figure_kinds(c.index), jobs == 1));
+      } catch (const Interrupted&) {
+        return;  // Ctrl-C: this case stays pending (the queue hands out no further case)
       } catch (...) {
         error.raise(std::current_exception());
         return;
@@ -303,6 +306,7 @@ void run_with_remote_runners(const Experiment& e, const std::vector<ExperimentCa
 // The outcome's records (in case order) and counts once the session's cases are run.
 void finish_outcome(Recorded& done, size_t to_run, Clock::time_point t_start, RunOutcome& out) {
   out.stopped = out.ran < to_run;
+  out.interrupted = interrupt_requested();
   for (auto& r : done)
     if (r) out.records.push_back(std::move(*r));
   out.failed = out.not_run = 0;
@@ -350,7 +354,7 @@ RunOutcome run_experiment(const Experiment& e, const std::vector<ExperimentCase>
 
   FirstError error;
   CaseQueue queue(
-      pending, [&] { return error.raised() || (o.stop && o.stop->load()); },
+      pending, [&] { return error.raised() || (o.stop && o.stop->load()) || interrupt_requested(); },
       [&](CaseOutput&& output) { return recorder.record(std::move(output)); },
       [&](size_t index) { return representative.at(index) ? e.case_figures.kinds : std::vector<std::string>{}; });
   if (!o.remote) {

@@ -71,7 +71,9 @@ struct RunOptions {
   bool resume = false;               // finish the run recorded in out_dir
   bool force = false;                // replace the results in out_dir
   std::optional<size_t> max_cases;   // run at most this many cases now
-  const std::atomic<bool>* stop = nullptr;  // set: start no further case
+  // Set: start no further case. An interrupt (core/model/interrupt.hpp, Ctrl-C) also stops
+  // the cases running: they are not recorded, and a resumed run runs them.
+  const std::atomic<bool>* stop = nullptr;
   // out_dir's lock when the caller holds it, to keep it past the run while it writes the report
   // and figures; null: the run takes the lock itself for its duration.
   const OutputFolderLock* lock = nullptr;
@@ -96,7 +98,8 @@ struct RunOutcome {
   size_t orphans = 0;        // records in runs.jsonl that match no case of the experiment
   bool dropped_partial_line = false;
   bool experiment_changed = false;  // the copy in out_dir differed from the experiment file
-  bool stopped = false;      // the stop flag ended the session early
+  bool stopped = false;      // the stop flag or an interrupt ended the session early
+  bool interrupted = false;  // an interrupt did (the cases it stopped are not recorded)
   std::vector<std::string> notes;  // what the remote runners reported (a rank lost), in order
   std::vector<RunnerStats> processes;  // with remote runners: this process, then each of them
   double wall_s = 0.0;

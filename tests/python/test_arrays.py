@@ -87,15 +87,19 @@ def test_simulation_samples(magicc_lab, fast_mission):
     r = fast_mission
     smp = r.samples
     assert smp.ndim == 1
-    assert smp.dtype.names == ("time", "vehicle", "x", "y", "heading", "speed", "desired_x", "desired_y",
+    assert smp.dtype.names == ("time", "vehicle_index", "x", "y", "heading", "speed", "desired_x", "desired_y",
                                "range_to_target", "in_latency")
-    assert smp["time"].dtype == np.float64 and smp["vehicle"].dtype == np.int32 and smp["in_latency"].dtype == np.bool_
+    assert smp["time"].dtype == np.float64 and smp["vehicle_index"].dtype == np.int32 and smp["in_latency"].dtype == np.bool_
     assert np.all(np.diff(smp["time"]) >= 0)
-    assert set(np.unique(smp["vehicle"])) == set(range(len(magicc_lab.vehicles)))
+    assert set(np.unique(smp["vehicle_index"])) == set(range(len(magicc_lab.vehicles)))
+    # Where a column is called vehicle it holds the id: the events', the samples DataFrame's.
+    ids = [v.id for v in r.scenario.vehicles]
+    assert set(r.events["vehicle"]) - {""} <= set(ids)
+    assert list(r.to_dataframe("samples")["vehicle"].astype(str)) == [ids[i] for i in smp["vehicle_index"]]
     # Speeds in m/s within the speed-scaled ranges; ticks at the control period.
     assert r.scenario.vehicles[0].v_max == pytest.approx(3 * magicc_lab.vehicles[0].v_max, rel=1e-15)
     for i, spec in enumerate(r.scenario.vehicles):
-        mine = smp[smp["vehicle"] == i]
+        mine = smp[smp["vehicle_index"] == i]
         assert np.all((mine["speed"] >= spec.v_min * (1 - 1e-12)) & (mine["speed"] <= spec.v_max * (1 + 1e-12)))
         # Every tick, then the arrival (within the last tick).
         np.testing.assert_allclose(np.diff(mine["time"])[:-1], r.control_period, rtol=1e-6)
@@ -125,7 +129,8 @@ def test_data_frames(fast_mission):
     pandas = pytest.importorskip("pandas")
     df = fast_mission.to_dataframe()
     assert isinstance(df, pandas.DataFrame) and len(df) == len(fast_mission.samples)
-    assert list(df.columns) == list(fast_mission.samples.dtype.names)
+    # The array's columns, its vehicle index given as the id (the column trajectory.csv has).
+    assert list(df.columns) == [n.replace("vehicle_index", "vehicle") for n in fast_mission.samples.dtype.names]
     assert set(df["vehicle"]) == {v.id for v in fast_mission.scenario.vehicles}
     assert len(fast_mission.to_dataframe("events")) == len(fast_mission.events)
     assert list(fast_mission.to_dataframe("vehicles")["id"]) == [v.id for v in fast_mission.scenario.vehicles]

@@ -6,6 +6,8 @@ import json
 import threading
 import time
 
+import pytest
+
 import cti
 from test_plan_matches_cli import without_timings
 from test_run_experiment import EXPERIMENT
@@ -63,8 +65,13 @@ def test_nothing_is_printed(capfd, magicc_lab, tmp_path):
     cti.simulate(magicc_lab, latency="measured")
     run = cti.run_experiment(config, tmp_path / "out", jobs=1)
     out, err = capfd.readouterr()
-    assert out == "" and err == ""
+    assert out == "" and err == ""  # standard error is no terminal here: no progress bar
     assert run.log and run.progress  # what `cti run` would have printed, kept
+    # Asked for, the bar is drawn (tqdm's, on standard error) and ends at the last case.
+    pytest.importorskip("tqdm")
+    cti.run_experiment(config, tmp_path / "bar", jobs=1, progress=True, figures=False)
+    out, err = capfd.readouterr()
+    assert out == "" and "4/4" in err and "100%" in err, err
 
 
 def test_threads_plan_side_by_side(magicc_lab, magicc_lab_plan):

@@ -34,7 +34,10 @@ Closed loop
         to_dataframe("samples" | "events" | "vehicles"), to_json(), write_replay(path)
 
 Experiments
-    run_experiment(config_path, out_dir, jobs=0, resume=False, force=False) -> ExperimentRun
+    run_experiment(config_path, out_dir, jobs=0, resume=False, force=False, max_cases=None,
+                   time_budget=None, figures=True, progress=None) -> ExperimentRun
+        progress: a tqdm bar by default, False for none, or a callable given a CaseProgress
+        after each case.
 
 Errors
     InputError (a ValueError): bad input, the message of the command line's exit 2 (file or
@@ -43,7 +46,8 @@ Errors
     CombinationLimitError (a PlanningError): a search declined beyond its limit.
 
 Planning, simulation and run_experiment release the GIL; set_threads(n) caps cti's threads
-as `cti --threads N` does.
+as `cti --threads N` does. Ctrl-C stops them within a fraction of a second with
+KeyboardInterrupt (run_experiment keeps every case recorded; resume=True finishes the run).
 
 Publication figures
     cti.figures (`python3 -m cti.figures RESULTS_DIR`): pure Python, it imports without the
@@ -53,8 +57,10 @@ Publication figures
 from __future__ import annotations
 
 from ._experiment_run import ExperimentRun
+from ._progress import CaseProgress
 
 __all__ = [
+    "CaseProgress",
     "TRAJECTORY_COLUMNS",
     "CombinationLimitError",
     "CoordinationFunction",

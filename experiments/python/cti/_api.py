@@ -4,13 +4,14 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Iterable, Mapping
-from typing import Optional, Union
+from typing import Callable, Optional, Union
 
 import numpy as np
 
 from . import _cti
 from ._cti import Plan, Scenario, SimulationResult
 from ._experiment_run import ExperimentRun
+from ._progress import CaseProgress, _progress_reporter
 from ._scenario_text import yaml_text
 
 ScenarioLike = Union[Scenario, Mapping, str, os.PathLike]
@@ -123,6 +124,7 @@ def run_experiment(
     max_cases: Optional[int] = None,
     time_budget: Optional[float] = None,
     figures: bool = True,
+    progress: Union[bool, Callable[[CaseProgress], object], None] = None,
 ) -> ExperimentRun:
     """Runs an experiment file as `cti run EXPERIMENT --out DIR` does and writes the same
     folder (runs.jsonl, results.csv, manifest.json, summary.md, figures/).
@@ -131,15 +133,35 @@ def run_experiment(
     earlier results; max_cases runs at most that many now; time_budget: seconds each case's
     planning may take, as `--time-budget` (part of the cases' ids); figures: draw the PDF and
     PNG figures as `cti run` does (`--no-figures` is figures=False; without matplotlib a
-    UserWarning says why, and the results are complete). Raises InputError for a bad file
+    UserWarning says why, and the results are complete).
+
+    progress: None (the default) draws a progress bar with tqdm in a notebook or when
+    standard error is a terminal (and tqdm is installed), and nothing otherwise; False draws
+    none; True draws the bar wherever standard error goes; a callable is called after each case is
+    recorded with a CaseProgress (done, total, failed, the case's id, ...), from the thread
+    that ran the case, and an exception it raises stops the run (the cases recorded are kept)
+    and is raised here.
+
+    Ctrl-C stops the run within a fraction of a second: the cases running are not recorded,
+    every case recorded is kept, and KeyboardInterrupt is raised once the folder's report is
+    written; the same call with resume=True finishes the run. Raises InputError for a bad file
     (before anything is written); a case that fails is recorded, not raised.
     """
     config, out = os.fspath(config_path), os.fspath(out_dir)
     call = f"cti.run_experiment({config!r}, {out!r}, jobs={jobs}"
-    call += (", resume=True" if resume else "") + (", force=True" if force else "")
-    call += (f", max_cases={max_cases}" if max_cases is not None else "")
-    call += (f", time_budget={time_budget!r}" if time_budget is not None else "") + ")"
-    log, progress = _cti._run_experiment(config, out, jobs, resume, force, max_cases, time_budget, call)
+    options = (", resume=True" if resume else "") + (", force=True" if force else "")
+    options += (f", max_cases={max_cases}" if max_cases is not None else "")
+    options += (f", time_budget={time_budget!r}" if time_budget is not None else "")
+    call += options + ")"
+    again = f"cti.run_experiment({config!r}, {out!r}, jobs={jobs}, resume=True"
+    again += (f", time_budget={time_budget!r}" if time_budget is not None else "") + ")"
+    with _progress_reporter(progress) as on_case:
+        log, lines, interrupted = _cti._run_experiment(config, out, jobs, resume, force, max_cases, time_budget, call,
+                                                       f"`{again}`", on_case)
+    run = ExperimentRun.read(out, log, lines)
+    if interrupted:
+        raise KeyboardInterrupt(f"run_experiment interrupted: {len(run.records)} of {run.cases} cases recorded in "
+                                f"{out}; {again} finishes the run")
     if figures:
         from .figures._packages import IMPORT_ERROR
 
@@ -150,4 +172,4 @@ def run_experiment(
             from .figures.cli import draw_folder
 
             draw_folder(out)
-    return ExperimentRun.read(out, log, progress)
+    return run
