@@ -9,7 +9,9 @@ packages=(
   libfmt-dev nlohmann-json3-dev libbenchmark-dev libtbb-dev
   # The Python module and its tests, and the publication figures (scripts/figures.py).
   python3 python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
-  python3-scipy python3-yaml
+  python3-scipy python3-yaml python3-tqdm
+  # `pip install .` into a virtual environment and `python3 -m build --wheel` (scripts/check_wheel.sh).
+  python3-venv python3-pip python3-build
   # The replay page's browser test (tests/browser) and scripts/replay_frame_rate.py.
   chromium chromium-driver
   # `cti run` across the ranks of mpirun or srun (experiments/cluster; optional: CTI_WITH_MPI).

@@ -114,10 +114,18 @@ except ImportError as _error:
     # this error when they are used.
     _compiled_error = _error
 
+    def _why_not_compiled() -> str:
+        try:
+            import numpy  # noqa: F401  (the compiled module imports it as it loads)
+        except ImportError:
+            return ("NumPy is not installed for this interpreter: `pip install numpy`, or make the "
+                    "environment with --system-site-packages where the system has it (Debian: python3-numpy)")
+        return ("install cti into this environment with `pip install .` from its repository, or build it "
+                "(scripts/build.sh) and put build/experiments/python on PYTHONPATH")
+
     def __getattr__(name: str):
         if name in __all__ or name in ("ScenarioLike", "_cti"):
             raise ImportError(
                 f"cti.{name} needs cti's compiled module cti._cti, which did not import ({_compiled_error}); "
-                "build cti with its Python module (scripts/build.sh) and put build/experiments/python on "
-                "PYTHONPATH, or install it") from _compiled_error
+                + _why_not_compiled()) from _compiled_error
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
