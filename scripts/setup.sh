@@ -12,6 +12,8 @@ packages=(
   python3-scipy python3-yaml python3-tqdm
   # `pip install .` into a virtual environment and `python3 -m build --wheel` (scripts/check_wheel.sh).
   python3-venv python3-pip python3-build
+  # The documentation (scripts/build_docs.sh) and the notebooks' tests (tests/python/test_notebooks.py).
+  python3-sphinx python3-myst-parser python3-nbclient python3-nbformat python3-ipykernel
   # The replay page's browser test (tests/browser) and scripts/replay_frame_rate.py.
   chromium chromium-driver
   # `cti run` across the ranks of mpirun or srun (experiments/cluster; optional: CTI_WITH_MPI).

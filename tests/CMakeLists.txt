@@ -104,6 +104,8 @@ if(CTI_BUILD_PYTHON)
   cti_add_python_test(test_runtime.py integration)
   cti_add_python_test(test_interrupt.py integration)
   cti_add_python_test(test_stubs.py unit)
+  cti_add_python_test(test_docs.py integration)
+  cti_add_python_test(test_notebooks.py integration)
   cti_add_python_test(test_example.py slow)  # matplotlib and four missions: about 6 s
 endif()
 

@@ -1,5 +1,5 @@
 // The `cti` binary run as a user runs it: a child process per command, stdout, stderr and the
-// exit code captured separately. Checks the contract every subcommand shares (README
+// exit code captured separately. Checks the contract every subcommand shares (docs/cli.md
 // "Commands"): 0 success, 1 other failure (an output that cannot be written), 2 bad input (the
 // message names file, line, key and problem), 3 no plan (the message names the vehicles);
 // results on stdout or in the named file, diagnostics on stderr; a failing command leaves no

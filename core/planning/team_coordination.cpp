@@ -167,7 +167,7 @@ void extend_paths(const Scenario& s, TeamCoordination& tc, const FlightEnvironme
 }
 
 // The searches of the plane that come last, with extension on and planner.fallback_search,
-// where loops, detours and alternatives leave the team without a common TOT (see the README's
+// where loops, detours and alternatives leave the team without a common TOT (see docs/planning.md,
 // item 4): loiter routes, paths of the lengths the others' times need, then later team times.
 // Returns, for the refusal, what was searched for the vehicles whose times still miss.
 std::string search_for_timing(const Scenario& s, const PlanningState& state, CandidateStage& stage,

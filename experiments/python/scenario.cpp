@@ -39,6 +39,8 @@ py::dict planner_dict(const PlannerOptions& p) {
   d["fallback_search"] = p.fallback_search;
   d["repair_edges"] = p.repair_edges;
   d["candidate_overlap"] = p.candidate_overlap;
+  d["transitions"] = to_string(p.transitions);
+  d["joint_fit"] = p.joint_fit;
   d["time_budget_s"] = p.time_budget_s;
   return d;
 }

@@ -1,5 +1,5 @@
 // Plans a scenario file with the decoupled formulation and prints the team's TOT and each
-// vehicle's speed: the README's example, kept compiling against the installed package.
+// vehicle's speed: the example of docs/development.md, kept compiling against the installed package.
 #include <cstdio>
 #include <exception>
 

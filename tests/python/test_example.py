@@ -1,4 +1,4 @@
-"""The README's worked example (experiments/notebooks/example.py) runs and writes its figure."""
+"""The worked example of docs/notebooks.md (experiments/notebooks/example.py) runs and writes its figure."""
 from __future__ import annotations
 
 import os

@@ -23,7 +23,7 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
 
 
 def scenario_from_dict(d: Mapping, name: str = "<dict>") -> Scenario:
-    """A scenario from Python values laid out as a scenario file is (see the README's table):
+    """A scenario from Python values laid out as a scenario file is (docs/scenario.md lists every key):
     {"field": {...}, "threats": [...], "vehicles": [...], ...}. Lists or NumPy arrays for
     points. Checked as a file is: an InputError names `name`, the key path and the problem
     (no line: the dict has none)."""
