@@ -77,7 +77,7 @@ def test_every_planner_key_survives_a_round_trip(magicc_lab):
                "tail_tolerance": 1e-3, "allow_extension": False, "allow_lethal_crossing": True,
                "clearance_margin": 0.05, "boundary_edges": False, "time_budget_s": 30.0,
                "allow_leaving_field": True, "fallback_search": False, "candidate_overlap": 0.7,
-               "repair_edges": True}
+               "repair_edges": True, "transitions": "inscribed", "joint_fit": False}
     assert set(changed) == set(d["planner"]), "a planner key this test does not change"
     d["planner"].update(changed)
     assert cti.scenario_from_dict(d).to_dict()["planner"] == changed
