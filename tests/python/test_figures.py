@@ -399,7 +399,7 @@ def python_without_compiled_cti(*args, pythonpath=(), cwd=None):
     """This interpreter with only the source tree's experiments/python (no compiled _cti there)
     on the path, after `pythonpath`."""
     source = REPO / "experiments" / "python"
-    assert not list((source / "cti").glob("_cti*")), "a compiled module in the source tree"
+    assert not list((source / "cti").glob("_cti*.so")), "a compiled module in the source tree"  # (its stubs, _cti.pyi, are there)
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([*map(str, pythonpath), str(source)]),
                PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg")
     return subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, env=env, cwd=cwd,
