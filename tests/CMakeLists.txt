@@ -105,7 +105,7 @@ if(CTI_BUILD_PYTHON)
   cti_add_python_test(test_interrupt.py integration)
   cti_add_python_test(test_stubs.py unit)
   cti_add_python_test(test_docs.py integration)
-  cti_add_python_test(test_notebooks.py integration)
+  cti_add_python_test(test_notebooks.py integration SLOW)  # executing them: slow
   cti_add_python_test(test_example.py slow)  # matplotlib and four missions: about 6 s
 endif()
 
