@@ -83,24 +83,20 @@ def test_ctrl_c_stops_a_plan(tmp_path, after_s):
     assert delay <= MAX_DELAY_S, f"KeyboardInterrupt came {delay:.3f} s after SIGINT (at most {MAX_DELAY_S} s)"
 
 
-def test_ctrl_c_stops_a_centralized_nlp(tmp_path):
+LAB = f"""
+import cti
+lab = cti.load_scenario({str(SCENARIOS / "magicc_lab.yaml")!r})
+"""
+
+
+@pytest.mark.parametrize("call", [
     # The joint NLP of centralized-trajectory: Ipopt polls the interrupt every iteration.
-    setup = f"""
-    import cti
-    lab = cti.load_scenario({str(SCENARIOS / "magicc_lab.yaml")!r})
-    """
-    call = "for _ in range(1000): cti.plan(lab, 'centralized-trajectory')"
-    delay, stop, _ = interrupt_child(setup, call, 1.0, tmp_path)
-    assert delay <= MAX_DELAY_S, f"KeyboardInterrupt came {delay:.3f} s after SIGINT: {stop}"
-
-
-def test_ctrl_c_stops_a_simulation(tmp_path):
-    setup = f"""
-    import cti
-    lab = cti.load_scenario({str(SCENARIOS / "magicc_lab.yaml")!r})
-    """
-    call = "for _ in range(1000): cti.simulate(lab, latency='measured')"
-    delay, stop, _ = interrupt_child(setup, call, 1.0, tmp_path)
+    "for _ in range(1000): cti.plan(lab, 'centralized-trajectory')",
+    # The closed loop: the simulator polls it every 64 control steps, each replan at its stages.
+    "for _ in range(1000): cti.simulate(lab, latency='measured')",
+], ids=["centralized_nlp", "simulation"])
+def test_ctrl_c_stops_a_solve_and_a_flight(tmp_path, call):
+    delay, stop, _ = interrupt_child(LAB, call, 1.0, tmp_path)
     assert delay <= MAX_DELAY_S, f"KeyboardInterrupt came {delay:.3f} s after SIGINT: {stop}"
 
 
