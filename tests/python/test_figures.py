@@ -36,6 +36,7 @@ def _load_figures():
 
 
 fig = _load_figures()
+import matplotlib.pyplot as matplotlib_pyplot  # noqa: E402 (after the package set its backend)
 
 needs_cti = pytest.mark.skipif(not CTI.exists(), reason=f"{CTI} is not built")
 
@@ -379,6 +380,32 @@ def test_committed_results_draw_without_touching_the_folder(name, tmp_path):
         for x, y in axis_labels(f):
             assert has_unit_or_is_dimensionless(y, fig.Experiment(folder)), (f.stem, y)
     assert {p: p.stat().st_mtime_ns for p in folder.rglob("*")} == before
+
+
+COMMITTED_EXPERIMENTS = sorted(p.name for p in (REPO / "results").iterdir() if fig.is_experiment_folder(p))
+
+
+@pytest.mark.parametrize("name", COMMITTED_EXPERIMENTS)
+def test_no_text_of_a_committed_figure_runs_into_another(name):
+    # Every figure an experiment folder of results/ draws, as drawn: titles, captions, legends,
+    # axis and tick labels pairwise apart.
+    figs = fig.experiment_figures(fig.Experiment(REPO / "results" / name))
+    if not figs:
+        pytest.skip(f"results/{name} declares no figure")
+    bad = {f.stem: fig.text_collisions(f.figure) for f in figs}
+    for f in figs:
+        matplotlib_pyplot.close(f.figure)
+    assert not {k: v for k, v in bad.items() if v}, {k: v[:3] for k, v in bad.items() if v}
+
+
+def test_the_collision_check_sees_texts_written_over_each_other():
+    figure, ax = matplotlib_pyplot.subplots()
+    ax.set_title("a title")
+    assert fig.text_collisions(figure) == []
+    ax.text(0.5, 0.5, "here", transform=ax.transAxes)
+    ax.text(0.5, 0.5, "and here", transform=ax.transAxes)
+    assert fig.text_collisions(figure) == [("here", "and here")]
+    matplotlib_pyplot.close(figure)
 
 
 def test_a_zipped_sweep_of_lists_keeps_every_case():

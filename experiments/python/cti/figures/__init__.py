@@ -79,6 +79,7 @@ __all__ = [
     "style_log_axis",
     "summary_section",
     "t_interval",
+    "text_collisions",
     "update_summary",
     "value_label",
     "vehicle_distribution",
@@ -95,7 +96,7 @@ if IMPORT_ERROR is None:
     from .statistics import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE, Estimator, Interval, bootstrap_interval,
                              estimator_for, log_t_interval, t_interval)
     from .style import (KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS,
-                        Figure, style_log_axis)
+                        Figure, style_log_axis, text_collisions)
     from .summary import SUMMARY_BEGIN, SUMMARY_END, summary_section, update_summary
 else:
     # main() still runs (--help, and exit code 3 naming the package); the rest says what is missing.

@@ -160,14 +160,16 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
         ax.set_ylim(*lim)
         if log_y:
             style_log_axis(ax.yaxis, *lim)
-        if facet:
-            ax.set_title(", ".join(_facet_title(k, v) for k, v in facet.items()), fontsize=9.5)
+        if facet:  # wrapped to its panel's width, so that neighbouring titles stay apart
+            ax.set_title(_wrap(", ".join(_facet_title(k, v) for k, v in facet.items()), int(width / ncols * 12)),
+                         fontsize=9.5)
     for k in range(len(facets), nrows * ncols):
         axes[k // ncols][k % ncols].set_visible(False)
     for ax in axes[-1]:
         ax.set_xlabel(parameter_quantity(spec.x).axis_label() + (", log scale" if log_x else ""))
-    for row in axes:
-        row[0].set_ylabel(quantity.axis_label())
+    for row in axes:  # wrapped to a panel's height, so that the rows' labels stay apart
+        row[0].set_ylabel(_wrap(quantity.axis_label(), int((height - 0.9) / nrows * 10)) if nrows > 1
+                          else quantity.axis_label())
 
     note = f"Points: {est.centre_words} over {_n_text(n_seen)}; bars: {est.interval_words}"
     if truncated:
@@ -355,7 +357,12 @@ def vehicle_distribution(exp: Experiment, metric: str, reference: tuple[float, s
     if reference is not None:
         ax.axhline(reference[0], color=KNOWN_THREAT_COLOUR, linestyle="--", linewidth=1.1, label=reference[1], zorder=2)
     ax.set_xticks(range(len(groups)))
-    ax.set_xticklabels(["\n".join(value_label(k, g[k]) for k in keys) or "all" for g in groups])
+    labels = ["\n".join(value_label(k, g[k]) for k in keys) or "all" for g in groups]
+    longest = max(len(line) for label in labels for line in label.split("\n"))
+    if longest * 0.075 > 0.95 * (width - 1.0) / len(groups):  # 9 pt: about 0.075 in a character
+        ax.set_xticklabels([label.replace("\n", " ") for label in labels], rotation=90, fontsize=8)
+    else:
+        ax.set_xticklabels(labels)
     if keys == ["mc_seed"]:
         ax.set_xticklabels([f"seed {g['mc_seed']}" for g in groups])
     ax.set_xlim(-0.6, len(groups) - 0.4)

@@ -16,7 +16,7 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
 from .folders import Simulation
 from .quantities import _length_text
-from .style import KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE, Figure, _wrap
+from .style import KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE, REFERENCE_COLOUR, Figure, _wrap
 
 
 def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
@@ -45,6 +45,7 @@ def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
     traj = sim.trajectory
     det_by_threat = {d["threat"]: d for d in sim.summary.get("detections", [])}
     many = len(sim.vehicle_ids) > 12 or len(sim.threats) > 200
+    hits = _hit_points(sim)
     for pi, panel in enumerate(panels):
         ax = axes[pi // ncols][pi % ncols]
         t_end = panel["end"]
@@ -80,6 +81,11 @@ def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
                     linewidth=1.1, zorder=6)
             ax.plot([p["x"]], [p["y"]], marker="o", markersize=11, markerfacecolor="none", markeredgecolor=POPUP_EDGE,
                     markeredgewidth=1.3, zorder=6, linestyle="none")
+        # The hits so far (the title counts them): where each vehicle entered a lethal radius.
+        for t_hit, x, y in hits:
+            if t_hit <= t_end + 1e-9:
+                ax.plot([x], [y], marker="X", markersize=10 if not many else 6, color=KNOWN_THREAT_COLOUR,
+                        markeredgecolor="black", markeredgewidth=0.7, zorder=8, linestyle="none")
         _draw_endpoints(ax, sim, many)
         # The field's border, with a margin so that paths along it stay visible.
         ax.add_patch(Rectangle((fx0, fy0), fw, fh, facecolor="none", edgecolor="#999999", linewidth=0.6, zorder=0))
@@ -98,7 +104,7 @@ def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
     for k in range(n, nrows * ncols):
         axes[k // ncols][k % ncols].axis("off")
     legend_ax.axis("off")
-    handles, handler_map = _map_legend(sim, many)
+    handles, handler_map = _map_legend(sim, many, bool(hits))
     legend_ax.legend(handles=handles, handler_map=handler_map, loc="center", ncol=1 if spare_slot else 4,
                      frameon=False, fontsize=8.5)
     s = sim.summary
@@ -113,7 +119,8 @@ def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
                "to the detection that triggers the next replan (last panel: to the end). Thin: the plan in force; "
                "bold: flown so far; hollow: flown while a replan was computed (last commands held); red discs: known "
                "threats' lethal radii; cyan: pop-ups detected; dotted: pop-ups not yet detected; squares: starts; "
-               "stars: targets; triangles: the vehicles at the panel's end.")
+               "stars: targets; triangles: the vehicles at the panel's end" + ("; red crosses: hits (where a vehicle "
+               "entered a lethal radius)." if hits else "."))
     return Figure("snapshots", caption, fig)
 
 
@@ -239,7 +246,26 @@ def _panel_title(sim: Simulation, panel: dict, i: int, n: int) -> str:
     return f"({letter}) {span}: {what}"
 
 
-def _map_legend(sim: Simulation, many: bool) -> tuple[list, dict]:
+def _hit_points(sim: Simulation) -> list[tuple[float, float, float]]:
+    """(time, x, y) of each hit: the first sample of a hit vehicle inside that threat's lethal
+    radius (the closest sample to it, should the crossing fall between two samples)."""
+    traj = sim.trajectory
+    threats = {t["id"]: t for t in sim.threats}
+    out = []
+    for v in sim.summary.get("vehicles", []):
+        d = traj[traj["vehicle"] == str(v["id"])]
+        for tid in v.get("hit_threats", []) or []:
+            t = threats.get(tid)
+            if t is None or d.empty:
+                continue
+            dist = np.hypot(d["x"].to_numpy() - t["position"][0], d["y"].to_numpy() - t["position"][1])
+            inside = np.nonzero(dist <= float(t.get("lethal_radius", 0.0)))[0]
+            k = int(inside[0]) if len(inside) else int(np.argmin(dist))
+            out.append((float(d["time"].iloc[k]), float(d["x"].iloc[k]), float(d["y"].iloc[k])))
+    return out
+
+
+def _map_legend(sim: Simulation, many: bool, any_hit: bool = False) -> tuple[list, dict]:
     """The map's legend entries and their handler map (the hollow latency stroke)."""
     h = []
     if not many:
@@ -259,6 +285,9 @@ def _map_legend(sim: Simulation, many: bool) -> tuple[list, dict]:
               Patch(facecolor="none", edgecolor=POPUP_EDGE, linestyle=":", label="pop-up threat, not yet detected"),
               Line2D([], [], marker="o", markersize=9, markerfacecolor="none", markeredgecolor=POPUP_EDGE,
                      linestyle=":", color=POPUP_EDGE, label="detection (vehicle, line to pop-up)")]
+    if any_hit:
+        h.append(Line2D([], [], marker="X", markersize=9, color=KNOWN_THREAT_COLOUR, markeredgecolor="black",
+                        linestyle="none", label="hit (entered a lethal radius)"))
     h += [
         Line2D([], [], marker="s", color="#777777", markeredgecolor="black", linestyle="none", label="start"),
         Line2D([], [], marker="*", markersize=11, color="#777777", markeredgecolor="black", linestyle="none", label="target"),
@@ -307,7 +336,7 @@ def range_to_target(sim: Simulation) -> Figure:
                     markeredgecolor="black", markeredgewidth=0.6, zorder=5, linestyle="none", clip_on=False)
     tot = s.get("final_planned_tot")
     if isinstance(tot, (int, float)):
-        ax.axvline(tot, color="#2ca02c", linestyle="--", linewidth=1.3, zorder=2)
+        ax.axvline(tot, color=REFERENCE_COLOUR, linestyle="--", linewidth=1.3, zorder=2)
     ax.set_xlim(0, end * 1.02)
     ax.set_ylim(0, None)
     ax.set_xlabel("Time (s)")
@@ -321,7 +350,7 @@ def range_to_target(sim: Simulation) -> Figure:
            for e in s.get("replan_events", [])):
         handles.append(Patch(color="#999999", alpha=0.25, label="planning latency"))
     handles += [
-                Line2D([], [], color="#2ca02c", linestyle="--", label=f"final planned TOT ({tot:.4g} s)"
+                Line2D([], [], color=REFERENCE_COLOUR, linestyle="--", label=f"final planned TOT ({tot:.4g} s)"
                        if isinstance(tot, (int, float)) else "final planned TOT"),
                 Line2D([], [], marker="o", color="#777777", markeredgecolor="black", linestyle="none", label="arrival")]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8.5)

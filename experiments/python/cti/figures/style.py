@@ -21,6 +21,8 @@ VEHICLE_COLOURS = ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#000000", "#8C56
 KNOWN_THREAT_COLOUR = "#C0392B"
 POPUP_COLOUR = "#00A6C8"
 POPUP_EDGE = "#007A94"
+# Reference lines (the final planned TOT): no vehicle's or series' colour.
+REFERENCE_COLOUR = "#555555"
 
 
 def _log_formatter(lo: float, hi: float) -> ticker.Formatter:
@@ -60,6 +62,52 @@ def _wrap(text: str, width: int) -> str:
     if line:
         lines.append(line)
     return "\n".join(lines)
+
+
+def _drawn_tick_labels(axis) -> list:
+    """The tick labels an axis draws: those of ticks within its view (matplotlib keeps the
+    others' labels, undrawn, where they last were)."""
+    lo, hi = sorted(axis.get_view_interval())
+    slack = 1e-12 * abs(hi - lo)
+    out = []
+    for ticks in (axis.get_major_ticks(), axis.get_minor_ticks()):
+        for t in ticks:
+            loc = t.get_loc()
+            if t.get_visible() and loc is not None and lo - slack <= loc <= hi + slack:
+                out += [label for label in (t.label1, t.label2) if label.get_visible()]
+    return out
+
+
+def drawn_texts(fig) -> list:
+    """Every text a figure draws: its own (the title, the caption), its legends', and each
+    visible axes' titles, axis labels, texts, legend and drawn tick labels."""
+    found = list(fig.texts)
+    for lg in fig.legends:
+        found += list(lg.get_texts()) + [lg.get_title()]
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        found += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label] + list(ax.texts)
+        if ax.get_legend() is not None:
+            found += list(ax.get_legend().get_texts()) + [ax.get_legend().get_title()]
+        found += _drawn_tick_labels(ax.xaxis) + _drawn_tick_labels(ax.yaxis)
+    unique = list({id(t): t for t in found}.values())
+    return [t for t in unique if t.get_visible() and t.get_text().strip()]
+
+
+def text_collisions(fig, tolerance_px: float = 1.0) -> list[tuple[str, str]]:
+    """Pairs of drawn texts whose boxes overlap by more than tolerance_px both ways, as laid out
+    when the figure is drawn: what a reader would see written over each other."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in drawn_texts(fig)]
+    out = []
+    for i, (a, ba) in enumerate(boxes):
+        for b, bb in boxes[i + 1:]:
+            if (min(ba.x1, bb.x1) - max(ba.x0, bb.x0) > tolerance_px
+                    and min(ba.y1, bb.y1) - max(ba.y0, bb.y0) > tolerance_px):
+                out.append((a, b))
+    return out
 
 
 def _save(fig, path_stem: Path, formats: Sequence[str], dpi: int) -> list[Path]:
