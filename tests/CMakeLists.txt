@@ -65,6 +65,7 @@ endif()
 cti_add_test(test_formulation_conformance test_formulation_conformance.cpp LABEL integration)
 cti_add_test(test_records test_records.cpp LABEL unit)
 cti_add_test(test_replay test_replay.cpp LABEL unit)
+cti_add_test(test_palette test_palette.cpp LABEL unit)
 cti_add_test(test_plan_is_the_flight test_plan_is_the_flight.cpp LABEL integration)
 cti_add_test(test_completeness test_completeness.cpp LABEL integration SLOW Completeness.NoSafePathRefusalsAreConfirmedByAnIndependentSearch
              Completeness.NoCommonTotRefusalsWithExtensionAreConfirmedByEveryPathLength)

@@ -20,7 +20,7 @@ void draw_threats(SvgCanvas& c, const Scenario& s, const std::vector<bool>& popu
     const Threat& t = s.threats[j];
     const bool popup = t.detection != Detection::Known;
     const bool known = !popup || (j < popup_known.size() && popup_known[j]);
-    const std::string col = popup ? "#00a6c8" : "#d62728";
+    const std::string& col = popup ? figure_palette().popup : figure_palette().known_threat;
     if (t.lethal_radius > 0)
       c.circle(t.position, t.lethal_radius, {col, 1.0, col, known ? 0.25 : 0.12, popup && !known ? "3 2" : ""});
     c.dot(t.position, 3.0, {"none", 1.0, col});
@@ -31,8 +31,8 @@ void draw_threats(SvgCanvas& c, const Scenario& s, const std::vector<bool>& popu
 void draw_endpoints(SvgCanvas& c, const Scenario& s) {
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
     const VehicleSpec& v = s.vehicles[i];
-    const std::string col = vehicle_color(i);
-    c.dot(v.start, 5.0, {"#222", 1.0, col});
+    const std::string& col = vehicle_color(i);
+    c.square(v.start, 4.5, {"#222", 1.0, col});
     c.star(v.target, 8.0, {"#222", 0.8, col});
     if (s.vehicles.size() <= 30) c.text(v.start, "  " + v.id, 12, "start", col);
   }
@@ -113,7 +113,7 @@ std::string coordination_figure(const Scenario& s, const TeamPlan& plan) {
   SvgCanvas c(820, 520, {lo, ymin - ypad, hi, ymax + ypad}, 60.0);
   // Team-feasible set shaded.
   for (const Interval& iv : plan.feasible_tot)
-    c.rect({std::max(iv.lo, lo), ymin - ypad, std::min(iv.hi, hi), ymax + ypad}, {"none", 0, "#2ca02c", 0.08});
+    c.rect({std::max(iv.lo, lo), ymin - ypad, std::min(iv.hi, hi), ymax + ypad}, {"none", 0, figure_palette().reference, 0.08});
   c.axes("time over target theta (s)", "cost", 8);
   std::vector<std::pair<std::string, SvgStyle>> legend;
   for (size_t i = 0; i < curves.size(); ++i) {
@@ -131,9 +131,9 @@ std::string coordination_figure(const Scenario& s, const TeamPlan& plan) {
   for (const auto& r : sum_runs) c.polyline(r, sum_style);
   legend.push_back({"sum of phi_i", sum_style});
   if (std::isfinite(plan.tot)) {
-    c.line({plan.tot, ymin - ypad}, {plan.tot, ymax + ypad}, {"#2ca02c", 1.4, "none", 1.0, "6 4"});
-    c.text({plan.tot, ymax + ypad}, fmt::format(" theta* = {:.2f} s", plan.tot), 12, "start", "#2ca02c");
-    legend.push_back({"theta*", {"#2ca02c", 1.4, "none", 1.0, "6 4"}});
+    c.line({plan.tot, ymin - ypad}, {plan.tot, ymax + ypad}, {figure_palette().reference, 1.4, "none", 1.0, "6 4"});
+    c.text({plan.tot, ymax + ypad}, fmt::format(" theta* = {:.2f} s", plan.tot), 12, "start", figure_palette().reference);
+    legend.push_back({"theta*", {figure_palette().reference, 1.4, "none", 1.0, "6 4"}});
   }
   c.legend(legend);
   c.text_px({60, 20}, fmt::format("{}: coordination functions", s.name), 14);

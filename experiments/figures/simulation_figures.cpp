@@ -8,6 +8,7 @@
 
 #include "core/model/scenario_io.hpp"
 #include "experiments/figures/figures.hpp"
+#include "experiments/records/simulation_hits.hpp"
 
 namespace cti {
 
@@ -72,7 +73,7 @@ std::string simulation_map_figure(const SimulationResult& r) {
   for (const DetectionEvent& d : r.detections) {
     const Threat& th = s.threats[d.threat];
     if (d.vehicle < 0) {
-      c.text(th.position, fmt::format("  {} (t = {:.0f} s)", th.id, d.time), 9, "start", "#007a94");
+      c.text(th.position, fmt::format("  {} (t = {:.0f} s)", th.id, d.time), 9, "start", figure_palette().popup_edge);
       continue;
     }
     Vec2 at = th.position;
@@ -81,10 +82,10 @@ std::string simulation_map_figure(const SimulationResult& r) {
         at = smp.position;
         break;
       }
-    c.line(at, th.position, {"#00a6c8", 0.8, "none", 0.9, "2 2"});
-    c.dot(at, 5.0, {"#00a6c8", 1.5, "none"});
+    c.line(at, th.position, {figure_palette().popup, 0.8, "none", 0.9, "2 2"});
+    c.dot(at, 5.0, {figure_palette().popup, 1.5, "none"});
     c.text(at, fmt::format("  {} by {} at {:.0f} s", th.id, s.vehicles[d.vehicle].id, d.time), 9, "start",
-           "#007a94");
+           figure_palette().popup_edge);
   }
   draw_endpoints(c, s);
   for (const ArrivalEvent& a : r.arrivals) {
@@ -93,6 +94,11 @@ std::string simulation_map_figure(const SimulationResult& r) {
         c.dot(it->position, 3.0, {"#222", 1.0, "#fff"});
         break;
       }
+  }
+  // Where vehicles entered lethal radii (the title counts them): an x on a white halo.
+  for (const SimulationHit& h : simulation_hits(r)) {
+    c.cross(h.position, 6.0, {"#ffffff", 4.0});
+    c.cross(h.position, 6.0, {figure_palette().hit, 2.0});
   }
   const std::string spread =
       std::isfinite(r.tot_spread) ? fmt::format("TOT spread {:.2f} s", r.tot_spread) : std::string("not all arrived");
@@ -122,7 +128,7 @@ std::string simulation_range_figure(const SimulationResult& r) {
   }
   c.axes("time (s)", "range to target (m)", 8);
   for (const ReplanEvent& e : r.replans) {
-    const std::string col = e.status == ReplanStatus::Ok ? "#555" : "#d62728";
+    const std::string& col = e.status == ReplanStatus::Ok ? figure_palette().reference : figure_palette().failure;
     c.line({e.requested_time, 0.0}, {e.requested_time, ytop}, {col, 1.0, "none", 0.9, "5 3"});
     std::string ids;
     for (int j : e.threats) ids += (ids.empty() ? "" : ",") + s.threats[j].id;
@@ -130,7 +136,7 @@ std::string simulation_range_figure(const SimulationResult& r) {
            10, "start", col);
   }
   if (std::isfinite(r.final_planned_tot) && r.final_planned_tot <= tmax)
-    c.line({r.final_planned_tot, 0.0}, {r.final_planned_tot, ytop}, {"#2ca02c", 1.2, "none", 1.0, "2 3"});
+    c.line({r.final_planned_tot, 0.0}, {r.final_planned_tot, ytop}, {figure_palette().reference, 1.2, "none", 1.0, "2 3"});
 
   std::vector<std::vector<Vec2>> curves(s.vehicles.size());
   for (const SimulationSample& smp : r.samples) curves[smp.vehicle].push_back({smp.time, smp.range_to_target});
@@ -141,9 +147,9 @@ std::string simulation_range_figure(const SimulationResult& r) {
     legend.push_back({"vehicle " + s.vehicles[i].id, st});
   }
   for (const ArrivalEvent& a : r.arrivals) c.dot({a.time, a.miss_distance}, 3.5, {"#222", 1.0, vehicle_color(a.vehicle)});
-  legend.push_back({"replan requested", {"#555", 1.0, "none", 0.9, "5 3"}});
+  legend.push_back({"replan requested", {figure_palette().reference, 1.0, "none", 0.9, "5 3"}});
   legend.push_back({"planning latency", {"#888", 8.0, "none", 0.35}});
-  legend.push_back({"final planned TOT", {"#2ca02c", 1.2, "none", 1.0, "2 3"}});
+  legend.push_back({"final planned TOT", {figure_palette().reference, 1.2, "none", 1.0, "2 3"}});
   c.legend(legend);
   std::string latency = to_string(r.options.latency);
   if (r.options.latency == LatencyModel::Fixed) latency += fmt::format(" {:g} s", r.options.latency_s);

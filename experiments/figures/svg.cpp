@@ -77,6 +77,18 @@ void SvgCanvas::star(const Vec2& c, double r_px, const SvgStyle& st) {
   body_ += fmt::format("<polygon points=\"{}\" {}/>\n", d, attrs(st));
 }
 
+void SvgCanvas::square(const Vec2& c, double h, const SvgStyle& st) {
+  const Vec2 q = to_px(c);
+  body_ += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" {}/>\n", q.x() - h,
+                       q.y() - h, 2 * h, 2 * h, attrs(st));
+}
+
+void SvgCanvas::cross(const Vec2& c, double h, const SvgStyle& st) {
+  const Vec2 q = to_px(c);
+  body_ += fmt::format("<path d=\"M{:.2f},{:.2f}L{:.2f},{:.2f}M{:.2f},{:.2f}L{:.2f},{:.2f}\" {}/>\n", q.x() - h,
+                       q.y() - h, q.x() + h, q.y() + h, q.x() - h, q.y() + h, q.x() + h, q.y() - h, attrs(st));
+}
+
 void SvgCanvas::rect(const Rect& r, const SvgStyle& st) {
   const Vec2 a = to_px({r.x_min, r.y_max}), b = to_px({r.x_max, r.y_min});
   body_ += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" {}/>\n", a.x(),
@@ -154,12 +166,6 @@ std::string SvgCanvas::str() const {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.0f} "
       "{:.0f}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n{}</svg>\n",
       w_, h_, w_, h_, body_);
-}
-
-std::string vehicle_color(size_t i) {
-  static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
-                                  "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
-  return palette[i % (sizeof palette / sizeof palette[0])];
 }
 
 }  // namespace cti

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/model/geometry.hpp"
+#include "experiments/figures/palette.hpp"
 
 namespace cti {
 
@@ -32,6 +33,8 @@ class SvgCanvas {
   void circle(const Vec2& c, double radius_world, const SvgStyle& st);
   void dot(const Vec2& c, double radius_px, const SvgStyle& st);
   void star(const Vec2& c, double radius_px, const SvgStyle& st);
+  void square(const Vec2& c, double half_side_px, const SvgStyle& st);
+  void cross(const Vec2& c, double half_size_px, const SvgStyle& st);  // an x
   void rect(const Rect& r, const SvgStyle& st);
   void text(const Vec2& at_world, const std::string& s, double size_px = 12,
             const std::string& anchor = "start", const std::string& color = "#222");
@@ -53,8 +56,6 @@ class SvgCanvas {
   std::string body_;
 };
 
-// Evenly spread, easily told apart colours for vehicle i.
-std::string vehicle_color(size_t i);
 // "Nice" tick positions covering [lo, hi].
 std::vector<double> nice_ticks(double lo, double hi, int target_count);
 

@@ -10,11 +10,12 @@ set_target_properties(cti_python PROPERTIES OUTPUT_NAME _cti LIBRARY_OUTPUT_DIRE
 target_compile_options(cti_python PRIVATE ${CTI_WARNINGS})
 target_link_libraries(cti_python PRIVATE cti::commands cti::formulations cti::core nlohmann_json::nlohmann_json TBB::tbb)
 
-# The pure-Python part of the package, its subpackages (cti/figures) too, with the compiled
+# The pure-Python part of the package, its subpackages (cti/figures) and data (the palette) too, with the compiled
 # module's type stubs (_cti.pyi, py.typed), copied next to the
 # extension (configure_file re-runs when a file changes).
 file(GLOB_RECURSE cti_python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
-     ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.py ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/cti/py.typed)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.py ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/cti/*.json
+     ${CMAKE_CURRENT_SOURCE_DIR}/cti/py.typed)
 foreach(src IN LISTS cti_python_sources)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${src} ${CMAKE_CURRENT_BINARY_DIR}/${src} COPYONLY)
 endforeach()

@@ -18,6 +18,7 @@ struct SimulationEvent {
   double planner_ms = 0.0;  // plan and replan rows; NaN elsewhere
   double latency_s = 0.0;   // replan, plan_applied and plan_kept rows; NaN elsewhere
   std::string detail;       // a line of text: status, applied time, TOT, miss distance, ...
+  std::string summary;      // the event as a sentence for people (the replay's event list)
 };
 
 // Every event of `r`, sorted by time (stable: a detection before the replan it starts).

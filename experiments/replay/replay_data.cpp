@@ -1,9 +1,6 @@
 #include "experiments/replay/replay_data.hpp"
 
 #include <algorithm>
-#include <array>
-#include <map>
-#include <set>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,8 +8,9 @@
 #include "core/model/geometry.hpp"
 #include "core/model/scenario_io.hpp"
 #include "core/model/version.hpp"
-#include "experiments/figures/svg.hpp"
+#include "experiments/figures/palette.hpp"
 #include "experiments/records/simulation_events.hpp"
+#include "experiments/records/simulation_hits.hpp"
 #include "experiments/replay/track_codec.hpp"
 
 namespace cti {
@@ -108,47 +106,10 @@ SampledTracks sampled_tracks(const SimulationResult& r, const Quantiser& qz) {
   return out;
 }
 
-// Each entry into a lethal radius as the simulator scores it: a chord between consecutive
-// samples of a vehicle that passes within the radius, from a sample outside it. Only the
-// threats a vehicle was scored as hitting are walked. [vehicle, time, x, y, threat], by time.
+// [vehicle, time, x, y, threat] per hit, by time.
 nlohmann::json hit_events(const SimulationResult& r) {
   nlohmann::json out = nlohmann::json::array();
-  if (r.total_hits == 0) return out;  // (the walk below reads every sample)
-  const Scenario& s = r.scenario;
-  std::map<std::string, int> threat_index;
-  for (size_t j = 0; j < s.threats.size(); ++j) threat_index[s.threats[j].id] = static_cast<int>(j);
-  std::vector<std::vector<const SimulationSample*>> flown(s.vehicles.size());
-  for (const SimulationSample& smp : r.samples) flown[smp.vehicle].push_back(&smp);
-  std::vector<std::array<double, 5>> hits;
-  for (size_t i = 0; i < r.vehicles.size() && i < flown.size(); ++i) {
-    std::set<int> threats;
-    for (const std::string& id : r.vehicles[i].hit_threats)
-      if (const auto it = threat_index.find(id); it != threat_index.end()) threats.insert(it->second);
-    const auto& f = flown[i];
-    for (int j : threats) {
-      const Vec2 c = s.threats[j].position;
-      const double radius = s.threats[j].lethal_radius;
-      bool inside = (s.vehicles[i].start - c).norm() < radius;
-      for (size_t k = 1; k < f.size(); ++k) {
-        const Vec2 a = f[k - 1]->position, b = f[k]->position, d = b - a;
-        if (point_segment_distance(c, a, b) < radius && !inside) {
-          // The first point of the chord on the circle: |a + u d - c| = radius.
-          const double A = d.squaredNorm(), B = d.dot(a - c), C = (a - c).squaredNorm() - radius * radius;
-          const double disc = B * B - A * C;
-          double u = 0.0;
-          if (A > 0.0 && C > 0.0) u = disc > 0.0 ? (-B - std::sqrt(disc)) / A : -B / A;
-          u = std::clamp(u, 0.0, 1.0);
-          const Vec2 p = a + u * d;
-          hits.push_back({static_cast<double>(i), f[k - 1]->time + u * (f[k]->time - f[k - 1]->time), p.x(), p.y(),
-                          static_cast<double>(j)});
-        }
-        inside = (b - c).norm() < radius;
-      }
-    }
-  }
-  std::sort(hits.begin(), hits.end(), [](const auto& x, const auto& y) { return x[1] < y[1]; });
-  for (const auto& h : hits)
-    out.push_back({static_cast<int>(h[0]), h[1], h[2], h[3], static_cast<int>(h[4])});
+  for (const SimulationHit& h : simulation_hits(r)) out.push_back({h.vehicle, h.time, h.position.x(), h.position.y(), h.threat});
   return out;
 }
 
@@ -232,7 +193,8 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
                       {"threats", e.threats},
                       {"planner_ms", finite_or_null(e.planner_ms)},
                       {"latency_s", finite_or_null(e.latency_s)},
-                      {"detail", e.detail}});
+                      {"detail", e.detail},
+                      {"summary", e.summary}});
 
   SampledTracks tracks = sampled_tracks(r, qz);
   return {{"format", kReplayFormat},
@@ -247,6 +209,12 @@ nlohmann::json replay_data(const SimulationResult& r, const nlohmann::json& extr
           {"final_planned_tot", r.final_planned_tot},
           {"tot_spread_s", finite_or_null(r.tot_spread)},
           {"hits", r.total_hits},
+          {"palette", {{"known_threat", figure_palette().known_threat},
+                       {"popup", figure_palette().popup},
+                       {"popup_edge", figure_palette().popup_edge},
+                       {"hit", figure_palette().hit},
+                       {"failure", figure_palette().failure},
+                       {"reference", figure_palette().reference}}},
           {"latency", {{"model", to_string(r.options.latency)}, {"latency_s", r.options.latency_s},
                        {"factor", r.options.latency_factor}}},
           {"speed_scale", r.options.speed_scale},

@@ -186,12 +186,12 @@ def main():
                 check(sorted(state["popups_shown"]) == expected,
                       f"t = {t}: page shows pop-ups {state['popups_shown']}, events.csv has {expected} detected")
                 check(shown_text == str(len(expected)), f"t = {t}: panel says {shown_text} pop-ups, expected {len(expected)}")
-                orange = hex_rgb("#e06000")
+                popup_colour = hex_rgb(b.run("return window.ctiReplay.palette.popup_edge;"))
                 for p in popups:
                     sx, sy = screen(p["position"][0], p["position"][1])
                     if any(abs(sx - ox) + abs(sy - oy) < 14 for ox, oy in screens.values()):
                         continue  # under a vehicle marker
-                    drawn = colour_near(sx, sy, orange, 1)
+                    drawn = colour_near(sx, sy, popup_colour, 1)
                     check(drawn == (p["id"] in expected),
                           f"t = {t}: pop-up {p['id']} {'not ' if not drawn else ''}drawn at ({sx:.1f}, {sy:.1f})"
                           f" but {'detected' if p['id'] in expected else 'not detected yet'}")
@@ -218,7 +218,8 @@ def main():
                 sx, sy = rect[0] + cx / rect[2], rect[1] + cy / rect[2]
                 if any(abs(cx - ex) + abs(cy - ey) < 14 for ex, ey in ends.values()):
                     continue
-                red = any(near(img[round(sy) + dy][round(sx) + dx], hex_rgb("#c00000"), 30)
+                hit_colour = hex_rgb(b.run("return window.ctiReplay.palette.hit;"))
+                red = any(near(img[round(sy) + dy][round(sx) + dx], hit_colour, 30)
                           for dy in range(-2, 3) for dx in range(-2, 3)
                           if 0 <= round(sy) + dy < img_h and 0 <= round(sx) + dx < img_w)
                 check(red, f"hit of {h['vehicle']} on {h['threat']} not drawn at ({sx:.1f}, {sy:.1f}) px")

@@ -468,3 +468,17 @@ def test_a_missing_package_gives_exit_code_3_and_names_it(tmp_path):
     assert r.returncode == 0 and "RESULTS_DIR" in r.stdout, r.stderr
     r = python_without_compiled_cti("-m", "cti.figures", tmp_path, pythonpath=[tmp_path / "fake"], cwd=tmp_path)
     assert r.returncode == 3, r.stdout + r.stderr
+
+
+def test_the_figures_draw_in_the_one_palette_and_vehicles_never_in_a_threats_colour():
+    palette = json.loads((PACKAGE / "palette.json").read_text(encoding="utf-8"))
+    assert fig.PALETTE == palette
+    assert fig.VEHICLE_COLOURS == palette["vehicles"] and fig.SERIES_COLOURS == palette["series"]
+    threat_colours = {c.lower() for c in (palette["known_threat"], palette["popup"], palette["popup_edge"],
+                                          palette["hit"], palette["reference"])}
+    assert not threat_colours & {c.lower() for c in palette["vehicles"]}
+    assert len(fig.SERIES_MARKERS) == len(palette["series"])
+    # The markers the maps draw are the palette's, each under a matplotlib name.
+    from cti_figures_under_test import style
+    for role in ("start", "target", "vehicle", "arrival", "hit"):
+        assert palette["markers"][role] in style.MARKER_SYMBOLS, role

@@ -165,10 +165,10 @@ def _run(command: list[str]) -> None:
 
 
 def _package_files(build_dir: Path) -> dict[str, Path]:
-    """Wheel path -> file: the package's sources and stubs, the module, the program."""
+    """Wheel path -> file: the package's sources, stubs and data (the palette), the module, the program."""
     files: dict[str, Path] = {}
     for p in sorted(PACKAGE_DIR.rglob("*")):
-        if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".pyi", ".typed"):
+        if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".pyi", ".typed", ".json"):
             files["cti/" + p.relative_to(PACKAGE_DIR).as_posix()] = p
     modules = sorted((build_dir / "experiments" / "python" / "cti").glob("_cti*.so"))
     program = build_dir / "experiments" / "cti"

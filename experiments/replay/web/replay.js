@@ -39,6 +39,21 @@
   const nV = V.length;
   const T = D.threats;
   const nT = T.x.length;
+  // The colours every cti figure shares (cti/figures/palette.json), with an opacity.
+  const P = D.palette;
+  function tint(hex, a) {
+    const n = parseInt(hex.slice(1), 16);
+    return 'rgba(' + ((n >> 16) & 255) + ', ' + ((n >> 8) & 255) + ', ' + (n & 255) + ', ' + a + ')';
+  }
+  // A five-pointed star of outer radius r px at (X, Y), as the figures draw targets.
+  function starPath(g, X, Y, r) {
+    g.beginPath();
+    for (let i = 0; i < 10; ++i) {
+      const a = -Math.PI / 2 + i * Math.PI / 5, rr = i % 2 === 0 ? r : 0.45 * r;
+      if (i === 0) g.moveTo(X + rr * Math.cos(a), Y + rr * Math.sin(a)); else g.lineTo(X + rr * Math.cos(a), Y + rr * Math.sin(a));
+    }
+    g.closePath();
+  }
 
   // The track codec (track_codec.hpp): zigzag varints of second differences, in base64.
   function base64Bytes(text) {
@@ -269,34 +284,36 @@
     g.strokeRect(px(field[0]), py(field[3]), (field[2] - field[0]) * view.scale, (field[3] - field[1]) * view.scale);
     // Known threats: lethal radius shaded, centre dotted.
     const labels = show('show-labels') && nT <= 80;
-    g.fillStyle = 'rgba(120, 120, 120, 0.22)';
-    g.strokeStyle = 'rgba(90, 90, 90, 0.7)';
+    g.fillStyle = tint(P.known_threat, 0.2);
+    g.strokeStyle = tint(P.known_threat, 0.7);
     for (let j = 0; j < nT; ++j) {
       if (T.popup[j]) continue;
       circle(g, T.x[j], T.y[j], T.lethal_radius[j]);
       g.fill();
       g.stroke();
     }
-    g.fillStyle = '#555';
+    g.fillStyle = P.known_threat;
     for (let j = 0; j < nT; ++j) {
       if (T.popup[j]) continue;
       g.fillRect(px(T.x[j]) - 1, py(T.y[j]) - 1, 2, 2);
       if (labels) g.fillText(T.id[j], px(T.x[j]) + 4, py(T.y[j]) - 4);
     }
-    // Starts and targets with the capture radius.
+    // Starts (squares) and targets (stars) with the capture radius, as in every cti figure.
     V.forEach((v) => {
       g.fillStyle = v.color;
-      g.fillRect(px(v.start[0]) - 4, py(v.start[1]) - 4, 8, 8);
+      g.strokeStyle = '#222';
+      g.lineWidth = 1;
+      g.fillRect(px(v.start[0]) - 4.5, py(v.start[1]) - 4.5, 9, 9);
+      g.strokeRect(px(v.start[0]) - 4.5, py(v.start[1]) - 4.5, 9, 9);
       g.strokeStyle = v.color;
       g.setLineDash([3, 3]);
       circle(g, v.target[0], v.target[1], v.capture_radius);
       g.stroke();
       g.setLineDash([]);
-      g.beginPath();
-      g.moveTo(px(v.target[0]) - 5, py(v.target[1]));
-      g.lineTo(px(v.target[0]) + 5, py(v.target[1]));
-      g.moveTo(px(v.target[0]), py(v.target[1]) - 5);
-      g.lineTo(px(v.target[0]), py(v.target[1]) + 5);
+      starPath(g, px(v.target[0]), py(v.target[1]), 7);
+      g.fill();
+      g.strokeStyle = '#222';
+      g.lineWidth = 0.8;
       g.stroke();
     });
     g.restore();
@@ -385,22 +402,22 @@
       if (show('show-plan') && inForce[v] >= 0) strokePolyline(g, ps[inForce[v]].pts);
     }
     g.globalAlpha = 1;
-    // Pop-ups: detected ones in orange with their id, undetected ones (on request) dashed.
+    // Pop-ups: detected ones in the pop-up colour with their id, undetected ones (on request) dashed.
     for (const j of popups) {
       const on = popupShown(j, t);
       if (!on && !show('show-hidden')) continue;
       circle(g, T.x[j], T.y[j], T.lethal_radius[j]);
       if (on) {
-        g.fillStyle = 'rgba(255, 140, 0, 0.35)';
+        g.fillStyle = tint(P.popup, 0.3);
         g.fill();
-        g.strokeStyle = '#e06000';
+        g.strokeStyle = P.popup_edge;
         g.lineWidth = 1.5;
         g.stroke();
-        g.fillStyle = '#e06000';
+        g.fillStyle = P.popup_edge;
         g.fillRect(px(T.x[j]) - 2, py(T.y[j]) - 2, 4, 4);
         if (show('show-labels')) { g.font = 'bold 11px system-ui, sans-serif'; g.fillText(T.id[j], px(T.x[j]) + 5, py(T.y[j]) - 5); }
       } else {
-        g.strokeStyle = 'rgba(224, 96, 0, 0.6)';
+        g.strokeStyle = tint(P.popup, 0.6);
         g.lineWidth = 1;
         g.setLineDash([2, 3]);
         g.stroke();
@@ -521,7 +538,7 @@
       if (td === null || td > t + 1e-9 || t - td > highlightFor) continue;
       const by = T.detected_by[j];
       const a = 1 - (t - td) / highlightFor;
-      g.strokeStyle = 'rgba(224, 96, 0, ' + a.toFixed(3) + ')';
+      g.strokeStyle = tint(P.popup_edge, a.toFixed(3));
       g.lineWidth = 2;
       const rr = T.lethal_radius[j] * view.scale + 6 + 10 * (1 - a);
       g.beginPath(); g.arc(px(T.x[j]), py(T.y[j]), rr, 0, 2 * Math.PI); g.stroke();
@@ -568,7 +585,7 @@
       g.strokeStyle = '#ffffff';
       g.beginPath(); g.moveTo(X - 6, Y - 6); g.lineTo(X + 6, Y + 6); g.moveTo(X - 6, Y + 6); g.lineTo(X + 6, Y - 6); g.stroke();
       g.lineWidth = 2;
-      g.strokeStyle = '#c00000';
+      g.strokeStyle = P.hit;
       g.stroke();
     }
     // Markers last, on top of everything: a triangle pointing along the heading.
@@ -643,7 +660,7 @@
     g.restore();
     // Planned TOT (the last plan's), dashed.
     g.setLineDash([4, 3]);
-    g.strokeStyle = '#666';
+    g.strokeStyle = P.reference;
     const tot = D.final_planned_tot;
     g.beginPath(); g.moveTo(chartX(tot), chart.t); g.lineTo(chartX(tot), chart.h - chart.b); g.stroke();
     g.setLineDash([]);
@@ -666,7 +683,7 @@
   function drawRangeCursor(t) {
     const g = rangeCur.getContext('2d');
     g.clearRect(0, 0, chart.w, chart.h);
-    g.strokeStyle = '#d00';
+    g.strokeStyle = '#222';
     g.lineWidth = 1;
     const X = Math.round(chartX(t)) + 0.5;
     g.beginPath(); g.moveTo(X, chart.t); g.lineTo(X, chart.h - chart.b); g.stroke();
@@ -677,22 +694,23 @@
   const hits = D.hits_at || [];
   const events = D.events.concat(hits.map(([v, time, , , j]) => ({
     time, type: 'hit', vehicle: V[v].id, threats: T.id[j], planner_ms: null, latency_s: null,
-    detail: 'entered the lethal radius' })));
+    detail: 'entered the lethal radius', summary: V[v].id + ' enters the lethal radius of ' + T.id[j] + '.' })));
   events.sort((a, b) => a.time - b.time);  // stable: a hit after the events of its instant
   const eventList = $('events');
+  // Each event as a sentence; what the planner reported (status, timings, its message) is
+  // the row's tooltip, for whoever wants it.
   const eventRows = events.map((e) => {
     const li = document.createElement('li');
-    const parts = [e.type];
-    if (e.vehicle) parts.push(e.vehicle);
-    if (e.threats) parts.push(e.threats);
-    let text = '';
-    if (e.planner_ms !== null) text += ' planner ' + e.planner_ms.toFixed(1) + ' ms';
-    if (e.latency_s !== null) text += ', latency ' + e.latency_s.toFixed(2) + ' s';
-    li.innerHTML = '<span class="t"></span><span class="ty"></span><span class="d"></span>';
+    li.innerHTML = '<span class="t"></span><span class="d"></span>';
     if (e.type === 'hit') li.classList.add('hit');
+    if (e.type === 'plan_kept' || (e.type === 'replan' && /^status (?!ok)/.test(e.detail))) li.classList.add('failed');
     li.children[0].textContent = e.time.toFixed(2) + ' s';
-    li.children[1].textContent = parts.join(' ');
-    li.children[2].textContent = text + (e.detail ? ' \u2014 ' + e.detail : '');
+    li.children[1].textContent = e.summary || e.detail;
+    const report = [e.type];
+    if (e.planner_ms !== null) report.push('planner ' + e.planner_ms.toFixed(1) + ' ms');
+    if (e.latency_s !== null) report.push('latency ' + e.latency_s.toFixed(2) + ' s');
+    if (e.detail) report.push(e.detail);
+    li.title = report.join('; ');
     li.addEventListener('click', () => { pause(); seek(e.time); });
     eventList.appendChild(li);
     return li;
@@ -868,13 +886,59 @@
   $('fit').addEventListener('click', () => { fit(); redrawAll(); });
   window.addEventListener('resize', () => { resize(); fit(); drawRangeChart(); redrawAll(); });
 
+  // The map's legend: each mark drawn as the map draws it, in the first vehicle's colour.
+  function legend() {
+    const col = nV > 0 ? V[0].color : '#777777';
+    const items = [
+      ['start', (g) => { g.fillStyle = col; g.strokeStyle = '#222'; g.fillRect(7, 5, 9, 9); g.strokeRect(7, 5, 9, 9); }],
+      ['target, capture radius', (g) => {
+        g.strokeStyle = col; g.setLineDash([3, 3]); g.beginPath(); g.arc(11.5, 9.5, 8, 0, 2 * Math.PI); g.stroke();
+        g.setLineDash([]); g.fillStyle = col; starPath(g, 11.5, 9.5, 6); g.fill(); g.strokeStyle = '#222'; g.lineWidth = 0.8; g.stroke(); }],
+      ['vehicle (heading)', (g) => {
+        g.beginPath(); g.moveTo(20, 9.5); g.lineTo(5, 15); g.lineTo(8, 9.5); g.lineTo(5, 4); g.closePath();
+        g.fillStyle = col; g.fill(); g.strokeStyle = '#111'; g.stroke(); }],
+      ['known threat (lethal radius)', (g) => {
+        g.beginPath(); g.arc(11.5, 9.5, 7, 0, 2 * Math.PI); g.fillStyle = tint(P.known_threat, 0.2); g.fill();
+        g.strokeStyle = tint(P.known_threat, 0.7); g.stroke(); g.fillStyle = P.known_threat; g.fillRect(10.5, 8.5, 2, 2); }],
+      ['pop-up, once detected', (g) => {
+        g.beginPath(); g.arc(11.5, 9.5, 7, 0, 2 * Math.PI); g.fillStyle = tint(P.popup, 0.3); g.fill();
+        g.strokeStyle = P.popup_edge; g.lineWidth = 1.5; g.stroke(); }],
+      ['plan in force', (g) => { g.strokeStyle = col; g.globalAlpha = 0.9; g.beginPath(); g.moveTo(2, 9.5); g.lineTo(21, 9.5); g.stroke(); }],
+      ['superseded plan', (g) => { g.strokeStyle = col; g.globalAlpha = 0.4; g.setLineDash([4, 3]); g.beginPath(); g.moveTo(2, 9.5); g.lineTo(21, 9.5); g.stroke(); }],
+      ['flown', (g) => { g.strokeStyle = col; g.lineWidth = 2.5; g.beginPath(); g.moveTo(2, 9.5); g.lineTo(21, 9.5); g.stroke(); }],
+      ['flown on old commands while replanning', (g) => {
+        g.strokeStyle = col; g.lineWidth = 4.6; g.beginPath(); g.moveTo(2, 9.5); g.lineTo(21, 9.5); g.stroke();
+        g.strokeStyle = '#ffffff'; g.lineWidth = 2.6; g.stroke(); }],
+      ['where the plan puts it now', (g) => { g.strokeStyle = col; g.lineWidth = 1.5; g.beginPath(); g.arc(11.5, 9.5, 4, 0, 2 * Math.PI); g.stroke(); }],
+      ['entry into a lethal radius', (g) => {
+        g.beginPath(); g.moveTo(6, 4); g.lineTo(17, 15); g.moveTo(6, 15); g.lineTo(17, 4);
+        g.strokeStyle = '#ffffff'; g.lineWidth = 4; g.stroke(); g.strokeStyle = P.hit; g.lineWidth = 2; g.stroke(); }],
+    ];
+    const list = $('legend');
+    for (const [label, draw] of items) {
+      const li = document.createElement('li');
+      const c = document.createElement('canvas');
+      const ratio = window.devicePixelRatio || 1;
+      c.width = 23 * ratio; c.height = 19 * ratio;
+      c.style.width = '23px'; c.style.height = '19px';
+      const g = c.getContext('2d');
+      g.scale(ratio, ratio);
+      g.lineWidth = 1;
+      draw(g);
+      li.appendChild(c);
+      li.appendChild(document.createTextNode(label));
+      list.appendChild(li);
+    }
+  }
+
   // ---------------------------------------------------------------- start
   const src = D.source || {};
   $('subtitle').textContent = [D.formulation, 'latency ' + D.latency.model + (D.latency.model === 'fixed' ? ' ' + D.latency.latency_s + ' s' : ''),
     'speed \u00d7' + D.speed_scale, 'seed ' + D.seed, nV + ' vehicles', nT + ' threats (' + popups.length + ' pop-up)',
     src.case_label || src.scenario_file || ''].filter((s) => s).join(' \u00b7 ');
-  $('legend').textContent = 'Squares: starts; crosses in dashed circles: targets and capture radii; grey discs: known threats\u2019 lethal radii; orange: pop-ups once detected. Thin lines: the plan in force (dashed: superseded); small circles: where the plan puts each vehicle now; bold: flown tracks, hollow where the team held its last commands while replanning; red crosses: entries into a lethal radius. '
-    + 'Mission: ' + D.termination + ' at ' + endTime.toFixed(2) + ' s, TOT spread ' + (D.tot_spread_s === null ? '-' : D.tot_spread_s.toFixed(3) + ' s') + ', ' + D.hits + ' hits. cti ' + D.cti_version + '.';
+  legend();
+  $('mission').textContent = 'Mission: ' + D.termination + ' at ' + endTime.toFixed(2) + ' s, TOT spread '
+    + (D.tot_spread_s === null ? '-' : D.tot_spread_s.toFixed(3) + ' s') + ', ' + D.hits + ' hits. cti ' + D.cti_version + '.';
 
   resize();
   fit();
@@ -910,10 +974,12 @@
       return Number(speedSel.value);
     },
     time: () => now,
+    palette: P,
     // Device pixels of the canvases for world point (x, y).
     canvasPixel: (x, y) => [px(x) * view.dpr, py(y) * view.dpr],
     state: () => ({
       time: now,
+      events: events.filter((e) => e.time <= now + 1e-9).map((e) => ({ type: e.type, time: e.time, text: e.summary || e.detail })),
       popups_shown: popupsShownAt(now).map((j) => T.id[j]),
       hits: hits.filter((h) => h[1] <= now + 1e-9).map(([v, time, x, y, j]) => ({ vehicle: V[v].id, threat: T.id[j], time, x, y })),
       plan: teamPlanAt(now),

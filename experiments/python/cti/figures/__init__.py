@@ -45,6 +45,7 @@ __all__ = [
     "CONFIDENCE",
     "EXIT_MISSING_PACKAGE",
     "KNOWN_THREAT_COLOUR",
+    "PALETTE",
     "PARAMETERS",
     "POPUP_COLOUR",
     "POPUP_EDGE",
@@ -95,7 +96,7 @@ if IMPORT_ERROR is None:
                              parameter_quantity, value_label)
     from .statistics import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE, Estimator, Interval, bootstrap_interval,
                              estimator_for, log_t_interval, t_interval)
-    from .style import (KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS,
+    from .style import (KNOWN_THREAT_COLOUR, PALETTE, POPUP_COLOUR, POPUP_EDGE, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS,
                         Figure, style_log_axis, text_collisions)
     from .summary import SUMMARY_BEGIN, SUMMARY_END, summary_section, update_summary
 else:

@@ -16,7 +16,8 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
 from .folders import Simulation
 from .quantities import _length_text
-from .style import KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE, REFERENCE_COLOUR, Figure, _wrap
+from .style import (ARRIVAL_MARKER, FAILURE_COLOUR, HIT_COLOUR, HIT_MARKER, KNOWN_THREAT_COLOUR, POPUP_COLOUR, POPUP_EDGE,
+                    REFERENCE_COLOUR, START_MARKER, TARGET_MARKER, VEHICLE_MARKER, Figure, _wrap)
 
 
 def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
@@ -84,7 +85,7 @@ def snapshot_sequence(sim: Simulation, max_columns: int = 2) -> Figure:
         # The hits so far (the title counts them): where each vehicle entered a lethal radius.
         for t_hit, x, y in hits:
             if t_hit <= t_end + 1e-9:
-                ax.plot([x], [y], marker="X", markersize=10 if not many else 6, color=KNOWN_THREAT_COLOUR,
+                ax.plot([x], [y], marker=HIT_MARKER, markersize=10 if not many else 6, color=HIT_COLOUR,
                         markeredgecolor="black", markeredgewidth=0.7, zorder=8, linestyle="none")
         _draw_endpoints(ax, sim, many)
         # The field's border, with a margin so that paths along it stay visible.
@@ -218,10 +219,10 @@ def _draw_endpoints(ax, sim: Simulation, many: bool) -> None:
     for v in sim.summary["vehicles"]:
         vid = str(v["id"])
         if "start" in v:
-            ax.plot(*v["start"], marker="s", markersize=6 if not many else 3, color=sim.colour(vid),
+            ax.plot(*v["start"], marker=START_MARKER, markersize=6 if not many else 3, color=sim.colour(vid),
                     markeredgecolor="black", markeredgewidth=0.6, zorder=6, linestyle="none")
         if "target" in v:
-            ax.plot(*v["target"], marker="*", markersize=12 if not many else 5, color=sim.colour(vid),
+            ax.plot(*v["target"], marker=TARGET_MARKER, markersize=12 if not many else 5, color=sim.colour(vid),
                     markeredgecolor="black", markeredgewidth=0.6, zorder=6, linestyle="none")
 
 
@@ -286,12 +287,12 @@ def _map_legend(sim: Simulation, many: bool, any_hit: bool = False) -> tuple[lis
               Line2D([], [], marker="o", markersize=9, markerfacecolor="none", markeredgecolor=POPUP_EDGE,
                      linestyle=":", color=POPUP_EDGE, label="detection (vehicle, line to pop-up)")]
     if any_hit:
-        h.append(Line2D([], [], marker="X", markersize=9, color=KNOWN_THREAT_COLOUR, markeredgecolor="black",
+        h.append(Line2D([], [], marker=HIT_MARKER, markersize=9, color=HIT_COLOUR, markeredgecolor="black",
                         linestyle="none", label="hit (entered a lethal radius)"))
     h += [
-        Line2D([], [], marker="s", color="#777777", markeredgecolor="black", linestyle="none", label="start"),
-        Line2D([], [], marker="*", markersize=11, color="#777777", markeredgecolor="black", linestyle="none", label="target"),
-        Line2D([], [], marker=(3, 0, -90), markersize=8, color="#777777", markeredgecolor="black", linestyle="none",
+        Line2D([], [], marker=START_MARKER, color="#777777", markeredgecolor="black", linestyle="none", label="start"),
+        Line2D([], [], marker=TARGET_MARKER, markersize=11, color="#777777", markeredgecolor="black", linestyle="none", label="target"),
+        Line2D([], [], marker=VEHICLE_MARKER, markersize=8, color="#777777", markeredgecolor="black", linestyle="none",
                label="vehicle at the panel's end"),
     ]
     return h, {hollow: _HollowLineHandler()}
@@ -322,7 +323,7 @@ def range_to_target(sim: Simulation) -> Figure:
         t1 = end if t1 is None or not isinstance(t1, (int, float)) else float(t1)
         if t1 > t0:
             ax.axvspan(t0, t1, color="#999999", alpha=0.25, linewidth=0, zorder=0)
-        ax.axvline(t0, color="#d62728" if e.get("status") != "ok" else "#555555", linestyle=":", linewidth=1.0, zorder=1)
+        ax.axvline(t0, color=FAILURE_COLOUR if e.get("status") != "ok" else REFERENCE_COLOUR, linestyle=":", linewidth=1.0, zorder=1)
         ax.text(t0, 1.0, " " + ",".join(e.get("threats", [])) + (" (failed)" if e.get("status") != "ok" else ""),
                 transform=ax.get_xaxis_transform(), fontsize=7.5, va="bottom", ha="left", color="#444444",
                 rotation=0, clip_on=False)
@@ -332,7 +333,7 @@ def range_to_target(sim: Simulation) -> Figure:
     for v in s["vehicles"]:
         t = v.get("arrival_time")
         if isinstance(t, (int, float)):
-            ax.plot([t], [v.get("miss_distance") or 0.0], marker="o", markersize=5, color=sim.colour(str(v["id"])),
+            ax.plot([t], [v.get("miss_distance") or 0.0], marker=ARRIVAL_MARKER, markersize=5, color=sim.colour(str(v["id"])),
                     markeredgecolor="black", markeredgewidth=0.6, zorder=5, linestyle="none", clip_on=False)
     tot = s.get("final_planned_tot")
     if isinstance(tot, (int, float)):
@@ -352,7 +353,7 @@ def range_to_target(sim: Simulation) -> Figure:
     handles += [
                 Line2D([], [], color=REFERENCE_COLOUR, linestyle="--", label=f"final planned TOT ({tot:.4g} s)"
                        if isinstance(tot, (int, float)) else "final planned TOT"),
-                Line2D([], [], marker="o", color="#777777", markeredgecolor="black", linestyle="none", label="arrival")]
+                Line2D([], [], marker=ARRIVAL_MARKER, color="#777777", markeredgecolor="black", linestyle="none", label="arrival")]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8.5)
     fig.suptitle(f"{sim.name}: range to target, ×{s.get('speed_scale', 1):g} speed, {sim.latency_text()}", fontsize=11)
     fig.tight_layout()

@@ -3,6 +3,7 @@ figure is written to its files."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -14,15 +15,27 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import ticker
 
-# Colour-blind-safe (Okabe and Ito) for series; the map's vehicles avoid the threats' red and cyan.
-SERIES_COLOURS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#8C564B"]
-SERIES_MARKERS = ["o", "s", "^", "D", "v", "P", "X", "<"]
-VEHICLE_COLOURS = ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#000000", "#8C564B", "#7F7F7F", "#BCBD22"]
-KNOWN_THREAT_COLOUR = "#C0392B"
-POPUP_COLOUR = "#00A6C8"
-POPUP_EDGE = "#007A94"
+# The one palette and marker set of every cti figure (also compiled into the C++ SVGs and given
+# to the replay page): colour-blind safe (Okabe and Ito), vehicles never a threat's colour.
+PALETTE = json.loads((Path(__file__).with_name("palette.json")).read_text(encoding="utf-8"))
+# matplotlib's names for the palette's markers.
+MARKER_SYMBOLS = {"circle": "o", "square": "s", "triangle_up": "^", "diamond": "D", "triangle_down": "v",
+                  "plus": "P", "x": "X", "triangle_left": "<", "star": "*", "triangle_heading": (3, 0, -90)}
+SERIES_COLOURS = list(PALETTE["series"])
+SERIES_MARKERS = [MARKER_SYMBOLS[m] for m in PALETTE["markers"]["series"]]
+VEHICLE_COLOURS = list(PALETTE["vehicles"])
+KNOWN_THREAT_COLOUR = PALETTE["known_threat"]
+POPUP_COLOUR = PALETTE["popup"]
+POPUP_EDGE = PALETTE["popup_edge"]
+HIT_COLOUR = PALETTE["hit"]
+FAILURE_COLOUR = PALETTE["failure"]
 # Reference lines (the final planned TOT): no vehicle's or series' colour.
-REFERENCE_COLOUR = "#555555"
+REFERENCE_COLOUR = PALETTE["reference"]
+START_MARKER = MARKER_SYMBOLS[PALETTE["markers"]["start"]]
+TARGET_MARKER = MARKER_SYMBOLS[PALETTE["markers"]["target"]]
+VEHICLE_MARKER = MARKER_SYMBOLS[PALETTE["markers"]["vehicle"]]
+ARRIVAL_MARKER = MARKER_SYMBOLS[PALETTE["markers"]["arrival"]]
+HIT_MARKER = MARKER_SYMBOLS[PALETTE["markers"]["hit"]]
 
 
 def _log_formatter(lo: float, hi: float) -> ticker.Formatter:
