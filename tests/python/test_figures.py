@@ -127,6 +127,26 @@ def test_log_t_interval_is_the_geometric_mean_times_or_over_a_factor():
     assert fig.log_t_interval([0.0, -1.0, 5.0]).n == 1  # values <= 0 have no logarithm
 
 
+def test_small_groups_get_their_range_and_larger_ones_a_confidence_interval():
+    iv = fig.min_max_interval([3.0, None, 1.0, float("nan"), 2.0], 2.0)
+    assert (iv.centre, iv.lo, iv.hi, iv.n) == (2.0, 1.0, 3.0, 3)
+    assert fig.min_max_interval([], 0.0).n == 0
+    assert fig.MIN_INTERVAL_N == 5
+    # Two values: a t-interval's half width is 12.7 standard errors, wider than their range.
+    t = fig.t_interval([1.0, 2.0])
+    assert t.hi - t.lo > 10 * (2.0 - 1.0)
+
+
+def test_committed_charts_state_their_bars():
+    """Groups of 10 seeds get confidence intervals, the 2-seed scaling study its ranges."""
+    for name, words in (("latency_vs_speed", "95 % CI"), ("scaling", "smallest to largest value")):
+        folder = REPO / "results" / name
+        if not (folder / "manifest.json").exists():
+            pytest.skip(f"{folder} has no results")
+        captions = [f.caption for f in fig.experiment_figures(fig.Experiment(folder)) if "Points:" in f.caption]
+        assert captions and all(words in c for c in captions), (name, captions)
+
+
 def test_bootstrap_interval_is_seeded_and_brackets_the_median():
     rng = np.random.default_rng(1)
     x = rng.normal(10.0, 2.0, size=400)
@@ -266,9 +286,11 @@ def test_chart_axes_carry_units_and_the_interval_is_stated(runs):
         labels = axis_labels(figs[stem])
         assert any(x in lx for lx, _ in labels), labels
         assert any(y in ly for _, ly in labels), labels
-        assert "95 % CI" in figs[stem].caption
+        # Three seeds per group: too few for a confidence interval to say anything.
+        assert "smallest to largest value (fewer than 5 cases per group" in figs[stem].caption
+        assert "CI" not in figs[stem].caption
     assert "geometric mean" in figs["plan_time"].caption  # a log axis
-    assert "Student t" in figs["cost"].caption
+    assert "Points: mean" in figs["cost"].caption
     # Two series keys (threats, planner): a colour per planner, a panel per threat count.
     cost = figs["cost"].figure
     assert len([ax for ax in cost.axes if ax.get_visible()]) == 3

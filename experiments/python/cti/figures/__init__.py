@@ -44,6 +44,7 @@ __all__ = [
     "BOOTSTRAP_SEED",
     "CONFIDENCE",
     "EXIT_MISSING_PACKAGE",
+    "MIN_INTERVAL_N",
     "KNOWN_THREAT_COLOUR",
     "PALETTE",
     "PARAMETERS",
@@ -71,6 +72,7 @@ __all__ = [
     "is_experiment_folder",
     "is_simulation_folder",
     "log_t_interval",
+    "min_max_interval",
     "main",
     "metric_quantity",
     "metric_table",
@@ -94,8 +96,8 @@ if IMPORT_ERROR is None:
     from .maps import range_to_target, snapshot_sequence
     from .quantities import (PARAMETERS, Quantity, chart_title, metric_quantity, metric_table,
                              parameter_quantity, value_label)
-    from .statistics import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE, Estimator, Interval, bootstrap_interval,
-                             estimator_for, log_t_interval, t_interval)
+    from .statistics import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE, MIN_INTERVAL_N, Estimator, Interval,
+                             bootstrap_interval, estimator_for, log_t_interval, min_max_interval, t_interval)
     from .style import (KNOWN_THREAT_COLOUR, PALETTE, POPUP_COLOUR, POPUP_EDGE, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS,
                         Figure, style_log_axis, text_collisions)
     from .summary import SUMMARY_BEGIN, SUMMARY_END, summary_section, update_summary

@@ -15,7 +15,7 @@ from matplotlib.lines import Line2D
 from .folders import ChartSpec, Experiment
 from .quantities import (_facet_title, _number, _series_label, chart_title, parameter_quantity,
                          value_label)
-from .statistics import BOOTSTRAP_SEED, estimator_for
+from .statistics import BOOTSTRAP_SEED, MIN_INTERVAL_N, estimator_for, min_max_interval
 from .style import (KNOWN_THREAT_COLOUR, SERIES_COLOURS, SERIES_MARKERS, VEHICLE_COLOURS, Figure, _spans_decades, _wrap,
                     style_log_axis)
 
@@ -81,6 +81,7 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
     reasons: set[str] = set()
     dropped_nonpositive = 0
     n_seen: list[int] = []
+    ranges = intervals = 0  # groups drawn with min-max bars, with confidence intervals
     data: list[float] = []  # every case's value that is drawn: the y axis shows them all
     series: list[_Series] = []
     for fi, facet in enumerate(facets):
@@ -102,6 +103,11 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
                     dropped_nonpositive += int(np.sum(vals <= 0))
                     vals = vals[vals > 0]
                 iv = est.compute(vals)
+                if 1 < iv.n < MIN_INTERVAL_N:
+                    iv = min_max_interval(vals, iv.centre)
+                    ranges += 1
+                elif iv.n >= MIN_INTERVAL_N:
+                    intervals += 1
                 xpos = _x_position(xi, xv, x_numeric, log_x, si, nser, x_values)
                 if iv.n == 0:
                     sr.gaps.append(xpos)
@@ -171,7 +177,14 @@ def experiment_chart(exp: Experiment, spec: ChartSpec, reference: tuple[float, s
         row[0].set_ylabel(_wrap(quantity.axis_label(), int((height - 0.9) / nrows * 10)) if nrows > 1
                           else quantity.axis_label())
 
-    note = f"Points: {est.centre_words} over {_n_text(n_seen)}; bars: {est.interval_words}"
+    if ranges and not intervals:
+        bars = f"smallest to largest value (fewer than {MIN_INTERVAL_N} cases per group: no confidence interval)"
+    elif ranges:
+        bars = (f"{est.interval_words} for groups of {MIN_INTERVAL_N} or more cases, smallest to largest value for "
+                f"smaller ones")
+    else:
+        bars = est.interval_words
+    note = f"Points: {est.centre_words} over {_n_text(n_seen)}; bars: {bars}"
     if truncated:
         note += ", truncated at 0"
     if dropped_nonpositive:

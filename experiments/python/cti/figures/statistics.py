@@ -1,5 +1,6 @@
 """What a figure's points and bars are: a group's centre and its 95 % confidence interval
-(Student t, Student t on log values, or a seeded percentile bootstrap)."""
+(Student t, Student t on log values, or a seeded percentile bootstrap), or its smallest and
+largest value where the group is too small for an interval to mean anything."""
 
 from __future__ import annotations
 
@@ -11,6 +12,10 @@ import numpy as np
 from scipy import stats as _scipy_stats
 
 CONFIDENCE = 0.95
+# Groups of fewer values get no confidence interval: with 2 to 4 values a t-interval's factor is
+# 12.7 to 3.2 standard errors (on log values, decades wide), which says nothing. Their bars are
+# the smallest and the largest value instead, and the figure's note says so.
+MIN_INTERVAL_N = 5
 BOOTSTRAP_RESAMPLES = 10_000
 BOOTSTRAP_SEED = 20020901  # fixed: the same results give the same figures
 
@@ -69,6 +74,14 @@ def bootstrap_interval(
     boot = np.apply_along_axis(stat, 1, samples) if stat is not np.median else np.median(samples, axis=1)
     lo, hi = np.quantile(boot, [0.5 - confidence / 2.0, 0.5 + confidence / 2.0])
     return Interval(centre, float(lo), float(hi), n)
+
+
+def min_max_interval(values: Iterable[float], centre: float) -> Interval:
+    """The given centre with the smallest and largest finite value as bounds."""
+    x = _finite(values)
+    if len(x) == 0:
+        return Interval(math.nan, math.nan, math.nan, 0)
+    return Interval(centre, float(np.min(x)), float(np.max(x)), len(x))
 
 
 def _finite(values: Iterable[float]) -> np.ndarray:
