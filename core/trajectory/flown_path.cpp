@@ -80,10 +80,14 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
     return at;
   }
   at.start_extra = st.extra_length;
-  std::vector<Vec2> pts{st.turns ? st.tangent_point : wps[0]};
+  std::vector<Vec2> pts;
+  pts.reserve(n);
+  pts.push_back(st.turns ? st.tangent_point : wps[0]);
   for (size_t i = 1; i < n; ++i) pts.push_back(wps[i]);
   std::vector<double> len;
   std::vector<Vec2> dir;
+  len.reserve(n);
+  dir.reserve(n);
   for (size_t i = 0; i + 1 < pts.size(); ++i) {
     const Vec2 d = pts[i + 1] - pts[i];
     len.push_back(d.norm());
@@ -102,6 +106,7 @@ Attempt lay_out(const std::vector<Vec2>& wps, double heading, double R, int side
   // Corners at pts[1 .. m], m = pts.size() - 2; corner c sits between segments c - 1 and c.
   const size_t m = pts.size() - 2;
   std::vector<FilletCorner> corners;
+  corners.reserve(m);
   for (size_t c = 1; c <= m; ++c) {
     corners.emplace_back(pts[c], dir[c - 1], dir[c], R);
     if (corners.back().is_reversal()) {
