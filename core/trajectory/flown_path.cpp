@@ -35,8 +35,9 @@ struct Clearance {
   std::string threat;
 };
 
-void update_clearance(Clearance& c, const ThreatGrid& grid, const PathSegment& seg) {
-  const ThreatGrid::Nearest n = nearest_threat(grid, seg);
+void update_clearance(Clearance& c, SegmentExposureCache& cache, const PathSegment& seg) {
+  const ThreatGrid::Nearest n = cache.segment_clearance(seg);
+  const ThreatGrid& grid = cache.grid();
   if (n.index >= 0 && n.value < c.value) c.value = n.value, c.threat = grid.threats()[n.index].id;
 }
 
@@ -505,7 +506,7 @@ FlownPath build_with_start_side(const std::vector<Vec2>& waypoints, double start
   for (const PathSegment& seg : out.segments) {
     out.length += segment_length(seg);
     out.exposure += cache.segment(seg);
-    update_clearance(cl, grid, seg);
+    update_clearance(cl, cache, seg);
     out.inside_field = out.inside_field && segment_inside(field, seg, 1e-9 * scale);
   }
   out.clearance = cl.value;

@@ -47,16 +47,36 @@ double SegmentExposureCache::lookup(const Key& key, Compute&& compute) {
   return value;
 }
 
-double SegmentExposureCache::segment(const PathSegment& seg) {
-  // The fifth entry tells lines (-inf) from arcs (their sweep); a circle has +inf for its
-  // start angle.
-  if (const auto* l = std::get_if<LineSegment>(&seg)) {
-    const Key key{l->p0.x(), l->p0.y(), l->p1.x(), l->p1.y(), -std::numeric_limits<double>::infinity()};
-    return lookup(key, [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
-  }
+namespace {
+// The fifth entry tells lines (-inf) from arcs (their sweep); a circle has +inf for its start
+// angle.
+std::array<double, 5> segment_key(const PathSegment& seg) {
+  if (const auto* l = std::get_if<LineSegment>(&seg))
+    return {l->p0.x(), l->p0.y(), l->p1.x(), l->p1.y(), -std::numeric_limits<double>::infinity()};
   const ArcSegment& a = std::get<ArcSegment>(seg);
-  const Key key{a.centre.x(), a.centre.y(), a.radius, a.start_angle, a.sweep};
-  return lookup(key, [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
+  return {a.centre.x(), a.centre.y(), a.radius, a.start_angle, a.sweep};
+}
+}  // namespace
+
+double SegmentExposureCache::segment(const PathSegment& seg) {
+  return lookup(segment_key(seg), [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
+}
+
+ThreatGrid::Nearest SegmentExposureCache::segment_clearance(const PathSegment& seg) {
+  const Key key = segment_key(seg);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = clearances_.find(key);
+    if (it != clearances_.end()) {
+      ++hits_;
+      return it->second;
+    }
+  }
+  const ThreatGrid::Nearest n = nearest_threat(grid_, seg);  // outside the lock, as in lookup
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++misses_;
+  clearances_.emplace(key, n);
+  return n;
 }
 
 double SegmentExposureCache::circle(const Vec2& centre, double radius) {

@@ -37,6 +37,9 @@ class SegmentExposureCache {
               double tail_tol) const;
 
   double segment(const PathSegment& segment);
+  // The segment's nearest threat (nearest_threat in flown_path.hpp): the candidates of a
+  // vehicle share most of their segments, so their clearances recur as their exposures do.
+  ThreatGrid::Nearest segment_clearance(const PathSegment& segment);
   // One full turn of the circle.
   double circle(const Vec2& centre, double radius);
   // The circle's clearance: the least distance from it to a threat minus that threat's lethal
@@ -66,6 +69,7 @@ class SegmentExposureCache {
   ThreatGrid grid_;
   mutable std::mutex mutex_;
   std::unordered_map<Key, double, KeyHash> values_;
+  std::unordered_map<Key, ThreatGrid::Nearest, KeyHash> clearances_;
   std::unordered_map<LineKey, std::optional<LoiterLoop>, KeyHash> loop_sites_;
   std::size_t hits_ = 0, misses_ = 0;
 };
