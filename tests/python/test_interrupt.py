@@ -47,9 +47,11 @@ print(json.dumps({{"after": p.tot}}), flush=True)
 """
 
 
-def interrupt_child(setup: str, call: str, after_s: float, tmp_path) -> tuple[float, dict, list[dict]]:
-    """Runs `call` in a child, sends SIGINT `after_s` seconds after it starts; returns the
-    delay from the signal to KeyboardInterrupt, the interrupt's line and all lines."""
+def interrupt_child(setup: str, call: str, after_s: float, tmp_path, ready=None) -> tuple[float, dict, list[dict]]:
+    """Runs `call` in a child, sends SIGINT `after_s` seconds after it starts (or, given
+    `ready`, after ready() first holds: a loaded machine can make a call's first steps
+    arbitrarily slow); returns the delay from the signal to KeyboardInterrupt, the interrupt's
+    line and all lines."""
     script = tmp_path / "child.py"
     script.write_text(CHILD.format(setup=textwrap.dedent(setup), call=call, lab=str(SCENARIOS / "magicc_lab.yaml")))
     import cti
@@ -61,6 +63,9 @@ def interrupt_child(setup: str, call: str, after_s: float, tmp_path) -> tuple[fl
                             env=env, cwd=tmp_path)
     first = json.loads(proc.stdout.readline() or "{}")
     assert "started" in first, proc.stderr.read()
+    deadline = time.monotonic() + 300
+    while ready is not None and not ready() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
     time.sleep(after_s)
     sent = time.monotonic()
     proc.send_signal(signal.SIGINT)
@@ -119,7 +124,10 @@ def test_ctrl_c_stops_a_run_and_resume_finishes_it(tmp_path):
     out = tmp_path / "out"
     setup = "import cti"
     call = f"cti.run_experiment({str(config)!r}, {str(out)!r}, jobs=1, progress=False, figures=False)"
-    delay, stop, _ = interrupt_child(setup, call, 2.5, tmp_path)
+    runs = out / "runs.jsonl"
+    # The signal comes during a case after the first is recorded.
+    delay, stop, _ = interrupt_child(setup, call, 0.2, tmp_path,
+                                     ready=lambda: runs.is_file() and runs.read_text().count("\n") >= 1)
     assert delay <= MAX_DELAY_S, f"KeyboardInterrupt came {delay:.3f} s after SIGINT: {stop}"
     assert "resume=True) finishes the run" in stop["message"], stop["message"]
 
