@@ -26,6 +26,15 @@ SHIPPED_SCENARIOS = [
 ]
 
 
+def child_pythonpath() -> str:
+    """PYTHONPATH for a child interpreter that must import the cti under test (the one this
+    process imported) before anything else on the path."""
+    import cti
+
+    package_parent = str(Path(cti.__file__).resolve().parents[1])
+    return os.pathsep.join([package_parent, *filter(None, [os.environ.get("PYTHONPATH")])])
+
+
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: over about 2 s (ctest runs them under the label slow)")
 

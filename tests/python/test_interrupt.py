@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-from conftest import SCENARIOS
+from conftest import SCENARIOS, child_pythonpath
 
 # How long after the signal the KeyboardInterrupt must reach Python (the issue's promise).
 MAX_DELAY_S = 0.2
@@ -54,11 +54,7 @@ def interrupt_child(setup: str, call: str, after_s: float, tmp_path, ready=None)
     line and all lines."""
     script = tmp_path / "child.py"
     script.write_text(CHILD.format(setup=textwrap.dedent(setup), call=call, lab=str(SCENARIOS / "magicc_lab.yaml")))
-    import cti
-
-    package_dir = os.path.dirname(os.path.dirname(os.path.abspath(cti.__file__)))
-    env = dict(os.environ, PYTHONUNBUFFERED="1",
-               PYTHONPATH=os.pathsep.join([package_dir, *filter(None, [os.environ.get("PYTHONPATH")])]))
+    env = dict(os.environ, PYTHONUNBUFFERED="1", PYTHONPATH=child_pythonpath())
     proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=tmp_path)
     first = json.loads(proc.stdout.readline() or "{}")

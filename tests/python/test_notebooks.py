@@ -3,13 +3,11 @@ kernel of this interpreter), and are committed without outputs."""
 from __future__ import annotations
 
 import json
-import os
 import sys
-from pathlib import Path
 
 import pytest
 
-from conftest import SOURCE_DIR
+from conftest import SOURCE_DIR, child_pythonpath
 
 NOTEBOOKS = sorted((SOURCE_DIR / "experiments" / "notebooks").glob("*.ipynb"))
 
@@ -42,10 +40,8 @@ def test_runs_to_the_end(path, tmp_path, monkeypatch):
         "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
         "display_name": "cti tests", "language": "python"}))
     monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
-    import cti  # the package under test, for a kernel started in the notebooks' folder
-
-    package_parent = str(Path(cti.__file__).resolve().parents[1])
-    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([package_parent, *filter(None, [os.environ.get("PYTHONPATH")])]))
+    # The package under test, for a kernel started in the notebooks' folder.
+    monkeypatch.setenv("PYTHONPATH", child_pythonpath())
     monkeypatch.delenv("MPLBACKEND", raising=False)  # the kernel's inline backend: figures become outputs
     monkeypatch.setenv("PYDEVD_DISABLE_FILE_VALIDATION", "1")
     client = nbclient.NotebookClient(nb, timeout=600, kernel_name="cti-test",
