@@ -38,7 +38,7 @@ def _tqdm():
         import tqdm
     except ImportError:
         return None
-    if "ipykernel" in sys.modules:
+    if _in_notebook():
         try:
             import ipywidgets  # noqa: F401  (tqdm's notebook bar needs it)
             from tqdm.notebook import tqdm as bar
@@ -49,9 +49,14 @@ def _tqdm():
     return tqdm.tqdm
 
 
+def _in_notebook() -> bool:
+    """Running in a Jupyter kernel."""
+    return "ipykernel" in sys.modules
+
+
 def _interactive() -> bool:
     """A person is watching: a notebook, or standard error on a terminal."""
-    if "ipykernel" in sys.modules:
+    if _in_notebook():
         return True
     try:
         return sys.stderr is not None and sys.stderr.isatty()
