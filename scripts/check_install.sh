@@ -3,7 +3,8 @@
 # temporary prefix, checks that the public headers include no CGAL, Ceres, Ipopt, NLopt,
 # yaml-cpp or CLI11 header, builds tests/consumer against the prefix with find_package(cti)
 # and plans a shipped scenario with it; imports the installed Python package (when the build
-# has it) from the prefix alone and plans the same scenario with it; then configures
+# has it) from the prefix alone and plans the same scenario with it; runs an experiment with
+# the installed program, which draws its figures with the installed cti.figures; then configures
 # tests/consumer embedding cti with add_subdirectory and a Debug parent (configure only: it
 # checks the parent's build type).
 set -euo pipefail
@@ -46,6 +47,25 @@ print(f"python: theta* = {cti.plan(sys.argv[2]).tot:.3f} s")' "$site" "$scenario
     echo "check_install: the installed Python package plans another theta* than the consumer" >&2
     exit 1
   }
+fi
+# The installed program draws its publication figures with the installed cti.figures (and its
+# palette), when Python has matplotlib.
+if /usr/bin/python3 -c 'import matplotlib, pandas, scipy' 2>/dev/null; then
+  cat > "$work/tiny.yaml" <<'YAML'
+name: tiny
+generator: {field: [60, 60], threats: 8, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3, lethal_radius: 1.0}
+mode: plan
+formulations: [decoupled]
+sweep: {planner.k: [2, 3]}
+seeds: 2
+figures:
+  - {name: cost, x: planner.k, y: team_cost}
+YAML
+  (cd "$work" && CTI_PYTHON=/usr/bin/python3 "$work/prefix/bin/cti" run tiny.yaml --out run --jobs 2) > "$work/run.log" 2>&1 || {
+    cat "$work/run.log" >&2; exit 1; }
+  [ -s "$work/run/figures/cost.png" ] && grep -q '^figures: ' "$work/run.log" || {
+    cat "$work/run.log" >&2; echo "check_install: the installed cti run drew no publication figures" >&2; exit 1; }
+  echo "installed cti run: $(grep '^figures: ' "$work/run.log")"
 fi
 # CGAL's Debug performance notice is expected here; show the log only on failure.
 if ! cmake -S tests/consumer -B "$work/embed" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \

@@ -2,8 +2,8 @@
 # Checks `pip install .` the way a researcher uses it: into a fresh virtual environment (with
 # the system's site packages, for NumPy and matplotlib: these machines reach no package index),
 # offline, through cti's own build backend (pyproject.toml). Then the installed `cti` command
-# is on the environment's PATH and the Python tests (tests/python, the fast ones) pass against
-# the installed package and program; `python -m build --wheel` makes a wheel that installs
+# is on the environment's PATH, the Python tests (tests/python, the fast ones) pass against
+# the installed package and program, and its `cti run` draws figures; `python -m build --wheel` makes a wheel that installs
 # into a second environment and plans the lab mission as the first does.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,23 @@ PY
 env -u PYTHONPATH CTI_SOURCE_DIR="$src" CTI_BINARY="$work/venv/bin/cti" MPLBACKEND=Agg PYTHONDONTWRITEBYTECODE=1 \
   venv/bin/python -m pytest -q -p no:cacheprovider -m "not slow" "$src/tests/python" \
   --ignore="$src/tests/python/test_figures.py" --ignore="$src/tests/python/run_pytest.py"
+
+# `cti run` draws its publication figures with the environment's interpreter and the wheel's
+# cti.figures (palette included).
+cat > "$work/tiny.yaml" <<'YAML'
+name: tiny
+generator: {field: [60, 60], threats: 8, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3, lethal_radius: 1.0}
+mode: plan
+formulations: [decoupled]
+sweep: {planner.k: [2, 3]}
+seeds: 2
+figures:
+  - {name: cost, x: planner.k, y: team_cost}
+YAML
+env -u PYTHONPATH -u CTI_PYTHON cti run "$work/tiny.yaml" --out "$work/tiny" --jobs 2 > "$work/tiny.log" 2>&1 || {
+  cat "$work/tiny.log" >&2; exit 1; }
+[ -s "$work/tiny/figures/cost.png" ] || { cat "$work/tiny.log" >&2; echo "check_wheel: cti run drew no figures" >&2; exit 1; }
+echo "check_wheel: cti run in the environment: $(grep '^figures: ' "$work/tiny.log")"
 
 # A wheel, built where the first install built (incremental), installed into a second environment.
 (cd "$src" && "$python" -m build --wheel --outdir "$work/dist" >"$work/build.log" 2>&1) || {

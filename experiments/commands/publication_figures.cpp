@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The exit code figures.py gives when Python lacks a package it needs (matplotlib, ...).
+// The exit code cti.figures gives when Python lacks a package it needs (matplotlib, ...).
 constexpr int kScriptMissingPackage = 3;
 
 bool executable(const std::string& path) { return !path.empty() && ::access(path.c_str(), X_OK) == 0; }
@@ -46,21 +46,36 @@ std::string find_python(std::string* why) {
   return "";
 }
 
-std::string find_script(std::string* why) {
+// What runs the figures: a script given by $CTI_FIGURES_SCRIPT (`PYTHON SCRIPT DIR`), or the
+// package cti.figures (`PYTHON -m cti.figures DIR`) from the folder that holds it.
+struct FiguresRunner {
+  std::string script;          // when given
+  std::string package_parent;  // else: put first on PYTHONPATH
+};
+
+// The folder holding cti/figures for this program: share/cti/python of the installation it
+// belongs to, the site-packages of the wheel it came in (cti/bin/cti), or the source tree it
+// was built from.
+bool find_runner(FiguresRunner& r, std::string* why) {
   if (const std::string s = env("CTI_FIGURES_SCRIPT"); !s.empty()) {
-    if (fs::is_regular_file(s)) return s;
+    if (fs::is_regular_file(s)) return r.script = s, true;
     *why = fmt::format("CTI_FIGURES_SCRIPT={} is not a file", s);
-    return "";
+    return false;
   }
   std::vector<fs::path> candidates;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(exe.parent_path() / ".." / CTI_INSTALL_DATADIR / "cti" / "figures.py");
-  candidates.push_back(fs::path(CTI_SOURCE_DIR) / "scripts" / "figures.py");
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / ".." / CTI_INSTALL_DATADIR / "cti" / "python");
+    candidates.push_back(exe.parent_path() / ".." / "..");
+  }
+  candidates.push_back(fs::path(CTI_SOURCE_DIR) / "experiments" / "python");
   for (const fs::path& p : candidates)
-    if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
-  *why = "figures.py not found (installed in share/cti or in the source tree; set CTI_FIGURES_SCRIPT)";
-  return "";
+    if (fs::is_regular_file(p / "cti" / "figures" / "__init__.py", ec))
+      return r.package_parent = fs::weakly_canonical(p, ec).string(), true;
+  *why = "the figures package cti.figures is not found (installed in share/cti/python, in the wheel, or in the "
+         "source tree; set CTI_FIGURES_SCRIPT to a script that draws them)";
+  return false;
 }
 
 // The last non-empty line of a text.
@@ -77,25 +92,45 @@ FiguresOutcome make_publication_figures(const std::string& results_dir) {
   FiguresOutcome out;
   std::string why;
   const std::string python = find_python(&why);
-  const std::string script = python.empty() ? "" : find_script(&why);
-  if (python.empty() || script.empty()) {
+  FiguresRunner runner;
+  if (python.empty() || !find_runner(runner, &why)) {
     out.status = FiguresOutcome::Status::Unavailable;
     out.message = why;
     return out;
   }
-  out.command = fmt::format("{} {} {}", python, script, results_dir);
+  std::vector<std::string> args{python};
+  if (!runner.script.empty()) {
+    args.push_back(runner.script);
+    out.command = fmt::format("{} {} {}", python, runner.script, results_dir);
+  } else {
+    args.insert(args.end(), {"-m", "cti.figures"});
+    out.command = fmt::format("PYTHONPATH={} {} -m cti.figures {}", runner.package_parent, python, results_dir);
+  }
+  args.push_back(results_dir);
 
   std::vector<std::string> env_strings;
   bool has_backend = false;
+  std::string pythonpath;
   for (char** e = environ; *e; ++e) {
-    env_strings.emplace_back(*e);
-    has_backend |= env_strings.back().rfind("MPLBACKEND=", 0) == 0;
+    const std::string entry(*e);
+    if (entry.rfind("PYTHONPATH=", 0) == 0) {
+      pythonpath = entry.substr(11);
+      continue;
+    }
+    env_strings.push_back(entry);
+    has_backend |= entry.rfind("MPLBACKEND=", 0) == 0;
   }
   if (!has_backend) env_strings.emplace_back("MPLBACKEND=Agg");
+  if (!runner.package_parent.empty()) {
+    // The package found comes first; no __pycache__ is written beside it (a source tree).
+    env_strings.push_back("PYTHONPATH=" + runner.package_parent + (pythonpath.empty() ? "" : ":" + pythonpath));
+    env_strings.emplace_back("PYTHONDONTWRITEBYTECODE=1");
+  } else if (!pythonpath.empty()) {
+    env_strings.push_back("PYTHONPATH=" + pythonpath);
+  }
   std::vector<char*> envp;
   for (std::string& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
-  std::vector<std::string> args{python, script, results_dir};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

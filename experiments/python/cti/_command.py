@@ -1,7 +1,8 @@
 """The `cti` command of an installed wheel: runs the cti program inside the package.
 
-The program draws its publication figures with this interpreter and this package's
-cti.figures, so `cti run` in a virtual environment uses the environment's matplotlib."""
+The program draws its publication figures with this interpreter (and this package's
+cti.figures, which it finds beside itself), so `cti run` in a virtual environment uses the
+environment's matplotlib."""
 from __future__ import annotations
 
 import os
@@ -18,7 +19,6 @@ def main() -> None:
                  "it comes with `pip install .` of the cti repository")
     env = dict(os.environ)
     env.setdefault("CTI_PYTHON", sys.executable)
-    env.setdefault("CTI_FIGURES_SCRIPT", str(HERE / "_figures_main.py"))
     os.execve(str(PROGRAM), [str(PROGRAM), *sys.argv[1:]], env)
 
 
