@@ -6,7 +6,7 @@ description: >
   total, on random missions at one threat density (one threat per 0.1 km^2, about 316 m apart:
   the field is 3.2 km wide at 100 threats and 100 km at 100,000), UAVs at 20-26 m/s and
   20 deg/s (turn radius 75 m), each target level with its start: 100 to 100,000 threats, 3 to
-  300 vehicles (the largest fields with the smaller teams only), k = 10, two seeds per size.
+  300 vehicles (the largest fields with the smaller teams only), k = 10, five seeds per size (groups of fewer than five get min-max bars).
   One case at a time (so that each case's peak memory, peak_mb, is its own), every core for
   the case's per-vehicle work. Exposure sums use the default tail tolerance (1e-6). The growth
   rate is the slope of a log-log fit. check_ms is the plan checked on its trajectories, part of
@@ -32,7 +32,7 @@ exclude:
   - {generator.threats: 10000, generator.vehicles: 300}
   - {generator.threats: 30000, generator.vehicles: [30, 100, 300]}
   - {generator.threats: 100000, generator.vehicles: [10, 30, 100, 300]}
-seeds: 2
+seeds: 5
 max_jobs: 1
 group_by: [generator.threats, generator.vehicles]
 metrics: [plan_ms, graph_ms, paths_ms, coordination_ms, trajectory_ms, check_ms, peak_mb, team_cost]
