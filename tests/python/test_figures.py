@@ -138,8 +138,9 @@ def test_small_groups_get_their_range_and_larger_ones_a_confidence_interval():
 
 
 def test_committed_charts_state_their_bars():
-    """Groups of 10 seeds get confidence intervals, the 2-seed scaling study its ranges."""
-    for name, words in (("latency_vs_speed", "95 % CI"), ("scaling", "smallest to largest value")):
+    """The committed studies have 5 or 10 seeds per group: confidence intervals, said so (the
+    ranges of smaller groups are checked on the 3-seed runs above)."""
+    for name, words in (("latency_vs_speed", "95 % CI"), ("scaling", "95 % CI")):
         folder = REPO / "results" / name
         if not (folder / "manifest.json").exists():
             pytest.skip(f"{folder} has no results")
