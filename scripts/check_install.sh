@@ -15,7 +15,7 @@ generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 
 cmake --install build --prefix "$work/prefix" >/dev/null
-if grep -rEn '#include [<"](CGAL|ceres|coin|IpIpopt|nlopt|yaml-cpp|CLI)' "$work/prefix/include"; then
+if grep -rEn '#include [<"](CGAL|ceres|coin|IpIpopt|nlopt|yaml-cpp|yaml\.h|CLI)' "$work/prefix/include"; then
   echo "check_install: a public header includes a heavy third-party header (above)" >&2
   exit 1
 fi

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libcgal-dev
-  libboost-graph-dev libceres-dev libgtest-dev libgmock-dev libyaml-cpp-dev libcli11-dev
+  libboost-graph-dev libceres-dev libgtest-dev libgmock-dev libyaml-cpp-dev libyaml-dev libcli11-dev
   libfmt-dev nlohmann-json3-dev libbenchmark-dev libtbb-dev
   # The Python module and its tests, and the publication figures (scripts/figures.py).
   python3 python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib

@@ -26,6 +26,7 @@
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/peak_memory.hpp"
 #include "experiments/runner/scenario_generator.hpp"
+#include "experiments/runner/yaml_cpp_bridge.hpp"
 #include "experiments/runner/runner.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
@@ -164,7 +165,7 @@ TEST(RandomScenario, IsDeterministicClearOfThreatsAndItsDocumentReadsBackTheSame
     }
     EXPECT_NO_THROW(validate_scenario(s));
     // The experiments' document of the same scenario reads back as the same scenario.
-    const Scenario doc = scenario_from_yaml(generate_scenario_document(p, seed, "r"), "<doc>");
+    const Scenario doc = scenario_from_yaml(from_yaml_cpp(generate_scenario_document(p, seed, "r"), "<doc>"), "<doc>");
     ASSERT_EQ(doc.threats.size(), s.threats.size());
     for (size_t j = 0; j < s.threats.size(); ++j) {
       EXPECT_EQ(doc.threats[j].position, s.threats[j].position);

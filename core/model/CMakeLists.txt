@@ -5,11 +5,11 @@ add_custom_target(cti_build_info
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
   BYPRODUCTS ${build_info} VERBATIM)
 
-# yaml_fields.hpp is for cti's own readers (scenarios, experiments): not installed, so that
-# yaml-cpp stays out of the public headers.
-cti_add_library(model INSTALL INTERNAL_HEADERS yaml_fields.hpp scenario_warnings.hpp
+# The YAML tree and its readers are for cti's own files (scenarios, experiments): not installed,
+# so that libyaml stays out of the public headers.
+cti_add_library(model INSTALL INTERNAL_HEADERS yaml_document.hpp yaml_fields.hpp scenario_warnings.hpp
   SOURCES deadline.cpp geometry.cpp interrupt.cpp formulation_setting.cpp nearest_name.cpp number_text.cpp random_scenario.cpp
-          scenario.cpp scenario_io.cpp scenario_warnings.cpp yaml_fields.cpp ${build_info}
+          scenario.cpp scenario_io.cpp scenario_warnings.cpp yaml_document.cpp yaml_fields.cpp ${build_info}
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp fmt::fmt)
+  PRIVATE PkgConfig::LIBYAML fmt::fmt)
 add_dependencies(cti_model cti_build_info)

@@ -120,7 +120,7 @@ VehicleSpec read_vehicle(const YamlMap& v, size_t index) {
 // `formulation_options: {NAME: {OPTION: scalar}}` as text with its line; which names and
 // values are allowed is the planning layer's business.
 std::vector<FormulationSetting> read_formulation_options(const YamlMap& root) {
-  const YAML::Node section = root.raw("formulation_options");
+  const YamlNode section = root.raw("formulation_options");
   const int section_line = root.line_of("formulation_options");
   std::vector<FormulationSetting> out;
   if (section.IsNull()) return out;
@@ -131,14 +131,14 @@ std::vector<FormulationSetting> read_formulation_options(const YamlMap& root) {
     const std::string name = f.first.Scalar();
     const std::string key = "formulation_options." + name;
     if (!f.second.IsMap())
-      throw InputError(root.file(), f.first.Mark().line + 1, key,
+      throw InputError(root.file(), f.first.line(), key,
                        "expected a mapping of option names to values");
     for (const auto& o : f.second) {
       const std::string option = o.first.Scalar();
       if (!o.second.IsScalar())
-        throw InputError(root.file(), o.first.Mark().line + 1, key + "." + option,
+        throw InputError(root.file(), o.first.line(), key + "." + option,
                          "expected a single value (a number, true/false or a name)");
-      out.push_back({name, option, o.second.Scalar(), root.file(), o.first.Mark().line + 1});
+      out.push_back({name, option, o.second.Scalar(), root.file(), o.first.line()});
     }
   }
   return out;
@@ -146,7 +146,7 @@ std::vector<FormulationSetting> read_formulation_options(const YamlMap& root) {
 
 }  // namespace
 
-Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file) {
+Scenario scenario_from_yaml(const YamlNode& root_node, const std::string& file) {
   const YamlMap root(root_node, file, "");
   Scenario s;
   s.source_file = file;
@@ -269,12 +269,12 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
     if (m->has("edges")) {
       if (o.topology != NetworkTopology::Edges)
         m->fail("edges", fmt::format("is only read with topology: edges (the topology is '{}')", topo));
-      const YAML::Node e = m->raw("edges");
+      const YamlNode e = m->raw("edges");
       if (!e.IsSequence()) m->fail("edges", "expected a list of vehicle id pairs, [[A, B], [B, C]]");
       for (size_t i = 0; i < e.size(); ++i) {
         if (!e[i].IsSequence() || e[i].size() != 2 || !e[i][0].IsScalar() || !e[i][1].IsScalar())
           m->fail("edges", fmt::format("entry {} is not a pair of vehicle ids [A, B]", i));
-        o.edges.emplace_back(e[i][0].as<std::string>(), e[i][1].as<std::string>());
+        o.edges.emplace_back(e[i][0].Scalar(), e[i][1].Scalar());
       }
     } else if (o.topology == NetworkTopology::Edges) {
       m->fail("topology", "an edges topology needs 'edges': the linked pairs of vehicle ids, [[A, B], [B, C]]");
@@ -297,8 +297,8 @@ Scenario scenario_from_yaml(const YAML::Node& root_node, const std::string& file
 
   if (root.has("formulation_options")) s.formulation_options = read_formulation_options(root);
 
-  const auto threats = root.sequence_of_maps("threats", /*allow_missing=*/true);
-  for (size_t i = 0; i < threats.size(); ++i) s.threats.push_back(read_threat(threats[i], i));
+  root.for_each_map("threats", /*allow_missing=*/true,
+                     [&](const YamlMap& t, size_t i) { s.threats.push_back(read_threat(t, i)); });
   const auto vehicles = root.sequence_of_maps("vehicles");
   if (vehicles.empty()) root.fail("vehicles", "at least one vehicle is required");
   for (size_t i = 0; i < vehicles.size(); ++i) s.vehicles.push_back(read_vehicle(vehicles[i], i));

@@ -6,16 +6,14 @@
 #include "core/model/input_error.hpp"
 #include "core/model/scenario.hpp"
 
-namespace YAML {
-class Node;
-}
-
 namespace cti {
+
+class YamlNode;  // core/model/yaml_document.hpp
 
 Scenario load_scenario(const std::string& file);
 Scenario load_scenario_from_string(const std::string& text, const std::string& name = "<string>");
 // Reads a scenario from an already parsed node (used by experiment files).
-Scenario scenario_from_yaml(const YAML::Node& root, const std::string& file);
+Scenario scenario_from_yaml(const YamlNode& root, const std::string& file);
 
 // Semantic checks of an assembled scenario (also run by the loaders): speeds, heading rates,
 // starts and targets inside the field and outside every lethal radius, unique ids. Scenarios

@@ -1,13 +1,14 @@
 #include "core/model/scenario_warnings.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
 
+#include "core/model/number_text.hpp"
+#include "core/model/yaml_document.hpp"
 #include "core/model/yaml_fields.hpp"
 
 namespace cti {
@@ -17,16 +18,9 @@ namespace {
 constexpr double kFullTurn = 2.0 * M_PI;
 
 // The number written under vehicles[index].key, when it is one.
-std::optional<double> written_number(const YAML::Node& root, size_t index, const char* key) {
-  const YAML::Node vehicles = root["vehicles"];
-  if (!vehicles || !vehicles.IsSequence() || index >= vehicles.size()) return std::nullopt;
-  const YAML::Node v = vehicles[index];
-  if (!v.IsMap() || !v[key] || !v[key].IsScalar()) return std::nullopt;
-  try {
-    return v[key].as<double>();
-  } catch (const YAML::Exception&) {
-    return std::nullopt;
-  }
+std::optional<double> written_number(const YamlNode& root, size_t index, const char* key) {
+  const YamlNode v = root["vehicles"][index][key];
+  return v.IsScalar() ? parse_number(v.Scalar()) : std::nullopt;
 }
 
 // "T3, T4 and 12 more" for a list of ids.
@@ -40,7 +34,7 @@ std::string some_ids(const std::vector<std::string>& ids) {
 
 }  // namespace
 
-std::vector<InputWarning> probable_mistakes(const Scenario& s, const YAML::Node& root) {
+std::vector<InputWarning> probable_mistakes(const Scenario& s, const YamlNode& root) {
   std::vector<InputWarning> out;
   const std::string& file = s.source_file;
   auto warn = [&](const std::string& key, std::string problem) {
@@ -87,10 +81,7 @@ std::vector<InputWarning> probable_mistakes(const Scenario& s, const YAML::Node&
     }
   if (!harmless.empty()) {
     const bool given = [&] {
-      const YAML::Node t = root["threats"];
-      if (!t || !t.IsSequence() || first_harmless >= t.size()) return false;
-      const YAML::Node entry = t[first_harmless];  // const: a lookup adds no key
-      return entry.IsMap() && static_cast<bool>(entry["lethal_radius"]);
+      return static_cast<bool>(root["threats"][first_harmless]["lethal_radius"]);
     }();
     warn(fmt::format("threats[{}]{}", first_harmless, given ? ".lethal_radius" : ""),
          fmt::format("the lethal radius of {} is {}: nothing can be hit by {} ({} exposure still counts)",

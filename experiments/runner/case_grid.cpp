@@ -13,6 +13,7 @@
 #include "core/model/yaml_fields.hpp"
 #include "experiments/runner/scenario_generator.hpp"
 #include "experiments/runner/scenario_override.hpp"
+#include "experiments/runner/yaml_cpp_bridge.hpp"
 #include "formulations/builtin.hpp"
 
 namespace cti {
@@ -60,7 +61,7 @@ std::string fingerprint(const Experiment& e) {
   if (e.has_generator) {
     h.add(yaml_flow_text(parse_yaml_text(e.text, e.file)["generator"]));
   } else {
-    h.add(YAML::Dump(parse_yaml_text(e.scenario_text, e.scenario_file)));
+    h.add(YAML::Dump(parse_editable_yaml(e.scenario_text, e.scenario_file)));
   }
   for (const FixedValue& f : e.fixed) h.add(f.key).add(f.value.text);
   return fmt::format("{:016x}", h.value());
@@ -140,22 +141,38 @@ bool any_formulation_runs(const Experiment& e, ExperimentCase& proto) {
 
 // The scenario of a case, built from the scenario file or the generator with the overrides
 // written in, and validated; an error is traced back to the value that caused it.
-std::shared_ptr<const Scenario> case_scenario(const Experiment& e, const YAML::Node& exp_root, bool user_seed,
+std::shared_ptr<const Scenario> case_scenario(const Experiment& e, const YamlNode& exp_root, bool user_seed,
                                               const ExperimentCase& proto,
                                               const std::vector<ScenarioOverride>& overrides) {
   try {
     YAML::Node doc;
     if (e.has_generator) {
       // The generator mapping with its swept values, read as strictly as the file itself.
-      const YAML::Node original = exp_root["generator"];
-      YAML::Node gen(YAML::NodeType::Map);
-      for (const auto& kv : original) gen[kv.first.Scalar()] = kv.second;
-      for (const ScenarioOverride& o : overrides)
-        if (o.key.rfind("generator.", 0) == 0) gen[o.key.substr(10)] = YAML::Clone(o.value);
-      const GeneratorParams gp = read_generator_params(YamlMap(gen, e.file, "generator"));
+      const YamlNode original = exp_root["generator"];
+      // The last override of a key wins; a key the file does not give is added at the end.
+      std::vector<std::pair<std::string, const YAML::Node*>> values;
+      for (const auto& kv : original) values.emplace_back(kv.first.Scalar(), nullptr);
+      for (const ScenarioOverride& o : overrides) {
+        if (o.key.rfind("generator.", 0) != 0) continue;
+        const std::string key = o.key.substr(10);
+        auto it = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == key; });
+        if (it == values.end()) values.emplace_back(key, &o.value);
+        else it->second = &o.value;
+      }
+      YamlDocumentBuilder b(e.file);
+      b.begin_map(original.line());
+      for (size_t i = 0; i < values.size(); ++i) {
+        const YamlNode::Entry kv = original.entry(i);  // the file's entries come first
+        if (kv.first) b.append(kv.first);
+        else b.scalar(values[i].first, false, 0);
+        if (values[i].second) copy_into(b, *values[i].second);
+        else b.append(kv.second);
+      }
+      b.end();
+      const GeneratorParams gp = read_generator_params(YamlMap(b.finish(), e.file, "generator"));
       doc = generate_scenario_document(gp, proto.seed, fmt::format("{}-{}", e.name, proto.seed));
     } else {
-      doc = parse_yaml_text(e.scenario_text, e.scenario_file);
+      doc = parse_editable_yaml(e.scenario_text, e.scenario_file);
     }
     if (!user_seed) set_key_path(doc, parse_key_path("simulation.seed"), YAML::Node(std::to_string(proto.seed)));
     for (const ScenarioOverride& o : overrides) {
@@ -167,7 +184,8 @@ std::shared_ptr<const Scenario> case_scenario(const Experiment& e, const YAML::N
       }
     }
     auto scenario = std::make_shared<const Scenario>(
-        scenario_from_yaml(doc, e.has_generator ? "<generated scenario>" : e.scenario_file));
+        scenario_from_yaml(from_yaml_cpp(doc, e.has_generator ? "<generated scenario>" : e.scenario_file),
+                           e.has_generator ? "<generated scenario>" : e.scenario_file));
     builtin_formulations().validate(scenario->formulation_options);
     return scenario;
   } catch (const InputError& err) {
@@ -217,7 +235,7 @@ std::vector<std::string> group_values(const Experiment& e, const ExperimentCase&
 
 std::vector<ExperimentCase> expand_cases(const Experiment& e) {
   const std::string base_fingerprint = fingerprint(e);
-  const YAML::Node exp_root = parse_yaml_text(e.text, e.file);
+  const YamlNode exp_root = parse_yaml_text(e.text, e.file);
   bool user_seed = false;
   for (const FixedValue& f : e.fixed) user_seed |= f.key == "simulation.seed";
   for (const std::string& k : e.sweep_keys()) user_seed |= k == "simulation.seed";

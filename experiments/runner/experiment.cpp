@@ -18,6 +18,7 @@
 #include "core/threats/cost_balance.hpp"
 #include "experiments/runner/metrics.hpp"
 #include "experiments/runner/scenario_generator.hpp"
+#include "experiments/runner/yaml_cpp_bridge.hpp"
 #include "core/planning/formulation.hpp"
 #include "formulations/builtin.hpp"
 
@@ -34,6 +35,12 @@ std::string yaml_flow_text(const YAML::Node& node) {
   out << node;
   return out.c_str();
 }
+
+std::string yaml_flow_text(const YamlNode& node) {
+  return node.IsScalar() ? node.Scalar() : yaml_flow_text(to_yaml_cpp(node));
+}
+
+ParamValue param_value(const YamlNode& node) { return {to_yaml_cpp(node), yaml_flow_text(node)}; }
 
 std::vector<std::string> Experiment::sweep_keys() const {
   std::vector<std::string> keys;
@@ -61,7 +68,7 @@ std::vector<std::string> Experiment::key_values(const std::string& key) const {
 
 namespace {
 
-int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+int node_line(const YamlNode& n) { return n.line(); }
 
 // "unknown X 'name' (did you mean 'y'?; known: a, b, c)".
 std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known) {
@@ -74,7 +81,7 @@ std::string unknown_name(const std::string& what, const std::string& name, const
 
 // Reads a list of names under `key`; element errors name "key[i]" at the element's line.
 std::vector<std::string> name_list(const YamlMap& m, const std::string& key, bool required) {
-  const YAML::Node n = m.raw(key);
+  const YamlNode n = m.raw(key);
   if (!n || n.IsNull()) {
     if (required) m.fail(key, "missing required key");
     return {};
@@ -82,7 +89,7 @@ std::vector<std::string> name_list(const YamlMap& m, const std::string& key, boo
   if (!n.IsSequence()) m.fail(key, fmt::format("expected a list, e.g. [a, b], got {}", n.IsScalar() ? "'" + n.Scalar() + "'" : "a mapping"));
   std::vector<std::string> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    const YAML::Node e = n[i];
+    const YamlNode e = n[i];
     const std::string k = fmt::format("{}[{}]", m.key_path(key), i);
     if (!e.IsScalar() || e.Scalar().empty())
       throw InputError(m.file(), node_line(e) ? node_line(e) : m.line_of(key), k, "expected a name");
@@ -104,7 +111,7 @@ const std::vector<std::string>& known_sections() {
 
 class ExperimentReader {
  public:
-  ExperimentReader(const YAML::Node& root, Experiment& e) : root_(root, e.file, ""), e_(e) {}
+  ExperimentReader(const YamlNode& root, Experiment& e) : root_(root, e.file, ""), e_(e) {}
 
   void read(const std::string& base_dir) {
     e_.name = root_.string("name");
@@ -131,7 +138,7 @@ class ExperimentReader {
   }
 
  private:
-  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key, const std::string& problem) const {
+  [[noreturn]] void fail_at(const YamlNode& n, const std::string& key, const std::string& problem) const {
     throw InputError(e_.file, node_line(n), key, problem);
   }
 
@@ -173,7 +180,7 @@ class ExperimentReader {
   }
 
   void read_formulations() {
-    const YAML::Node n = root_.raw("formulations");
+    const YamlNode n = root_.raw("formulations");
     if (!n || n.IsNull()) root_.fail("formulations", "missing required key");
     if (!n.IsSequence())
       root_.fail("formulations", "expected a list, e.g. [decoupled, {name: centralized-enum, label: enum-bnb, "
@@ -184,7 +191,7 @@ class ExperimentReader {
   }
 
   // A name, or {name, label, set}; the label must be unique, the options the formulation's own.
-  FormulationEntry read_formulation_entry(const YAML::Node& n, size_t i) const {
+  FormulationEntry read_formulation_entry(const YamlNode& n, size_t i) const {
     const std::string at = fmt::format("formulations[{}]", i);
     const int line = node_line(n) ? node_line(n) : e_.formulations_line;
     const FormulationRegistry& reg = builtin_formulations();
@@ -201,13 +208,13 @@ class ExperimentReader {
       f.name = m.string("name");
       if (!reg.contains(f.name)) m.fail("name", unknown_name("formulation", f.name, known));
       f.label = f.name;
-      if (const YAML::Node label = m.raw("label"); label && !label.IsNull()) {
+      if (const YamlNode label = m.raw("label"); label && !label.IsNull()) {
         f.label = m.string("label");
         label_key = m.key_path("label");
         if (f.label.empty() || f.label.find_first_not_of(kLabelChars) != std::string::npos)
           m.fail("label", fmt::format("'{}' must be a name made of letters, digits, '_', '-' and '.'", f.label));
       }
-      if (const YAML::Node set = m.raw("set"); set && !set.IsNull()) {
+      if (const YamlNode set = m.raw("set"); set && !set.IsNull()) {
         if (!set.IsMap() || set.size() == 0)
           m.fail("set", fmt::format("expected a mapping of {}'s options to values, e.g. {{max_combinations: 100000}} "
                                     "(`cti formulations` lists them)",
@@ -260,7 +267,7 @@ class ExperimentReader {
   }
 
   // Syntax and section of a key path; its leaf is checked when the scenario is read.
-  void check_key_path(const std::string& key, const YAML::Node& at, const std::string& label) const {
+  void check_key_path(const std::string& key, const YamlNode& at, const std::string& label) const {
     std::vector<KeySegment> segs;
     try {
       segs = parse_key_path(key);
@@ -281,13 +288,13 @@ class ExperimentReader {
     }
   }
 
-  void check_value_node(const YAML::Node& v, const std::string& label) const {
+  void check_value_node(const YamlNode& v, const std::string& label) const {
     if (!v.IsScalar() && !v.IsSequence())
       fail_at(v, label, "expected a value (a number, a name or a list such as [100, 100])");
   }
 
   void read_fixed() {
-    const YAML::Node n = root_.raw("set");
+    const YamlNode n = root_.raw("set");
     if (!n || n.IsNull()) return;
     if (!n.IsMap()) root_.fail("set", "expected a mapping of key paths to values, e.g. {simulation.position_noise_std: 0.005}");
     for (const auto& kv : n) {
@@ -295,7 +302,7 @@ class ExperimentReader {
       const std::string label = "set." + key;
       check_key_path(key, kv.first, label);
       check_value_node(kv.second, label);
-      e_.fixed.push_back({key, {kv.second, yaml_flow_text(kv.second)}, node_line(kv.first)});
+      e_.fixed.push_back({key, param_value(kv.second), node_line(kv.first)});
     }
   }
 
@@ -314,7 +321,7 @@ class ExperimentReader {
   }
 
   void read_sweep() {
-    const YAML::Node n = root_.raw("sweep");
+    const YamlNode n = root_.raw("sweep");
     if (!n || n.IsNull()) return;
     if (!n.IsMap()) root_.fail("sweep", "expected a mapping of key paths to lists of values, e.g. {planner.k: [5, 10]}");
     std::set<std::string> seen;
@@ -330,31 +337,31 @@ class ExperimentReader {
         if (!seen.insert(key).second)
           fail_at(kv.first, label, fmt::format("key path '{}' is given twice (in 'set' or 'sweep')", key));
       }
-      const YAML::Node values = kv.second;
+      const YamlNode values = kv.second;
       if (!values.IsSequence() || values.size() == 0)
         fail_at(kv.first, label, axis.keys.size() == 1 ? "expected a non-empty list of values, e.g. [1, 3, 10]"
                                                        : "expected a non-empty list of value tuples, e.g. [[5, 2], [10, 3]]");
       std::set<std::string> texts;
       for (size_t i = 0; i < values.size(); ++i) {
-        const YAML::Node v = values[i];
+        const YamlNode v = values[i];
         const std::string vlabel = fmt::format("{}[{}]", label, i);
         std::vector<ParamValue> point;
         if (axis.keys.size() == 1) {
           check_value_node(v, vlabel);
-          point.push_back({v, yaml_flow_text(v)});
+          point.push_back(param_value(v));
         } else {
           if (!v.IsSequence() || v.size() != axis.keys.size())
-            fail_at(v.Mark().line >= 0 ? v : kv.first, vlabel,
+            fail_at(v.line() > 0 ? v : kv.first, vlabel,
                     fmt::format("expected a list of {} values, one for each of {}", axis.keys.size(), kv.first.Scalar()));
           for (size_t j = 0; j < v.size(); ++j) {
             check_value_node(v[j], vlabel);
-            point.push_back({v[j], yaml_flow_text(v[j])});
+            point.push_back(param_value(v[j]));
           }
         }
         std::string whole;
         for (const ParamValue& p : point) whole += p.text + "\x1f";
         if (!texts.insert(whole).second)
-          fail_at(v.Mark().line >= 0 ? v : kv.first, vlabel, fmt::format("value {} is listed twice", yaml_flow_text(v)));
+          fail_at(v.line() > 0 ? v : kv.first, vlabel, fmt::format("value {} is listed twice", yaml_flow_text(v)));
         axis.points.push_back(std::move(point));
       }
       e_.sweep.push_back(std::move(axis));
@@ -362,7 +369,7 @@ class ExperimentReader {
   }
 
   void read_seeds() {
-    const YAML::Node n = root_.raw("seeds");
+    const YamlNode n = root_.raw("seeds");
     if (!n || n.IsNull()) return;
     e_.seeds.clear();
     if (n.IsScalar()) {
@@ -420,7 +427,7 @@ class ExperimentReader {
   // Checks every name of the list under `key` against `known`.
   void check_names(const YamlMap& m, const std::string& key, const std::vector<std::string>& names,
                    const std::vector<std::string>& known, const std::string& what) const {
-    const YAML::Node n = m.raw(key);
+    const YamlNode n = m.raw(key);
     for (size_t i = 0; i < names.size(); ++i)
       if (std::find(known.begin(), known.end(), names[i]) == known.end())
         throw InputError(e_.file, node_line(n[i]), fmt::format("{}[{}]", m.key_path(key), i),
@@ -467,7 +474,7 @@ class ExperimentReader {
 
   // {key: value or [values]} -> CaseCondition; keys are 'formulation' or swept keys, and
   // values must be among the key's listed values (a typo would silently match nothing).
-  CaseCondition read_condition(const YAML::Node& n, const std::string& label) const {
+  CaseCondition read_condition(const YamlNode& n, const std::string& label) const {
     if (!n.IsMap() || n.size() == 0)
       fail_at(n, label, "expected a mapping of keys to values, e.g. {formulation: centralized-enum, planner.k: 10}");
     CaseCondition c;
@@ -480,12 +487,12 @@ class ExperimentReader {
         fail_at(kv.first, klabel, unknown_name("key", key, known) + "; conditions name 'formulation' or swept keys");
       const std::vector<std::string> listed = e_.key_values(key);
       std::vector<std::string> values;
-      auto add = [&](const YAML::Node& v) {
+      auto add = [&](const YamlNode& v) {
         const std::string t = yaml_flow_text(v);
         if (std::find(listed.begin(), listed.end(), t) == listed.end()) {
           std::string all;
           for (const std::string& l : listed) all += (all.empty() ? "" : ", ") + l;
-          fail_at(v.Mark().line >= 0 ? v : kv.first, klabel, fmt::format("'{}' is not one of its values ({})", t, all));
+          fail_at(v.line() > 0 ? v : kv.first, klabel, fmt::format("'{}' is not one of its values ({})", t, all));
         }
         values.push_back(t);
       };
@@ -501,7 +508,7 @@ class ExperimentReader {
     return c;
   }
 
-  std::vector<CaseCondition> read_conditions(const YAML::Node& n, const std::string& label) const {
+  std::vector<CaseCondition> read_conditions(const YamlNode& n, const std::string& label) const {
     std::vector<CaseCondition> out;
     if (!n || n.IsNull()) return out;
     if (n.IsMap()) {
@@ -653,7 +660,7 @@ Experiment load_experiment_from_string(const std::string& text, const std::strin
   Experiment e;
   e.file = name;
   e.text = text;
-  const YAML::Node root = parse_yaml_text(text, name);
+  const YamlNode root = parse_yaml_text(text, name);
   ExperimentReader(root, e).read(base_dir);
   return e;
 }

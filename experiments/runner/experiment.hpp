@@ -71,6 +71,7 @@
 #include "core/model/formulation_setting.hpp"
 #include "core/model/input_error.hpp"
 #include "core/model/input_warning.hpp"
+#include "core/model/yaml_document.hpp"
 
 namespace cti {
 
@@ -194,5 +195,8 @@ std::vector<KeySegment> parse_key_path(const std::string& path);
 
 // The canonical flow text of a YAML value.
 std::string yaml_flow_text(const YAML::Node& node);
+std::string yaml_flow_text(const YamlNode& node);
+// A value as written: the node (to write into scenarios) and its flow text.
+ParamValue param_value(const YamlNode& node);
 
 }  // namespace cti
