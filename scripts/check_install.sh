@@ -51,17 +51,8 @@ fi
 # The installed program draws its publication figures with the installed cti.figures (and its
 # palette), when Python has matplotlib.
 if /usr/bin/python3 -c 'import matplotlib, pandas, scipy' 2>/dev/null; then
-  cat > "$work/tiny.yaml" <<'YAML'
-name: tiny
-generator: {field: [60, 60], threats: 8, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3, lethal_radius: 1.0}
-mode: plan
-formulations: [decoupled]
-sweep: {planner.k: [2, 3]}
-seeds: 2
-figures:
-  - {name: cost, x: planner.k, y: team_cost}
-YAML
-  (cd "$work" && CTI_PYTHON=/usr/bin/python3 "$work/prefix/bin/cti" run tiny.yaml --out run --jobs 2) > "$work/run.log" 2>&1 || {
+  smoke="$PWD/scripts/figures_smoke.yaml"
+  (cd "$work" && CTI_PYTHON=/usr/bin/python3 "$work/prefix/bin/cti" run "$smoke" --out run --jobs 2) > "$work/run.log" 2>&1 || {
     cat "$work/run.log" >&2; exit 1; }
   [ -s "$work/run/figures/cost.png" ] && grep -q '^figures: ' "$work/run.log" || {
     cat "$work/run.log" >&2; echo "check_install: the installed cti run drew no publication figures" >&2; exit 1; }

@@ -31,17 +31,7 @@ env -u PYTHONPATH CTI_SOURCE_DIR="$src" CTI_BINARY="$work/venv/bin/cti" MPLBACKE
 
 # `cti run` draws its publication figures with the environment's interpreter and the wheel's
 # cti.figures (palette included).
-cat > "$work/tiny.yaml" <<'YAML'
-name: tiny
-generator: {field: [60, 60], threats: 8, vehicles: 2, speed: [2.0, 2.5], psi_dot_max: 1.0, k: 3, lethal_radius: 1.0}
-mode: plan
-formulations: [decoupled]
-sweep: {planner.k: [2, 3]}
-seeds: 2
-figures:
-  - {name: cost, x: planner.k, y: team_cost}
-YAML
-env -u PYTHONPATH -u CTI_PYTHON cti run "$work/tiny.yaml" --out "$work/tiny" --jobs 2 > "$work/tiny.log" 2>&1 || {
+env -u PYTHONPATH -u CTI_PYTHON cti run "$src/scripts/figures_smoke.yaml" --out "$work/tiny" --jobs 2 > "$work/tiny.log" 2>&1 || {
   cat "$work/tiny.log" >&2; exit 1; }
 [ -s "$work/tiny/figures/cost.png" ] || { cat "$work/tiny.log" >&2; echo "check_wheel: cti run drew no figures" >&2; exit 1; }
 echo "check_wheel: cti run in the environment: $(grep '^figures: ' "$work/tiny.log")"
