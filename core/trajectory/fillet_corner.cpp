@@ -1,6 +1,9 @@
 #include "core/trajectory/fillet_corner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -53,10 +56,31 @@ double through_waypoint_lambda(double beta) {
   return 2.0 * std::asin(std::sin(0.25 * beta) / std::sqrt(2.0));
 }
 
+// Newton's root of g for one beta, below.
+static double length_matching_root(double beta);
+
 double length_matching_lambda(double beta) {
   if (!(beta > 0.0 && beta < M_PI))
     throw std::invalid_argument("length_matching_lambda: beta = " + std::to_string(beta) +
                                 " rad is outside (0, pi)");
+  // The same corners come back in every candidate that shares them and in every layout
+  // attempt, and the root costs ~20 sin/cos/tan: a direct-mapped table per thread, keyed by
+  // beta's bits, gives back the very value computed before.
+  struct Entry {
+    std::uint64_t bits = 0;
+    double lambda = 0.0;
+  };
+  thread_local std::array<Entry, 1024> memo{};
+  std::uint64_t bits;
+  std::memcpy(&bits, &beta, sizeof bits);
+  Entry& e = memo[(bits ^ (bits >> 29) ^ (bits >> 47)) & (memo.size() - 1)];
+  if (e.bits == bits) return e.lambda;  // beta > 0, so its bits are never the empty 0
+  e.bits = bits;
+  e.lambda = length_matching_root(beta);
+  return e.lambda;
+}
+
+static double length_matching_root(double beta) {
   // g(0) = 2 (tan h - h) > 0, g decreasing and concave (g'' = -4 cos l tan h - 4 sin l < 0),
   // g(lambda_w) < 0. Newton from lambda_w therefore stays right of the root and converges
   // monotonically (each tangent lies above g, so it crosses zero at or right of the root).

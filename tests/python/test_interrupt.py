@@ -79,7 +79,8 @@ def interrupt_child(setup: str, call: str, after_s: float, tmp_path, ready=None)
 
 @pytest.mark.parametrize("after_s", [0.05, 0.5, 1.5, 3.0])
 def test_ctrl_c_stops_a_plan(tmp_path, after_s):
-    delay, stop, _ = interrupt_child(HEAVY, "cti.plan(heavy)", after_s, tmp_path)
+    # Plans in a row, so that the last signal (3 s) still finds one running however fast one is.
+    delay, stop, _ = interrupt_child(HEAVY, "for _ in range(50): cti.plan(heavy)", after_s, tmp_path)
     assert stop["message"].startswith("interrupted after ") and "in stage '" in stop["message"], stop["message"]
     assert delay <= MAX_DELAY_S, f"KeyboardInterrupt came {delay:.3f} s after SIGINT (at most {MAX_DELAY_S} s)"
 
