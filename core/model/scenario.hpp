@@ -62,7 +62,7 @@ struct ExposureOptions {
   double gl_rel_tol = 1e-10;     // for GaussLegendre
   // Far threats are left out of an exposure or intensity sum once what they can add is
   // certified below this share of it (nearest first through a bucket grid); 0 sums every one.
-  double tail_tol = 1e-6;
+  double tail_tol = 1e-4;
 };
 
 // The corner transitions of a flown path: three arcs of the turn radius R that turn away by

@@ -221,11 +221,14 @@ int cmd_plan(const PlanArgs& a, CommandIo std_io) {
     if (!v.trajectory_report.message.empty())
       fmt::print(io.out, "note: vehicle {} trajectory: {}\n", v.id, v.trajectory_report.message);
   if (!plan.notes.empty()) fmt::print(io.out, "note: {}\n", plan.notes);
+  if (s.planner.exposure.tail_tol > 0.0)
+    fmt::print(io.out, "exposures: far threats left out of each sum once certified below {:g} of it (planner.tail_tolerance)\n",
+               s.planner.exposure.tail_tol);
 
   // The figures folder first: a command that cannot write all its outputs writes none.
   if (!a.figures_dir.empty()) ensure_directory(a.figures_dir);
   if (!a.json_out.empty()) {
-    write_file_atomic(a.json_out, json_document_text(nlohmann::json(plan)), &std_io.out);
+    write_file_atomic(a.json_out, json_document_text(plan_document(plan, s)), &std_io.out);
     if (a.json_out != kStandardOutput) fmt::print(io.out, "wrote {}\n", a.json_out);
   }
   if (!a.figures_dir.empty()) {

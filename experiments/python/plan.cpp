@@ -350,7 +350,7 @@ void bind_plan(py::module_& m) {
       .def_property_readonly("scenario", [](const PlanHandle& p) { return std::const_pointer_cast<Scenario>(p.scenario); },
                              "the scenario planned")
       .def(
-          "to_json", [](const PlanHandle& p) { return json_document_text(nlohmann::json(*p.plan)); },
+          "to_json", [](const PlanHandle& p) { return json_document_text(plan_document(*p.plan, *p.scenario)); },
           "The plan as `cti plan --json` writes it (text).")
       .def("__repr__", [](const PlanHandle& p) {
         return "<cti.Plan " + p.plan->formulation + ": tot " + std::to_string(p.plan->tot) + " s, " +

@@ -233,4 +233,10 @@ void from_json(const nlohmann::json& j, TeamPlan& plan) {
   if (j.contains("properties")) plan.properties = properties_from_json(j.at("properties"));
 }
 
+nlohmann::json plan_document(const TeamPlan& plan, const Scenario& scenario) {
+  nlohmann::json doc = plan;
+  doc["exposure_tail_tolerance"] = scenario.planner.exposure.tail_tol;
+  return doc;
+}
+
 }  // namespace cti

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/model/geometry.hpp"
+#include "core/model/scenario.hpp"
 #include "core/planning/formulation.hpp"
 
 namespace cti {
@@ -32,5 +33,10 @@ void to_json(nlohmann::json& j, const VehiclePlan& v);
 void from_json(const nlohmann::json& j, VehiclePlan& v);
 void to_json(nlohmann::json& j, const TeamPlan& plan);
 void from_json(const nlohmann::json& j, TeamPlan& plan);
+
+// The plan document of `cti plan --json` and the Python module's Plan.to_json: the plan, and
+// what its exposures stand for, `exposure_tail_tolerance`: each is at most this share below
+// the sum over every threat, never above (the scenario's planner.tail_tolerance).
+nlohmann::json plan_document(const TeamPlan& plan, const Scenario& scenario);
 
 }  // namespace cti
