@@ -8,7 +8,7 @@ description: >
   20 deg/s (turn radius 75 m), each target level with its start: 100 to 100,000 threats, 3 to
   300 vehicles (the largest fields with the smaller teams only), k = 10, five seeds per size (groups of fewer than five get min-max bars).
   One case at a time (so that each case's peak memory, peak_mb, is its own), every core for
-  the case's per-vehicle work. Exposure sums use the default tail tolerance (1e-6). The growth
+  the case's per-vehicle work. Exposure sums use the default tail tolerance (1e-4). The growth
   rate is the slope of a log-log fit. check_ms is the plan checked on its trajectories, part of
   plan_ms. The capture radius is 20 m (the default, 1 % of the field's diagonal, would cut
   paths short hundreds of metres before their targets in the large fields).
