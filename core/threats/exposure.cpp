@@ -18,6 +18,10 @@ ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_flo
   if (tail_tol > 0.0 && !threats.empty()) {
     threats_ = std::make_shared<const std::vector<Threat>>(threats);
     grid_ = std::make_shared<const ThreatGrid>(*threats_);
+    if (static_cast<int>(threats.size()) >= far_field_min_threats()) {
+      auto far = FarField::shared(threats, distance_floor);
+      if (far->usable()) far_ = std::move(far);
+    }
   }
   x_.reserve(threats.size());
   y_.reserve(threats.size());
@@ -29,8 +33,14 @@ ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_flo
   }
 }
 
+int ThreatField::far_field_min_threats() { return 5000; }
+
 double ThreatField::intensity(const Vec2& p) const {
   const double floor2 = floor_ * floor_;
+  if (far_) {
+    FarField::Value v;
+    if (far_->intensity(p, v) && v.gap <= tail_tol_ * v.value) return v.value;
+  }
   if (grid_) {
     const auto share = [&](const Vec2& q, double s) {
       const double d2 = std::max((q - p).squaredNorm(), floor2);

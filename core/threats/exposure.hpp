@@ -6,6 +6,7 @@
 
 #include "core/model/geometry.hpp"
 #include "core/model/scenario.hpp"
+#include "core/threats/far_field.hpp"
 #include "core/threats/threat_grid.hpp"
 
 namespace cti {
@@ -15,7 +16,9 @@ class ThreatField {
  public:
   ThreatField() = default;
   // tail_tol > 0: intensity sums the nearest threats first and leaves out the far ones once
-  // they are certified to add at most tail_tol of it (ThreatGrid::sum_nearest_first).
+  // they are certified to add at most tail_tol of it (ThreatGrid::sum_nearest_first); on
+  // fields of far_field_min_threats() or more it first tries the far-field expansion
+  // (FarField), whose certified gap must be within tail_tol of its value.
   ThreatField(const std::vector<Threat>& threats, double distance_floor, double tail_tol = 0.0);
 
   // sum_j s_j / max(d_j, floor)^4 at p.
@@ -23,6 +26,8 @@ class ThreatField {
   size_t size() const { return x_.size(); }
   double distance_floor() const { return floor_; }
   double tail_tol() const { return tail_tol_; }
+  // Below this many threats the nearest-first walk is cheaper than building the expansion.
+  static int far_field_min_threats();
 
  private:
   double every_threat(const Vec2& p) const;  // the plain sum, vectorisable
@@ -33,6 +38,7 @@ class ThreatField {
   // Shared so copies stay cheap; the grid refers to `threats_`.
   std::shared_ptr<const std::vector<Threat>> threats_;
   std::shared_ptr<const ThreatGrid> grid_;
+  std::shared_ptr<const FarField> far_;  // null when not built or not usable
 };
 
 // Exposure of the straight segment [a, b] under the chosen rule.

@@ -5,13 +5,19 @@
 #include <limits>
 
 #include "core/threats/arc_exposure.hpp"
+#include "core/threats/exposure.hpp"
 #include "core/trajectory/flown_path.hpp"
 
 namespace cti {
 
 SegmentExposureCache::SegmentExposureCache(const std::vector<Threat>& threats, double floor,
                                            double rel_tol, double tail_tol)
-    : threats_(&threats), floor_(floor), rel_tol_(rel_tol), tail_tol_(tail_tol), grid_(threats) {}
+    : threats_(&threats), floor_(floor), rel_tol_(rel_tol), tail_tol_(tail_tol), grid_(threats) {
+  if (tail_tol > 0.0 && static_cast<int>(threats.size()) >= ThreatField::far_field_min_threats()) {
+    auto far = FarField::shared(threats, floor);
+    if (far->usable()) far_ = std::move(far);
+  }
+}
 
 bool SegmentExposureCache::serves(const std::vector<Threat>& threats, double floor,
                                   double rel_tol, double tail_tol) const {
@@ -59,7 +65,21 @@ std::array<double, 5> segment_key(const PathSegment& seg) {
 }  // namespace
 
 double SegmentExposureCache::segment(const PathSegment& seg) {
-  return lookup(segment_key(seg), [&] { return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_); });
+  return lookup(segment_key(seg), [&] {
+    // Through the far field first, when it applies and its certified gap is within the
+    // tolerance; else nearest first.
+    if (far_) {
+      FarField::Value v;
+      bool ok;
+      if (const auto* l = std::get_if<LineSegment>(&seg)) ok = far_->segment(l->p0, l->p1, v);
+      else {
+        const ArcSegment& a = std::get<ArcSegment>(seg);
+        ok = far_->arc(a.centre, a.radius, a.start_angle, a.sweep, rel_tol_, v);
+      }
+      if (ok && v.gap <= tail_tol_ * v.value) return v.value;
+    }
+    return path_segment_exposure(grid_, seg, floor_, rel_tol_, tail_tol_);
+  });
 }
 
 ThreatGrid::Nearest SegmentExposureCache::segment_clearance(const PathSegment& seg) {
@@ -81,7 +101,11 @@ ThreatGrid::Nearest SegmentExposureCache::segment_clearance(const PathSegment& s
 
 double SegmentExposureCache::circle(const Vec2& centre, double radius) {
   const Key key{centre.x(), centre.y(), radius, std::numeric_limits<double>::infinity(), 2.0 * M_PI};
-  return lookup(key, [&] { return circle_exposure(grid_, centre, radius, floor_, rel_tol_, tail_tol_); });
+  return lookup(key, [&] {
+    FarField::Value v;
+    if (far_ && far_->arc(centre, radius, 0.0, 2.0 * M_PI, rel_tol_, v) && v.gap <= tail_tol_ * v.value) return v.value;
+    return circle_exposure(grid_, centre, radius, floor_, rel_tol_, tail_tol_);
+  });
 }
 
 double SegmentExposureCache::circle_clearance(const Vec2& centre, double radius) {

@@ -8,12 +8,14 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
 
 #include "core/model/scenario.hpp"
+#include "core/threats/far_field.hpp"
 #include "core/threats/threat_grid.hpp"
 #include "core/trajectory/flown_path.hpp"
 #include "core/trajectory/trajectory.hpp"
@@ -67,6 +69,7 @@ class SegmentExposureCache {
   const std::vector<Threat>* threats_;
   double floor_, rel_tol_, tail_tol_;
   ThreatGrid grid_;
+  std::shared_ptr<const FarField> far_;  // lines on large fields (ThreatField's rule); null if not
   mutable std::mutex mutex_;
   std::unordered_map<Key, double, KeyHash> values_;
   std::unordered_map<Key, ThreatGrid::Nearest, KeyHash> clearances_;
