@@ -86,35 +86,42 @@ TEST(FarField, ExactSumLiesInsideTheCertifiedInterval) {
   EXPECT_GT(checked, 1500);
 }
 
-TEST(FarField, GapIsSmallOnUniformFieldsAtTheDefaults) {
-  // One threat per 100 m^2 as in the scaling experiment: the default order and near zone
-  // must certify the default tail tolerance (1e-4) at nearly every point, or the far field
-  // buys nothing.
+TEST(FarField, GapIsSmallOnUniformFieldsAtTheOptionsForEachTolerance) {
+  // One threat per 100 m^2 as in the scaling experiment: the options chosen for a tolerance
+  // must certify it at nearly every point, or the far field buys nothing.
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int n = 20000;
   const double side = std::sqrt(static_cast<double>(n)) * 10.0;
   const std::vector<Threat> th = random_field(rng, n, side, false);
-  const FarField ff(th, 0.05);
-  ASSERT_TRUE(ff.usable());
-  int certified = 0, queries = 0;
-  double worst = 0.0;
-  long visited = 0;
-  for (int q = 0; q < 400; ++q) {
-    const Vec2 p(side * u(rng), side * u(rng));
-    FarField::Value v;
-    ASSERT_TRUE(ff.intensity(p, v));
-    const double exact = full_sum(th, p, 0.05);
-    ASSERT_LE(v.value, exact * (1.0 + 1e-12));
-    ASSERT_LE(exact, (v.value + v.gap) * (1.0 + 1e-12));
-    worst = std::max(worst, v.gap / v.value);
-    certified += v.gap <= 1e-4 * v.value;
-    visited += v.visited;
-    ++queries;
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    FarField::Options o;
+    ASSERT_TRUE(FarField::options_for(tol, o));
+    const FarField ff(th, 0.05, o);
+    ASSERT_TRUE(ff.usable());
+    int certified = 0, queries = 0;
+    double worst = 0.0;
+    long visited = 0;
+    for (int q = 0; q < 300; ++q) {
+      const Vec2 p(side * u(rng), side * u(rng));
+      FarField::Value v;
+      ASSERT_TRUE(ff.intensity(p, v));
+      const double exact = full_sum(th, p, 0.05);
+      ASSERT_LE(v.value, exact * (1.0 + 1e-12)) << "tol " << tol;
+      ASSERT_LE(exact, (v.value + v.gap) * (1.0 + 1e-12)) << "tol " << tol;
+      worst = std::max(worst, v.gap / v.value);
+      certified += v.gap <= tol * v.value;
+      visited += v.visited;
+      ++queries;
+    }
+    EXPECT_GE(certified, queries * 95 / 100) << "tol " << tol << ": worst gap " << worst << " of the value";
+    // The near zone is a small share of the field.
+    EXPECT_LT(visited / queries, n / 20) << "tol " << tol;
   }
-  EXPECT_GE(certified, queries * 95 / 100) << "worst gap " << worst << " of the value";
-  // The near zone is a small share of the field.
-  EXPECT_LT(visited / queries, n / 20);
+  FarField::Options o;
+  EXPECT_FALSE(FarField::options_for(1e-9, o));
+  EXPECT_EQ(FarField::shared(th, 0.05, 1e-9), nullptr);
+  EXPECT_EQ(FarField::shared(th, 0.05, 1e-4), FarField::shared(th, 0.05, 1e-4)) << "one field per threat list";
 }
 
 TEST(FarField, SegmentExposureLiesInsideTheCertifiedInterval) {

@@ -19,8 +19,7 @@ ThreatField::ThreatField(const std::vector<Threat>& threats, double distance_flo
     threats_ = std::make_shared<const std::vector<Threat>>(threats);
     grid_ = std::make_shared<const ThreatGrid>(*threats_);
     if (static_cast<int>(threats.size()) >= far_field_min_threats()) {
-      auto far = FarField::shared(threats, distance_floor);
-      if (far->usable()) far_ = std::move(far);
+      far_ = FarField::shared(threats, distance_floor, tail_tol);
     }
   }
   x_.reserve(threats.size());

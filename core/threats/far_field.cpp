@@ -334,23 +334,39 @@ FarField::FarField(const std::vector<Threat>& threats, double distance_floor, co
   usable_ = true;
 }
 
-std::shared_ptr<const FarField> FarField::shared(const std::vector<Threat>& threats, double distance_floor) {
-  // The last request's threats (position and strength: all the field depends on), its floor
-  // and its field, held weakly.
+bool FarField::options_for(double tail_tol, Options& out) {
+  out = Options{};
+  if (tail_tol >= 5e-5) out.order = 6;
+  else if (tail_tol >= 5e-7) out.order = 10;
+  else if (tail_tol >= 5e-9) out.order = 14;
+  else return false;
+  return true;
+}
+
+std::shared_ptr<const FarField> FarField::shared(const std::vector<Threat>& threats, double distance_floor,
+                                                 double tail_tol) {
+  Options options;
+  if (!options_for(tail_tol, options)) return nullptr;
+  // The last request's threats (position and strength: all the field depends on), its floor,
+  // order and field, held weakly.
   static std::mutex mutex;
   static std::vector<double> last_threats;
   static double last_floor = 0.0;
+  static int last_order = -1;
   static std::weak_ptr<const FarField> last;
   std::vector<double> key;
   key.reserve(3 * threats.size());
   for (const Threat& t : threats) key.insert(key.end(), {t.position.x(), t.position.y(), t.strength});
   std::lock_guard<std::mutex> lock(mutex);
-  if (auto held = last.lock(); held && distance_floor == last_floor && key == last_threats) return held;
-  auto made = std::make_shared<const FarField>(threats, distance_floor);
-  last = made;
-  last_threats = std::move(key);
-  last_floor = distance_floor;
-  return made;
+  auto held = last.lock();
+  if (!(held && distance_floor == last_floor && options.order == last_order && key == last_threats)) {
+    held = std::make_shared<const FarField>(threats, distance_floor, options);
+    last = held;
+    last_threats = std::move(key);
+    last_floor = distance_floor;
+    last_order = options.order;
+  }
+  return held->usable() ? held : nullptr;
 }
 
 bool FarField::intensity(const Vec2& q, Value& out) const {

@@ -28,11 +28,17 @@ class FarField {
   FarField() = default;
   FarField(const std::vector<Threat>& threats, double distance_floor);
   FarField(const std::vector<Threat>& threats, double distance_floor, const Options& options);
-  // The far field of these threats at the default options, shared: the road graph's threat
-  // field and the trajectories' exposure cache of one plan ask for the same one, and building
-  // it is the costly part. Holds the last one built while anybody uses it (compared by content,
-  // so equal threat lists share). Safe to call from several threads.
-  static std::shared_ptr<const FarField> shared(const std::vector<Threat>& threats, double distance_floor);
+  // The options whose gap certifies `tail_tol` at nearly every point of a uniform field: order
+  // 6 for 1e-4 (the default tolerance), 10 for 1e-6, 14 for 1e-8 (the truncation falls as
+  // (sqrt 2 / (near_cells + 1))^order); false below 5e-9, where no order pays.
+  static bool options_for(double tail_tol, Options& out);
+  // The far field of these threats for `tail_tol` (options_for), shared: the road graph's
+  // threat field and the trajectories' exposure cache of one plan ask for the same one, and
+  // building it is the costly part. Holds the last one built while anybody uses it (compared by
+  // content, so equal threat lists share). Null where options_for is false or the field is not
+  // usable. Safe to call from several threads.
+  static std::shared_ptr<const FarField> shared(const std::vector<Threat>& threats, double distance_floor,
+                                                double tail_tol);
 
   // False when the expansion does not apply: no threats, the point outside the grid, or a
   // distance floor larger than the near zone (the far kernel would not be 1 / d^4).

@@ -14,8 +14,7 @@ SegmentExposureCache::SegmentExposureCache(const std::vector<Threat>& threats, d
                                            double rel_tol, double tail_tol)
     : threats_(&threats), floor_(floor), rel_tol_(rel_tol), tail_tol_(tail_tol), grid_(threats) {
   if (tail_tol > 0.0 && static_cast<int>(threats.size()) >= ThreatField::far_field_min_threats()) {
-    auto far = FarField::shared(threats, floor);
-    if (far->usable()) far_ = std::move(far);
+    far_ = FarField::shared(threats, floor, tail_tol);
   }
 }
 
